@@ -1,0 +1,68 @@
+//! The apex return map: apex `(y_a, ẋ_a)` and controls `(θ_td, k)` → next apex, through any
+//! [`StanceMap`].
+//!
+//! Flight is closed form ([`crate::flight`]) and shared by every map, so two maps differ only
+//! in their stance.
+
+use crate::error::SlipError;
+use crate::flight::{apex_to_touchdown, liftoff_to_apex, Touchdown};
+use crate::model::{ApexState, Outcome, SlipParams};
+use crate::stance::{stance, StanceMap, StanceResult};
+
+/// The apex after a step, with the previous apex at `x = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct NextApex {
+    /// Horizontal distance from the previous apex, `x_a'` (m).
+    pub x: f64,
+    /// Apex height `y_a'` (m).
+    pub height: f64,
+    /// Horizontal speed `ẋ_a'` (m/s); negative when the body bounced backwards.
+    pub speed: f64,
+}
+
+/// One step of the apex return map.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Step {
+    /// The outcome of the step (that of the stance).
+    pub outcome: Outcome,
+    /// The touchdown reached from the apex.
+    pub touchdown: Touchdown,
+    /// The stance map's prediction.
+    pub stance: StanceResult,
+    /// Cartesian body velocity at liftoff `(ẋ_lo, ẏ_lo)`, when the leg lifts off.
+    pub liftoff_velocity: Option<(f64, f64)>,
+    /// The next apex, when the outcome is `Ok`.
+    pub next_apex: Option<NextApex>,
+}
+
+/// One step: falls from `apex` to touchdown at `touchdown_angle`, runs the stance through
+/// `map` with the leg stiffness of `params`, and rises to the next apex.
+///
+/// Errors only on invalid input (see [`apex_to_touchdown`] and [`stance`]) or a numerical
+/// failure of the map; physical outcomes are in [`Step::outcome`].
+pub fn apex_return_map<M: StanceMap + ?Sized>(
+    map: &M,
+    params: &SlipParams,
+    apex: &ApexState,
+    touchdown_angle: f64,
+) -> Result<Step, SlipError> {
+    let touchdown = apex_to_touchdown(params, apex, touchdown_angle)?;
+    let result = stance(map, params, &touchdown.state)?;
+    let liftoff_velocity = result.liftoff.map(|lo| lo.velocity());
+    let next_apex = match (result.outcome, result.liftoff) {
+        (Outcome::Ok, Some(lo)) => liftoff_to_apex(params, &lo).map(|ascent| NextApex {
+            // The body at liftoff is −l0 sin θ_lo ahead of the toe.
+            x: touchdown.toe_x + lo.to_cartesian().x + ascent.distance,
+            height: ascent.height,
+            speed: ascent.speed,
+        }),
+        _ => None,
+    };
+    Ok(Step {
+        outcome: result.outcome,
+        touchdown,
+        stance: result,
+        liftoff_velocity,
+        next_apex,
+    })
+}

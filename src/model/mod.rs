@@ -1,0 +1,26 @@
+//! The SLIP model: parameters, states and the outcome of a step, in the conventions of
+//! SPEC §1.
+//!
+//! ```text
+//!            y
+//!            ^        hip (body, point mass m)
+//!            |          o
+//!            |         / \
+//!            |        /θ  :   θ > 0: toe ahead of the hip
+//!            |       /    :   (leg angle from the vertical,
+//!            |      /     :    counter-clockwise)
+//!  ----------+-----*------:----------> x (running direction)
+//!                 toe
+//! ```
+//!
+//! The body relative to the toe is `(−r sin θ, r cos θ)`; `p_θ = m r² θ̇` is the angular
+//! momentum about the toe, negative while running forward. A symmetric stance has
+//! `θ_lo = −θ_td`.
+
+mod outcome;
+mod params;
+mod state;
+
+pub use outcome::Outcome;
+pub use params::SlipParams;
+pub use state::{ApexState, CartesianState, PolarState};

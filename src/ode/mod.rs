@@ -1,0 +1,1 @@
+//! Placeholder: the DOP853 integrator is being written.

@@ -1,0 +1,156 @@
+//! Stance maps: touchdown state → liftoff state, behind one small trait.
+//!
+//! [`StanceMap`] is the single door through which the exact simulator and every approximation
+//! are compared. Implement it for your own map and it plugs into the apex return map
+//! ([`crate::apex_map`]), the `map` command's library core and the accuracy study:
+//!
+//! ```
+//! use slipmap::stance::{StanceMap, StanceResult};
+//! use slipmap::{PolarState, SlipError, SlipParams};
+//!
+//! /// A "map" that reflects the touchdown state: exact only for symmetric stances.
+//! struct Mirror;
+//!
+//! impl StanceMap for Mirror {
+//!     fn name(&self) -> &str { "mirror" }
+//!     fn reference(&self) -> &str { "none: a toy for the documentation" }
+//!     fn liftoff(&self, params: &SlipParams, td: &PolarState) -> Result<StanceResult, SlipError> {
+//!         let lo = PolarState { angle: -td.angle, length_rate: -td.length_rate, ..*td };
+//!         Ok(StanceResult::lifted_off(lo, None, None))
+//!     }
+//! }
+//!
+//! let params = SlipParams::paper(500.0)?;
+//! let apex = slipmap::ApexState::new(1.2, 3.0)?;
+//! let step = slipmap::apex_map::apex_return_map(&Mirror, &params, &apex, 0.2)?;
+//! assert!((step.next_apex.unwrap().height - 1.2).abs() < 1e-12);
+//! # Ok::<(), SlipError>(())
+//! ```
+
+use crate::error::SlipError;
+use crate::model::{Outcome, PolarState, SlipParams};
+
+/// What a stance map predicts for one stance.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct StanceResult {
+    /// `Ok` or `DescendingLiftoff` when the leg lifts off; otherwise why it does not.
+    pub outcome: Outcome,
+    /// Liftoff state (`r = l0`), present when the leg lifts off.
+    pub liftoff: Option<PolarState>,
+    /// Duration of the stance (s), where the map predicts it.
+    pub stance_time: Option<f64>,
+    /// Maximum relative compression `(l0 − r_min)/l0`, where the map predicts it.
+    pub max_compression: Option<f64>,
+}
+
+impl StanceResult {
+    /// A stance that ends in liftoff; the outcome is `Ok` when the body rises (`ẏ > 0`) and
+    /// `DescendingLiftoff` otherwise.
+    pub fn lifted_off(
+        liftoff: PolarState,
+        stance_time: Option<f64>,
+        max_compression: Option<f64>,
+    ) -> Self {
+        let outcome = if liftoff.velocity().1 > 0.0 {
+            Outcome::Ok
+        } else {
+            Outcome::DescendingLiftoff
+        };
+        StanceResult {
+            outcome,
+            liftoff: Some(liftoff),
+            stance_time,
+            max_compression,
+        }
+    }
+
+    /// A stance without liftoff (`Falls`, `NoStance`, `NoSolution`).
+    pub fn without_liftoff(outcome: Outcome) -> Self {
+        StanceResult {
+            outcome,
+            liftoff: None,
+            stance_time: None,
+            max_compression: None,
+        }
+    }
+}
+
+/// A map from the touchdown state to the liftoff state of one stance.
+///
+/// Implementations receive a touchdown state that [`stance`] has validated: finite, leg at
+/// rest length, `|θ_td| < π/2` and compressing (`ṙ_td < 0`). Call maps through [`stance`] (or
+/// [`crate::apex_map::apex_return_map`]), which also turns any non-finite prediction into an
+/// explicit [`Outcome::NoSolution`].
+pub trait StanceMap: Send + Sync {
+    /// Short name, as used on the command line and in output files.
+    fn name(&self) -> &str;
+
+    /// The literature reference of the method.
+    fn reference(&self) -> &str;
+
+    /// Predicts the liftoff state from the touchdown state.
+    fn liftoff(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+    ) -> Result<StanceResult, SlipError>;
+
+    /// The predicted stance trajectory, `samples` states from touchdown to liftoff, for
+    /// plotting; `None` for maps that predict only the liftoff state.
+    fn path(
+        &self,
+        _params: &SlipParams,
+        _touchdown: &PolarState,
+        _samples: usize,
+    ) -> Result<Option<Vec<PolarState>>, SlipError> {
+        Ok(None)
+    }
+}
+
+/// Relative tolerance on `r_td = l0` accepted by [`stance`] (touchdown states computed in
+/// Cartesian coordinates carry rounding error).
+const TOUCHDOWN_LENGTH_TOLERANCE: f64 = 1e-12;
+
+/// Runs `map` on a validated touchdown state.
+///
+/// Errors on invalid input (non-finite values, `r_td ≠ l0`, `|θ_td| ≥ π/2`). Returns
+/// [`Outcome::NoStance`] when `ṙ_td ≥ 0`, and [`Outcome::NoSolution`] when the map's
+/// prediction is not finite.
+pub fn stance<M: StanceMap + ?Sized>(
+    map: &M,
+    params: &SlipParams,
+    touchdown: &PolarState,
+) -> Result<StanceResult, SlipError> {
+    check_touchdown(params, touchdown)?;
+    if touchdown.length_rate >= 0.0 {
+        return Ok(StanceResult::without_liftoff(Outcome::NoStance));
+    }
+    let result = map.liftoff(params, touchdown)?;
+    let finite = |v: Option<f64>| v.is_none_or(f64::is_finite);
+    let sane = result.liftoff.is_none_or(|lo| lo.is_finite())
+        && finite(result.stance_time)
+        && finite(result.max_compression);
+    Ok(if sane {
+        result
+    } else {
+        StanceResult::without_liftoff(Outcome::NoSolution)
+    })
+}
+
+fn check_touchdown(params: &SlipParams, td: &PolarState) -> Result<(), SlipError> {
+    use crate::error::finite;
+    crate::flight::check_touchdown_angle(td.angle)?;
+    finite("touchdown_leg_length_rate", td.length_rate)?;
+    finite("touchdown_leg_angle_rate", td.angle_rate)?;
+    let l0 = params.leg_length();
+    if !((finite("touchdown_leg_length", td.length)? - l0).abs()
+        <= TOUCHDOWN_LENGTH_TOLERANCE * l0)
+    {
+        return Err(SlipError::invalid(
+            "touchdown_leg_length",
+            td.length,
+            format!("must equal the rest leg length {l0} at touchdown"),
+        ));
+    }
+    Ok(())
+}
