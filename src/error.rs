@@ -27,6 +27,24 @@ pub enum SlipError {
         /// What is accepted.
         rule: String,
     },
+    /// An input file is malformed: a missing column, an unparsable number, a ragged row …
+    #[error("line {line}, column {column}: {message}")]
+    MalformedInput {
+        /// 1-based line number in the file (the header is line 1).
+        line: u64,
+        /// The column's name (or number, when the header itself is at fault).
+        column: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// Reading or writing a file failed.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
     /// The integrator took its maximum number of steps without reaching a terminal event.
     #[error("integrator stopped after its limit of {max_steps} steps at t = {t}")]
     StepLimit {

@@ -4,9 +4,17 @@
 pub mod apex_map;
 pub mod error;
 pub mod flight;
+pub mod io;
+pub mod math;
 pub mod model;
 pub mod ode;
+pub mod simulate;
 pub mod stance;
 
 pub use error::SlipError;
 pub use model::{ApexState, CartesianState, Outcome, PolarState, SlipParams};
+
+/// The README's example, compiled and run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

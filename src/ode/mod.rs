@@ -1,1 +1,285 @@
-//! Placeholder: the DOP853 integrator is being written.
+//! Our own Dormand–Prince 8(5,3) integrator (DOP853) with 7th-order dense output and event
+//! location, for small fixed-size systems.
+//!
+//! # Method
+//! E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I: Nonstiff
+//! Problems*, 2nd ed., Springer 1993, Sec. II.5 and II.10 (code `dop853.f`): an explicit 12-stage
+//! Runge–Kutta method of order 8, error estimated by the embedded 5th- and 3rd-order
+//! solutions, step size chosen by the standard controller of `dop853.f`, and a continuous
+//! extension of order 7 that costs three extra evaluations per step, only for steps where it is
+//! asked for.
+//!
+//! # Events
+//! An event is a guard function `g(t, y)` with a direction (rising, falling, or either) and a
+//! flag saying whether it ends the integration. After each accepted step the guards are
+//! evaluated at the step's end; a sign change in the requested direction is located on the
+//! dense output with Brent's method ([`crate::math::brent`]) to machine precision in `t`, and the
+//! state at the event is the dense output there. A guard that *starts* at exactly zero (the
+//! liftoff guard `r − l0` at touchdown) is not an event at the start: its sign is unknown until
+//! it leaves zero, and if the first step ends on the requested side the dense output is sampled
+//! inside the step to find where it returned. Events come back as data ([`EventHit`]), in time
+//! order, as in SciPy's `solve_ivp`.
+//!
+//! # Why not a crate
+//! The SLIP ground truth needs DOP853's accuracy per function evaluation *and* events located
+//! on its 7th-order interpolant. When this module was written, the Rust ODE crates either had
+//! no DOP853 with event location (russell's `russell_ode` has DOP853 and dense output but no
+//! event functions; `diffsol` targets stiff and large systems and locates events on a
+//! lower-order interpolant), or located events wrongly (`ode_solvers` has DOP853 but its
+//! solout-based stop condition only truncates at the end of a step, so the event time is off by
+//! up to a whole step). Heap-allocated `Vec` states in those crates also cost more than the
+//! stance itself for a 4-component system. This implementation is generic over `[f64; N]` and
+//! allocates nothing per step.
+
+mod dop853;
+mod tableau;
+
+pub use dop853::{DenseOutput, Dop853};
+
+use crate::error::{positive, SlipError};
+use crate::math::brent::brent;
+
+/// A first-order system `y' = f(t, y)` with `N` components.
+pub trait OdeSystem<const N: usize> {
+    /// The right-hand side `f(t, y)`.
+    fn derivative(&self, t: f64, y: &[f64; N]) -> [f64; N];
+}
+
+/// Integrator settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Relative tolerance per component.
+    pub relative_tolerance: f64,
+    /// Absolute tolerance per component.
+    pub absolute_tolerance: f64,
+    /// Largest step size.
+    pub max_step: f64,
+    /// First step size; `None` chooses it automatically.
+    pub initial_step: Option<f64>,
+    /// Maximum number of accepted steps before [`SlipError::StepLimit`].
+    pub max_steps: usize,
+}
+
+/// Smallest tolerance accepted: below it the error estimate is dominated by rounding.
+pub const MIN_TOLERANCE: f64 = 1e-15;
+/// Largest tolerance accepted.
+pub const MAX_TOLERANCE: f64 = 1e-2;
+
+impl Options {
+    /// Relative and absolute tolerance both `tolerance`, which must lie in
+    /// [`MIN_TOLERANCE`, `MAX_TOLERANCE`]; at most 100 000 steps.
+    pub fn with_tolerance(tolerance: f64) -> Result<Self, SlipError> {
+        positive("tolerance", tolerance)?;
+        if !(MIN_TOLERANCE..=MAX_TOLERANCE).contains(&tolerance) {
+            return Err(SlipError::invalid(
+                "tolerance",
+                tolerance,
+                format!("must lie in [{MIN_TOLERANCE:e}, {MAX_TOLERANCE:e}]"),
+            ));
+        }
+        Ok(Options {
+            relative_tolerance: tolerance,
+            absolute_tolerance: tolerance,
+            max_step: f64::INFINITY,
+            initial_step: None,
+            max_steps: 100_000,
+        })
+    }
+}
+
+/// Which sign changes of a guard count as its event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// From negative to non-negative.
+    Rising,
+    /// From positive to non-positive.
+    Falling,
+    /// Either way.
+    Either,
+}
+
+/// How an event is detected and what it does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Event {
+    /// The sign change that counts.
+    pub direction: Direction,
+    /// Whether the event ends the integration.
+    pub terminal: bool,
+}
+
+/// `M` guard functions `g_i(t, y)` whose zeros are events.
+pub trait EventFunctions<const N: usize, const M: usize> {
+    /// How each guard's zeros are detected and whether they stop the integration.
+    fn events(&self) -> [Event; M];
+    /// The value of guard `index` at `(t, y)`.
+    fn guard(&self, index: usize, t: f64, y: &[f64; N]) -> f64;
+}
+
+/// A located event.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventHit<const N: usize> {
+    /// Which guard.
+    pub index: usize,
+    /// When.
+    pub t: f64,
+    /// The state there (from the dense output).
+    pub y: [f64; N],
+}
+
+/// What the caller sees while [`integrate`] runs.
+pub trait Observer<const N: usize> {
+    /// Called for every located event, in time order, the terminal one last.
+    fn event(&mut self, _hit: &EventHit<N>) {}
+    /// Whether [`Observer::step`] should be called (it costs three evaluations per step).
+    fn wants_steps(&self) -> bool {
+        false
+    }
+    /// Called with the dense output of every accepted step and the time up to which it is
+    /// part of the solution (the step's end, or the terminal event inside it).
+    fn step(&mut self, _dense: &DenseOutput<N>, _until: f64) {}
+}
+
+/// An observer that ignores everything.
+impl<const N: usize> Observer<N> for () {}
+
+/// How [`integrate`] ended and where.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution<const N: usize> {
+    /// The terminal event, or `None` when `t_end` was reached first.
+    pub terminal_event: Option<EventHit<N>>,
+    /// Final time.
+    pub t: f64,
+    /// Final state.
+    pub y: [f64; N],
+    /// Accepted steps.
+    pub steps: usize,
+    /// Right-hand-side evaluations.
+    pub evaluations: usize,
+}
+
+/// Samples of the dense output used to find where a guard that started at zero returned.
+const START_SAMPLES: usize = 16;
+
+/// Integrates from `(t0, y0)` to the first terminal event or `t_end`, reporting events to
+/// `observer`.
+pub fn integrate<S, E, O, const N: usize, const M: usize>(
+    system: &S,
+    guards: &E,
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    options: Options,
+    observer: &mut O,
+) -> Result<Solution<N>, SlipError>
+where
+    S: OdeSystem<N>,
+    E: EventFunctions<N, M>,
+    O: Observer<N>,
+{
+    if !(t_end > t0) {
+        return Err(SlipError::invalid(
+            "t_end",
+            t_end,
+            format!("must be after t0 = {t0}"),
+        ));
+    }
+    let events = guards.events();
+    let mut stepper = Dop853::new(system, t0, y0, options)?;
+    let mut previous: [f64; M] = std::array::from_fn(|i| guards.guard(i, t0, &y0));
+    let wants_steps = observer.wants_steps();
+    loop {
+        stepper.step(t_end)?;
+        let (t_new, y_new) = (stepper.t(), *stepper.y());
+        let current: [f64; M] = std::array::from_fn(|i| guards.guard(i, t_new, &y_new));
+        let mut dense: Option<DenseOutput<N>> = None;
+        // Located events of this step, at most one per guard.
+        let mut hits: [Option<EventHit<N>>; M] = [None; M];
+        for i in 0..M {
+            let (g0, g1) = (previous[i], current[i]);
+            let bracket_start = if g0 == 0.0 {
+                if g1 == 0.0 {
+                    continue;
+                }
+                // Sign unknown at the start: find the last sample of the other sign.
+                let d = *dense.get_or_insert_with(|| stepper.dense_output());
+                let t_old = d.t_start();
+                let h = t_new - t_old;
+                (1..START_SAMPLES)
+                    .rev()
+                    .map(|j| {
+                        let t = t_old + h * j as f64 / START_SAMPLES as f64;
+                        (t, guards.guard(i, t, &d.eval(t)))
+                    })
+                    .find(|&(_, g)| g != 0.0 && g.signum() != g1.signum())
+            } else {
+                Some((stepper.t_previous(), g0))
+            };
+            let Some((ta, ga)) = bracket_start else {
+                continue;
+            };
+            let rising = ga < 0.0 && g1 >= 0.0;
+            let falling = ga > 0.0 && g1 <= 0.0;
+            let counts = match events[i].direction {
+                Direction::Rising => rising,
+                Direction::Falling => falling,
+                Direction::Either => rising || falling,
+            };
+            if !counts {
+                continue;
+            }
+            let d = *dense.get_or_insert_with(|| stepper.dense_output());
+            let t = brent(
+                |t| guards.guard(i, t, &d.eval(t)),
+                (ta, ga),
+                (t_new, g1),
+                0.0,
+                100,
+            )?;
+            hits[i] = Some(EventHit {
+                index: i,
+                t,
+                y: d.eval(t),
+            });
+        }
+        // In time order; `None`s last.
+        hits.sort_by(|a, b| match (a, b) {
+            (Some(a), Some(b)) => a.t.total_cmp(&b.t),
+            _ => b.is_some().cmp(&a.is_some()),
+        });
+        let terminal = hits
+            .iter()
+            .flatten()
+            .find(|h| events[h.index].terminal)
+            .copied();
+        let until = terminal.map_or(t_new, |h| h.t);
+        for hit in hits.iter().flatten().filter(|h| h.t <= until) {
+            observer.event(hit);
+        }
+        if wants_steps {
+            let d = *dense.get_or_insert_with(|| stepper.dense_output());
+            observer.step(&d, until);
+        }
+        if let Some(hit) = terminal {
+            return Ok(Solution {
+                terminal_event: Some(hit),
+                t: hit.t,
+                y: hit.y,
+                steps: stepper.steps(),
+                evaluations: stepper.evaluations(),
+            });
+        }
+        if t_new >= t_end {
+            return Ok(Solution {
+                terminal_event: None,
+                t: t_new,
+                y: y_new,
+                steps: stepper.steps(),
+                evaluations: stepper.evaluations(),
+            });
+        }
+        previous = current;
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -28,6 +28,10 @@
 //! ```
 
 use crate::error::SlipError;
+pub mod exact;
+
+pub use exact::ExactStance;
+
 use crate::model::{Outcome, PolarState, SlipParams};
 
 /// What a stance map predicts for one stance.
@@ -95,14 +99,15 @@ pub trait StanceMap: Send + Sync {
         touchdown: &PolarState,
     ) -> Result<StanceResult, SlipError>;
 
-    /// The predicted stance trajectory, `samples` states from touchdown to liftoff, for
-    /// plotting; `None` for maps that predict only the liftoff state.
+    /// The predicted stance trajectory for plotting: about `samples` pairs `(time since
+    /// touchdown, state)` from touchdown to liftoff; `None` for maps that predict only the
+    /// liftoff state.
     fn path(
         &self,
         _params: &SlipParams,
         _touchdown: &PolarState,
         _samples: usize,
-    ) -> Result<Option<Vec<PolarState>>, SlipError> {
+    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
         Ok(None)
     }
 }
@@ -143,8 +148,7 @@ fn check_touchdown(params: &SlipParams, td: &PolarState) -> Result<(), SlipError
     finite("touchdown_leg_length_rate", td.length_rate)?;
     finite("touchdown_leg_angle_rate", td.angle_rate)?;
     let l0 = params.leg_length();
-    if !((finite("touchdown_leg_length", td.length)? - l0).abs()
-        <= TOUCHDOWN_LENGTH_TOLERANCE * l0)
+    if !((finite("touchdown_leg_length", td.length)? - l0).abs() <= TOUCHDOWN_LENGTH_TOLERANCE * l0)
     {
         return Err(SlipError::invalid(
             "touchdown_leg_length",

@@ -1,0 +1,87 @@
+//! Subcommands. Exit codes: 0 success, 1 failure, 2 usage error (clap).
+
+mod map;
+mod progress;
+mod simulate;
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand};
+use slipmap::stance::{ExactStance, StanceMap};
+
+#[derive(Parser)]
+#[command(
+    name = "slipmap",
+    version,
+    about = "Exact and approximate stance maps of the spring-loaded inverted pendulum (SLIP)",
+    long_about = "Exact and approximate stance maps of the spring-loaded inverted pendulum \
+                  (SLIP), and the accuracy study of Arslan, Saranli & Morgul (ICRA 2009).\n\n\
+                  Conventions: SI units; leg angle from the vertical, positive with the toe \
+                  ahead of the hip."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Apply a stance map to every row of a CSV file (the batch interface).
+    #[command(after_help = map::EXAMPLE)]
+    Map(map::MapArgs),
+    /// Run several strides from an apex and write the apex sequence (and trajectory).
+    #[command(after_help = simulate::EXAMPLE)]
+    Simulate(simulate::SimulateArgs),
+    /// Reproduce the accuracy study of the paper (Section IV).
+    #[command(after_help = "Example:\n  slipmap reproduce --out results/")]
+    Reproduce(ReproduceArgs),
+}
+
+#[derive(Args)]
+struct ReproduceArgs {
+    /// Output directory.
+    #[arg(long, default_value = "results")]
+    out: std::path::PathBuf,
+}
+
+/// How to choose and configure a stance map.
+#[derive(Args, Clone, Debug)]
+pub struct MethodArgs {
+    /// Stance map.
+    #[arg(long, default_value = "exact", value_parser = ["exact"])]
+    method: String,
+    /// Integration tolerance of the exact map.
+    #[arg(long, default_value_t = slipmap::stance::exact::DEFAULT_TOLERANCE)]
+    tolerance: f64,
+}
+
+impl MethodArgs {
+    fn build(&self) -> Result<Box<dyn StanceMap>> {
+        Ok(Box::new(
+            ExactStance::new(self.tolerance).context("--tolerance")?,
+        ))
+    }
+}
+
+pub fn run(cli: Cli) -> Result<()> {
+    if let Some(threads) = cli.threads {
+        anyhow::ensure!(threads >= 1, "--threads must be at least 1, got {threads}");
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build_global()
+            .context("starting the thread pool")?;
+    }
+    match cli.command {
+        Command::Map(args) => map::run(args),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Reproduce(_) => {
+            println!(
+                "slipmap reproduce: not yet implemented; the study of Section IV arrives with \
+                 the approximate maps."
+            );
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,184 @@
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use slipmap::io::AtomicFile;
+use slipmap::simulate::{simulate, Controls, Simulation};
+use slipmap::{ApexState, SlipParams};
+
+pub const EXAMPLE: &str = "Examples:
+  slipmap simulate --apex-height 1.2 --apex-speed 3 --touchdown-angle 0.25 --stiffness 500 \\
+      --strides 10 --output apexes.csv
+  slipmap simulate --apex-height 1.2 --apex-speed 3 --touchdown-angle 0.25,0.2,0.3 \\
+      --stiffness 500 --output - --trajectory path.csv --sample-dt 0.002
+
+A single --touchdown-angle or --stiffness is used for every stride; a comma-separated list
+gives one value per stride (then --strides defaults to its length).";
+
+#[derive(Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    method: super::MethodArgs,
+    /// Initial apex height (m).
+    #[arg(long)]
+    apex_height: f64,
+    /// Initial apex horizontal speed (m/s).
+    #[arg(long)]
+    apex_speed: f64,
+    /// Touchdown angle(s) (rad from the vertical, positive with the toe ahead).
+    #[arg(long, value_delimiter = ',', num_args = 1.., required = true, allow_negative_numbers = true)]
+    touchdown_angle: Vec<f64>,
+    /// Leg stiffness(es) (N/m).
+    #[arg(long, value_delimiter = ',', num_args = 1.., required = true)]
+    stiffness: Vec<f64>,
+    /// Number of strides.
+    #[arg(long)]
+    strides: Option<usize>,
+    /// Body mass (kg).
+    #[arg(long, default_value_t = 1.0)]
+    mass: f64,
+    /// Rest leg length (m).
+    #[arg(long, default_value_t = 1.0)]
+    leg_length: f64,
+    /// Gravity (m/s²).
+    #[arg(long, default_value_t = 9.81)]
+    gravity: f64,
+    /// Apex sequence CSV ('-' for stdout).
+    #[arg(long, default_value = "-")]
+    output: PathBuf,
+    /// Also write the sampled trajectory (flight and stance) to this CSV.
+    #[arg(long)]
+    trajectory: Option<PathBuf>,
+    /// Sampling interval of the trajectory (s).
+    #[arg(long, default_value_t = 0.005)]
+    sample_dt: f64,
+}
+
+fn per_stride(name: &str, values: &[f64], strides: usize) -> Result<Vec<f64>> {
+    match values.len() {
+        1 => Ok(vec![values[0]; strides]),
+        n if n >= strides => Ok(values[..strides].to_vec()),
+        n => bail!("--{name} lists {n} values but {strides} strides were asked for"),
+    }
+}
+
+pub fn run(args: SimulateArgs) -> Result<()> {
+    let map = args.method.build()?;
+    let params = SlipParams::new(args.mass, args.leg_length, args.stiffness[0], args.gravity)?;
+    let apex = ApexState::new(args.apex_height, args.apex_speed)?;
+    let listed = args.touchdown_angle.len().max(args.stiffness.len());
+    let strides = match (args.strides, listed) {
+        (Some(n), _) => n,
+        (None, n) if n > 1 => n,
+        (None, _) => bail!("--strides is required when a single angle and stiffness are given"),
+    };
+    anyhow::ensure!(strides >= 1, "--strides must be at least 1");
+    let angles = per_stride("touchdown-angle", &args.touchdown_angle, strides)?;
+    let stiffnesses = per_stride("stiffness", &args.stiffness, strides)?;
+    let controls: Vec<Controls> = angles
+        .iter()
+        .zip(&stiffnesses)
+        .map(|(&touchdown_angle, &stiffness)| Controls {
+            touchdown_angle,
+            stiffness,
+        })
+        .collect();
+    let sample_dt = args.trajectory.as_ref().map(|_| args.sample_dt);
+    let sim = simulate(&*map, &params, &apex, &controls, sample_dt)?;
+    // Write the trajectory first so that a failure leaves neither file behind.
+    let trajectory = match &args.trajectory {
+        Some(path) => Some(write_file(path, |w| write_trajectory(&sim, w))?),
+        None => None,
+    };
+    if args.output.as_os_str() == "-" {
+        write_apexes(&sim, &mut std::io::stdout().lock())?;
+    } else {
+        write_file(&args.output, |w| write_apexes(&sim, w))?.commit()?;
+    }
+    if let Some(t) = trajectory {
+        t.commit()?;
+    }
+    eprintln!(
+        "{} strides, ended with {}{}",
+        sim.strides.len(),
+        sim.outcome(),
+        sim.stop_reason
+            .as_ref()
+            .map_or_else(String::new, |r| format!("; stopped at {r}"))
+    );
+    Ok(())
+}
+
+fn write_file(
+    path: &PathBuf,
+    body: impl FnOnce(&mut AtomicFile) -> Result<()>,
+) -> Result<AtomicFile> {
+    let mut file = AtomicFile::create(path)?;
+    body(&mut file).with_context(|| format!("writing {}", path.display()))?;
+    file.flush()?;
+    Ok(file)
+}
+
+fn cell(v: Option<f64>) -> String {
+    v.map_or_else(String::new, |v| v.to_string())
+}
+
+fn write_apexes(sim: &Simulation, out: &mut impl Write) -> Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record([
+        "stride",
+        "t",
+        "x",
+        "apex_height",
+        "apex_speed",
+        "touchdown_angle",
+        "stiffness",
+        "outcome",
+    ])?;
+    for (i, s) in sim.strides.iter().enumerate() {
+        w.write_record([
+            i.to_string(),
+            s.start.t.to_string(),
+            s.start.x.to_string(),
+            s.start.apex.height.to_string(),
+            s.start.apex.speed.to_string(),
+            s.controls.touchdown_angle.to_string(),
+            s.controls.stiffness.to_string(),
+            s.step.outcome.to_string(),
+        ])?;
+    }
+    if let Some(a) = sim.final_apex {
+        w.write_record([
+            sim.strides.len().to_string(),
+            a.t.to_string(),
+            a.x.to_string(),
+            a.apex.height.to_string(),
+            a.apex.speed.to_string(),
+            String::new(),
+            String::new(),
+            String::new(),
+        ])?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+fn write_trajectory(sim: &Simulation, out: &mut impl Write) -> Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(["stride", "phase", "t", "x", "y", "vx", "vy", "toe_x"])?;
+    for p in &sim.trajectory {
+        w.write_record([
+            p.stride.to_string(),
+            format!("{:?}", p.phase).to_lowercase(),
+            p.t.to_string(),
+            p.body.x.to_string(),
+            p.body.y.to_string(),
+            p.body.vx.to_string(),
+            p.body.vy.to_string(),
+            cell(p.toe_x),
+        ])?;
+    }
+    w.flush()?;
+    Ok(())
+}

@@ -1,0 +1,332 @@
+//! The batch `map` format, the interface other tools use to call any stance map.
+//!
+//! Input: CSV with a header row and the columns `apex_height`, `apex_speed`,
+//! `touchdown_angle` (rad, SPEC convention) and `stiffness`, optionally `mass`, `leg_length`
+//! and `gravity` (defaults 1, 1, 9.81; an empty cell takes the default), in any order; other
+//! columns are copied through. Output: the input columns, then [`OUTPUT_COLUMNS`]. Cells that
+//! are not defined for a row's outcome are empty.
+//!
+//! Rows are read and written in chunks of bounded size, each chunk evaluated in parallel;
+//! output order equals input order and does not depend on the number of threads.
+
+use std::collections::BTreeMap;
+use std::io::{Read, Write};
+
+use csv::StringRecord;
+use rayon::prelude::*;
+
+use crate::apex_map::apex_return_map;
+use crate::error::SlipError;
+use crate::model::{ApexState, SlipParams};
+use crate::stance::StanceMap;
+
+/// Required input columns.
+pub const REQUIRED_COLUMNS: [&str; 4] =
+    ["apex_height", "apex_speed", "touchdown_angle", "stiffness"];
+
+/// Optional input columns and their defaults (the paper's `m`, `l0`, `g`).
+pub const OPTIONAL_COLUMNS: [(&str, f64); 3] =
+    [("mass", 1.0), ("leg_length", 1.0), ("gravity", 9.81)];
+
+/// Columns appended to each row.
+pub const OUTPUT_COLUMNS: [&str; 10] = [
+    "outcome",
+    "next_apex_x",
+    "next_apex_height",
+    "next_apex_speed",
+    "liftoff_vx",
+    "liftoff_vy",
+    "liftoff_angle",
+    "stance_time",
+    "max_compression",
+    "message",
+];
+
+/// Outcome written for a row whose values break a rule (the message says which).
+pub const INVALID_INPUT: &str = "invalid_input";
+/// Outcome written for a row on which the map failed numerically (the message says how).
+pub const FAILED: &str = "error";
+
+/// Rows per chunk by default: large enough to keep every core busy, small enough for flat
+/// memory.
+pub const DEFAULT_CHUNK_ROWS: usize = 16_384;
+
+/// One parsed input row: `apex_height, apex_speed, touchdown_angle, stiffness, mass,
+/// leg_length, gravity`.
+pub type Inputs = [f64; 7];
+
+/// The computed part of one output row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RowResult {
+    /// An [`crate::Outcome`] name, [`INVALID_INPUT`] or [`FAILED`].
+    pub outcome: &'static str,
+    /// `next_apex_x` … `max_compression`, in the order of [`OUTPUT_COLUMNS`].
+    pub values: [Option<f64>; 8],
+    /// Why the row is invalid or failed; empty otherwise.
+    pub message: String,
+}
+
+/// Evaluates one row with `map`. Never fails: invalid values become [`INVALID_INPUT`].
+pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs) -> RowResult {
+    let [height, speed, angle, stiffness, mass, leg_length, gravity] = *inputs;
+    let step = SlipParams::new(mass, leg_length, stiffness, gravity).and_then(|params| {
+        let apex = ApexState::new(height, speed)?;
+        apex_return_map(map, &params, &apex, angle)
+    });
+    match step {
+        Ok(step) => {
+            let lo = step.stance.liftoff;
+            let v = step.liftoff_velocity;
+            let next = step.next_apex;
+            RowResult {
+                outcome: step.outcome.as_str(),
+                values: [
+                    next.map(|a| a.x),
+                    next.map(|a| a.height),
+                    next.map(|a| a.speed),
+                    v.map(|v| v.0),
+                    v.map(|v| v.1),
+                    lo.map(|lo| lo.angle),
+                    step.stance.stance_time,
+                    step.stance.max_compression,
+                ],
+                message: String::new(),
+            }
+        }
+        Err(e) => RowResult {
+            outcome: if matches!(e, SlipError::InvalidValue { .. }) {
+                INVALID_INPUT
+            } else {
+                FAILED
+            },
+            values: [None; 8],
+            message: e.to_string(),
+        },
+    }
+}
+
+/// Where each input column is.
+struct Layout {
+    required: [usize; 4],
+    optional: [Option<usize>; 3],
+}
+
+impl Layout {
+    fn from_header(header: &StringRecord) -> Result<Self, SlipError> {
+        let malformed = |column: &str, message: String| SlipError::MalformedInput {
+            line: 1,
+            column: column.to_string(),
+            message,
+        };
+        let find = |name: &str| -> Result<Option<usize>, SlipError> {
+            let mut hits = header
+                .iter()
+                .enumerate()
+                .filter(|(_, h)| h.trim() == name)
+                .map(|(i, _)| i);
+            let first = hits.next();
+            if hits.next().is_some() {
+                return Err(malformed(name, "column appears more than once".into()));
+            }
+            Ok(first)
+        };
+        for name in OUTPUT_COLUMNS {
+            if find(name)?.is_some() {
+                return Err(malformed(
+                    name,
+                    "is an output column name; rename or drop it in the input".into(),
+                ));
+            }
+        }
+        let mut required = [0; 4];
+        for (slot, name) in required.iter_mut().zip(REQUIRED_COLUMNS) {
+            *slot = find(name)?.ok_or_else(|| {
+                malformed(
+                    name,
+                    format!(
+                        "required column is missing (the header needs {})",
+                        REQUIRED_COLUMNS.join(", ")
+                    ),
+                )
+            })?;
+        }
+        let mut optional = [None; 3];
+        for (slot, (name, _)) in optional.iter_mut().zip(OPTIONAL_COLUMNS) {
+            *slot = find(name)?;
+        }
+        Ok(Layout { required, optional })
+    }
+
+    fn parse(&self, record: &StringRecord, line: u64) -> Result<Inputs, SlipError> {
+        let cell = |index: usize, name: &str| -> Result<Option<f64>, SlipError> {
+            let text = record.get(index).unwrap_or("").trim();
+            if text.is_empty() {
+                return Ok(None);
+            }
+            text.parse::<f64>()
+                .map(Some)
+                .map_err(|_| SlipError::MalformedInput {
+                    line,
+                    column: name.to_string(),
+                    message: format!("{text:?} is not a number"),
+                })
+        };
+        let mut out = [0.0; 7];
+        for (i, (&index, name)) in self.required.iter().zip(REQUIRED_COLUMNS).enumerate() {
+            out[i] = cell(index, name)?.ok_or_else(|| SlipError::MalformedInput {
+                line,
+                column: name.to_string(),
+                message: "empty cell in a required column".into(),
+            })?;
+        }
+        for (i, (index, (name, default))) in self.optional.iter().zip(OPTIONAL_COLUMNS).enumerate()
+        {
+            out[4 + i] = match index {
+                Some(index) => cell(*index, name)?.unwrap_or(default),
+                None => default,
+            };
+        }
+        Ok(out)
+    }
+}
+
+fn csv_error(err: csv::Error, header: Option<&StringRecord>) -> SlipError {
+    let line = err.position().map_or(0, |p| p.line());
+    let column_name = |field: u64| {
+        header
+            .and_then(|h| h.get(field as usize))
+            .map_or_else(|| format!("#{}", field + 1), str::to_string)
+    };
+    match err.kind() {
+        csv::ErrorKind::Utf8 { err: utf8, .. } => SlipError::MalformedInput {
+            line,
+            column: column_name(utf8.field() as u64),
+            message: "not valid UTF-8".into(),
+        },
+        csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } => SlipError::MalformedInput {
+            line,
+            column: format!("#{}", len.min(expected_len) + 1),
+            message: format!("row has {len} fields but the header has {expected_len}"),
+        },
+        csv::ErrorKind::Io(e) => SlipError::Io {
+            path: "input".into(),
+            message: e.to_string(),
+        },
+        _ => SlipError::MalformedInput {
+            line,
+            column: "-".into(),
+            message: err.to_string(),
+        },
+    }
+}
+
+/// Counts of a finished batch.
+#[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize)]
+pub struct BatchSummary {
+    /// Rows processed.
+    pub rows: u64,
+    /// Rows per outcome.
+    pub outcomes: BTreeMap<String, u64>,
+}
+
+/// Streams `input` through `map` into `output`, `chunk_rows` rows at a time, calling
+/// `progress` with the number of rows done after each chunk.
+///
+/// A malformed input (missing column, unparsable number, ragged row, invalid UTF-8, no header)
+/// stops with [`SlipError::MalformedInput`] naming line and column; rows already written stay
+/// in `output`, so write to an [`super::AtomicFile`] to leave nothing behind.
+pub fn map_csv<M, R, W>(
+    map: &M,
+    input: R,
+    output: W,
+    chunk_rows: usize,
+    mut progress: impl FnMut(u64),
+) -> Result<BatchSummary, SlipError>
+where
+    M: StanceMap + ?Sized,
+    R: Read,
+    W: Write,
+{
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(false)
+        .from_reader(input);
+    let header = reader.headers().map_err(|e| csv_error(e, None))?.clone();
+    if header.is_empty() || header.iter().all(|h| h.trim().is_empty()) {
+        return Err(SlipError::MalformedInput {
+            line: 1,
+            column: "-".into(),
+            message: "the file is empty or has no header row".into(),
+        });
+    }
+    let layout = Layout::from_header(&header)?;
+    let mut writer = csv::Writer::from_writer(output);
+    let write_err = |e: csv::Error| SlipError::Io {
+        path: "output".into(),
+        message: e.to_string(),
+    };
+    writer
+        .write_record(header.iter().chain(OUTPUT_COLUMNS))
+        .map_err(write_err)?;
+    let chunk_rows = chunk_rows.max(1);
+    let mut summary = BatchSummary::default();
+    let mut records = Vec::with_capacity(chunk_rows);
+    let mut inputs = Vec::with_capacity(chunk_rows);
+    let mut record = StringRecord::new();
+    loop {
+        records.clear();
+        inputs.clear();
+        while records.len() < chunk_rows
+            && reader
+                .read_record(&mut record)
+                .map_err(|e| csv_error(e, Some(&header)))?
+        {
+            let line = record.position().map_or(0, |p| p.line());
+            inputs.push(layout.parse(&record, line)?);
+            records.push(record.clone());
+        }
+        if records.is_empty() {
+            break;
+        }
+        let results: Vec<RowResult> = inputs.par_iter().map(|row| evaluate(map, row)).collect();
+        for (record, result) in records.iter().zip(&results) {
+            write_row(&mut writer, record, result).map_err(write_err)?;
+            *summary
+                .outcomes
+                .entry(result.outcome.to_string())
+                .or_default() += 1;
+        }
+        summary.rows += records.len() as u64;
+        progress(summary.rows);
+    }
+    writer.flush().map_err(|e| SlipError::Io {
+        path: "output".into(),
+        message: e.to_string(),
+    })?;
+    Ok(summary)
+}
+
+fn write_row<W: Write>(
+    writer: &mut csv::Writer<W>,
+    record: &StringRecord,
+    result: &RowResult,
+) -> Result<(), csv::Error> {
+    for field in record {
+        writer.write_field(field)?;
+    }
+    writer.write_field(result.outcome)?;
+    let mut buf = String::new();
+    for v in &result.values {
+        buf.clear();
+        if let Some(v) = v {
+            use std::fmt::Write as _;
+            // Shortest representation that round-trips exactly.
+            let _ = write!(buf, "{v}");
+        }
+        writer.write_field(&buf)?;
+    }
+    writer.write_field(&result.message)?;
+    writer.write_record(None::<&[u8]>)
+}

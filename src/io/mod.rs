@@ -1,0 +1,7 @@
+//! File formats and safe output: the batch `map` CSV format and files that appear only when
+//! complete. No physics here; the CLI is a thin layer over these.
+
+mod atomic;
+pub mod batch;
+
+pub use atomic::AtomicFile;

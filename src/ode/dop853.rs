@@ -1,0 +1,312 @@
+//! The DOP853 stepper: one accepted adaptive step at a time, with the dense output of the last
+//! step built on demand.
+
+use super::tableau::{A, BHH, C, D, E5, STAGES, STAGES_EXTENDED};
+use super::{OdeSystem, Options};
+use crate::error::SlipError;
+
+/// Step-size controller constants of `dop853.f`: safety factor and the bounds on the ratio
+/// of successive step sizes (`1/6 ≤ h_new/h ≤ 1/0.333`).
+const SAFETY: f64 = 0.9;
+const FAC_MIN: f64 = 1.0 / 6.0;
+const FAC_MAX: f64 = 1.0 / 0.333;
+
+/// An adaptive Dormand–Prince 8(5,3) integrator for `y' = f(t, y)` with `N` components,
+/// integrating forward in time. All state is on the stack; no step allocates.
+pub struct Dop853<'a, S, const N: usize> {
+    system: &'a S,
+    options: Options,
+    t: f64,
+    y: [f64; N],
+    /// Derivative at `(t, y)` (first stage of the next step).
+    f: [f64; N],
+    /// Proposed size of the next step.
+    h: f64,
+    t_old: f64,
+    y_old: [f64; N],
+    /// Stage derivatives of the last accepted step; stages 12.. are valid when `extended`.
+    k: [[f64; N]; STAGES_EXTENDED],
+    extended: bool,
+    facold: f64,
+    rejected: bool,
+    steps: usize,
+    evaluations: usize,
+}
+
+/// The 7th-order continuous extension of one accepted step, valid on `[t_old, t_old + h]`.
+#[derive(Debug, Clone, Copy)]
+pub struct DenseOutput<const N: usize> {
+    t_old: f64,
+    h: f64,
+    y_old: [f64; N],
+    coefficients: [[f64; N]; 7],
+}
+
+impl<const N: usize> DenseOutput<N> {
+    /// Start of the step.
+    pub fn t_start(&self) -> f64 {
+        self.t_old
+    }
+
+    /// End of the step.
+    pub fn t_end(&self) -> f64 {
+        self.t_old + self.h
+    }
+
+    /// The interpolated state at `t` (exact at both ends of the step).
+    pub fn eval(&self, t: f64) -> [f64; N] {
+        let x = (t - self.t_old) / self.h;
+        let x1 = 1.0 - x;
+        let r = &self.coefficients;
+        let mut y = [0.0; N];
+        for i in 0..N {
+            // Hairer's contd8 in nested form: y_old + x(r0 + x1(r1 + x(r2 + x1(r3 + …)))).
+            let mut acc = r[6][i];
+            acc = r[5][i] + acc * x;
+            acc = r[4][i] + acc * x1;
+            acc = r[3][i] + acc * x;
+            acc = r[2][i] + acc * x1;
+            acc = r[1][i] + acc * x;
+            acc = r[0][i] + acc * x1;
+            y[i] = self.y_old[i] + acc * x;
+        }
+        y
+    }
+}
+
+fn axpy_stages<const N: usize>(
+    y: &[f64; N],
+    h: f64,
+    weights: &[f64],
+    k: &[[f64; N]; STAGES_EXTENDED],
+) -> [f64; N] {
+    let mut out = *y;
+    for i in 0..N {
+        let mut sum = 0.0;
+        for (w, kj) in weights.iter().zip(k.iter()) {
+            sum += w * kj[i];
+        }
+        out[i] += h * sum;
+    }
+    out
+}
+
+impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
+    /// Starts at `(t0, y0)`. The first step size is `options.initial_step` or Hairer's
+    /// automatic estimate (`hinit` in `dop853.f`).
+    pub fn new(system: &'a S, t0: f64, y0: [f64; N], options: Options) -> Result<Self, SlipError> {
+        crate::error::finite("t0", t0)?;
+        if let Some(bad) = y0.iter().find(|v| !v.is_finite()) {
+            return Err(SlipError::invalid("initial_state", *bad, "must be finite"));
+        }
+        let f = system.derivative(t0, &y0);
+        let mut s = Dop853 {
+            system,
+            options,
+            t: t0,
+            y: y0,
+            f,
+            h: 0.0,
+            t_old: t0,
+            y_old: y0,
+            k: [[0.0; N]; STAGES_EXTENDED],
+            extended: false,
+            facold: 1e-4,
+            rejected: false,
+            steps: 0,
+            evaluations: 1,
+        };
+        s.h = match options.initial_step {
+            Some(h) => h.min(options.max_step),
+            None => s.initial_step(),
+        };
+        Ok(s)
+    }
+
+    /// Current time.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Start time of the last accepted step.
+    pub fn t_previous(&self) -> f64 {
+        self.t_old
+    }
+
+    /// Current state.
+    pub fn y(&self) -> &[f64; N] {
+        &self.y
+    }
+
+    /// Accepted steps so far.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Evaluations of the right-hand side so far.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations
+    }
+
+    fn eval(&mut self, t: f64, y: &[f64; N]) -> [f64; N] {
+        self.evaluations += 1;
+        self.system.derivative(t, y)
+    }
+
+    fn scale(&self, a: f64, b: f64) -> f64 {
+        self.options.absolute_tolerance + self.options.relative_tolerance * a.abs().max(b.abs())
+    }
+
+    fn initial_step(&mut self) -> f64 {
+        let (t0, y0, f0) = (self.t, self.y, self.f);
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for i in 0..N {
+            let sk = self.scale(y0[i], 0.0);
+            dnf += (f0[i] / sk).powi(2);
+            dny += (y0[i] / sk).powi(2);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            0.01 * (dny / dnf).sqrt()
+        };
+        h = h.min(self.options.max_step);
+        let mut y1 = y0;
+        for i in 0..N {
+            y1[i] += h * f0[i];
+        }
+        let f1 = self.eval(t0 + h, &y1);
+        let mut der2 = 0.0;
+        for i in 0..N {
+            der2 += ((f1[i] - f0[i]) / self.scale(y0[i], 0.0)).powi(2);
+        }
+        let der2 = der2.sqrt() / h;
+        let der12 = der2.abs().max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(1.0 / 8.0)
+        };
+        (100.0 * h).min(h1).min(self.options.max_step)
+    }
+
+    /// Error estimate of the 8(5,3) pair in `dop853.f`, scaled so that `≤ 1` is acceptable.
+    fn error_norm(&self, h: f64, y_new: &[f64; N]) -> f64 {
+        let (mut err5, mut err3) = (0.0, 0.0);
+        for i in 0..N {
+            let sk = self.scale(self.y[i], y_new[i]);
+            let mut e5 = 0.0;
+            let mut e3 = 0.0;
+            for j in 0..STAGES {
+                e5 += E5[j] * self.k[j][i];
+                e3 += A[STAGES][j] * self.k[j][i];
+            }
+            for (j, bhh) in BHH {
+                e3 -= bhh * self.k[j][i];
+            }
+            err5 += (e5 / sk).powi(2);
+            err3 += (e3 / sk).powi(2);
+        }
+        let mut deno = err5 + 0.01 * err3;
+        if deno <= 0.0 {
+            deno = 1.0;
+        }
+        h.abs() * err5 * (1.0 / (N as f64 * deno)).sqrt()
+    }
+
+    /// Takes one accepted step, not past `t_bound` (which must lie ahead of the current time).
+    ///
+    /// Errors when the step limit is reached, the step size underflows, or the state stops
+    /// being finite.
+    pub fn step(&mut self, t_bound: f64) -> Result<(), SlipError> {
+        loop {
+            if self.steps >= self.options.max_steps {
+                return Err(SlipError::StepLimit {
+                    max_steps: self.options.max_steps,
+                    t: self.t,
+                });
+            }
+            let remaining = t_bound - self.t;
+            let mut h = self.h.min(self.options.max_step);
+            // Stretch a step that would leave a sliver before t_bound.
+            if 1.01 * h >= remaining {
+                h = remaining;
+            }
+            if !(h > 10.0 * f64::EPSILON * self.t.abs().max(f64::MIN_POSITIVE)) {
+                return Err(SlipError::StepSizeUnderflow { t: self.t, step: h });
+            }
+            self.k[0] = self.f;
+            for s in 1..STAGES {
+                let ys = axpy_stages(&self.y, h, &A[s][..s], &self.k);
+                self.k[s] = self.eval(self.t + C[s] * h, &ys);
+            }
+            let y_new = axpy_stages(&self.y, h, &A[STAGES][..STAGES], &self.k);
+            let err = self.error_norm(h, &y_new);
+            let fac11 = err.powf(0.125);
+            if err.is_finite() && err <= 1.0 {
+                let f_new = self.eval(self.t + h, &y_new);
+                self.k[STAGES] = f_new;
+                self.facold = err.max(1e-4);
+                let fac = FAC_MIN.max(FAC_MAX.min(fac11 / SAFETY));
+                let mut h_new = h / fac;
+                if self.rejected {
+                    h_new = h_new.min(h);
+                }
+                self.rejected = false;
+                self.t_old = self.t;
+                self.y_old = self.y;
+                self.t = if h == remaining { t_bound } else { self.t + h };
+                self.y = y_new;
+                self.f = f_new;
+                self.h = h_new;
+                self.extended = false;
+                self.steps += 1;
+                if self.f.iter().chain(self.y.iter()).any(|v| !v.is_finite()) {
+                    return Err(SlipError::NonFinite { t: self.t });
+                }
+                return Ok(());
+            }
+            self.rejected = true;
+            self.h = if err.is_finite() {
+                h / FAC_MAX.min(fac11 / SAFETY)
+            } else {
+                0.1 * h
+            };
+        }
+    }
+
+    /// The dense output of the last accepted step (three extra evaluations the first time it
+    /// is asked for after a step).
+    pub fn dense_output(&mut self) -> DenseOutput<N> {
+        let h = self.t - self.t_old;
+        if !self.extended {
+            for s in STAGES + 1..STAGES_EXTENDED {
+                let ys = axpy_stages(&self.y_old, h, &A[s][..s], &self.k);
+                self.k[s] = self.eval(self.t_old + C[s] * h, &ys);
+            }
+            self.extended = true;
+        }
+        let mut r = [[0.0; N]; 7];
+        for i in 0..N {
+            let dy = self.y[i] - self.y_old[i];
+            let f_old = self.k[0][i];
+            let f_new = self.k[STAGES][i];
+            r[0][i] = dy;
+            r[1][i] = h * f_old - dy;
+            r[2][i] = 2.0 * dy - h * (f_new + f_old);
+            for (row, d) in D.iter().enumerate() {
+                let mut sum = 0.0;
+                for j in 0..STAGES_EXTENDED {
+                    sum += d[j] * self.k[j][i];
+                }
+                r[3 + row][i] = h * sum;
+            }
+        }
+        DenseOutput {
+            t_old: self.t_old,
+            h,
+            y_old: self.y_old,
+            coefficients: r,
+        }
+    }
+}

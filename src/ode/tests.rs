@@ -1,0 +1,262 @@
+use super::tableau::{A, C, STAGES, STAGES_EXTENDED};
+use super::*;
+
+/// `y'' = −y` as a first-order system; the solution from `(1, 0)` is `(cos t, −sin t)`.
+struct Harmonic;
+
+impl OdeSystem<2> for Harmonic {
+    fn derivative(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+        [y[1], -y[0]]
+    }
+}
+
+/// Free fall `y'' = −g` from height `h0` with upward speed `v0`.
+struct Ballistic {
+    g: f64,
+}
+
+impl OdeSystem<2> for Ballistic {
+    fn derivative(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+        [y[1], -self.g]
+    }
+}
+
+/// Guards on the first component: zero crossings in the given directions.
+struct Crossings<const M: usize>([Event; M]);
+
+impl<const N: usize, const M: usize> EventFunctions<N, M> for Crossings<M> {
+    fn events(&self) -> [Event; M] {
+        self.0
+    }
+    fn guard(&self, _index: usize, _t: f64, y: &[f64; N]) -> f64 {
+        y[0]
+    }
+}
+
+#[derive(Default)]
+struct Recorder {
+    hits: Vec<(usize, f64)>,
+}
+
+impl<const N: usize> Observer<N> for Recorder {
+    fn event(&mut self, hit: &EventHit<N>) {
+        self.hits.push((hit.index, hit.t));
+    }
+}
+
+fn accept_everything(h: f64) -> Options {
+    Options {
+        relative_tolerance: 1e10,
+        absolute_tolerance: 1e10,
+        max_step: f64::INFINITY,
+        initial_step: Some(h),
+        max_steps: 10,
+    }
+}
+
+#[test]
+fn tableau_satisfies_the_quadrature_order_conditions() {
+    // Σ b_j c_j^q = 1/(q+1) for q = 0..7 (order 8), and each row of A sums to c.
+    let b = &A[STAGES][..STAGES];
+    for q in 0..8 {
+        let s: f64 = b.iter().zip(C).map(|(bj, cj)| bj * cj.powi(q)).sum();
+        assert!((s - 1.0 / (q as f64 + 1.0)).abs() < 1e-14, "q = {q}: {s}");
+    }
+    for (s, row) in A.iter().enumerate().take(STAGES_EXTENDED) {
+        let sum: f64 = row.iter().sum();
+        assert!((sum - C[s]).abs() < 1e-13, "row {s}: {sum} vs {}", C[s]);
+    }
+}
+
+#[test]
+fn local_error_is_of_order_nine_and_dense_output_of_order_eight() {
+    // One step of size h from (1, 0): the local error of an order-8 method scales as h^9, that
+    // of the order-7 interpolant at the midpoint as h^8.
+    let errors = |h: f64| {
+        let mut s = Dop853::new(&Harmonic, 0.0, [1.0, 0.0], accept_everything(h)).unwrap();
+        s.step(h).unwrap();
+        let end = (s.y()[0] - h.cos()).abs() + (s.y()[1] + h.sin()).abs();
+        let mid = s.dense_output().eval(h / 2.0);
+        let mid = (mid[0] - (h / 2.0).cos()).abs() + (mid[1] + (h / 2.0).sin()).abs();
+        (end, mid)
+    };
+    let (e1, m1) = errors(0.8);
+    let (e2, m2) = errors(0.4);
+    let order_end = (e1 / e2).log2();
+    let order_mid = (m1 / m2).log2();
+    assert!(
+        (8.5..9.7).contains(&order_end),
+        "end-point order {order_end}"
+    );
+    assert!(
+        (7.5..8.7).contains(&order_mid),
+        "dense-output order {order_mid}"
+    );
+}
+
+#[test]
+fn dense_output_is_exact_at_both_ends_of_a_step() {
+    let mut s = Dop853::new(
+        &Harmonic,
+        0.0,
+        [1.0, 0.0],
+        Options::with_tolerance(1e-6).unwrap(),
+    )
+    .unwrap();
+    s.step(10.0).unwrap();
+    let d = s.dense_output();
+    assert_eq!(d.eval(d.t_start()), [1.0, 0.0]);
+    let end = d.eval(d.t_end());
+    for i in 0..2 {
+        assert!((end[i] - s.y()[i]).abs() <= 1e-15);
+    }
+}
+
+#[test]
+fn global_error_follows_the_tolerance() {
+    for tol in [1e-6, 1e-9, 1e-12] {
+        let sol = integrate(
+            &Harmonic,
+            &Crossings::<0>([]),
+            0.0,
+            [1.0, 0.0],
+            20.0,
+            Options::with_tolerance(tol).unwrap(),
+            &mut (),
+        )
+        .unwrap();
+        let err = (sol.y[0] - 20f64.cos())
+            .abs()
+            .max((sol.y[1] + 20f64.sin()).abs());
+        // Over three periods the error stays within a small multiple of the tolerance.
+        assert!(err < 50.0 * tol, "tol {tol}: error {err}");
+        assert_eq!(sol.t, 20.0);
+    }
+}
+
+#[test]
+fn events_of_the_harmonic_oscillator_are_located_to_machine_precision() {
+    let events = Crossings([
+        Event {
+            direction: Direction::Falling,
+            terminal: false,
+        },
+        Event {
+            direction: Direction::Rising,
+            terminal: true,
+        },
+    ]);
+    let mut rec = Recorder::default();
+    let sol = integrate(
+        &Harmonic,
+        &events,
+        0.0,
+        [1.0, 0.0],
+        10.0,
+        Options::with_tolerance(1e-12).unwrap(),
+        &mut rec,
+    )
+    .unwrap();
+    use std::f64::consts::PI;
+    // cos t falls through zero at π/2, rises at 3π/2 (terminal).
+    assert_eq!(rec.hits.len(), 2);
+    assert_eq!(rec.hits[0].0, 0);
+    assert!((rec.hits[0].1 - PI / 2.0).abs() < 1e-12, "{:?}", rec.hits);
+    assert_eq!(rec.hits[1].0, 1);
+    assert!((rec.hits[1].1 - 1.5 * PI).abs() < 1e-12, "{:?}", rec.hits);
+    assert_eq!(sol.terminal_event.unwrap().index, 1);
+    // The state there carries the global error of 25 steps at tolerance 1e-12.
+    assert!(sol.y[0].abs() < 1e-11);
+    assert!((sol.y[1] - 1.0).abs() < 1e-11, "{sol:?}");
+}
+
+#[test]
+fn ballistic_landing_time_is_exact() {
+    // y(t) = 2 + 3t − 4.905 t², y = 0 at t = (3 + sqrt(9 + 8·4.905))/9.81.
+    let g = 9.81;
+    let events = Crossings([Event {
+        direction: Direction::Falling,
+        terminal: true,
+    }]);
+    let sol = integrate(
+        &Ballistic { g },
+        &events,
+        0.0,
+        [2.0, 3.0],
+        100.0,
+        Options::with_tolerance(1e-12).unwrap(),
+        &mut (),
+    )
+    .unwrap();
+    let t_land = (3.0 + (9.0f64 + 2.0 * g * 2.0).sqrt()) / g;
+    assert!((sol.t - t_land).abs() < 1e-13, "{} vs {t_land}", sol.t);
+}
+
+#[test]
+fn a_guard_starting_at_zero_is_not_an_event_at_the_start() {
+    // sin t starts at 0 and rises: a rising event must not fire at t = 0 but at 2π; the
+    // falling one fires at π.
+    struct Sine;
+    impl OdeSystem<2> for Sine {
+        fn derivative(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+            [y[1], -y[0]]
+        }
+    }
+    for (direction, expected) in [
+        (Direction::Rising, 2.0 * std::f64::consts::PI),
+        (Direction::Falling, std::f64::consts::PI),
+    ] {
+        let events = Crossings([Event {
+            direction,
+            terminal: true,
+        }]);
+        let sol = integrate(
+            &Sine,
+            &events,
+            0.0,
+            [0.0, 1.0],
+            10.0,
+            Options::with_tolerance(1e-12).unwrap(),
+            &mut (),
+        )
+        .unwrap();
+        assert!((sol.t - expected).abs() < 1e-12, "{direction:?}: {}", sol.t);
+    }
+    // With one huge step the whole dip below zero lies inside it: the sampled dense output
+    // still finds the return through zero near π (−sin t for y0 = (0, −1)), not the start. The
+    // interpolant of a step this long is only accurate to a few percent.
+    let events = Crossings([Event {
+        direction: Direction::Rising,
+        terminal: true,
+    }]);
+    let mut opts = accept_everything(4.0);
+    opts.max_steps = 1;
+    let sol = integrate(&Sine, &events, 0.0, [0.0, -1.0], 4.0, opts, &mut ()).unwrap();
+    assert!((sol.t - std::f64::consts::PI).abs() < 0.2, "{}", sol.t);
+}
+
+#[test]
+fn step_limit_and_bad_input_are_errors() {
+    let mut opts = Options::with_tolerance(1e-12).unwrap();
+    opts.max_steps = 3;
+    let err = integrate(
+        &Harmonic,
+        &Crossings::<0>([]),
+        0.0,
+        [1.0, 0.0],
+        100.0,
+        opts,
+        &mut (),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, SlipError::StepLimit { max_steps: 3, .. }),
+        "{err}"
+    );
+    assert!(Options::with_tolerance(0.0).is_err());
+    assert!(Options::with_tolerance(1e-20)
+        .unwrap_err()
+        .to_string()
+        .contains("tolerance = 0.00000000000000000001"));
+    assert!(Dop853::new(&Harmonic, 0.0, [f64::NAN, 0.0], opts).is_err());
+}

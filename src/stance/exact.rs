@@ -1,0 +1,287 @@
+//! The exact stance: numerical integration of the full SLIP stance dynamics with located
+//! events. This is the project's ground truth (SPEC §2).
+//!
+//! # Model
+//! A point mass $m$ on a massless spring leg of rest length $l_0$ and stiffness $k$, the toe
+//! pinned at the origin. In Cartesian coordinates about the toe (no polar singularity),
+//! $$ m\ddot{\mathbf x} = k\,(l_0 - r)\,\frac{\mathbf x}{r} - m g\,\hat{\mathbf y},
+//!   \qquad r = \lVert \mathbf x \rVert, $$
+//! equivalent to the polar form $m\ddot r = m r\dot\theta^2 + k(l_0 - r) - m g\cos\theta$,
+//! $\dot p_\theta = m g r \sin\theta$ (SPEC §1).
+//!
+//! # Scaling
+//! The integration runs in units of $l_0$ and $\sqrt{l_0/g}$, where the dynamics have the single
+//! parameter $\kappa = k l_0/(m g)$ (the paper's dimensionless stiffness):
+//! $\ddot{\mathbf x} = \kappa (1/r - 1)\,\mathbf x - \hat{\mathbf y}$. The tolerance therefore
+//! means the same thing for a 1 kg hopper and an 80 kg runner.
+//!
+//! # Events
+//! - liftoff: $r = l_0$ while rising (terminal; starts at exactly zero at touchdown);
+//! - bottom: $\dot r = 0$ while rising, i.e. maximum compression (recorded);
+//! - falls: the body reaches the ground $y = 0$ (terminal).
+//!
+//! A stance longer than [`ExactStance::max_stance_time`] is reported as `falls` (the leg never
+//! returns to its rest length).
+
+use crate::error::SlipError;
+use crate::model::{CartesianState, Outcome, PolarState, SlipParams};
+use crate::ode::{
+    integrate, DenseOutput, Direction, Event, EventFunctions, EventHit, Observer, OdeSystem,
+    Options,
+};
+use crate::stance::{StanceMap, StanceResult};
+
+/// Default integration tolerance (SPEC §2): truth accurate to about `1e-9` relative.
+pub const DEFAULT_TOLERANCE: f64 = 1e-12;
+
+/// Ground truth: the stance integrated with DOP853 ([`crate::ode`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExactStance {
+    options: Options,
+}
+
+impl Default for ExactStance {
+    fn default() -> Self {
+        ExactStance::new(DEFAULT_TOLERANCE).expect("the default tolerance is valid")
+    }
+}
+
+/// Everything the exact simulation of one stance reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactRun {
+    /// The stance map result (liftoff state, stance time, maximum compression).
+    pub result: StanceResult,
+    /// Time from touchdown (s) and state of the deepest bottom (maximum compression).
+    pub bottom: Option<(f64, PolarState)>,
+    /// Sampled states `(t, body relative to the toe)` when sampling was asked for, including
+    /// the final state.
+    pub samples: Vec<(f64, CartesianState)>,
+    /// Accepted integration steps.
+    pub steps: usize,
+    /// Evaluations of the dynamics.
+    pub evaluations: usize,
+}
+
+/// Dimensionless stance dynamics about the toe; state `[x, y, ẋ, ẏ]`.
+struct Dynamics {
+    kappa: f64,
+}
+
+impl OdeSystem<4> for Dynamics {
+    #[inline]
+    fn derivative(&self, _t: f64, z: &[f64; 4]) -> [f64; 4] {
+        let r = (z[0] * z[0] + z[1] * z[1]).sqrt();
+        let spring = self.kappa * (1.0 / r - 1.0);
+        [z[2], z[3], spring * z[0], spring * z[1] - 1.0]
+    }
+}
+
+const LIFTOFF: usize = 0;
+const BOTTOM: usize = 1;
+// Guard 2 is the ground, y = 0.
+
+struct Guards;
+
+impl EventFunctions<4, 3> for Guards {
+    fn events(&self) -> [Event; 3] {
+        [
+            Event {
+                direction: Direction::Rising,
+                terminal: true,
+            },
+            Event {
+                direction: Direction::Rising,
+                terminal: false,
+            },
+            Event {
+                direction: Direction::Falling,
+                terminal: true,
+            },
+        ]
+    }
+
+    #[inline]
+    fn guard(&self, index: usize, _t: f64, z: &[f64; 4]) -> f64 {
+        match index {
+            LIFTOFF => (z[0] * z[0] + z[1] * z[1]).sqrt() - 1.0,
+            // r ṙ: zero at the bottom, rising through it.
+            BOTTOM => z[0] * z[2] + z[1] * z[3],
+            _ => z[1],
+        }
+    }
+}
+
+struct Recorder {
+    bottom: Option<(f64, [f64; 4])>,
+    sample_dt: Option<f64>,
+    next_sample: usize,
+    samples: Vec<(f64, [f64; 4])>,
+}
+
+impl Observer<4> for Recorder {
+    fn event(&mut self, hit: &EventHit<4>) {
+        let r2 = |z: &[f64; 4]| z[0] * z[0] + z[1] * z[1];
+        if hit.index == BOTTOM && self.bottom.is_none_or(|(_, z)| r2(&hit.y) < r2(&z)) {
+            self.bottom = Some((hit.t, hit.y));
+        }
+    }
+
+    fn wants_steps(&self) -> bool {
+        self.sample_dt.is_some()
+    }
+
+    fn step(&mut self, dense: &DenseOutput<4>, until: f64) {
+        let Some(dt) = self.sample_dt else { return };
+        loop {
+            let t = self.next_sample as f64 * dt;
+            if t > until {
+                break;
+            }
+            self.samples.push((t, dense.eval(t)));
+            self.next_sample += 1;
+        }
+    }
+}
+
+impl ExactStance {
+    /// Integration with relative and absolute tolerance `tolerance` (in units of `l0` and
+    /// `sqrt(g l0)`), which must lie in `[1e-15, 1e-2]`.
+    pub fn new(tolerance: f64) -> Result<Self, SlipError> {
+        Ok(ExactStance {
+            options: Options::with_tolerance(tolerance)?,
+        })
+    }
+
+    /// With full control of the integrator (step limit, maximum step …).
+    pub fn with_options(options: Options) -> Self {
+        ExactStance { options }
+    }
+
+    /// The integrator settings.
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+
+    /// The longest stance simulated before it is called a fall (s): 20 free-fall time units
+    /// `sqrt(l0/g)` plus 20 spring periods. A real stance lasts about half a spring period.
+    pub fn max_stance_time(params: &SlipParams) -> f64 {
+        let unit = (params.leg_length() / params.gravity()).sqrt();
+        let kappa = params.dimensionless_stiffness();
+        unit * (20.0 + 20.0 * std::f64::consts::TAU / kappa.sqrt())
+    }
+
+    /// Simulates one stance from `touchdown` (which must be valid; see [`crate::stance::stance`]),
+    /// optionally sampling the state every `sample_dt` seconds from touchdown.
+    pub fn run(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+        sample_dt: Option<f64>,
+    ) -> Result<ExactRun, SlipError> {
+        let l0 = params.leg_length();
+        let time_unit = (l0 / params.gravity()).sqrt();
+        let speed_unit = (params.gravity() * l0).sqrt();
+        if let Some(dt) = sample_dt {
+            crate::error::positive("sample_dt", dt)?;
+        }
+        let c = touchdown.to_cartesian();
+        let z0 = [c.x / l0, c.y / l0, c.vx / speed_unit, c.vy / speed_unit];
+        let to_physical = |z: &[f64; 4]| CartesianState {
+            x: z[0] * l0,
+            y: z[1] * l0,
+            vx: z[2] * speed_unit,
+            vy: z[3] * speed_unit,
+        };
+        let mut recorder = Recorder {
+            bottom: None,
+            sample_dt: sample_dt.map(|dt| dt / time_unit),
+            next_sample: 0,
+            samples: Vec::new(),
+        };
+        let dynamics = Dynamics {
+            kappa: params.dimensionless_stiffness(),
+        };
+        let t_max = Self::max_stance_time(params) / time_unit;
+        let solution = integrate(
+            &dynamics,
+            &Guards,
+            0.0,
+            z0,
+            t_max,
+            self.options,
+            &mut recorder,
+        )?;
+        let mut samples: Vec<(f64, CartesianState)> = recorder
+            .samples
+            .iter()
+            .map(|(t, z)| (t * time_unit, to_physical(z)))
+            .collect();
+        if sample_dt.is_some() {
+            samples.push((solution.t * time_unit, to_physical(&solution.y)));
+        }
+        let bottom = recorder
+            .bottom
+            .map(|(t, z)| (t * time_unit, PolarState::from_cartesian(&to_physical(&z))));
+        let result = match solution.terminal_event.map(|e| e.index) {
+            Some(LIFTOFF) => {
+                let mut liftoff = PolarState::from_cartesian(&to_physical(&solution.y));
+                // The event is located to rounding error; state the convention exactly.
+                liftoff.length = l0;
+                StanceResult::lifted_off(
+                    liftoff,
+                    Some(solution.t * time_unit),
+                    bottom.map(|(_, b)| (l0 - b.length) / l0),
+                )
+            }
+            // The ground (GROUND), or still in stance at t_max.
+            _ => StanceResult::without_liftoff(Outcome::Falls),
+        };
+        Ok(ExactRun {
+            result,
+            bottom,
+            samples,
+            steps: solution.steps,
+            evaluations: solution.evaluations,
+        })
+    }
+}
+
+impl StanceMap for ExactStance {
+    fn name(&self) -> &str {
+        "exact"
+    }
+
+    fn reference(&self) -> &str {
+        "Numerical integration of the SLIP stance dynamics: Dormand-Prince 8(5,3) with dense \
+         output and event location (Hairer, Norsett & Wanner, Solving Ordinary Differential \
+         Equations I, 2nd ed., Springer 1993)"
+    }
+
+    fn liftoff(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+    ) -> Result<StanceResult, SlipError> {
+        Ok(self.run(params, touchdown, None)?.result)
+    }
+
+    fn path(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+        samples: usize,
+    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+        let first = self.run(params, touchdown, None)?;
+        let Some(duration) = first.result.stance_time else {
+            return Ok(None);
+        };
+        let dt = duration / (samples.max(2) - 1) as f64;
+        let run = self.run(params, touchdown, Some(dt))?;
+        Ok(Some(
+            run.samples
+                .iter()
+                .map(|(t, c)| (*t, PolarState::from_cartesian(c)))
+                .collect(),
+        ))
+    }
+}

@@ -1,0 +1,290 @@
+//! The exact stance and apex return map against invariants and an independent integrator.
+
+mod common;
+
+use common::reference::{self, Reference};
+use common::Rng;
+use slipmap::apex_map::apex_return_map;
+use slipmap::flight::{apex_to_touchdown, liftoff_to_apex};
+use slipmap::stance::{stance, ExactStance, StanceMap};
+use slipmap::{ApexState, Outcome, PolarState, SlipParams};
+
+/// A random condition in the ranges of issue 2: m 0.2–100 kg, l0 0.1–1.5 m, g 1–25 m/s²,
+/// k l0/(m g) 8–120, y_a 1.02–1.7 l0, ẋ_a 0–2.6 sqrt(g l0), θ_td −0.5–1.0 rad.
+fn condition(rng: &mut Rng) -> (SlipParams, ApexState, f64) {
+    let m = rng.log_uniform(0.2, 100.0);
+    let l0 = rng.uniform(0.1, 1.5);
+    let g = rng.uniform(1.0, 25.0);
+    let kappa = rng.log_uniform(8.0, 120.0);
+    let params = SlipParams::new(m, l0, kappa * m * g / l0, g).unwrap();
+    let apex = ApexState::new(
+        l0 * rng.uniform(1.02, 1.7),
+        rng.uniform(0.0, 2.6) * (g * l0).sqrt(),
+    )
+    .unwrap();
+    (params, apex, rng.uniform(-0.5, 1.0))
+}
+
+/// `|a − b| ≤ tol · max(|b|, scale)`: relative, with a floor at the problem's own scale so
+/// that quantities that vanish (a speed of zero) are compared absolutely.
+fn close(a: f64, b: f64, tol: f64, scale: f64) -> bool {
+    (a - b).abs() <= tol * b.abs().max(scale)
+}
+
+#[test]
+fn agrees_with_an_independent_polar_rk4_on_random_conditions() {
+    let exact = ExactStance::default();
+    let mut rng = Rng::new(2009);
+    let mut seen = std::collections::BTreeSet::new();
+    let mut compared = 0;
+    for _ in 0..150 {
+        let (params, apex, angle) = condition(&mut rng);
+        let Ok(step) = apex_return_map(&exact, &params, &apex, angle) else {
+            continue; // apex below the touchdown height: invalid input, tested elsewhere
+        };
+        seen.insert(step.outcome);
+        let td = apex_to_touchdown(&params, &apex, angle).unwrap();
+        if td.state.length_rate >= 0.0 {
+            assert_eq!(step.outcome, Outcome::NoStance);
+            continue;
+        }
+        let l0 = params.leg_length();
+        let v_scale = (params.gravity() * l0).sqrt();
+        // Dimensionless RK4 step 2e-4: global error ~1e-14, far below the 1e-9 checked.
+        match reference::stance(&params, &td.state, 2e-4) {
+            Reference::Falls => {
+                assert_eq!(step.outcome, Outcome::Falls, "{params:?} {apex:?} {angle}")
+            }
+            Reference::Liftoff(lo, t, r_min) => {
+                let ours = step.stance.liftoff.expect("lifts off like the reference");
+                let (vx, vy) = lo.velocity();
+                // Outcomes agree away from the ok/descending boundary ẏ_lo = 0.
+                if vy.abs() > 1e-9 * v_scale {
+                    let expected = if vy > 0.0 {
+                        Outcome::Ok
+                    } else {
+                        Outcome::DescendingLiftoff
+                    };
+                    assert_eq!(step.outcome, expected);
+                }
+                let (ovx, ovy) = step.liftoff_velocity.unwrap();
+                assert!(
+                    close(ours.angle, lo.angle, 1e-9, 1.0),
+                    "θ_lo {} vs {}",
+                    ours.angle,
+                    lo.angle
+                );
+                assert!(close(ovx, vx, 1e-9, v_scale), "ẋ_lo {ovx} vs {vx}");
+                assert!(close(ovy, vy, 1e-9, v_scale), "ẏ_lo {ovy} vs {vy}");
+                let t_unit = (l0 / params.gravity()).sqrt();
+                assert!(close(step.stance.stance_time.unwrap(), t, 1e-9, t_unit));
+                let compression = (l0 - r_min) / l0;
+                assert!(close(
+                    step.stance.max_compression.unwrap(),
+                    compression,
+                    1e-9,
+                    1.0
+                ));
+                if let (Some(next), Some(ascent)) = (step.next_apex, liftoff_to_apex(&params, &lo))
+                {
+                    let x_ref = td.toe_x - l0 * lo.angle.sin() + ascent.distance;
+                    assert!(close(next.x, x_ref, 1e-9, l0), "x_a' {} vs {x_ref}", next.x);
+                    assert!(close(next.height, ascent.height, 1e-9, l0));
+                    assert!(close(next.speed, ascent.speed, 1e-9, v_scale));
+                }
+                compared += 1;
+            }
+        }
+    }
+    for o in [
+        Outcome::Ok,
+        Outcome::DescendingLiftoff,
+        Outcome::Falls,
+        Outcome::NoStance,
+    ] {
+        assert!(
+            seen.contains(&o),
+            "the conditions never produced {o}: {seen:?}"
+        );
+    }
+    assert!(compared > 60, "only {compared} liftoffs compared");
+}
+
+#[test]
+fn matches_itself_at_a_much_tighter_tolerance_on_many_conditions() {
+    // The default tolerance 1e-12 against 1e-15 (the tightest accepted) over 2000 conditions:
+    // the reported quantities agree to 1e-9 relative (SPEC §2).
+    let exact = ExactStance::default();
+    let tight = ExactStance::new(1e-15).unwrap();
+    let mut rng = Rng::new(7);
+    let mut checked = 0;
+    for _ in 0..2000 {
+        let (params, apex, angle) = condition(&mut rng);
+        let (Ok(a), Ok(b)) = (
+            apex_return_map(&exact, &params, &apex, angle),
+            apex_return_map(&tight, &params, &apex, angle),
+        ) else {
+            continue;
+        };
+        let l0 = params.leg_length();
+        let vs = (params.gravity() * l0).sqrt();
+        if let (Some(va), Some(vb)) = (a.liftoff_velocity, b.liftoff_velocity) {
+            if vb.1.abs() > 1e-9 * vs {
+                assert_eq!(a.outcome, b.outcome);
+            }
+            assert!(close(va.0, vb.0, 1e-9, vs) && close(va.1, vb.1, 1e-9, vs));
+            let (la, lb) = (a.stance.liftoff.unwrap(), b.stance.liftoff.unwrap());
+            assert!(close(la.angle, lb.angle, 1e-9, 1.0));
+            checked += 1;
+        } else {
+            assert_eq!(a.outcome, b.outcome);
+        }
+        if let (Some(na), Some(nb)) = (a.next_apex, b.next_apex) {
+            assert!(close(na.x, nb.x, 1e-9, l0), "{na:?} {nb:?}");
+            assert!(close(na.height, nb.height, 1e-9, l0));
+            assert!(close(na.speed, nb.speed, 1e-9, vs));
+        }
+    }
+    assert!(checked > 1000, "{checked}");
+}
+
+#[test]
+fn energy_is_conserved_through_a_stance() {
+    let exact = ExactStance::default();
+    let mut rng = Rng::new(11);
+    let mut worst = 0.0f64;
+    for _ in 0..500 {
+        let (params, apex, angle) = condition(&mut rng);
+        let Ok(td) = apex_to_touchdown(&params, &apex, angle) else {
+            continue;
+        };
+        let Ok(result) = stance(&exact, &params, &td.state) else {
+            continue;
+        };
+        if let Some(lo) = result.liftoff {
+            let e0 = td.state.stance_energy(&params);
+            let rel = ((lo.stance_energy(&params) - e0) / e0).abs();
+            worst = worst.max(rel);
+        }
+    }
+    assert!(worst < 1e-10, "worst relative energy error {worst:e}");
+}
+
+#[test]
+fn time_reversal_returns_to_the_touchdown_state() {
+    // The dynamics are reversible: from the liftoff state with velocities reversed the stance
+    // runs backwards and lifts off in the touchdown state with velocities reversed.
+    let exact = ExactStance::default();
+    let mut rng = Rng::new(3);
+    let mut checked = 0;
+    for _ in 0..300 {
+        let (params, apex, angle) = condition(&mut rng);
+        let Ok(td) = apex_to_touchdown(&params, &apex, angle) else {
+            continue;
+        };
+        let Ok(forward) = stance(&exact, &params, &td.state) else {
+            continue;
+        };
+        let Some(lo) = forward.liftoff else { continue };
+        let reversed = PolarState {
+            length_rate: -lo.length_rate,
+            angle_rate: -lo.angle_rate,
+            ..lo
+        };
+        let back = stance(&exact, &params, &reversed).unwrap();
+        let end = back.liftoff.expect("the reversed stance lifts off");
+        let l0 = params.leg_length();
+        let rate = (params.gravity() / l0).sqrt();
+        assert!(
+            close(end.angle, td.state.angle, 1e-9, 1.0),
+            "{} vs {}",
+            end.angle,
+            td.state.angle
+        );
+        assert!(close(
+            -end.length_rate,
+            td.state.length_rate,
+            1e-9,
+            rate * l0
+        ));
+        assert!(close(-end.angle_rate, td.state.angle_rate, 1e-9, rate));
+        assert!(close(
+            back.stance_time.unwrap(),
+            forward.stance_time.unwrap(),
+            1e-9,
+            1.0 / rate
+        ));
+        checked += 1;
+    }
+    assert!(checked > 100, "{checked}");
+}
+
+#[test]
+fn hopping_in_place_returns_to_the_same_apex() {
+    let exact = ExactStance::default();
+    for (k, h) in [(125.0, 1.1), (500.0, 1.3), (1000.0, 1.5), (20000.0, 1.02)] {
+        let params = SlipParams::paper(k).unwrap();
+        let apex = ApexState::new(h, 0.0).unwrap();
+        let step = apex_return_map(&exact, &params, &apex, 0.0).unwrap();
+        assert_eq!(step.outcome, Outcome::Ok);
+        let next = step.next_apex.unwrap();
+        assert!(
+            (next.height - h).abs() < 1e-10 * h,
+            "{k}: {} vs {h}",
+            next.height
+        );
+        assert!(next.x.abs() < 1e-12 && next.speed.abs() < 1e-12);
+        // The vertical bounce has θ ≡ 0 and ṙ_lo = −ṙ_td.
+        let lo = step.stance.liftoff.unwrap();
+        assert!(lo.angle.abs() < 1e-15);
+        assert!(close(
+            lo.length_rate,
+            -step.touchdown.state.length_rate,
+            1e-10,
+            1.0
+        ));
+    }
+}
+
+#[test]
+fn vertical_bounce_matches_the_closed_form_stance_time() {
+    // For θ ≡ 0 the stance is a shifted harmonic oscillator, r = l0 − mg/k + A sin(ω0 t + φ):
+    // the stance time is (π + 2 asin(δ/A))/ω0 with δ = mg/k the static sag and
+    // A = sqrt(δ² + (ṙ_td/ω0)²), and the maximum compression is (δ + A)/l0.
+    let exact = ExactStance::default();
+    let params = SlipParams::new(2.0, 0.9, 800.0, 9.81).unwrap();
+    let td = apex_to_touchdown(&params, &ApexState::new(1.2, 0.0).unwrap(), 0.0).unwrap();
+    let w0 = params.spring_frequency();
+    let delta = params.mass() * params.gravity() / params.stiffness();
+    let amp = (delta * delta + (td.state.length_rate / w0).powi(2)).sqrt();
+    let t = (std::f64::consts::PI + 2.0 * (delta / amp).asin()) / w0;
+    let result = stance(&exact, &params, &td.state).unwrap();
+    assert!(
+        close(result.stance_time.unwrap(), t, 1e-10, 0.0),
+        "{:?} vs {t}",
+        result.stance_time
+    );
+    assert!(close(
+        result.max_compression.unwrap(),
+        (delta + amp) / 0.9,
+        1e-10,
+        0.0
+    ));
+}
+
+#[test]
+fn path_samples_run_from_touchdown_to_liftoff() {
+    let exact = ExactStance::default();
+    let params = SlipParams::paper(500.0).unwrap();
+    let td = apex_to_touchdown(&params, &ApexState::new(1.2, 3.0).unwrap(), 0.25).unwrap();
+    let path = exact.path(&params, &td.state, 50).unwrap().unwrap();
+    let result = stance(&exact, &params, &td.state).unwrap();
+    assert!(path.len() >= 50 && path.len() <= 52, "{}", path.len());
+    assert_eq!(path[0].0, 0.0);
+    assert!((path[0].1.angle - 0.25).abs() < 1e-15);
+    let (t_end, last) = path.last().unwrap();
+    assert!(close(*t_end, result.stance_time.unwrap(), 1e-12, 0.0));
+    assert!(close(last.angle, result.liftoff.unwrap().angle, 1e-12, 1.0));
+    assert!(path.windows(2).all(|w| w[1].0 > w[0].0));
+    assert!(path.iter().all(|(_, s)| s.length <= 1.0 + 1e-12));
+}
