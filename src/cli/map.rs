@@ -43,7 +43,7 @@ pub fn run(args: MapArgs) -> Result<()> {
     let progress = super::progress::counter(args.quiet, "rows");
     let tick = |rows| progress.set_position(rows);
     let summary = if args.output.as_os_str() == "-" {
-        let stdout = std::io::stdout().lock();
+        let stdout = std::io::BufWriter::new(std::io::stdout().lock());
         batch::map_csv(&*map, input, stdout, args.chunk_rows, tick)
             .with_context(|| format!("reading {}", args.input.display()))?
     } else {

@@ -231,16 +231,21 @@ pub struct BatchSummary {
     pub outcomes: BTreeMap<String, u64>,
 }
 
+/// Rows formatted by one parallel task.
+const ROWS_PER_TASK: usize = 256;
+
 /// Streams `input` through `map` into `output`, `chunk_rows` rows at a time, calling
 /// `progress` with the number of rows done after each chunk.
 ///
-/// A malformed input (missing column, unparsable number, ragged row, invalid UTF-8, no header)
-/// stops with [`SlipError::MalformedInput`] naming line and column; rows already written stay
-/// in `output`, so write to an [`super::AtomicFile`] to leave nothing behind.
+/// Parsing, evaluation and formatting run in parallel; reading and writing bytes are the only
+/// sequential parts. A malformed input (missing column, unparsable number, ragged row, invalid
+/// UTF-8, no header) stops with [`SlipError::MalformedInput`] naming line and column; rows
+/// already written stay in `output`, so write to an [`super::AtomicFile`] to leave nothing
+/// behind.
 pub fn map_csv<M, R, W>(
     map: &M,
     input: R,
-    output: W,
+    mut output: W,
     chunk_rows: usize,
     mut progress: impl FnMut(u64),
 ) -> Result<BatchSummary, SlipError>
@@ -262,49 +267,56 @@ where
         });
     }
     let layout = Layout::from_header(&header)?;
-    let mut writer = csv::Writer::from_writer(output);
-    let write_err = |e: csv::Error| SlipError::Io {
+    let write_err = |e: &dyn std::fmt::Display| SlipError::Io {
         path: "output".into(),
         message: e.to_string(),
     };
-    writer
-        .write_record(header.iter().chain(OUTPUT_COLUMNS))
-        .map_err(write_err)?;
+    let mut head = csv::Writer::from_writer(Vec::new());
+    head.write_record(header.iter().chain(OUTPUT_COLUMNS))
+        .map_err(|e| write_err(&e))?;
+    output
+        .write_all(&head.into_inner().map_err(|e| write_err(&e))?)
+        .map_err(|e| write_err(&e))?;
     let chunk_rows = chunk_rows.max(1);
     let mut summary = BatchSummary::default();
-    let mut records = Vec::with_capacity(chunk_rows);
-    let mut inputs = Vec::with_capacity(chunk_rows);
-    let mut record = StringRecord::new();
+    let mut records = vec![StringRecord::new(); chunk_rows];
     loop {
-        records.clear();
-        inputs.clear();
-        while records.len() < chunk_rows
+        let mut filled = 0;
+        while filled < chunk_rows
             && reader
-                .read_record(&mut record)
+                .read_record(&mut records[filled])
                 .map_err(|e| csv_error(e, Some(&header)))?
         {
-            let line = record.position().map_or(0, |p| p.line());
-            inputs.push(layout.parse(&record, line)?);
-            records.push(record.clone());
+            filled += 1;
         }
-        if records.is_empty() {
+        if filled == 0 {
             break;
         }
-        let results: Vec<RowResult> = inputs.par_iter().map(|row| evaluate(map, row)).collect();
-        for (record, result) in records.iter().zip(&results) {
-            write_row(&mut writer, record, result).map_err(write_err)?;
-            *summary
-                .outcomes
-                .entry(result.outcome.to_string())
-                .or_default() += 1;
+        let pieces: Vec<Result<(Vec<u8>, Vec<&'static str>), SlipError>> = records[..filled]
+            .par_chunks(ROWS_PER_TASK)
+            .map(|task| {
+                let mut w = csv::Writer::from_writer(Vec::with_capacity(task.len() * 160));
+                let mut outcomes = Vec::with_capacity(task.len());
+                for record in task {
+                    let line = record.position().map_or(0, |p| p.line());
+                    let result = evaluate(map, &layout.parse(record, line)?);
+                    write_row(&mut w, record, &result).map_err(|e| write_err(&e))?;
+                    outcomes.push(result.outcome);
+                }
+                Ok((w.into_inner().map_err(|e| write_err(&e))?, outcomes))
+            })
+            .collect();
+        for piece in pieces {
+            let (bytes, outcomes) = piece?;
+            output.write_all(&bytes).map_err(|e| write_err(&e))?;
+            for outcome in outcomes {
+                *summary.outcomes.entry(outcome.to_string()).or_default() += 1;
+            }
         }
-        summary.rows += records.len() as u64;
+        summary.rows += filled as u64;
         progress(summary.rows);
     }
-    writer.flush().map_err(|e| SlipError::Io {
-        path: "output".into(),
-        message: e.to_string(),
-    })?;
+    output.flush().map_err(|e| write_err(&e))?;
     Ok(summary)
 }
 

@@ -1,0 +1,282 @@
+//! The command line: formats, exit codes, and what is left on disk when input is bad.
+
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+fn slipmap(args: &[&str], stdin: Option<&[u8]>) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_slipmap"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    if let Some(bytes) = stdin {
+        use std::io::Write;
+        child.stdin.take().unwrap().write_all(bytes).unwrap();
+    }
+    drop(child.stdin.take());
+    child.wait_with_output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn map_copies_columns_through_keeps_order_and_applies_defaults() {
+    let input = "label,stiffness,touchdown_angle,apex_speed,apex_height,mass\n\
+                 a,500,0.25,3,1.2,\n\
+                 b,500,0,0,1.2,1\n\
+                 \"c, quoted\",500,0.25,3,1.2,2\n\
+                 d,-5,0.25,3,1.2,1\n";
+    let out = slipmap(
+        &["map", "--input", "-", "--output", "-", "--quiet"],
+        Some(input.as_bytes()),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let mut r = csv::Reader::from_reader(&out.stdout[..]);
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(
+        header[..7],
+        [
+            "label",
+            "stiffness",
+            "touchdown_angle",
+            "apex_speed",
+            "apex_height",
+            "mass",
+            "outcome"
+        ]
+    );
+    assert_eq!(header.last().unwrap(), "message");
+    let rows: Vec<csv::StringRecord> = r.records().map(|r| r.unwrap()).collect();
+    let labels: Vec<&str> = rows.iter().map(|r| &r[0]).collect();
+    assert_eq!(labels, ["a", "b", "c, quoted", "d"]);
+    // An empty mass cell takes the default 1 kg: rows a and b agree with the library.
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    assert_eq!(&rows[0][col("outcome")], "ok");
+    let exact = slipmap::stance::ExactStance::default();
+    let p = slipmap::SlipParams::paper(500.0).unwrap();
+    let step = slipmap::apex_map::apex_return_map(
+        &exact,
+        &p,
+        &slipmap::ApexState::new(1.2, 3.0).unwrap(),
+        0.25,
+    )
+    .unwrap();
+    let next = step.next_apex.unwrap();
+    assert_eq!(
+        rows[0][col("next_apex_height")].parse::<f64>().unwrap(),
+        next.height
+    );
+    assert_eq!(rows[0][col("next_apex_x")].parse::<f64>().unwrap(), next.x);
+    // Mass 2 kg with the same stiffness is a different (softer) condition.
+    assert_ne!(
+        &rows[2][col("next_apex_height")],
+        &rows[0][col("next_apex_height")]
+    );
+    // Hopping in place: next apex at x = 0.
+    assert_eq!(rows[1][col("next_apex_x")].parse::<f64>().unwrap(), 0.0);
+    // A physically invalid row is data, with a message naming the value.
+    assert_eq!(&rows[3][col("outcome")], "invalid_input");
+    assert!(
+        rows[3][col("message")].contains("stiffness = -5"),
+        "{:?}",
+        &rows[3]
+    );
+    assert_eq!(&rows[3][col("next_apex_x")], "");
+}
+
+#[test]
+fn map_output_does_not_depend_on_threads_or_chunking() {
+    let mut input = String::from("apex_height,apex_speed,touchdown_angle,stiffness\n");
+    for i in 0..700 {
+        let f = i as f64;
+        input += &format!(
+            "{},{},{},{}\n",
+            1.1 + (f * 0.37) % 0.4,
+            (f * 1.3) % 8.0,
+            -0.1 + (f * 0.077) % 0.7,
+            125.0 + (f * 37.0) % 875.0
+        );
+    }
+    let run = |threads: &str, chunk: &str| {
+        let o = slipmap(
+            &[
+                "--threads",
+                threads,
+                "map",
+                "--input",
+                "-",
+                "--output",
+                "-",
+                "--chunk-rows",
+                chunk,
+            ],
+            Some(input.as_bytes()),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        o.stdout
+    };
+    let reference = run("1", "100000");
+    assert_eq!(run("2", "100000"), reference);
+    assert_eq!(run("2", "7"), reference);
+    assert_eq!(reference.iter().filter(|&&b| b == b'\n').count(), 701);
+}
+
+/// Each malformed input exits with status 1, names line and column, and leaves no output.
+#[test]
+fn malformed_files_fail_cleanly() {
+    let cases: &[(&str, &[u8], &str)] = &[
+        (
+            "missing column",
+            b"apex_height,apex_speed,touchdown_angle\n1.2,3,0.2\n",
+            "line 1, column stiffness: required column is missing",
+        ),
+        (
+            "bad number",
+            b"apex_height,apex_speed,touchdown_angle,stiffness\n1.2,3,0.2,500\n1.2,fast,0.2,500\n",
+            "line 3, column apex_speed: \"fast\" is not a number",
+        ),
+        (
+            "empty file",
+            b"",
+            "line 1, column -: the file is empty or has no header row",
+        ),
+        (
+            "ragged row",
+            b"apex_height,apex_speed,touchdown_angle,stiffness\n1.2,3,0.2,500\n1.2,3,0.2\n",
+            "line 3, column #4: row has 3 fields but the header has 4",
+        ),
+        (
+            "non-UTF-8",
+            b"apex_height,apex_speed,touchdown_angle,stiffness,note\n1.2,3,0.2,500,\xff\xfe\n",
+            "line 2, column note: not valid UTF-8",
+        ),
+        (
+            "empty required cell",
+            b"apex_height,apex_speed,touchdown_angle,stiffness\n1.2,,0.2,500\n",
+            "line 2, column apex_speed: empty cell in a required column",
+        ),
+        (
+            "duplicate column",
+            b"apex_height,apex_speed,touchdown_angle,stiffness,stiffness\n1.2,3,0.2,500,1\n",
+            "line 1, column stiffness: column appears more than once",
+        ),
+    ];
+    for (name, bytes, expected) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join("in.csv");
+        std::fs::write(&input, bytes).unwrap();
+        let output = dir.path().join("out.csv");
+        let o = slipmap(
+            &[
+                "map",
+                "--input",
+                input.to_str().unwrap(),
+                "--output",
+                output.to_str().unwrap(),
+            ],
+            None,
+        );
+        assert_eq!(o.status.code(), Some(1), "{name}: {}", stderr(&o));
+        assert!(stderr(&o).contains(expected), "{name}: {}", stderr(&o));
+        assert_eq!(files_in(dir.path()), ["in.csv"], "{name} left files behind");
+    }
+}
+
+#[test]
+fn usage_errors_exit_with_status_2_and_help_shows_examples() {
+    let o = slipmap(&["map", "--input", "x.csv"], None);
+    assert_eq!(o.status.code(), Some(2));
+    let o = slipmap(
+        &["map", "--input", "-", "--output", "-", "--tolerance", "0"],
+        Some(b""),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("tolerance = 0"), "{}", stderr(&o));
+    for command in ["map", "simulate", "reproduce"] {
+        let o = slipmap(&[command, "--help"], None);
+        assert!(o.status.success());
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            text.contains("Example"),
+            "{command} --help has no example:\n{text}"
+        );
+    }
+}
+
+#[test]
+fn simulate_writes_the_apex_sequence() {
+    let dir = tempfile::tempdir().unwrap();
+    let apexes = dir.path().join("apexes.csv");
+    let path = dir.path().join("path.csv");
+    let o = slipmap(
+        &[
+            "simulate",
+            "--apex-height",
+            "1.2",
+            "--apex-speed",
+            "3",
+            "--touchdown-angle",
+            "0.25,0.22,0.24",
+            "--stiffness",
+            "500",
+            "--output",
+            apexes.to_str().unwrap(),
+            "--trajectory",
+            path.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&apexes).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        rows.len(),
+        5,
+        "header, three strides and the final apex:\n{text}"
+    );
+    assert!(
+        rows[1].starts_with("0,0,0,1.2,3,0.25,500,ok"),
+        "{}",
+        rows[1]
+    );
+    assert!(rows[3].contains(",0.24,500,ok"), "{}", rows[3]);
+    let traj = std::fs::read_to_string(&path).unwrap();
+    assert!(traj.lines().count() > 100);
+    assert!(traj.contains(",stance,") && traj.contains(",flight,"));
+    // A per-stride list shorter than --strides is a clear error.
+    let o = slipmap(
+        &[
+            "simulate",
+            "--apex-height",
+            "1.2",
+            "--apex-speed",
+            "3",
+            "--touchdown-angle",
+            "0.25,0.2",
+            "--stiffness",
+            "500",
+            "--strides",
+            "5",
+        ],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("lists 2 values but 5 strides"),
+        "{}",
+        stderr(&o)
+    );
+}
