@@ -234,6 +234,9 @@ pub struct BatchSummary {
 /// Rows formatted by one parallel task.
 const ROWS_PER_TASK: usize = 256;
 
+/// One task's formatted CSV bytes and the outcome of each of its rows.
+type Piece = (Vec<u8>, Vec<&'static str>);
+
 /// Streams `input` through `map` into `output`, `chunk_rows` rows at a time, calling
 /// `progress` with the number of rows done after each chunk.
 ///
@@ -292,7 +295,7 @@ where
         if filled == 0 {
             break;
         }
-        let pieces: Vec<Result<(Vec<u8>, Vec<&'static str>), SlipError>> = records[..filled]
+        let pieces: Vec<Result<Piece, SlipError>> = records[..filled]
             .par_chunks(ROWS_PER_TASK)
             .map(|task| {
                 let mut w = csv::Writer::from_writer(Vec::with_capacity(task.len() * 160));
