@@ -3,10 +3,12 @@
 
 pub mod apex_map;
 pub mod error;
+pub mod experiments;
 pub mod flight;
 pub mod io;
 pub mod math;
 pub mod model;
+pub mod neutral;
 pub mod ode;
 pub mod simulate;
 pub mod stance;

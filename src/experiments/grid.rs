@@ -1,0 +1,171 @@
+//! The study grid: four dimensions of evenly spaced values, endpoints included.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{finite, SlipError};
+
+/// `count` evenly spaced values from `min` to `max`, both included (`count = 1` gives `min`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Axis {
+    /// First value.
+    pub min: f64,
+    /// Last value.
+    pub max: f64,
+    /// Number of values (≥ 1).
+    pub count: usize,
+}
+
+impl Axis {
+    /// An axis of `count` values from `min` to `max`.
+    pub const fn new(min: f64, max: f64, count: usize) -> Self {
+        Axis { min, max, count }
+    }
+
+    /// Value `i` (`0 ≤ i < count`), computed the same way everywhere so that shards agree.
+    pub fn value(&self, i: usize) -> f64 {
+        if self.count <= 1 {
+            self.min
+        } else if i + 1 == self.count {
+            self.max
+        } else {
+            self.min + (self.max - self.min) * i as f64 / (self.count - 1) as f64
+        }
+    }
+
+    /// All values.
+    pub fn values(&self) -> Vec<f64> {
+        (0..self.count).map(|i| self.value(i)).collect()
+    }
+
+    fn check(&self, name: &'static str) -> Result<(), SlipError> {
+        finite(name, self.min)?;
+        finite(name, self.max)?;
+        if self.count == 0 {
+            return Err(SlipError::invalid(name, 0.0, "count must be at least 1"));
+        }
+        if self.max < self.min {
+            return Err(SlipError::invalid(
+                name,
+                self.max,
+                format!("max must not be below min = {}", self.min),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The four dimensions of the study (SPEC §4).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Grid {
+    /// Apex height `y_a` (m).
+    pub apex_height: Axis,
+    /// Apex speed `ẋ_a` (m/s).
+    pub apex_speed: Axis,
+    /// Leg stiffness `k` (N/m).
+    pub stiffness: Axis,
+    /// Relative touchdown angle `θ_rel = θ_td − θ_n` (rad).
+    pub relative_angle: Axis,
+}
+
+/// The indices of one grid point, in the order of the nested loops (height outermost,
+/// relative angle innermost).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GridIndex {
+    /// Index into [`Grid::apex_height`].
+    pub height: usize,
+    /// Index into [`Grid::apex_speed`].
+    pub speed: usize,
+    /// Index into [`Grid::stiffness`].
+    pub stiffness: usize,
+    /// Index into [`Grid::relative_angle`].
+    pub angle: usize,
+}
+
+impl Grid {
+    /// The paper's grid as reconstructed in SPEC §4: `y_a` 5 values in [1.1, 1.5] m, `ẋ_a` 17
+    /// in [0, 8] m/s, `k` 15 in [125, 1000] N/m, `θ_rel` 20 in [−0.4, 0.4] rad: 25 500 points.
+    pub const PAPER: Grid = Grid {
+        apex_height: Axis::new(1.1, 1.5, 5),
+        apex_speed: Axis::new(0.0, 8.0, 17),
+        stiffness: Axis::new(125.0, 1000.0, 15),
+        relative_angle: Axis::new(-0.4, 0.4, 20),
+    };
+
+    /// Number of grid points.
+    pub fn len(&self) -> usize {
+        self.apex_height.count
+            * self.apex_speed.count
+            * self.stiffness.count
+            * self.relative_angle.count
+    }
+
+    /// True when the grid has no points (never, for a validated grid).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Number of `(y_a, ẋ_a, k)` triples, each with one neutral angle.
+    pub fn neutral_len(&self) -> usize {
+        self.len() / self.relative_angle.count
+    }
+
+    /// The indices of point `i` (`0 ≤ i < len`).
+    pub fn index(&self, i: usize) -> GridIndex {
+        let na = self.relative_angle.count;
+        let nk = self.stiffness.count;
+        let nv = self.apex_speed.count;
+        GridIndex {
+            angle: i % na,
+            stiffness: (i / na) % nk,
+            speed: (i / (na * nk)) % nv,
+            height: i / (na * nk * nv),
+        }
+    }
+
+    /// The neutral-angle triple of point `i`: its index among the `(y_a, ẋ_a, k)` triples.
+    pub fn neutral_index(&self, i: usize) -> usize {
+        i / self.relative_angle.count
+    }
+
+    /// Checks every axis.
+    pub fn check(&self) -> Result<(), SlipError> {
+        self.apex_height.check("grid.apex_height")?;
+        self.apex_speed.check("grid.apex_speed")?;
+        self.stiffness.check("grid.stiffness")?;
+        self.relative_angle.check("grid.relative_angle")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_grid_has_25500_points_with_exact_endpoints() {
+        let g = Grid::PAPER;
+        assert_eq!(g.len(), 25_500);
+        assert_eq!(g.neutral_len(), 1275);
+        assert_eq!(g.apex_speed.values()[0], 0.0);
+        assert_eq!(g.apex_speed.values()[16], 8.0);
+        assert_eq!(g.apex_speed.value(2), 1.0);
+        assert_eq!(g.relative_angle.value(19), 0.4);
+        let last = g.index(g.len() - 1);
+        assert_eq!(
+            (last.height, last.speed, last.stiffness, last.angle),
+            (4, 16, 14, 19)
+        );
+        let i = g.index(20 * 15 + 20 + 3);
+        assert_eq!((i.height, i.speed, i.stiffness, i.angle), (0, 1, 1, 3));
+        assert_eq!(g.neutral_index(20 * 15 + 20 + 3), 15 + 1);
+    }
+
+    #[test]
+    fn axes_are_validated() {
+        assert!(Axis::new(1.0, 0.0, 3).check("a").is_err());
+        assert!(Axis::new(0.0, 1.0, 0).check("a").is_err());
+        assert!(Axis::new(f64::NAN, 1.0, 2).check("a").is_err());
+        assert_eq!(Axis::new(2.0, 2.0, 1).values(), [2.0]);
+    }
+}

@@ -1,0 +1,301 @@
+//! Study files: `conditions.csv` (written and read back, exactly), `summary.json` and
+//! `report.md`.
+
+use std::io::{Read, Write};
+
+use super::stats::Summary;
+use super::study::{Condition, InvalidReason, MethodResult, Truth};
+use crate::apex_map::NextApex;
+use crate::error::SlipError;
+use crate::model::Outcome;
+
+/// The columns of `conditions.csv` before the per-method ones.
+pub const CONDITION_COLUMNS: [&str; 16] = [
+    "index",
+    "apex_height",
+    "apex_speed",
+    "stiffness",
+    "relative_angle",
+    "neutral_angle",
+    "touchdown_angle",
+    "valid",
+    "invalid_reason",
+    "true_outcome",
+    "true_next_apex_x",
+    "true_next_apex_height",
+    "true_next_apex_speed",
+    "true_liftoff_vx",
+    "true_liftoff_vy",
+    "true_max_compression",
+];
+
+/// Per-method column suffixes.
+pub const METHOD_COLUMNS: [&str; 3] = ["outcome", "pe_ap", "pe_lov"];
+
+fn num(v: Option<f64>) -> String {
+    // `{}` is the shortest representation that parses back to the same bits.
+    v.map_or_else(String::new, |v| v.to_string())
+}
+
+fn io_err(e: impl std::fmt::Display) -> SlipError {
+    SlipError::Io {
+        path: "conditions.csv".into(),
+        message: e.to_string(),
+    }
+}
+
+/// The header of `conditions.csv` for the given method keys.
+pub fn conditions_header(methods: &[String]) -> Vec<String> {
+    let mut h: Vec<String> = CONDITION_COLUMNS.iter().map(|s| s.to_string()).collect();
+    for m in methods {
+        for suffix in METHOD_COLUMNS {
+            h.push(format!("{m}_{suffix}"));
+        }
+    }
+    h
+}
+
+/// Writes `conditions` as CSV rows, with the header when `header` is set.
+pub fn write_conditions<W: Write>(
+    out: W,
+    methods: &[String],
+    conditions: &[Condition],
+    header: bool,
+) -> Result<(), SlipError> {
+    let mut w = csv::Writer::from_writer(out);
+    if header {
+        w.write_record(conditions_header(methods)).map_err(io_err)?;
+    }
+    for c in conditions {
+        let t = c.truth;
+        let next = t.and_then(|t| t.next_apex);
+        let v = t.and_then(|t| t.liftoff_velocity);
+        let mut row = vec![
+            c.index.to_string(),
+            c.apex_height.to_string(),
+            c.apex_speed.to_string(),
+            c.stiffness.to_string(),
+            c.relative_angle.to_string(),
+            num(c.neutral_angle),
+            num(c.touchdown_angle),
+            c.is_valid().to_string(),
+            c.invalid.map_or("", InvalidReason::as_str).to_string(),
+            t.map_or("", |t| t.outcome.as_str()).to_string(),
+            num(next.map(|a| a.x)),
+            num(next.map(|a| a.height)),
+            num(next.map(|a| a.speed)),
+            num(v.map(|v| v.0)),
+            num(v.map(|v| v.1)),
+            num(t.and_then(|t| t.max_compression)),
+        ];
+        for r in &c.methods {
+            row.push(r.map_or("", |r| r.outcome.as_str()).to_string());
+            row.push(num(r.and_then(|r| r.pe_ap)));
+            row.push(num(r.and_then(|r| r.pe_lov)));
+        }
+        w.write_record(&row).map_err(io_err)?;
+    }
+    w.flush().map_err(io_err)
+}
+
+fn parse_outcome(s: &str) -> Option<Outcome> {
+    Outcome::ALL.into_iter().find(|o| o.as_str() == s)
+}
+
+/// Reads `conditions.csv` back: the method keys and the conditions, bit for bit as written.
+pub fn read_conditions<R: Read>(input: R) -> Result<(Vec<String>, Vec<Condition>), SlipError> {
+    let mut r = csv::Reader::from_reader(input);
+    let header = r.headers().map_err(io_err)?.clone();
+    let malformed = |line: u64, column: &str, message: String| SlipError::MalformedInput {
+        line,
+        column: column.to_string(),
+        message,
+    };
+    let fixed = CONDITION_COLUMNS.len();
+    if header.len() < fixed
+        || header.iter().zip(CONDITION_COLUMNS).any(|(a, b)| a != b)
+        || (header.len() - fixed) % METHOD_COLUMNS.len() != 0
+    {
+        return Err(malformed(1, "-", "not a conditions.csv header".into()));
+    }
+    let methods: Vec<String> = header
+        .iter()
+        .skip(fixed)
+        .step_by(METHOD_COLUMNS.len())
+        .map(|h| h.trim_end_matches("_outcome").to_string())
+        .collect();
+    let mut conditions = Vec::new();
+    for record in r.records() {
+        let record = record.map_err(io_err)?;
+        let line = record.position().map_or(0, |p| p.line());
+        let field = |i: usize| record.get(i).unwrap_or("");
+        let opt = |i: usize| -> Result<Option<f64>, SlipError> {
+            let s = field(i);
+            if s.is_empty() {
+                return Ok(None);
+            }
+            s.parse()
+                .map(Some)
+                .map_err(|_| malformed(line, &header[i], format!("{s:?} is not a number")))
+        };
+        let req = |i: usize| -> Result<f64, SlipError> {
+            opt(i)?.ok_or_else(|| malformed(line, &header[i], "empty cell".into()))
+        };
+        let outcome = |i: usize| -> Result<Option<Outcome>, SlipError> {
+            let s = field(i);
+            if s.is_empty() {
+                return Ok(None);
+            }
+            parse_outcome(s)
+                .map(Some)
+                .ok_or_else(|| malformed(line, &header[i], format!("unknown outcome {s:?}")))
+        };
+        let pair = |a: Option<f64>, b: Option<f64>| a.zip(b);
+        let truth = outcome(9)?.map(|o| -> Result<Truth, SlipError> {
+            Ok(Truth {
+                outcome: o,
+                next_apex: match (opt(10)?, opt(11)?, opt(12)?) {
+                    (Some(x), Some(height), Some(speed)) => Some(NextApex { x, height, speed }),
+                    _ => None,
+                },
+                liftoff_velocity: pair(opt(13)?, opt(14)?),
+                max_compression: opt(15)?,
+            })
+        });
+        let invalid = match field(8) {
+            "" => None,
+            s => Some(InvalidReason::parse(s).ok_or_else(|| {
+                malformed(line, "invalid_reason", format!("unknown reason {s:?}"))
+            })?),
+        };
+        let mut method_results = Vec::with_capacity(methods.len());
+        for m in 0..methods.len() {
+            let i = fixed + m * METHOD_COLUMNS.len();
+            method_results.push(match outcome(i)? {
+                None => None,
+                Some(o) => Some(MethodResult {
+                    outcome: o,
+                    pe_ap: opt(i + 1)?,
+                    pe_lov: opt(i + 2)?,
+                }),
+            });
+        }
+        conditions.push(Condition {
+            index: req(0)? as usize,
+            apex_height: req(1)?,
+            apex_speed: req(2)?,
+            stiffness: req(3)?,
+            relative_angle: req(4)?,
+            neutral_angle: opt(5)?,
+            touchdown_angle: opt(6)?,
+            truth: truth.transpose()?,
+            invalid,
+            methods: method_results,
+        });
+    }
+    Ok((methods, conditions))
+}
+
+/// `summary.json`, pretty-printed.
+pub fn summary_json(summary: &Summary) -> String {
+    serde_json::to_string_pretty(summary).expect("a summary always serializes") + "\n"
+}
+
+fn pct(v: Option<f64>) -> String {
+    v.map_or_else(|| "–".to_string(), |v| format!("{v:.3}"))
+}
+
+/// The paper's count of valid conditions (Sec. IV-A).
+pub const PAPER_VALID: (usize, usize) = (10264, 25500);
+
+/// `report.md`: the tables, the figures and how the run was made.
+pub fn report_markdown(summary: &Summary, figures: &[(&str, &str)], command: &str) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# Accuracy of approximate SLIP stance maps\n\nReproduction of Section IV of Arslan, \
+         Saranlı & Morgül, *An Approximate Stance Map of the Spring Mass Hopper with Gravity \
+         Correction for Nonsymmetric Locomotions*, ICRA 2009, by `slipmap` {}.\n",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(s, "## Conditions\n");
+    let _ = writeln!(
+        s,
+        "{} of {} grid conditions are valid ({:.1} %); the paper found {} of {} ({:.1} %).\n",
+        summary.valid,
+        summary.total,
+        100.0 * summary.valid as f64 / summary.total.max(1) as f64,
+        PAPER_VALID.0,
+        PAPER_VALID.1,
+        100.0 * PAPER_VALID.0 as f64 / PAPER_VALID.1 as f64
+    );
+    let _ = writeln!(s, "| left out because | conditions |\n|---|---:|");
+    for (reason, n) in &summary.invalid_reasons {
+        let _ = writeln!(s, "| {reason} | {n} |");
+    }
+    let _ = writeln!(
+        s,
+        "\n## Errors over the valid conditions (%)\n\n| method | failures | PE_ap mean | PE_ap std | \
+         PE_ap max | PE_lov mean | PE_lov std | PE_lov max |\n|---|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for key in &summary.method_order {
+        let m = &summary.methods[key];
+        let _ = writeln!(
+            s,
+            "| {key} | {} | {} | {} | {} | {} | {} | {} |",
+            m.failures,
+            pct(m.pe_ap.mean),
+            pct(m.pe_ap.std),
+            pct(m.pe_ap.max),
+            pct(m.pe_lov.mean),
+            pct(m.pe_lov.std),
+            pct(m.pe_lov.max)
+        );
+    }
+    let _ = writeln!(s, "\n## Mean PE_ap by relative touchdown angle (%)\n");
+    let _ = write!(s, "| θ_rel (rad) | valid |");
+    for key in &summary.method_order {
+        let _ = write!(s, " {key} |");
+    }
+    let _ = write!(s, "\n|---:|---:|");
+    for _ in &summary.method_order {
+        let _ = write!(s, "---:|");
+    }
+    s.push('\n');
+    for bin in &summary.by_relative_angle {
+        let _ = write!(s, "| {:.3} | {} |", bin.relative_angle, bin.count);
+        for key in &summary.method_order {
+            let _ = write!(s, " {} |", pct(bin.methods[key].pe_ap_mean));
+        }
+        s.push('\n');
+    }
+    if !figures.is_empty() {
+        let _ = writeln!(s, "\n## Figures\n");
+        for (file, caption) in figures {
+            let _ = writeln!(s, "**{caption}**\n\n![{caption}]({file}.png)\n");
+        }
+    }
+    let g = &summary.grid;
+    let p = &summary.parameters;
+    let axis = |a: &super::grid::Axis| format!("{} values in [{}, {}]", a.count, a.min, a.max);
+    let _ = writeln!(
+        s,
+        "## Setup\n\n- apex height y_a: {} m\n- apex speed ẋ_a: {} m/s\n- stiffness k: {} N/m\n\
+         - relative touchdown angle θ_rel: {} rad\n- m = {} kg, l0 = {} m, g = {} m/s²\n\
+         - valid: a true neutral angle exists, the true step is ok, the true next apex is at \
+         least {} l0 and the true compression at most {} l0\n- methods: {}\n",
+        axis(&g.apex_height),
+        axis(&g.apex_speed),
+        axis(&g.stiffness),
+        axis(&g.relative_angle),
+        p.mass,
+        p.leg_length,
+        p.gravity,
+        p.validity.min_next_apex,
+        p.validity.max_compression,
+        summary.method_order.join(", ")
+    );
+    let _ = writeln!(s, "Produced by:\n\n```sh\n{command}\n```");
+    s
+}

@@ -1,0 +1,365 @@
+//! The accuracy study of the paper's Section IV (SPEC §4): every grid condition simulated
+//! exactly and with each approximate map, and the percentage errors `PE_ap`, `PE_lov`.
+
+use std::ops::Range;
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::grid::Grid;
+use crate::apex_map::{apex_return_map, NextApex};
+use crate::error::SlipError;
+use crate::model::{ApexState, Outcome, SlipParams};
+use crate::neutral::neutral_angle;
+use crate::stance::StanceMap;
+
+/// A stance map under a name of the study's choosing (the method's key in every output).
+pub struct NamedMap {
+    /// Key used in column names and the summary (`geyer`, `schwind-turning-point`, …).
+    pub key: String,
+    /// The map.
+    pub map: Box<dyn StanceMap>,
+}
+
+/// Which conditions count (paper Sec. IV-A).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Validity {
+    /// Largest true relative compression `(l0 − r_min)/l0` (paper: 25 %).
+    pub max_compression: f64,
+    /// Smallest true next apex height, in leg lengths (paper: `l0`).
+    pub min_next_apex: f64,
+}
+
+impl Default for Validity {
+    fn default() -> Self {
+        Validity {
+            max_compression: 0.25,
+            min_next_apex: 1.0,
+        }
+    }
+}
+
+/// Everything that defines a study run.
+pub struct Study {
+    /// The grid.
+    pub grid: Grid,
+    /// Body mass `m` (kg).
+    pub mass: f64,
+    /// Rest leg length `l0` (m).
+    pub leg_length: f64,
+    /// Gravity `g` (m/s²).
+    pub gravity: f64,
+    /// Validity limits.
+    pub validity: Validity,
+    /// Ground truth (the exact stance).
+    pub truth: Box<dyn StanceMap>,
+    /// The approximations compared.
+    pub methods: Vec<NamedMap>,
+}
+
+/// Why a condition is left out of the statistics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InvalidReason {
+    /// No true neutral angle exists for `(y_a, ẋ_a, k)`.
+    NoNeutralAngle,
+    /// `θ_n + θ_rel` is not a valid touchdown angle (`|θ_td| ≥ π/2` or below the apex).
+    TouchdownOutOfRange,
+    /// The true step falls.
+    Falls,
+    /// The true step lifts off moving down.
+    DescendingLiftoff,
+    /// The true step has no stance (`ṙ_td ≥ 0`).
+    NoStance,
+    /// The true next apex is below the limit.
+    LowNextApex,
+    /// The true compression exceeds the limit.
+    OverCompressed,
+    /// The truth map has no solution (only possible with an approximate map as truth).
+    NoSolution,
+}
+
+impl InvalidReason {
+    /// The snake_case name used in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            InvalidReason::NoNeutralAngle => "no_neutral_angle",
+            InvalidReason::TouchdownOutOfRange => "touchdown_out_of_range",
+            InvalidReason::Falls => "falls",
+            InvalidReason::DescendingLiftoff => "descending_liftoff",
+            InvalidReason::NoStance => "no_stance",
+            InvalidReason::LowNextApex => "low_next_apex",
+            InvalidReason::OverCompressed => "over_compressed",
+            InvalidReason::NoSolution => "no_solution",
+        }
+    }
+
+    /// Parses [`InvalidReason::as_str`].
+    pub fn parse(s: &str) -> Option<Self> {
+        use InvalidReason::*;
+        [
+            NoNeutralAngle,
+            TouchdownOutOfRange,
+            Falls,
+            DescendingLiftoff,
+            NoStance,
+            LowNextApex,
+            OverCompressed,
+            NoSolution,
+        ]
+        .into_iter()
+        .find(|r| r.as_str() == s)
+    }
+}
+
+/// The true step of a condition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Truth {
+    /// Outcome of the exact step.
+    pub outcome: Outcome,
+    /// The true next apex, when `Ok`.
+    pub next_apex: Option<NextApex>,
+    /// The true liftoff velocity `(ẋ_lo, ẏ_lo)`, when it lifts off.
+    pub liftoff_velocity: Option<(f64, f64)>,
+    /// The true maximum relative compression, when it lifts off.
+    pub max_compression: Option<f64>,
+}
+
+/// One method on one condition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MethodResult {
+    /// The map's outcome.
+    pub outcome: Outcome,
+    /// `PE_ap` (%), when both the truth and the map reach a next apex.
+    pub pe_ap: Option<f64>,
+    /// `PE_lov` (%), likewise.
+    pub pe_lov: Option<f64>,
+}
+
+/// One grid condition with its truth and every method's errors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Condition {
+    /// Position in the grid's order.
+    pub index: usize,
+    /// `y_a` (m).
+    pub apex_height: f64,
+    /// `ẋ_a` (m/s).
+    pub apex_speed: f64,
+    /// `k` (N/m).
+    pub stiffness: f64,
+    /// `θ_rel` (rad).
+    pub relative_angle: f64,
+    /// True neutral angle `θ_n` (rad), when it exists.
+    pub neutral_angle: Option<f64>,
+    /// `θ_td = θ_n + θ_rel` (rad), when the neutral angle exists.
+    pub touchdown_angle: Option<f64>,
+    /// The true step, when the touchdown is valid.
+    pub truth: Option<Truth>,
+    /// `None` for a valid condition, else why not.
+    pub invalid: Option<InvalidReason>,
+    /// Per method (in the study's order), when the touchdown is valid.
+    pub methods: Vec<Option<MethodResult>>,
+}
+
+impl Condition {
+    /// Whether the condition enters the statistics.
+    pub fn is_valid(&self) -> bool {
+        self.invalid.is_none()
+    }
+}
+
+/// Wall-clock seconds spent in each phase.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Timing {
+    /// Neutral-angle searches.
+    pub neutral: f64,
+    /// True steps.
+    pub truth: f64,
+    /// Each method, in the study's order.
+    pub methods: Vec<f64>,
+}
+
+/// Percentage error of `approx` against `truth`, `100 ‖truth − approx‖ / ‖truth‖`.
+pub fn percentage_error(truth: (f64, f64), approx: (f64, f64)) -> f64 {
+    100.0 * (truth.0 - approx.0).hypot(truth.1 - approx.1) / truth.0.hypot(truth.1)
+}
+
+impl Study {
+    /// The parameters of a grid point with stiffness `k`.
+    fn params(&self, stiffness: f64) -> Result<SlipParams, SlipError> {
+        SlipParams::new(self.mass, self.leg_length, stiffness, self.gravity)
+    }
+
+    fn apex(&self, index: usize) -> Result<(ApexState, f64, f64), SlipError> {
+        let g = self.grid.index(index);
+        let apex = ApexState::new(
+            self.grid.apex_height.value(g.height),
+            self.grid.apex_speed.value(g.speed),
+        )?;
+        Ok((
+            apex,
+            self.grid.stiffness.value(g.stiffness),
+            self.grid.relative_angle.value(g.angle),
+        ))
+    }
+
+    /// Total units of work for `range` (for progress display): one per neutral search and one
+    /// per condition and map.
+    pub fn work(&self, range: &Range<usize>) -> u64 {
+        let triples = self.triples(range);
+        (triples.len() + range.len() * (1 + self.methods.len())) as u64
+    }
+
+    fn triples(&self, range: &Range<usize>) -> Range<usize> {
+        if range.is_empty() {
+            return 0..0;
+        }
+        self.grid.neutral_index(range.start)..self.grid.neutral_index(range.end - 1) + 1
+    }
+
+    /// Runs the conditions in `range` (of the grid's order), in parallel; the result does not
+    /// depend on the number of threads. `progress` receives units of [`Study::work`] as they
+    /// finish.
+    pub fn run(
+        &self,
+        range: Range<usize>,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<(Vec<Condition>, Timing), SlipError> {
+        self.grid.check()?;
+        if range.end > self.grid.len() {
+            return Err(SlipError::invalid(
+                "range.end",
+                range.end as f64,
+                format!("must not exceed the grid size {}", self.grid.len()),
+            ));
+        }
+        let mut timing = Timing::default();
+        let clock = Instant::now();
+        let triples = self.triples(&range);
+        let first_triple = triples.start;
+        let neutral: Vec<Option<f64>> = triples
+            .into_par_iter()
+            .map(|t| {
+                let (apex, k, _) = self.apex(t * self.grid.relative_angle.count)?;
+                let n = neutral_angle(&*self.truth, &self.params(k)?, &apex)?;
+                progress(1);
+                Ok(n.angle())
+            })
+            .collect::<Result<_, SlipError>>()?;
+        timing.neutral = clock.elapsed().as_secs_f64();
+
+        let clock = Instant::now();
+        let mut conditions: Vec<Condition> = range
+            .clone()
+            .into_par_iter()
+            .with_min_len(16)
+            .map(|i| {
+                let c = self.truth_of(i, neutral[self.grid.neutral_index(i) - first_triple]);
+                progress(1);
+                c
+            })
+            .collect::<Result<_, SlipError>>()?;
+        timing.truth = clock.elapsed().as_secs_f64();
+
+        for method in &self.methods {
+            let clock = Instant::now();
+            let results: Vec<Option<MethodResult>> = conditions
+                .par_iter()
+                .with_min_len(64)
+                .map(|c| {
+                    let r = self.method_on(&*method.map, c);
+                    progress(1);
+                    r
+                })
+                .collect::<Result<_, SlipError>>()?;
+            for (c, r) in conditions.iter_mut().zip(results) {
+                c.methods.push(r);
+            }
+            timing.methods.push(clock.elapsed().as_secs_f64());
+        }
+        Ok((conditions, timing))
+    }
+
+    fn truth_of(&self, index: usize, neutral: Option<f64>) -> Result<Condition, SlipError> {
+        let (apex, k, relative_angle) = self.apex(index)?;
+        let mut c = Condition {
+            index,
+            apex_height: apex.height,
+            apex_speed: apex.speed,
+            stiffness: k,
+            relative_angle,
+            neutral_angle: neutral,
+            touchdown_angle: neutral.map(|n| n + relative_angle),
+            truth: None,
+            invalid: None,
+            methods: Vec::with_capacity(self.methods.len()),
+        };
+        let Some(angle) = c.touchdown_angle else {
+            c.invalid = Some(InvalidReason::NoNeutralAngle);
+            return Ok(c);
+        };
+        let step = match apex_return_map(&*self.truth, &self.params(k)?, &apex, angle) {
+            Ok(step) => step,
+            Err(SlipError::InvalidValue { .. }) => {
+                c.invalid = Some(InvalidReason::TouchdownOutOfRange);
+                return Ok(c);
+            }
+            Err(e) => return Err(e),
+        };
+        c.truth = Some(Truth {
+            outcome: step.outcome,
+            next_apex: step.next_apex,
+            liftoff_velocity: step.liftoff_velocity,
+            max_compression: step.stance.max_compression,
+        });
+        c.invalid = match (step.outcome, step.next_apex) {
+            (Outcome::Ok, Some(next)) => {
+                if next.height < self.validity.min_next_apex * self.leg_length {
+                    Some(InvalidReason::LowNextApex)
+                } else if step
+                    .stance
+                    .max_compression
+                    .is_some_and(|c| c > self.validity.max_compression)
+                {
+                    Some(InvalidReason::OverCompressed)
+                } else {
+                    None
+                }
+            }
+            (Outcome::DescendingLiftoff | Outcome::Ok, _) => Some(InvalidReason::DescendingLiftoff),
+            (Outcome::NoStance, _) => Some(InvalidReason::NoStance),
+            (Outcome::Falls, _) => Some(InvalidReason::Falls),
+            (Outcome::NoSolution, _) => Some(InvalidReason::NoSolution),
+        };
+        Ok(c)
+    }
+
+    fn method_on(
+        &self,
+        map: &dyn StanceMap,
+        c: &Condition,
+    ) -> Result<Option<MethodResult>, SlipError> {
+        let (Some(truth), Some(angle)) = (c.truth, c.touchdown_angle) else {
+            return Ok(None);
+        };
+        let apex = ApexState::new(c.apex_height, c.apex_speed)?;
+        let step = apex_return_map(map, &self.params(c.stiffness)?, &apex, angle)?;
+        let (pe_ap, pe_lov) = match (truth.next_apex, step.next_apex) {
+            (Some(t), Some(a)) => (
+                Some(percentage_error((t.x, t.height), (a.x, a.height))),
+                truth
+                    .liftoff_velocity
+                    .zip(step.liftoff_velocity)
+                    .map(|(t, a)| percentage_error(t, a)),
+            ),
+            _ => (None, None),
+        };
+        Ok(Some(MethodResult {
+            outcome: step.outcome,
+            pe_ap,
+            pe_lov,
+        }))
+    }
+}

@@ -1,0 +1,115 @@
+//! The neutral touchdown angle of the exact map: a symmetric stance, so apexes repeat.
+
+use slipmap::apex_map::apex_return_map;
+use slipmap::neutral::{neutral_angle, Neutral};
+use slipmap::simulate::{simulate, Controls};
+use slipmap::stance::ExactStance;
+use slipmap::{ApexState, Outcome, SlipParams};
+
+const CONDITIONS: [(f64, f64, f64); 6] = [
+    (1.1, 1.0, 125.0),
+    (1.2, 3.0, 500.0),
+    (1.3, 5.0, 1000.0),
+    (1.5, 8.0, 750.0),
+    (1.1, 8.0, 1000.0),
+    (1.4, 0.5, 300.0),
+];
+
+#[test]
+fn the_neutral_stance_is_symmetric_and_the_apex_repeats() {
+    let exact = ExactStance::default();
+    for (h, v, k) in CONDITIONS {
+        let params = SlipParams::paper(k).unwrap();
+        let apex = ApexState::new(h, v).unwrap();
+        let Neutral::Angle(theta) = neutral_angle(&exact, &params, &apex).unwrap() else {
+            panic!("no neutral angle for {h} {v} {k}");
+        };
+        assert!(theta > 0.0 && theta < std::f64::consts::FRAC_PI_2);
+        let step = apex_return_map(&exact, &params, &apex, theta).unwrap();
+        assert_eq!(step.outcome, Outcome::Ok);
+        let lo = step.stance.liftoff.unwrap();
+        assert!(
+            (lo.angle + theta).abs() < 1e-10,
+            "{h} {v} {k}: θ_lo {} θ_n {theta}",
+            lo.angle
+        );
+        // Symmetric stance + energy conservation: the next apex equals this one.
+        let next = step.next_apex.unwrap();
+        assert!((next.height - h).abs() < 1e-9, "{} vs {h}", next.height);
+        assert!((next.speed - v).abs() < 1e-9, "{} vs {v}", next.speed);
+        // θ_lo + θ changes sign across the root: it is located to better than 1e-9 rad.
+        let defect = |a: f64| {
+            apex_return_map(&exact, &params, &apex, a)
+                .unwrap()
+                .stance
+                .liftoff
+                .unwrap()
+                .angle
+                + a
+        };
+        assert!(defect(theta - 1e-9) < 0.0 && defect(theta + 1e-9) > 0.0);
+    }
+}
+
+#[test]
+fn the_neutral_angle_is_accurate_to_1e_10_rad() {
+    // Against the search on a 1000× tighter truth.
+    let exact = ExactStance::default();
+    let tight = ExactStance::new(1e-15).unwrap();
+    for (h, v, k) in CONDITIONS {
+        let params = SlipParams::paper(k).unwrap();
+        let apex = ApexState::new(h, v).unwrap();
+        let a = neutral_angle(&exact, &params, &apex)
+            .unwrap()
+            .angle()
+            .unwrap();
+        let b = neutral_angle(&tight, &params, &apex)
+            .unwrap()
+            .angle()
+            .unwrap();
+        assert!((a - b).abs() < 1e-10, "{h} {v} {k}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn hopping_in_place_is_neutral_at_the_vertical() {
+    let params = SlipParams::paper(500.0).unwrap();
+    let apex = ApexState::new(1.2, 0.0).unwrap();
+    let n = neutral_angle(&ExactStance::default(), &params, &apex).unwrap();
+    assert_eq!(n, Neutral::Angle(0.0));
+}
+
+#[test]
+fn apex_heights_repeat_stride_after_stride_at_the_neutral_angle() {
+    let exact = ExactStance::default();
+    let params = SlipParams::paper(600.0).unwrap();
+    let apex = ApexState::new(1.25, 4.0).unwrap();
+    let theta = neutral_angle(&exact, &params, &apex)
+        .unwrap()
+        .angle()
+        .unwrap();
+    let controls = [Controls {
+        touchdown_angle: theta,
+        stiffness: 600.0,
+    }; 8];
+    let sim = simulate(&exact, &params, &apex, &controls, None).unwrap();
+    assert_eq!(sim.strides.len(), 8);
+    let last = sim.final_apex.unwrap();
+    // The neutral orbit is a fixed point of the apex map (unstable or marginally stable), so
+    // small errors can grow from stride to stride; eight strides stay within 1e-7.
+    for s in &sim.strides {
+        assert!((s.start.apex.height - 1.25).abs() < 1e-7, "{:?}", s.start);
+    }
+    assert!((last.apex.height - 1.25).abs() < 1e-7);
+}
+
+#[test]
+fn no_neutral_angle_is_reported_with_a_reason() {
+    // A very soft leg at high speed: the body falls for every touchdown angle.
+    let params = SlipParams::paper(5.0).unwrap();
+    let apex = ApexState::new(1.1, 8.0).unwrap();
+    match neutral_angle(&ExactStance::default(), &params, &apex).unwrap() {
+        Neutral::None(reason) => assert!(!reason.is_empty()),
+        Neutral::Angle(a) => panic!("unexpected neutral angle {a}"),
+    }
+}
