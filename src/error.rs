@@ -37,6 +37,14 @@ pub enum SlipError {
         /// What is wrong.
         message: String,
     },
+    /// A study configuration file is not valid TOML or does not fit the schema.
+    #[error("study configuration, line {line}: {message}")]
+    Config {
+        /// 1-based line of the offending text.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
     /// Reading or writing a file failed.
     #[error("{path}: {message}")]
     Io {

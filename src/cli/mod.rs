@@ -1,7 +1,9 @@
 //! Subcommands. Exit codes: 0 success, 1 failure, 2 usage error (clap).
 
 mod map;
+mod neutral;
 mod progress;
+mod reproduce;
 mod simulate;
 
 use anyhow::{Context, Result};
@@ -35,15 +37,11 @@ enum Command {
     #[command(after_help = simulate::EXAMPLE)]
     Simulate(simulate::SimulateArgs),
     /// Reproduce the accuracy study of the paper (Section IV).
-    #[command(after_help = "Example:\n  slipmap reproduce --out results/")]
-    Reproduce(ReproduceArgs),
-}
-
-#[derive(Args)]
-struct ReproduceArgs {
-    /// Output directory.
-    #[arg(long, default_value = "results")]
-    out: std::path::PathBuf,
+    #[command(after_help = reproduce::EXAMPLE)]
+    Reproduce(reproduce::ReproduceArgs),
+    /// The neutral touchdown angle (symmetric stance) of a map.
+    #[command(after_help = neutral::EXAMPLE)]
+    Neutral(neutral::NeutralArgs),
 }
 
 /// How to choose and configure a stance map.
@@ -76,12 +74,7 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Map(args) => map::run(args),
         Command::Simulate(args) => simulate::run(args),
-        Command::Reproduce(_) => {
-            println!(
-                "slipmap reproduce: not yet implemented; the study of Section IV arrives with \
-                 the approximate maps."
-            );
-            Ok(())
-        }
+        Command::Reproduce(args) => reproduce::run(args),
+        Command::Neutral(args) => neutral::run(args),
     }
 }

@@ -23,7 +23,6 @@ pub fn counter(quiet: bool, unit: &str) -> ProgressBar {
 }
 
 /// A bar for `total` items.
-#[allow(dead_code)] // used by `reproduce`, which arrives with the study
 pub fn bar(quiet: bool, total: u64, message: &str) -> ProgressBar {
     let bar = ProgressBar::with_draw_target(Some(total), target(quiet));
     bar.set_style(

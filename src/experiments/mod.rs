@@ -1,7 +1,9 @@
 //! The paper's accuracy study (Section IV): grid, simulation, statistics and outputs.
 
+pub mod config;
 pub mod example;
 pub mod grid;
 pub mod output;
+pub mod reproduce;
 pub mod stats;
 pub mod study;

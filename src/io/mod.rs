@@ -4,4 +4,5 @@
 mod atomic;
 pub mod batch;
 
+pub(crate) use atomic::io_error;
 pub use atomic::AtomicFile;

@@ -29,8 +29,10 @@
 
 use crate::error::SlipError;
 pub mod exact;
+pub mod method;
 
 pub use exact::ExactStance;
+pub use method::MethodSpec;
 
 use crate::model::{Outcome, PolarState, SlipParams};
 
