@@ -39,6 +39,9 @@ enum Command {
     /// Reproduce the accuracy study of the paper (Section IV).
     #[command(after_help = reproduce::EXAMPLE)]
     Reproduce(reproduce::ReproduceArgs),
+    /// Combine the shards of `reproduce --shard I/N` into the final files.
+    #[command(after_help = reproduce::MERGE_EXAMPLE)]
+    Merge(reproduce::MergeArgs),
     /// The neutral touchdown angle (symmetric stance) of a map.
     #[command(after_help = neutral::EXAMPLE)]
     Neutral(neutral::NeutralArgs),
@@ -75,6 +78,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Map(args) => map::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Reproduce(args) => reproduce::run(args),
+        Command::Merge(args) => reproduce::run_merge(args),
         Command::Neutral(args) => neutral::run(args),
     }
 }

@@ -4,14 +4,21 @@ use anyhow::{Context, Result};
 use clap::Args;
 use slipmap::experiments::config::StudyConfig;
 use slipmap::experiments::output::PAPER_VALID;
-use slipmap::experiments::reproduce::reproduce;
+use slipmap::experiments::reproduce::{merge, reproduce, Reproduction, RunOptions, Shard};
+use slipmap::experiments::stats::Summary;
 
 pub const EXAMPLE: &str = "Examples:
   slipmap reproduce                        # the paper's study, into results/
   slipmap reproduce --config study.toml --out my-study/
+  slipmap reproduce --resume               # continue an interrupted run
+  slipmap reproduce --shard 0/3 --out shard-0/   # one third of the grid (then: slipmap merge)
 
 Writes conditions.csv, summary.json, report.md and the figures (PNG and SVG).
 The study file format is documented in slipmap::experiments::config.";
+
+pub const MERGE_EXAMPLE: &str = "Example:
+  for i in 0 1 2; do slipmap reproduce --shard $i/3 --out shard-$i; done
+  slipmap merge shard-0 shard-1 shard-2 --out results/";
 
 #[derive(Args)]
 pub struct ReproduceArgs {
@@ -21,10 +28,29 @@ pub struct ReproduceArgs {
     /// Output directory.
     #[arg(long, default_value = "results")]
     out: PathBuf,
+    /// Continue an interrupted run in --out, redoing only its unfinished chunks.
+    #[arg(long)]
+    resume: bool,
+    /// Compute only slice I of N (0-based) and leave it for `slipmap merge`.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
 }
+
+#[derive(Args)]
+pub struct MergeArgs {
+    /// Shard output directories (from `reproduce --shard`).
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// Output directory.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+}
+
+/// Test hook: exit abruptly, as if killed, once this many chunks are on disk.
+const ABORT_AFTER: &str = "SLIPMAP_TEST_ABORT_AFTER_CHUNKS";
 
 pub fn run(args: ReproduceArgs) -> Result<()> {
     let config = match &args.config {
@@ -36,28 +62,52 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
         None => StudyConfig::default(),
     };
     let study = config.study()?;
-    let work = study.work(&(0..study.grid.len()));
-    let bar = super::progress::bar(args.quiet, work, "reproduce");
-    let command = std::iter::once("slipmap".to_string())
-        .chain(std::env::args().skip(1))
-        .collect::<Vec<_>>()
-        .join(" ");
-    let done = reproduce(&config, &args.out, &command, &|n| bar.inc(n))?;
+    let bar = super::progress::bar(args.quiet, study.work(&(0..study.grid.len())), "reproduce");
+    let abort_after: Option<usize> = std::env::var(ABORT_AFTER).ok().and_then(|v| v.parse().ok());
+    let mut chunks_done = 0;
+    let options = RunOptions {
+        resume: args.resume,
+        shard: args.shard,
+    };
+    let done = reproduce(&config, &args.out, options, &|n| bar.inc(n), &mut |_| {
+        chunks_done += 1;
+        if abort_after == Some(chunks_done) {
+            std::process::exit(3);
+        }
+    })?;
     bar.finish_and_clear();
-    let s = &done.summary;
+    report(&done, &args.out);
+    Ok(())
+}
+
+pub fn run_merge(args: MergeArgs) -> Result<()> {
+    let done = merge(&args.shards, &args.out)?;
+    report(&done, &args.out);
+    Ok(())
+}
+
+fn report(done: &Reproduction, out: &std::path::Path) {
+    match &done.summary {
+        Some(s) => print_summary(s),
+        None => println!("shard: {} chunks computed", done.computed_chunks),
+    }
+    println!("wrote {} files to {}", done.files.len(), out.display());
+}
+
+fn print_summary(s: &Summary) {
     println!(
         "{} of {} conditions valid (paper: {} of {})",
         s.valid, s.total, PAPER_VALID.0, PAPER_VALID.1
     );
     println!(
-        "{:<24} {:>8} {:>10} {:>10} {:>10} {:>10}",
+        "{:<24} {:>8} {:>11} {:>11} {:>11} {:>11}",
         "method", "failures", "PE_ap mean", "PE_ap max", "PE_lov mean", "PE_lov max"
     );
     let f = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.3}"));
     for key in &s.method_order {
         let m = &s.methods[key];
         println!(
-            "{key:<24} {:>8} {:>10} {:>10} {:>11} {:>10}",
+            "{key:<24} {:>8} {:>11} {:>11} {:>11} {:>11}",
             m.failures,
             f(m.pe_ap.mean),
             f(m.pe_ap.max),
@@ -65,12 +115,11 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
             f(m.pe_lov.max)
         );
     }
-    let total = s.timing_s.get("total").copied().unwrap_or(0.0);
+    let t = |k: &str| s.timing_s.get(k).copied().unwrap_or(0.0);
     println!(
-        "{:.2} s; wrote {} files to {}",
-        total,
-        done.files.len(),
-        args.out.display()
+        "compute {:.2} s (neutral angles {:.2} s, truth {:.2} s)",
+        t("total"),
+        t("neutral_angles"),
+        t("truth")
     );
-    Ok(())
 }

@@ -121,6 +121,11 @@ impl StudyConfig {
         Ok(config)
     }
 
+    /// The configuration as a TOML study file ([`StudyConfig::from_toml`] reads it back).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a study configuration serializes")
+    }
+
     /// Checks every value.
     pub fn check(&self) -> Result<(), SlipError> {
         self.grid.check()?;
@@ -198,6 +203,16 @@ mod tests {
         assert_eq!(c.grid.len(), 6);
         assert_eq!(c.validity.max_compression, 0.3);
         assert_eq!(c.methods[0].spec, MethodSpec::Exact { tolerance: 1e-9 });
+    }
+
+    #[test]
+    fn a_configuration_round_trips_through_toml() {
+        let mut c = StudyConfig::default();
+        c.methods.push(MethodConfig {
+            name: "tight".into(),
+            spec: MethodSpec::Exact { tolerance: 1e-13 },
+        });
+        assert_eq!(StudyConfig::from_toml(&c.to_toml()).unwrap(), c);
     }
 
     #[test]
