@@ -240,7 +240,7 @@ pub fn reproduce(
             computed_chunks: computed,
         });
     }
-    let mut done = assemble(config, &[dir.clone()], out_dir)?;
+    let mut done = assemble(config, std::slice::from_ref(&dir), out_dir)?;
     std::fs::remove_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
     done.computed_chunks = computed;
     Ok(done)
