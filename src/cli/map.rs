@@ -3,7 +3,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use slipmap::io::{batch, AtomicFile};
+use slipmap::io::{batch, resumable, AtomicFile};
 
 pub const EXAMPLE: &str = "Example:
   printf 'apex_height,apex_speed,touchdown_angle,stiffness\\n1.2,3,0.25,500\\n' > in.csv
@@ -26,13 +26,51 @@ pub struct MapArgs {
     /// Rows read, evaluated in parallel and written at a time.
     #[arg(long, default_value_t = batch::DEFAULT_CHUNK_ROWS)]
     chunk_rows: usize,
+    /// Continue an interrupted run into the same --output, redoing only unfinished chunks.
+    #[arg(long)]
+    resume: bool,
     /// No progress display.
     #[arg(long)]
     quiet: bool,
 }
 
+/// Test hook: exit abruptly, as if killed, once this many chunks are on disk.
+const ABORT_AFTER: &str = "SLIPMAP_TEST_ABORT_AFTER_CHUNKS";
+
 pub fn run(args: MapArgs) -> Result<()> {
-    let map = args.method.build()?;
+    let spec = args.method.spec()?;
+    let map = spec.build()?;
+    anyhow::ensure!(args.chunk_rows >= 1, "--chunk-rows must be at least 1");
+    let to_stdout = args.output.as_os_str() == "-";
+    let progress = super::progress::counter(args.quiet, "rows");
+    if args.input.as_os_str() != "-" && !to_stdout {
+        let abort_after: Option<usize> =
+            std::env::var(ABORT_AFTER).ok().and_then(|v| v.parse().ok());
+        let mut chunks = 0;
+        let summary = resumable::map_file(
+            &*map,
+            &spec,
+            &args.input,
+            &args.output,
+            args.chunk_rows,
+            args.resume,
+            &mut |rows| {
+                progress.set_position(rows);
+                chunks += 1;
+                if abort_after == Some(chunks) {
+                    std::process::exit(3);
+                }
+            },
+        )
+        .with_context(|| format!("mapping {}", args.input.display()))?;
+        progress.finish_and_clear();
+        print_summary(args.quiet, &summary);
+        return Ok(());
+    }
+    anyhow::ensure!(
+        !args.resume,
+        "--resume needs files for both --input and --output (not '-')"
+    );
     let input: Box<dyn Read> = if args.input.as_os_str() == "-" {
         Box::new(std::io::stdin().lock())
     } else {
@@ -40,28 +78,37 @@ pub fn run(args: MapArgs) -> Result<()> {
             .with_context(|| format!("opening {}", args.input.display()))?;
         Box::new(BufReader::new(file))
     };
-    let progress = super::progress::counter(args.quiet, "rows");
     let tick = |rows| progress.set_position(rows);
-    let summary = if args.output.as_os_str() == "-" {
+    let summary = if to_stdout {
         let stdout = std::io::BufWriter::new(std::io::stdout().lock());
         batch::map_csv(&*map, input, stdout, args.chunk_rows, tick)
-            .with_context(|| format!("reading {}", args.input.display()))?
+            .with_context(|| format!("mapping {}", args.input.display()))?
     } else {
         let mut out = AtomicFile::create(&args.output)?;
         let summary = batch::map_csv(&*map, input, &mut out, args.chunk_rows, tick)
-            .with_context(|| format!("reading {}", args.input.display()))?;
+            .with_context(|| format!("mapping {}", args.input.display()))?;
         out.flush()?;
         out.commit()?;
         summary
     };
     progress.finish_and_clear();
-    if !args.quiet {
-        let counts: Vec<String> = summary
-            .outcomes
-            .iter()
-            .map(|(k, v)| format!("{k} {v}"))
-            .collect();
-        eprintln!("{} rows: {}", summary.rows, counts.join(", "));
-    }
+    print_summary(args.quiet, &summary);
     Ok(())
+}
+
+fn print_summary(quiet: bool, summary: &batch::BatchSummary) {
+    if quiet {
+        return;
+    }
+    let counts: Vec<String> = summary
+        .outcomes
+        .iter()
+        .map(|(k, v)| format!("{k} {v}"))
+        .collect();
+    let resumed = if summary.resumed_rows > 0 {
+        format!(" ({} rows done before and kept)", summary.resumed_rows)
+    } else {
+        String::new()
+    };
+    eprintln!("{} rows: {}{resumed}", summary.rows, counts.join(", "));
 }

@@ -8,7 +8,7 @@ mod simulate;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
-use slipmap::stance::{ExactStance, StanceMap};
+use slipmap::stance::{MethodSpec, StanceMap};
 
 #[derive(Parser)]
 #[command(
@@ -59,10 +59,17 @@ pub struct MethodArgs {
 }
 
 impl MethodArgs {
+    /// The method and options the flags name.
+    fn spec(&self) -> Result<MethodSpec> {
+        Ok(match MethodSpec::from_name(&self.method)? {
+            MethodSpec::Exact { .. } => MethodSpec::Exact {
+                tolerance: self.tolerance,
+            },
+        })
+    }
+
     fn build(&self) -> Result<Box<dyn StanceMap>> {
-        Ok(Box::new(
-            ExactStance::new(self.tolerance).context("--tolerance")?,
-        ))
+        Ok(self.spec()?.build()?)
     }
 }
 

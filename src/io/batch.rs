@@ -225,10 +225,12 @@ fn csv_error(err: csv::Error, header: Option<&StringRecord>) -> SlipError {
 /// Counts of a finished batch.
 #[derive(Debug, Clone, Default, PartialEq, Eq, serde::Serialize)]
 pub struct BatchSummary {
-    /// Rows processed.
+    /// Rows evaluated by this call.
     pub rows: u64,
-    /// Rows per outcome.
+    /// Rows per outcome, of those evaluated by this call.
     pub outcomes: BTreeMap<String, u64>,
+    /// Rows skipped because an interrupted run had finished them.
+    pub resumed_rows: u64,
 }
 
 /// Rows formatted by one parallel task.
@@ -237,25 +239,85 @@ const ROWS_PER_TASK: usize = 256;
 /// One task's formatted CSV bytes and the outcome of each of its rows.
 type Piece = (Vec<u8>, Vec<&'static str>);
 
+/// Where [`map_chunks`] puts its output.
+pub trait BatchSink {
+    /// The header row (CSV bytes), before any chunk.
+    fn header(&mut self, bytes: &[u8]) -> Result<(), SlipError>;
+    /// Chunk `index` (0-based, counting skipped chunks), `rows` rows of CSV bytes.
+    fn chunk(&mut self, index: usize, bytes: &[u8], rows: u64) -> Result<(), SlipError>;
+}
+
+/// A sink that writes everything to one stream.
+struct StreamSink<W, P> {
+    out: W,
+    progress: P,
+    rows: u64,
+}
+
+fn write_error(e: impl std::fmt::Display) -> SlipError {
+    SlipError::Io {
+        path: "output".into(),
+        message: e.to_string(),
+    }
+}
+
+impl<W: Write, P: FnMut(u64)> BatchSink for StreamSink<W, P> {
+    fn header(&mut self, bytes: &[u8]) -> Result<(), SlipError> {
+        self.out.write_all(bytes).map_err(write_error)
+    }
+
+    fn chunk(&mut self, _index: usize, bytes: &[u8], rows: u64) -> Result<(), SlipError> {
+        self.out.write_all(bytes).map_err(write_error)?;
+        self.rows += rows;
+        (self.progress)(self.rows);
+        Ok(())
+    }
+}
+
 /// Streams `input` through `map` into `output`, `chunk_rows` rows at a time, calling
 /// `progress` with the number of rows done after each chunk.
 ///
-/// Parsing, evaluation and formatting run in parallel; reading and writing bytes are the only
-/// sequential parts. A malformed input (missing column, unparsable number, ragged row, invalid
-/// UTF-8, no header) stops with [`SlipError::MalformedInput`] naming line and column; rows
-/// already written stay in `output`, so write to an [`super::AtomicFile`] to leave nothing
-/// behind.
+/// A malformed input (missing column, unparsable number, ragged row, invalid UTF-8, no header)
+/// stops with [`SlipError::MalformedInput`] naming line and column; rows already written stay
+/// in `output`, so write to an [`super::AtomicFile`] to leave nothing behind.
 pub fn map_csv<M, R, W>(
     map: &M,
     input: R,
-    mut output: W,
+    output: W,
     chunk_rows: usize,
-    mut progress: impl FnMut(u64),
+    progress: impl FnMut(u64),
 ) -> Result<BatchSummary, SlipError>
 where
     M: StanceMap + ?Sized,
     R: Read,
     W: Write,
+{
+    let mut sink = StreamSink {
+        out: output,
+        progress,
+        rows: 0,
+    };
+    let summary = map_chunks(map, input, chunk_rows, 0, &mut sink)?;
+    sink.out.flush().map_err(write_error)?;
+    Ok(summary)
+}
+
+/// The engine of the batch format: reads `input` in chunks of `chunk_rows` rows, skips the
+/// first `skip_chunks` chunks (already done by an interrupted run), and hands each further
+/// chunk's output to `sink`.
+///
+/// Parsing, evaluation and formatting run in parallel; reading and writing bytes are the only
+/// sequential parts, and memory holds one chunk.
+pub fn map_chunks<M, R>(
+    map: &M,
+    input: R,
+    chunk_rows: usize,
+    skip_chunks: usize,
+    sink: &mut dyn BatchSink,
+) -> Result<BatchSummary, SlipError>
+where
+    M: StanceMap + ?Sized,
+    R: Read,
 {
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
@@ -270,20 +332,14 @@ where
         });
     }
     let layout = Layout::from_header(&header)?;
-    let write_err = |e: &dyn std::fmt::Display| SlipError::Io {
-        path: "output".into(),
-        message: e.to_string(),
-    };
     let mut head = csv::Writer::from_writer(Vec::new());
     head.write_record(header.iter().chain(OUTPUT_COLUMNS))
-        .map_err(|e| write_err(&e))?;
-    output
-        .write_all(&head.into_inner().map_err(|e| write_err(&e))?)
-        .map_err(|e| write_err(&e))?;
+        .map_err(write_error)?;
+    sink.header(&head.into_inner().map_err(write_error)?)?;
     let chunk_rows = chunk_rows.max(1);
     let mut summary = BatchSummary::default();
     let mut records = vec![StringRecord::new(); chunk_rows];
-    loop {
+    for chunk in 0.. {
         let mut filled = 0;
         while filled < chunk_rows
             && reader
@@ -295,6 +351,10 @@ where
         if filled == 0 {
             break;
         }
+        if chunk < skip_chunks {
+            summary.resumed_rows += filled as u64;
+            continue;
+        }
         let pieces: Vec<Result<Piece, SlipError>> = records[..filled]
             .par_chunks(ROWS_PER_TASK)
             .map(|task| {
@@ -303,23 +363,23 @@ where
                 for record in task {
                     let line = record.position().map_or(0, |p| p.line());
                     let result = evaluate(map, &layout.parse(record, line)?);
-                    write_row(&mut w, record, &result).map_err(|e| write_err(&e))?;
+                    write_row(&mut w, record, &result).map_err(write_error)?;
                     outcomes.push(result.outcome);
                 }
-                Ok((w.into_inner().map_err(|e| write_err(&e))?, outcomes))
+                Ok((w.into_inner().map_err(write_error)?, outcomes))
             })
             .collect();
+        let mut bytes = Vec::new();
         for piece in pieces {
-            let (bytes, outcomes) = piece?;
-            output.write_all(&bytes).map_err(|e| write_err(&e))?;
+            let (b, outcomes) = piece?;
+            bytes.extend_from_slice(&b);
             for outcome in outcomes {
                 *summary.outcomes.entry(outcome.to_string()).or_default() += 1;
             }
         }
         summary.rows += filled as u64;
-        progress(summary.rows);
+        sink.chunk(chunk, &bytes, filled as u64)?;
     }
-    output.flush().map_err(|e| write_err(&e))?;
     Ok(summary)
 }
 

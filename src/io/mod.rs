@@ -3,6 +3,7 @@
 
 mod atomic;
 pub mod batch;
+pub mod resumable;
 
 pub(crate) use atomic::io_error;
 pub use atomic::AtomicFile;

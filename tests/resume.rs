@@ -1,0 +1,258 @@
+//! Interrupted and sharded work gives the same files as an uninterrupted run.
+
+use std::path::Path;
+use std::process::Command;
+
+fn slipmap(args: &[&str], abort_after: Option<usize>) -> std::process::ExitStatus {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_slipmap"));
+    c.args(args);
+    if let Some(k) = abort_after {
+        c.env("SLIPMAP_TEST_ABORT_AFTER_CHUNKS", k.to_string());
+    }
+    c.output().unwrap().status
+}
+
+fn read(path: &Path) -> Vec<u8> {
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// `summary.json` without its wall-clock timings, the one part that may differ.
+fn summary_without_timing(path: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_slice(&read(path)).unwrap();
+    v.as_object_mut().unwrap().remove("timing_s");
+    v
+}
+
+/// A small study: 4 × 16 × 4 = 256 neutral triples, i.e. four chunks of 64, with 3 relative
+/// angles each (768 conditions).
+const STUDY: &str = "[grid]
+apex_height = { min = 1.1, max = 1.5, count = 4 }
+apex_speed = { min = 0.0, max = 8.0, count = 16 }
+stiffness = { min = 125.0, max = 1000.0, count = 4 }
+relative_angle = { min = -0.3, max = 0.3, count = 3 }
+
+[[methods]]
+name = \"loose\"
+method = \"exact\"
+tolerance = 1e-5
+";
+
+const FILES: [&str; 3] = ["conditions.csv", "report.md", "study.toml"];
+
+#[test]
+fn an_interrupted_study_resumes_to_the_same_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("study.toml");
+    std::fs::write(&config, STUDY).unwrap();
+    let path = |name: &str| dir.path().join(name);
+    let full = path("full");
+    let cut = path("cut");
+    let cfg = config.to_str().unwrap();
+    assert!(slipmap(
+        &[
+            "reproduce",
+            "--config",
+            cfg,
+            "--out",
+            full.to_str().unwrap(),
+            "--quiet"
+        ],
+        None
+    )
+    .success());
+    // Killed (exit without cleanup) after 2 of 4 chunks: no final files, chunks kept.
+    let status = slipmap(
+        &[
+            "reproduce",
+            "--config",
+            cfg,
+            "--out",
+            cut.to_str().unwrap(),
+            "--quiet",
+        ],
+        Some(2),
+    );
+    assert_eq!(status.code(), Some(3));
+    assert!(!cut.join("conditions.csv").exists());
+    assert_eq!(
+        std::fs::read_dir(cut.join("chunks"))
+            .unwrap()
+            .filter(|e| e
+                .as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .ends_with(".csv"))
+            .count(),
+        2
+    );
+    assert!(slipmap(
+        &[
+            "reproduce",
+            "--config",
+            cfg,
+            "--out",
+            cut.to_str().unwrap(),
+            "--quiet",
+            "--resume"
+        ],
+        None
+    )
+    .success());
+    for f in FILES {
+        assert_eq!(read(&full.join(f)), read(&cut.join(f)), "{f} differs");
+    }
+    assert_eq!(
+        summary_without_timing(&full.join("summary.json")),
+        summary_without_timing(&cut.join("summary.json"))
+    );
+    assert!(
+        !cut.join("chunks").exists(),
+        "chunks are removed once assembled"
+    );
+    // Resuming with another configuration is refused.
+    std::fs::write(&config, STUDY.replace("1e-5", "1e-6")).unwrap();
+    let status = slipmap(
+        &[
+            "reproduce",
+            "--config",
+            cfg,
+            "--out",
+            cut.to_str().unwrap(),
+            "--quiet",
+        ],
+        Some(1),
+    );
+    assert_eq!(status.code(), Some(3));
+    std::fs::write(&config, STUDY).unwrap();
+    let status = slipmap(
+        &[
+            "reproduce",
+            "--config",
+            cfg,
+            "--out",
+            cut.to_str().unwrap(),
+            "--quiet",
+            "--resume",
+        ],
+        None,
+    );
+    assert_eq!(status.code(), Some(1));
+}
+
+#[test]
+fn three_shards_merge_to_the_same_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("study.toml");
+    std::fs::write(&config, STUDY).unwrap();
+    let cfg = config.to_str().unwrap();
+    let full = dir.path().join("full");
+    assert!(slipmap(
+        &[
+            "reproduce",
+            "--config",
+            cfg,
+            "--out",
+            full.to_str().unwrap(),
+            "--quiet"
+        ],
+        None
+    )
+    .success());
+    let shards: Vec<String> = (0..3)
+        .map(|i| {
+            dir.path()
+                .join(format!("shard-{i}"))
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
+    for (i, s) in shards.iter().enumerate() {
+        let shard = format!("{i}/3");
+        assert!(slipmap(
+            &[
+                "reproduce",
+                "--config",
+                cfg,
+                "--shard",
+                &shard,
+                "--out",
+                s,
+                "--quiet"
+            ],
+            None
+        )
+        .success());
+        assert!(
+            !Path::new(s).join("conditions.csv").exists(),
+            "a shard writes only its chunks"
+        );
+    }
+    let merged = dir.path().join("merged");
+    // Two of three shards are not the whole grid.
+    assert_eq!(
+        slipmap(
+            &[
+                "merge",
+                &shards[0],
+                &shards[2],
+                "--out",
+                merged.to_str().unwrap()
+            ],
+            None
+        )
+        .code(),
+        Some(1)
+    );
+    let mut args = vec!["merge"];
+    args.extend(shards.iter().map(String::as_str));
+    args.extend(["--out", merged.to_str().unwrap()]);
+    assert!(slipmap(&args, None).success());
+    for f in FILES {
+        assert_eq!(read(&full.join(f)), read(&merged.join(f)), "{f} differs");
+    }
+    assert_eq!(
+        summary_without_timing(&full.join("summary.json")),
+        summary_without_timing(&merged.join("summary.json"))
+    );
+}
+
+#[test]
+fn an_interrupted_map_resumes_to_the_same_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("in.csv");
+    let mut text = String::from("apex_height,apex_speed,touchdown_angle,stiffness,id\n");
+    for i in 0..1000 {
+        let f = i as f64;
+        text += &format!(
+            "{},{},{},{},{i}\n",
+            1.1 + (f * 0.37) % 0.4,
+            (f * 1.3) % 8.0,
+            (f * 0.077) % 0.6,
+            125.0 + (f * 37.0) % 875.0
+        );
+    }
+    std::fs::write(&input, text).unwrap();
+    let run = |out: &Path, extra: &[&str], abort: Option<usize>| {
+        let mut args = vec![
+            "map",
+            "--input",
+            input.to_str().unwrap(),
+            "--output",
+            out.to_str().unwrap(),
+            "--chunk-rows",
+            "100",
+            "--quiet",
+        ];
+        args.extend(extra);
+        slipmap(&args, abort)
+    };
+    let full = dir.path().join("full.csv");
+    assert!(run(&full, &[], None).success());
+    let cut = dir.path().join("cut.csv");
+    assert_eq!(run(&cut, &[], Some(4)).code(), Some(3));
+    assert!(!cut.exists(), "no output file until the run is complete");
+    assert!(run(&cut, &["--resume"], None).success());
+    assert_eq!(read(&full), read(&cut));
+    assert!(!dir.path().join("cut.csv.chunks").exists());
+}
