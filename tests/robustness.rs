@@ -1,6 +1,8 @@
 //! No panics, no NaN: every map and the apex map over all finite inputs, extremes included,
 //! and the batch reader over arbitrary bytes.
 
+use std::f64::consts::FRAC_PI_2;
+
 use proptest::prelude::*;
 use slipmap::apex_map::apex_return_map;
 use slipmap::io::batch::map_csv;
@@ -64,7 +66,8 @@ proptest! {
         g in log_range(1e-2, 1e2),
         lift in log_range(1e-12, 10.0),
         speed_scale in log_range(1e-9, 1e3),
-        angle in -1.5707963..1.5707963f64,
+        // Up to within 1e-9 rad of the horizontal.
+        angle in -(FRAC_PI_2 - 1e-9)..(FRAC_PI_2 - 1e-9),
     ) {
         let params = SlipParams::new(m, l0, k, g).unwrap();
         // The apex just (or well) above the touchdown height of this angle.
@@ -96,7 +99,7 @@ proptest! {
         for map in maps() {
             if let Ok(n) = neutral_angle(&*map, &params, &apex) {
                 if let Some(a) = n.angle() {
-                    prop_assert!(a.is_finite() && a.abs() < std::f64::consts::FRAC_PI_2);
+                    prop_assert!(a.is_finite() && a.abs() < FRAC_PI_2);
                 }
             }
         }
