@@ -14,7 +14,12 @@ pub struct SlipParams {
 
 impl SlipParams {
     /// Mass `m` (kg), rest leg length `l0` (m), leg stiffness `k` (N/m), gravity `g` (m/s²).
-    pub fn new(mass: f64, leg_length: f64, stiffness: f64, gravity: f64) -> Result<Self, SlipError> {
+    pub fn new(
+        mass: f64,
+        leg_length: f64,
+        stiffness: f64,
+        gravity: f64,
+    ) -> Result<Self, SlipError> {
         Ok(SlipParams {
             mass: positive("mass", mass)?,
             leg_length: positive("leg_length", leg_length)?,
@@ -74,7 +79,10 @@ mod tests {
 
     #[test]
     fn every_parameter_is_validated_by_name() {
-        for (i, name) in ["mass", "leg_length", "stiffness", "gravity"].iter().enumerate() {
+        for (i, name) in ["mass", "leg_length", "stiffness", "gravity"]
+            .iter()
+            .enumerate()
+        {
             for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
                 let mut v = [1.0, 1.0, 100.0, 9.81];
                 v[i] = bad;

@@ -113,8 +113,7 @@ impl PolarState {
         let m = params.mass();
         let kinetic = 0.5
             * m
-            * (self.length_rate * self.length_rate
-                + (self.length * self.angle_rate).powi(2));
+            * (self.length_rate * self.length_rate + (self.length * self.angle_rate).powi(2));
         let spring = 0.5 * params.stiffness() * (params.leg_length() - self.length).powi(2);
         kinetic + spring + m * params.gravity() * self.length * self.angle.cos()
     }

@@ -143,8 +143,7 @@ fn check_touchdown(params: &SlipParams, td: &PolarState) -> Result<(), SlipError
     finite("touchdown_leg_length_rate", td.length_rate)?;
     finite("touchdown_leg_angle_rate", td.angle_rate)?;
     let l0 = params.leg_length();
-    if !((finite("touchdown_leg_length", td.length)? - l0).abs()
-        <= TOUCHDOWN_LENGTH_TOLERANCE * l0)
+    if !((finite("touchdown_leg_length", td.length)? - l0).abs() <= TOUCHDOWN_LENGTH_TOLERANCE * l0)
     {
         return Err(SlipError::invalid(
             "touchdown_leg_length",
