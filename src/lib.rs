@@ -4,6 +4,7 @@
 pub mod apex_map;
 pub mod error;
 pub mod flight;
+pub mod math;
 pub mod model;
 pub mod ode;
 pub mod stance;
