@@ -30,6 +30,14 @@
 use crate::error::SlipError;
 use crate::model::{Outcome, PolarState, SlipParams};
 
+pub mod geyer;
+pub mod gravity_corrected;
+pub mod schwind;
+
+pub use geyer::{Geyer, GeyerTrajectory};
+pub use gravity_corrected::{GravityCorrected, GravityCorrection};
+pub use schwind::{BottomRule, MeanPoint, Schwind, SchwindOptions};
+
 /// What a stance map predicts for one stance.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct StanceResult {
