@@ -8,7 +8,7 @@ mod simulate;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
-use slipmap::stance::{MethodSpec, StanceMap};
+use slipmap::stance::{BottomRule, MeanPoint, MethodSpec, StanceMap};
 
 #[derive(Parser)]
 #[command(
@@ -51,21 +51,53 @@ enum Command {
 #[derive(Args, Clone, Debug)]
 pub struct MethodArgs {
     /// Stance map.
-    #[arg(long, default_value = "exact", value_parser = ["exact"])]
+    #[arg(long, default_value = "exact", value_parser = MethodSpec::NAMES)]
     method: String,
-    /// Integration tolerance of the exact map.
-    #[arg(long, default_value_t = slipmap::stance::exact::DEFAULT_TOLERANCE)]
-    tolerance: f64,
+    /// Integration tolerance (exact).
+    #[arg(long)]
+    tolerance: Option<f64>,
+    /// Iterations of each half (schwind; default 10).
+    #[arg(long)]
+    iterations: Option<usize>,
+    /// Bottom leg length rule (schwind): quartic or geyer.
+    #[arg(long)]
+    bottom: Option<BottomRule>,
+    /// Mean-value point rule (schwind): printed or turning-point.
+    #[arg(long)]
+    mean_point: Option<MeanPoint>,
 }
 
 impl MethodArgs {
-    /// The method and options the flags name.
+    /// The method and options the flags name; an option of another method is an error.
     fn spec(&self) -> Result<MethodSpec> {
-        Ok(match MethodSpec::from_name(&self.method)? {
-            MethodSpec::Exact { .. } => MethodSpec::Exact {
-                tolerance: self.tolerance,
-            },
-        })
+        let mut spec = MethodSpec::from_name(&self.method)?;
+        match &mut spec {
+            MethodSpec::Exact { tolerance } => {
+                if let Some(t) = self.tolerance {
+                    *tolerance = t;
+                }
+            }
+            MethodSpec::Schwind(o) => {
+                o.iterations = self.iterations.unwrap_or(o.iterations);
+                o.bottom = self.bottom.unwrap_or(o.bottom);
+                o.mean_point = self.mean_point.unwrap_or(o.mean_point);
+            }
+            MethodSpec::Geyer | MethodSpec::GravityCorrected => {}
+        }
+        let misplaced = [
+            ("--tolerance", self.tolerance.is_some(), "exact"),
+            ("--iterations", self.iterations.is_some(), "schwind"),
+            ("--bottom", self.bottom.is_some(), "schwind"),
+            ("--mean-point", self.mean_point.is_some(), "schwind"),
+        ];
+        for (flag, given, owner) in misplaced {
+            anyhow::ensure!(
+                !given || self.method == owner,
+                "{flag} applies to --method {owner}, not {}",
+                self.method
+            );
+        }
+        Ok(spec)
     }
 
     fn build(&self) -> Result<Box<dyn StanceMap>> {

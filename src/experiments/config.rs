@@ -37,7 +37,7 @@ use super::grid::Grid;
 use super::study::{NamedMap, Study, Validity};
 use crate::error::{positive, SlipError};
 use crate::stance::exact::DEFAULT_TOLERANCE;
-use crate::stance::{ExactStance, MethodSpec};
+use crate::stance::{ExactStance, MeanPoint, MethodSpec, SchwindOptions};
 
 /// Physical parameters shared by every condition, and the truth's tolerance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -102,9 +102,27 @@ impl Default for StudyConfig {
     }
 }
 
-/// The methods of the default study.
+/// The methods of the default study: the paper's three, Schwind's map with both mean-value
+/// point rules (SPEC §3.3).
 pub fn default_methods() -> Vec<MethodConfig> {
-    Vec::new()
+    let schwind = |mean_point| {
+        MethodSpec::Schwind(SchwindOptions {
+            mean_point,
+            ..SchwindOptions::default()
+        })
+    };
+    [
+        ("geyer", MethodSpec::Geyer),
+        ("gravity-corrected", MethodSpec::GravityCorrected),
+        ("schwind", schwind(MeanPoint::Printed)),
+        ("schwind-turning-point", schwind(MeanPoint::TurningPoint)),
+    ]
+    .into_iter()
+    .map(|(name, spec)| MethodConfig {
+        name: name.to_string(),
+        spec,
+    })
+    .collect()
 }
 
 impl StudyConfig {

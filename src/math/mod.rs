@@ -1,3 +1,10 @@
-//! Small numerical building blocks with no physics in them.
+//! Numerical building blocks with no physics in them.
+//!
+//! - [`brent`]: bracketed root finding (events, neutral angles).
+//! - [`quartic`]: real roots of polynomials of degree ≤ 4 in closed form (Ferrari, Cardano),
+//!   used for the bottom leg length of the Schwind–Koditschek map.
 
 pub mod brent;
+pub mod quartic;
+
+pub use quartic::{quartic_real_roots, RealRoots};

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::exact::{ExactStance, DEFAULT_TOLERANCE};
-use super::StanceMap;
+use super::{Geyer, GravityCorrected, Schwind, SchwindOptions, StanceMap};
 use crate::error::SlipError;
 
 fn default_tolerance() -> f64 {
@@ -12,7 +12,14 @@ fn default_tolerance() -> f64 {
 }
 
 /// A stance map and its options, as named on the command line (`--method`) and in study
-/// files (`method = "…"`).
+/// files (`method = "…"`, options beside it):
+///
+/// | `method` | map | options |
+/// |---|---|---|
+/// | `exact` | [`ExactStance`] | `tolerance` (1e-12) |
+/// | `geyer` | [`Geyer`] | – |
+/// | `gravity-corrected` | [`GravityCorrected`] | – |
+/// | `schwind` | [`Schwind`] | `iterations` (10), `bottom` (`quartic` or `geyer`), `mean-point` (`printed` or `turning-point`) |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(
     tag = "method",
@@ -26,11 +33,17 @@ pub enum MethodSpec {
         #[serde(default = "default_tolerance")]
         tolerance: f64,
     },
+    /// Geyer, Seyfarth & Blickhan 2005 ([`Geyer`]).
+    Geyer,
+    /// The paper's gravity correction ([`GravityCorrected`]).
+    GravityCorrected,
+    /// Schwind & Koditschek 2000 ([`Schwind`]).
+    Schwind(SchwindOptions),
 }
 
 impl MethodSpec {
     /// The names accepted by [`MethodSpec::from_name`].
-    pub const NAMES: [&'static str; 1] = ["exact"];
+    pub const NAMES: [&'static str; 4] = ["exact", "geyer", "gravity-corrected", "schwind"];
 
     /// The method `name` with default options.
     pub fn from_name(name: &str) -> Result<Self, SlipError> {
@@ -38,6 +51,9 @@ impl MethodSpec {
             "exact" => Ok(MethodSpec::Exact {
                 tolerance: DEFAULT_TOLERANCE,
             }),
+            "geyer" => Ok(MethodSpec::Geyer),
+            "gravity-corrected" => Ok(MethodSpec::GravityCorrected),
+            "schwind" => Ok(MethodSpec::Schwind(SchwindOptions::default())),
             _ => Err(SlipError::InvalidOption {
                 name: "method",
                 value: name.to_string(),
@@ -50,6 +66,53 @@ impl MethodSpec {
     pub fn build(&self) -> Result<Box<dyn StanceMap>, SlipError> {
         Ok(match self {
             MethodSpec::Exact { tolerance } => Box::new(ExactStance::new(*tolerance)?),
+            MethodSpec::Geyer => Box::new(Geyer::new()),
+            MethodSpec::GravityCorrected => Box::new(GravityCorrected::new()),
+            MethodSpec::Schwind(options) => Box::new(Schwind::new(*options)?),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_name_builds_and_unknown_names_are_refused() {
+        for name in MethodSpec::NAMES {
+            let map = MethodSpec::from_name(name).unwrap().build().unwrap();
+            assert_eq!(map.name(), name);
+        }
+        let e = MethodSpec::from_name("rk4").unwrap_err().to_string();
+        assert!(
+            e.contains("\"rk4\"") && e.contains("gravity-corrected"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn specs_read_from_study_tables() {
+        let spec: MethodSpec = serde_json::from_str(
+            r#"{"method": "schwind", "mean-point": "turning-point", "iterations": 3}"#,
+        )
+        .unwrap();
+        let MethodSpec::Schwind(o) = spec else {
+            panic!("{spec:?}")
+        };
+        assert_eq!((o.iterations, o.mean_point.as_str()), (3, "turning-point"));
+        let spec: MethodSpec = serde_json::from_str(r#"{"method": "gravity-corrected"}"#).unwrap();
+        assert_eq!(spec, MethodSpec::GravityCorrected);
+        assert!(
+            serde_json::from_str::<MethodSpec>(r#"{"method": "schwind", "iteration": 3}"#).is_err()
+        );
+        let e = MethodSpec::Schwind(SchwindOptions {
+            iterations: 0,
+            ..Default::default()
+        })
+        .build()
+        .err()
+        .unwrap()
+        .to_string();
+        assert!(e.contains("iterations = 0"), "{e}");
     }
 }
