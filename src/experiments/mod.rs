@@ -1,6 +1,7 @@
 //! The paper's accuracy study (Section IV): grid, simulation, statistics and outputs.
 
 pub mod example;
+pub mod figures;
 pub mod grid;
 pub mod output;
 pub mod stats;
