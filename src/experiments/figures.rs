@@ -638,7 +638,7 @@ fn draw_summary<DB: DrawingBackend>(root: &Root<DB>, s: &Summary, palette: &Pale
     let label_area = name_width + 16;
     // Equal plotting widths: the left panel also holds the method names.
     let (width, _) = area.dim_in_pixel();
-    let plot = (width - label_area - 5 * MARGIN) / 2;
+    let plot = (width - label_area - 6 * MARGIN) / 2;
     let (left, right) = area.split_horizontally(label_area + 3 * MARGIN + plot);
     let rows = s.method_order.len().max(1) as f64;
     for (panel, metric, label_area) in [(left, Metric::Ap, label_area), (right, Metric::Lov, 0)] {
