@@ -635,9 +635,10 @@ fn draw_summary<DB: DrawingBackend>(root: &Root<DB>, s: &Summary, palette: &Pale
     for n in &names {
         name_width = name_width.max(area.estimate_text_size(n, &name_style)?.0);
     }
-    let label_area = name_width + 16;
-    // Equal plotting widths: the left panel also holds the method names.
+    // Equal plotting widths: the left panel also holds the method names (a third of the
+    // figure at most; longer names run off its edge).
     let (width, _) = area.dim_in_pixel();
+    let label_area = (name_width + 16).min(width / 3);
     let plot = (width - label_area - 6 * MARGIN) / 2;
     let (left, right) = area.split_horizontally(label_area + 3 * MARGIN + plot);
     let rows = s.method_order.len().max(1) as f64;
@@ -926,8 +927,9 @@ fn draw_stride<DB: DrawingBackend>(
     }
     // Equal scales: stretch whichever range is short of the plotting area's aspect ratio.
     let (w, h) = area.dim_in_pixel();
-    let px = (w - 3 * MARGIN - Y_LABEL_AREA) as f64;
-    let py = (h - 2 * MARGIN - X_LABEL_AREA) as f64;
+    // (A legend of very many methods may leave no room; the figure is then merely empty.)
+    let px = w.saturating_sub(3 * MARGIN + Y_LABEL_AREA).max(1) as f64;
+    let py = h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1) as f64;
     let pad = 0.05 * (x1 - x0).max(y1).max(e.leg_length);
     let (mut x0, mut x1, y0, mut y1) = (x0 - pad, x1 + pad, -0.6 * pad, y1 + pad);
     let scale = ((x1 - x0) / px).max((y1 - y0) / py);
