@@ -2,6 +2,7 @@
 
 pub mod config;
 pub mod example;
+pub mod figures;
 pub mod grid;
 pub mod output;
 pub mod reproduce;
