@@ -622,18 +622,24 @@ fn draw_summary<DB: DrawingBackend>(root: &Root<DB>, s: &Summary, palette: &Pale
             (Swatch::Marker(grey, true), "maximum".into()),
         ],
     )?;
-    let names: Vec<String> = s
+    // Each row is labelled with the method's key and, below it, its failure count.
+    let names: Vec<(String, Option<String>)> = s
         .method_order
         .iter()
         .map(|k| match s.methods.get(k).map_or(0, |m| m.failures) {
-            0 => k.clone(),
-            n => format!("{k} ({n} failed)"),
+            0 => (k.clone(), None),
+            n => (k.clone(), Some(format!("{n} failed"))),
         })
         .collect();
     let name_style = anchored(TICK_TEXT, HPos::Right, VPos::Center);
+    let note_style =
+        anchored(TICK_TEXT * 0.8, HPos::Right, VPos::Center).color(&RGBColor(110, 110, 110));
     let mut name_width = 0;
-    for n in &names {
+    for (n, failed) in &names {
         name_width = name_width.max(area.estimate_text_size(n, &name_style)?.0);
+        if let Some(f) = failed {
+            name_width = name_width.max(area.estimate_text_size(f, &note_style)?.0);
+        }
     }
     // Equal plotting widths: the left panel also holds the method names (a third of the
     // figure at most; longer names run off its edge).
@@ -672,8 +678,14 @@ fn draw_summary<DB: DrawingBackend>(root: &Root<DB>, s: &Summary, palette: &Pale
             let y = rows - 1.0 - row as f64;
             if label_area > 0 {
                 let (x0, _) = chart.plotting_area().get_pixel_range();
-                let at = (x0.start - 10, chart.backend_coord(&(lo, y)).1);
-                root.draw(&Text::new(names[row].as_str(), at, name_style.clone()))?;
+                let (name, failed) = &names[row];
+                let (x, y) = (x0.start - 10, chart.backend_coord(&(lo, y)).1);
+                let line = (TICK_TEXT * 0.6) as i32;
+                let dy = if failed.is_some() { line } else { 0 };
+                root.draw(&Text::new(name.as_str(), (x, y - dy), name_style.clone()))?;
+                if let Some(f) = failed {
+                    root.draw(&Text::new(f.as_str(), (x, y + dy), note_style.clone()))?;
+                }
             }
             let (Some(m), look) = (m, palette.look(key)) else {
                 continue;

@@ -17,6 +17,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use super::config::StudyConfig;
+use super::figures::render_all;
 use super::output::{read_conditions, report_markdown, summary_json, write_conditions};
 use super::stats::{Parameters, Summary};
 use super::study::{Condition, Study};
@@ -323,7 +324,10 @@ fn assemble(
     let clock = Instant::now();
     let mut summary = summarize(config, &conditions, BTreeMap::new());
     timing_s.insert("statistics".into(), clock.elapsed().as_secs_f64());
-    let figures: Vec<(&str, &str)> = Vec::new();
+    let clock = Instant::now();
+    let example = study.stride_example(&config.example)?;
+    let figures = render_all(&summary, example.as_ref(), out_dir)?;
+    timing_s.insert("figures".into(), clock.elapsed().as_secs_f64());
     let computed: f64 = timing_s.values().sum();
     timing_s.insert("total".into(), computed);
     summary.timing_s = timing_s;
@@ -336,7 +340,11 @@ fn assemble(
     } else {
         "slipmap reproduce --config study.toml"
     };
-    let files = vec![
+    let mut files: Vec<PathBuf> = figures
+        .iter()
+        .flat_map(|(stem, _)| ["png", "svg"].map(|ext| out_dir.join(format!("{stem}.{ext}"))))
+        .collect();
+    files.extend([
         write_file(out_dir.join("conditions.csv"), &csv)?,
         write_file(
             out_dir.join("summary.json"),
@@ -347,7 +355,7 @@ fn assemble(
             out_dir.join("report.md"),
             report_markdown(&summary, &figures, command).as_bytes(),
         )?,
-    ];
+    ]);
     Ok(Reproduction {
         summary: Some(summary),
         files,

@@ -2,15 +2,15 @@
 //! SPEC §1.
 //!
 //! ```text
-//!            y
-//!            ^        hip (body, point mass m)
-//!            |          o
-//!            |         / \
-//!            |        /θ  :   θ > 0: toe ahead of the hip
-//!            |       /    :   (leg angle from the vertical,
-//!            |      /     :    counter-clockwise)
-//!  ----------+-----*------:----------> x (running direction)
-//!                 toe
+//!   y
+//!   ^     hip (point mass m)
+//!   |      o
+//!   |      :\
+//!   |      : \  leg: length r, rest length l0
+//!   |      :θ \
+//!   |      :   \
+//!   +------:----*------> x   (running direction)
+//!   ground      toe          θ > 0: toe ahead of the hip
 //! ```
 //!
 //! The body relative to the toe is `(−r sin θ, r cos θ)`; `p_θ = m r² θ̇` is the angular
