@@ -37,7 +37,18 @@ method = \"exact\"
 tolerance = 1e-5
 ";
 
-const FILES: [&str; 3] = ["conditions.csv", "report.md", "study.toml"];
+/// Every file of a finished study but `summary.json` (compared without its timings): the
+/// tables, the report and all figures.
+fn files(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "summary.json")
+        .collect();
+    names.sort();
+    assert!(names.len() >= 15, "{names:?}");
+    names
+}
 
 #[test]
 fn an_interrupted_study_resumes_to_the_same_files() {
@@ -99,8 +110,9 @@ fn an_interrupted_study_resumes_to_the_same_files() {
         None
     )
     .success());
-    for f in FILES {
-        assert_eq!(read(&full.join(f)), read(&cut.join(f)), "{f} differs");
+    assert_eq!(files(&full), files(&cut));
+    for f in files(&full) {
+        assert_eq!(read(&full.join(&f)), read(&cut.join(&f)), "{f} differs");
     }
     assert_eq!(
         summary_without_timing(&full.join("summary.json")),
@@ -208,8 +220,9 @@ fn three_shards_merge_to_the_same_files() {
     args.extend(shards.iter().map(String::as_str));
     args.extend(["--out", merged.to_str().unwrap()]);
     assert!(slipmap(&args, None).success());
-    for f in FILES {
-        assert_eq!(read(&full.join(f)), read(&merged.join(f)), "{f} differs");
+    assert_eq!(files(&full), files(&merged));
+    for f in files(&full) {
+        assert_eq!(read(&full.join(&f)), read(&merged.join(&f)), "{f} differs");
     }
     assert_eq!(
         summary_without_timing(&full.join("summary.json")),
