@@ -54,7 +54,7 @@ pub struct MethodArgs {
     #[arg(long, default_value = "exact", value_parser = MethodSpec::NAMES)]
     method: String,
     /// Integration tolerance (exact).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     tolerance: Option<f64>,
     /// Iterations of each half (schwind; default 10).
     #[arg(long)]

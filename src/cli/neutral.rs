@@ -14,22 +14,22 @@ pub struct NeutralArgs {
     #[command(flatten)]
     method: super::MethodArgs,
     /// Apex height (m).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     apex_height: f64,
     /// Apex horizontal speed (m/s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     apex_speed: f64,
     /// Leg stiffness (N/m).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     stiffness: f64,
     /// Body mass (kg).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     mass: f64,
     /// Rest leg length (m).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     leg_length: f64,
     /// Gravity (m/s²).
-    #[arg(long, default_value_t = 9.81)]
+    #[arg(long, default_value_t = 9.81, allow_negative_numbers = true)]
     gravity: f64,
 }
 

@@ -21,28 +21,28 @@ pub struct SimulateArgs {
     #[command(flatten)]
     method: super::MethodArgs,
     /// Initial apex height (m).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     apex_height: f64,
     /// Initial apex horizontal speed (m/s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     apex_speed: f64,
     /// Touchdown angle(s) (rad from the vertical, positive with the toe ahead).
     #[arg(long, value_delimiter = ',', num_args = 1.., required = true, allow_negative_numbers = true)]
     touchdown_angle: Vec<f64>,
     /// Leg stiffness(es) (N/m).
-    #[arg(long, value_delimiter = ',', num_args = 1.., required = true)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., required = true, allow_negative_numbers = true)]
     stiffness: Vec<f64>,
     /// Number of strides.
     #[arg(long)]
     strides: Option<usize>,
     /// Body mass (kg).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     mass: f64,
     /// Rest leg length (m).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     leg_length: f64,
     /// Gravity (m/s²).
-    #[arg(long, default_value_t = 9.81)]
+    #[arg(long, default_value_t = 9.81, allow_negative_numbers = true)]
     gravity: f64,
     /// Apex sequence CSV ('-' for stdout).
     #[arg(long, default_value = "-")]
@@ -51,7 +51,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     trajectory: Option<PathBuf>,
     /// Sampling interval of the trajectory (s).
-    #[arg(long, default_value_t = 0.005)]
+    #[arg(long, default_value_t = 0.005, allow_negative_numbers = true)]
     sample_dt: f64,
 }
 
