@@ -47,6 +47,31 @@ enum Command {
     Neutral(neutral::NeutralArgs),
 }
 
+/// The body's parameters other than the (per-stride) stiffness.
+#[derive(Args, Clone, Debug)]
+pub struct BodyArgs {
+    /// Body mass (kg).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    mass: f64,
+    /// Rest leg length (m).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    leg_length: f64,
+    /// Gravity (m/s²).
+    #[arg(long, default_value_t = 9.81, allow_negative_numbers = true)]
+    gravity: f64,
+}
+
+impl BodyArgs {
+    fn params(&self, stiffness: f64) -> Result<slipmap::SlipParams> {
+        Ok(slipmap::SlipParams::new(
+            self.mass,
+            self.leg_length,
+            stiffness,
+            self.gravity,
+        )?)
+    }
+}
+
 /// How to choose and configure a stance map.
 #[derive(Args, Clone, Debug)]
 pub struct MethodArgs {

@@ -1,7 +1,7 @@
 use anyhow::Result;
 use clap::Args;
 use slipmap::neutral::{neutral_angle, Neutral};
-use slipmap::{ApexState, SlipParams};
+use slipmap::ApexState;
 
 pub const EXAMPLE: &str = "Example:
   slipmap neutral --apex-height 1.2 --apex-speed 4 --stiffness 500
@@ -22,20 +22,13 @@ pub struct NeutralArgs {
     /// Leg stiffness (N/m).
     #[arg(long, allow_negative_numbers = true)]
     stiffness: f64,
-    /// Body mass (kg).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    mass: f64,
-    /// Rest leg length (m).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    leg_length: f64,
-    /// Gravity (m/s²).
-    #[arg(long, default_value_t = 9.81, allow_negative_numbers = true)]
-    gravity: f64,
+    #[command(flatten)]
+    body: super::BodyArgs,
 }
 
 pub fn run(args: NeutralArgs) -> Result<()> {
     let map = args.method.build()?;
-    let params = SlipParams::new(args.mass, args.leg_length, args.stiffness, args.gravity)?;
+    let params = args.body.params(args.stiffness)?;
     let apex = ApexState::new(args.apex_height, args.apex_speed)?;
     match neutral_angle(&*map, &params, &apex)? {
         Neutral::Angle(a) => println!("{a}"),

@@ -5,7 +5,7 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use slipmap::io::AtomicFile;
 use slipmap::simulate::{simulate, Controls, Simulation};
-use slipmap::{ApexState, SlipParams};
+use slipmap::ApexState;
 
 pub const EXAMPLE: &str = "Examples:
   slipmap simulate --apex-height 1.2 --apex-speed 3 --touchdown-angle 0.25 --stiffness 500 \\
@@ -35,15 +35,8 @@ pub struct SimulateArgs {
     /// Number of strides.
     #[arg(long)]
     strides: Option<usize>,
-    /// Body mass (kg).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    mass: f64,
-    /// Rest leg length (m).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    leg_length: f64,
-    /// Gravity (m/s²).
-    #[arg(long, default_value_t = 9.81, allow_negative_numbers = true)]
-    gravity: f64,
+    #[command(flatten)]
+    body: super::BodyArgs,
     /// Apex sequence CSV ('-' for stdout).
     #[arg(long, default_value = "-")]
     output: PathBuf,
@@ -65,7 +58,7 @@ fn per_stride(name: &str, values: &[f64], strides: usize) -> Result<Vec<f64>> {
 
 pub fn run(args: SimulateArgs) -> Result<()> {
     let map = args.method.build()?;
-    let params = SlipParams::new(args.mass, args.leg_length, args.stiffness[0], args.gravity)?;
+    let params = args.body.params(args.stiffness[0])?;
     let apex = ApexState::new(args.apex_height, args.apex_speed)?;
     let listed = args.touchdown_angle.len().max(args.stiffness.len());
     let strides = match (args.strides, listed) {

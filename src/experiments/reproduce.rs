@@ -10,7 +10,6 @@
 //! the same bytes.
 
 use std::collections::BTreeMap;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -22,7 +21,8 @@ use super::output::{read_conditions, report_markdown, summary_json, write_condit
 use super::stats::{Parameters, Summary};
 use super::study::{Condition, Study};
 use crate::error::SlipError;
-use crate::io::{io_error, AtomicFile};
+use crate::io::checkpoint::{open_chunk_dir, read_manifest, write_atomic};
+use crate::io::io_error;
 
 /// Neutral-angle triples per chunk: 64 × 20 = 1280 conditions on the paper's grid, 20 chunks.
 pub const CHUNK_TRIPLES: usize = 64;
@@ -98,9 +98,7 @@ pub struct Reproduction {
 }
 
 fn write_file(path: PathBuf, bytes: &[u8]) -> Result<PathBuf, SlipError> {
-    let mut f = AtomicFile::create(&path)?;
-    f.write_all(bytes).map_err(|e| io_error(&path, e))?;
-    f.commit()?;
+    write_atomic(&path, bytes)?;
     Ok(path)
 }
 
@@ -154,17 +152,6 @@ fn owned_chunks(total: usize, shard: Option<Shard>) -> std::ops::Range<usize> {
     }
 }
 
-fn read_manifest(dir: &Path) -> Result<Option<Manifest>, SlipError> {
-    let path = dir.join("manifest.json");
-    match std::fs::read_to_string(&path) {
-        Ok(text) => serde_json::from_str(&text)
-            .map(Some)
-            .map_err(|e| io_error(&path, e)),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(io_error(&path, e)),
-    }
-}
-
 /// Runs the study of `config` into `out_dir`: its chunks, and then (unless a shard) the final
 /// `conditions.csv`, `summary.json`, figures, `report.md` and `study.toml` (the configuration,
 /// which `slipmap reproduce --config study.toml` reruns). `progress` receives units of
@@ -183,30 +170,7 @@ pub fn reproduce(
         chunk_triples: CHUNK_TRIPLES,
         shard: options.shard,
     };
-    match read_manifest(&dir)? {
-        Some(old) if options.resume && old == manifest => {}
-        Some(_) if options.resume => {
-            return Err(SlipError::InvalidOption {
-                name: "resume",
-                value: dir.display().to_string(),
-                rule: "the interrupted run there used another configuration or shard; remove \
-                       it or run without --resume"
-                    .into(),
-            })
-        }
-        _ => {
-            if dir.exists() {
-                std::fs::remove_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
-            }
-        }
-    }
-    std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
-    write_file(
-        dir.join("manifest.json"),
-        serde_json::to_string_pretty(&manifest)
-            .expect("a manifest serializes")
-            .as_bytes(),
-    )?;
+    open_chunk_dir(&dir, &manifest, options.resume, "configuration or shard")?;
     let names = method_names(config);
     let mut computed = 0;
     for chunk in owned_chunks(chunk_count(&study), options.shard) {
@@ -263,7 +227,7 @@ pub fn merge(dirs: &[PathBuf], out_dir: &Path) -> Result<Reproduction, SlipError
         .collect();
     let mut config: Option<StudyConfig> = None;
     for d in &chunk_dirs {
-        let m = read_manifest(d)?.ok_or_else(|| SlipError::Io {
+        let m: Manifest = read_manifest(d)?.ok_or_else(|| SlipError::Io {
             path: d.display().to_string(),
             message: "no manifest.json: not the output of `reproduce --shard`".into(),
         })?;

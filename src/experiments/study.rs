@@ -82,6 +82,18 @@ pub enum InvalidReason {
 }
 
 impl InvalidReason {
+    /// Every reason.
+    pub const ALL: [InvalidReason; 8] = [
+        InvalidReason::NoNeutralAngle,
+        InvalidReason::TouchdownOutOfRange,
+        InvalidReason::Falls,
+        InvalidReason::DescendingLiftoff,
+        InvalidReason::NoStance,
+        InvalidReason::LowNextApex,
+        InvalidReason::OverCompressed,
+        InvalidReason::NoSolution,
+    ];
+
     /// The snake_case name used in files.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -98,19 +110,7 @@ impl InvalidReason {
 
     /// Parses [`InvalidReason::as_str`].
     pub fn parse(s: &str) -> Option<Self> {
-        use InvalidReason::*;
-        [
-            NoNeutralAngle,
-            TouchdownOutOfRange,
-            Falls,
-            DescendingLiftoff,
-            NoStance,
-            LowNextApex,
-            OverCompressed,
-            NoSolution,
-        ]
-        .into_iter()
-        .find(|r| r.as_str() == s)
+        Self::ALL.into_iter().find(|r| r.as_str() == s)
     }
 }
 

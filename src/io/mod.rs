@@ -3,6 +3,7 @@
 
 mod atomic;
 pub mod batch;
+pub mod checkpoint;
 pub mod resumable;
 
 pub(crate) use atomic::io_error;

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::batch::{map_chunks, BatchSink, BatchSummary};
+use super::checkpoint::{open_chunk_dir, write_atomic};
 use super::{io_error, AtomicFile};
 use crate::error::SlipError;
 use crate::stance::StanceMap;
@@ -55,12 +56,6 @@ impl BatchSink for ChunkFiles<'_> {
     }
 }
 
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SlipError> {
-    let mut f = AtomicFile::create(path)?;
-    f.write_all(bytes).map_err(|e| io_error(path, e))?;
-    f.commit()
-}
-
 /// Maps the CSV file `input` into `output` through `map`, `chunk_rows` rows per chunk.
 /// `method` describes the map (it must match on `resume`); `on_chunk` receives the rows done
 /// after each chunk is on disk.
@@ -92,37 +87,12 @@ pub fn map_file<M: StanceMap + ?Sized>(
         chunk_rows,
     };
     let dir = chunk_dir(output);
-    let manifest_path = dir.join("manifest.json");
-    let previous: Option<Manifest> = std::fs::read_to_string(&manifest_path)
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok());
-    let skip = match previous {
-        Some(p) if resume && p == manifest => {
-            (0..).take_while(|&i| chunk_path(&dir, i).exists()).count()
-        }
-        Some(_) if resume => {
-            return Err(SlipError::InvalidOption {
-                name: "resume",
-                value: dir.display().to_string(),
-                rule: "the interrupted run there had another input, method or chunk size; \
-                       remove it or run without --resume"
-                    .into(),
-            })
-        }
-        _ => {
-            if dir.exists() {
-                std::fs::remove_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
-            }
-            0
-        }
+    let resumed = open_chunk_dir(&dir, &manifest, resume, "input, method or chunk size")?;
+    let skip = if resumed {
+        (0..).take_while(|&i| chunk_path(&dir, i).exists()).count()
+    } else {
+        0
     };
-    std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
-    write_atomic(
-        &manifest_path,
-        serde_json::to_string_pretty(&manifest)
-            .map_err(|e| io_error(&manifest_path, e))?
-            .as_bytes(),
-    )?;
     let file = File::open(input).map_err(|e| io_error(input, e))?;
     let mut sink = ChunkFiles {
         dir: &dir,
