@@ -175,9 +175,43 @@ impl GeyerTrajectory {
         // eq. (2) at touchdown (ρ = 0).
         let epsilon = rho_dot_td * rho_dot_td + omega_sq + 2.0 * g_over_l0;
         let omega_hat0_sq = omega0_sq + 3.0 * omega_sq;
-        let omega_hat0 = omega_hat0_sq.sqrt();
         let a = (omega_sq - g_over_l0) / omega_hat0_sq;
         let b_sq = a * a + (epsilon - omega_sq - 2.0 * g_over_l0) / omega_hat0_sq;
+        Self::harmonic(l0, touchdown.angle, omega, epsilon, omega_hat0_sq, a, b_sq)
+    }
+
+    /// A harmonic radial motion $\rho(t) = a + b \sin \hat\omega_0 t$ of any offset $a$ and
+    /// frequency $\hat\omega_0$ (a linearisation of the radial force other than eq. 3's),
+    /// through $\rho = 0$ at touchdown with the touchdown rate, so
+    /// $b^2 = a^2 + \dot\rho_{td}^2 / \hat\omega_0^2$; times from eqs. (4)–(6), and the angle
+    /// of eq. (8) with the angular rate `omega`. $\epsilon$ is reported as in
+    /// [`with_angular_rate`](Self::with_angular_rate). `None` as there.
+    pub fn with_radial_motion(
+        params: &SlipParams,
+        touchdown: &PolarState,
+        omega: f64,
+        omega_hat0: f64,
+        a: f64,
+    ) -> Option<Self> {
+        let l0 = params.leg_length();
+        let rho_dot_td = touchdown.length_rate / l0;
+        let epsilon = rho_dot_td * rho_dot_td + omega * omega + 2.0 * params.gravity() / l0;
+        let omega_hat0_sq = omega_hat0 * omega_hat0;
+        let b_sq = a * a + rho_dot_td * rho_dot_td / omega_hat0_sq;
+        Self::harmonic(l0, touchdown.angle, omega, epsilon, omega_hat0_sq, a, b_sq)
+    }
+
+    /// eqs. (4) and (6) for the harmonic $\rho = a + b \sin \hat\omega_0 t$.
+    fn harmonic(
+        l0: f64,
+        touchdown_angle: f64,
+        omega: f64,
+        epsilon: f64,
+        omega_hat0_sq: f64,
+        a: f64,
+        b_sq: f64,
+    ) -> Option<Self> {
+        let omega_hat0 = omega_hat0_sq.sqrt();
         // b = 0 leaves −a/b undefined; a negative b² (only by rounding) has no real root.
         if !(b_sq > 0.0) {
             return None;
@@ -192,7 +226,7 @@ impl GeyerTrajectory {
         let t_lo = (2.0 * PI + phase) / omega_hat0; // eq. (6)
         let trajectory = GeyerTrajectory {
             leg_length: l0,
-            touchdown_angle: touchdown.angle,
+            touchdown_angle,
             omega,
             epsilon,
             omega_hat0,

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::exact::{ExactStance, DEFAULT_TOLERANCE};
+use super::improved::{Improved, ImprovedOptions};
 use super::{Geyer, GravityCorrected, Schwind, SchwindOptions, StanceMap};
 use crate::error::SlipError;
 
@@ -39,6 +40,8 @@ pub enum MethodSpec {
     GravityCorrected,
     /// Schwind & Koditschek 2000 ([`Schwind`]).
     Schwind(SchwindOptions),
+    /// Improved.
+    Improved(ImprovedOptions),
 }
 
 impl MethodSpec {
@@ -69,6 +72,7 @@ impl MethodSpec {
             MethodSpec::Geyer => Box::new(Geyer::new()),
             MethodSpec::GravityCorrected => Box::new(GravityCorrected::new()),
             MethodSpec::Schwind(options) => Box::new(Schwind::new(*options)?),
+            MethodSpec::Improved(options) => Box::new(Improved::new(*options)?),
         })
     }
 }

@@ -38,6 +38,7 @@ use crate::model::{Outcome, PolarState, SlipParams};
 
 pub mod geyer;
 pub mod gravity_corrected;
+pub mod improved;
 pub mod schwind;
 
 pub use geyer::{Geyer, GeyerTrajectory};
