@@ -82,7 +82,7 @@ impl MethodArgs {
                 o.bottom = self.bottom.unwrap_or(o.bottom);
                 o.mean_point = self.mean_point.unwrap_or(o.mean_point);
             }
-            MethodSpec::Geyer | MethodSpec::GravityCorrected | MethodSpec::Improved(_) => {}
+            MethodSpec::Geyer | MethodSpec::GravityCorrected | MethodSpec::GravityAveraged(_) => {}
         }
         let misplaced = [
             ("--tolerance", self.tolerance.is_some(), "exact"),

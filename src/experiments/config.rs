@@ -37,7 +37,7 @@ use super::grid::Grid;
 use super::study::{NamedMap, Study, Validity};
 use crate::error::{positive, SlipError};
 use crate::stance::exact::DEFAULT_TOLERANCE;
-use crate::stance::{ExactStance, MeanPoint, MethodSpec, SchwindOptions};
+use crate::stance::{ExactStance, GravityAveragedOptions, MeanPoint, MethodSpec, SchwindOptions};
 
 /// Physical parameters shared by every condition, and the truth's tolerance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -103,7 +103,7 @@ impl Default for StudyConfig {
 }
 
 /// The methods of the default study: the paper's three, Schwind's map with both mean-value
-/// point rules (SPEC §3.3).
+/// point rules (SPEC §3.3), and the gravity-averaged map (issue 6, `docs/improved-map.md`).
 pub fn default_methods() -> Vec<MethodConfig> {
     let schwind = |mean_point| {
         MethodSpec::Schwind(SchwindOptions {
@@ -116,6 +116,10 @@ pub fn default_methods() -> Vec<MethodConfig> {
         ("gravity-corrected", MethodSpec::GravityCorrected),
         ("schwind", schwind(MeanPoint::Printed)),
         ("schwind-turning-point", schwind(MeanPoint::TurningPoint)),
+        (
+            "gravity-averaged",
+            MethodSpec::GravityAveraged(GravityAveragedOptions::default()),
+        ),
     ]
     .into_iter()
     .map(|(name, spec)| MethodConfig {

@@ -87,13 +87,17 @@ impl GravityCorrection {
         touchdown: &PolarState,
         uncorrected: &GeyerTrajectory,
     ) -> Self {
-        let (m, l0, g) = (params.mass(), params.leg_length(), params.gravity());
+        let (m, l0) = (params.mass(), params.leg_length());
         let inertia = m * l0 * l0;
         let theta_lo0 = uncorrected.liftoff().angle;
         let q_bar = uncorrected.mean_leg_length(); // step 2
-        let stance_time = uncorrected.stance_time();
-        // Step 3: eq. (9) with two points, the leg length at its mean.
-        let p_c = stance_time * m * g * q_bar * (touchdown.angle.sin() + theta_lo0.sin()) / 2.0;
+        let p_c = paper_correction(
+            params,
+            uncorrected.stance_time(),
+            q_bar,
+            touchdown.angle,
+            theta_lo0,
+        );
         let omega = uncorrected.angular_rate();
         GravityCorrection {
             uncorrected_liftoff_angle: theta_lo0,
@@ -104,6 +108,24 @@ impl GravityCorrection {
             corrected_angular_rate: omega + p_c / inertia,
         }
     }
+}
+
+/// Step 3's $P_c = \frac{T m g \bar q}{2} (\sin\theta_{td} + \sin\theta_{lo})$: eq. (9) with two
+/// points (touchdown and liftoff), the leg length at its mean $\bar q$, over the stance time
+/// $T$. Shared with the `trapezoid` torque rule of [`super::gravity_averaged`].
+pub(super) fn paper_correction(
+    params: &SlipParams,
+    stance_time: f64,
+    mean_leg_length: f64,
+    touchdown_angle: f64,
+    liftoff_angle: f64,
+) -> f64 {
+    stance_time
+        * params.mass()
+        * params.gravity()
+        * mean_leg_length
+        * (touchdown_angle.sin() + liftoff_angle.sin())
+        / 2.0
 }
 
 impl GravityCorrected {

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::exact::{ExactStance, DEFAULT_TOLERANCE};
-use super::improved::{Improved, ImprovedOptions};
+use super::gravity_averaged::{GravityAveraged, GravityAveragedOptions};
 use super::{Geyer, GravityCorrected, Schwind, SchwindOptions, StanceMap};
 use crate::error::SlipError;
 
@@ -21,6 +21,7 @@ fn default_tolerance() -> f64 {
 /// | `geyer` | [`Geyer`] | – |
 /// | `gravity-corrected` | [`GravityCorrected`] | – |
 /// | `schwind` | [`Schwind`] | `iterations` (10), `bottom` (`quartic` or `geyer`), `mean-point` (`printed` or `turning-point`) |
+/// | `gravity-averaged` | [`GravityAveraged`] | `passes` (2), `torque`, `trajectory-momentum`, `angle-momentum`, `angle-rate`, `radial-gravity`, `radial-linearisation`, `liftoff-rate` (see [`GravityAveragedOptions`]) |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(
     tag = "method",
@@ -40,13 +41,19 @@ pub enum MethodSpec {
     GravityCorrected,
     /// Schwind & Koditschek 2000 ([`Schwind`]).
     Schwind(SchwindOptions),
-    /// Improved.
-    Improved(ImprovedOptions),
+    /// The gravity-averaged map ([`GravityAveraged`]).
+    GravityAveraged(GravityAveragedOptions),
 }
 
 impl MethodSpec {
     /// The names accepted by [`MethodSpec::from_name`].
-    pub const NAMES: [&'static str; 4] = ["exact", "geyer", "gravity-corrected", "schwind"];
+    pub const NAMES: [&'static str; 5] = [
+        "exact",
+        "geyer",
+        "gravity-corrected",
+        "schwind",
+        "gravity-averaged",
+    ];
 
     /// The method `name` with default options.
     pub fn from_name(name: &str) -> Result<Self, SlipError> {
@@ -57,6 +64,9 @@ impl MethodSpec {
             "geyer" => Ok(MethodSpec::Geyer),
             "gravity-corrected" => Ok(MethodSpec::GravityCorrected),
             "schwind" => Ok(MethodSpec::Schwind(SchwindOptions::default())),
+            "gravity-averaged" => Ok(MethodSpec::GravityAveraged(
+                GravityAveragedOptions::default(),
+            )),
             _ => Err(SlipError::InvalidOption {
                 name: "method",
                 value: name.to_string(),
@@ -72,7 +82,7 @@ impl MethodSpec {
             MethodSpec::Geyer => Box::new(Geyer::new()),
             MethodSpec::GravityCorrected => Box::new(GravityCorrected::new()),
             MethodSpec::Schwind(options) => Box::new(Schwind::new(*options)?),
-            MethodSpec::Improved(options) => Box::new(Improved::new(*options)?),
+            MethodSpec::GravityAveraged(options) => Box::new(GravityAveraged::new(*options)?),
         })
     }
 }

@@ -37,11 +37,12 @@ pub use method::MethodSpec;
 use crate::model::{Outcome, PolarState, SlipParams};
 
 pub mod geyer;
+pub mod gravity_averaged;
 pub mod gravity_corrected;
-pub mod improved;
 pub mod schwind;
 
 pub use geyer::{Geyer, GeyerTrajectory};
+pub use gravity_averaged::{GravityAveraged, GravityAveragedOptions};
 pub use gravity_corrected::{GravityCorrected, GravityCorrection};
 pub use schwind::{BottomRule, MeanPoint, Schwind, SchwindOptions};
 

@@ -1,0 +1,712 @@
+//! The gravity-averaged stance map: a closed-form approximation that keeps the structure of
+//! the gravity correction of Arslan, Saranlı and Morgül ([`super::gravity_corrected`]) on
+//! Geyer's trajectory ([`super::geyer`]), but lets each part of the prediction see the
+//! quantity it physically depends on. CLI and study name: `gravity-averaged`.
+//!
+//! **References.** Builds on H. Geyer, A. Seyfarth, R. Blickhan, "Spring-mass running:
+//! simple approximate solution and application to gait stability", *J. Theor. Biol.* 232
+//! (2005) 315–328, and Ö. Arslan, U. Saranlı, Ö. Morgül, "An approximate stance map of the
+//! spring mass hopper with gravity correction for nonsymmetric locomotions", IEEE ICRA 2009,
+//! Sec. II-B and III, whose equation numbers are cited (`eq. (8)`). Simpson's rule and the
+//! equivalent linearisation about the mean state are textbook (e.g. A. H. Nayfeh,
+//! D. T. Mook, *Nonlinear Oscillations*, Wiley 1979, ch. 4 on equivalent linearisation). The
+//! derivation and the measured effect of every step are in `docs/improved-map.md`.
+//!
+//! # Model
+//!
+//! Exact stance dynamics (SPEC §1), with $I = m l_0^2$, $\omega_0^2 = k/m$, $\rho = r/l_0 - 1$,
+//! $p = m r^2 \dot\theta$:
+//! $$\ddot\rho = \frac{p^2}{I^2 (1+\rho)^3} - \omega_0^2 \rho - \frac{g}{l_0}\cos\theta, \qquad \dot p = m g r \sin\theta, \qquad \dot\theta = \frac{p}{I (1+\rho)^2}.$$
+//!
+//! # Assumptions
+//!
+//! 1. The radial motion is harmonic (as Geyer's eq. 3), symmetric about the bottom, with the
+//!    angular momentum and the radial gravity at their stance means, linearised about the
+//!    mean compression instead of about $\rho = 0$.
+//! 2. The gravity torque $\tau(t) = m g r \sin\theta$ is a quadratic in time through its values
+//!    at touchdown, bottom and liftoff of the previous pass (Simpson's rule, in place of the
+//!    paper's two-point eq. 9).
+//! 3. Energy is conserved exactly (the stance is conservative), which fixes the liftoff
+//!    radial rate once the liftoff angle and angular momentum are known.
+//!
+//! # Equations
+//!
+//! **Pass 0** is Geyer's map (eqs. 3–8) with $\omega = \dot\theta_{td}$. Each of the
+//! `passes` that follow (default 2) takes from the previous one its stance time $T$, bottom
+//! length $r_b$, mean leg length $\bar q$, bottom angle $\theta_b$ and liftoff angle
+//! $\theta_{lo}$, and computes:
+//!
+//! *(i) Torque and momentum.* With $s$ the time from the bottom ($s = \pm T/2$ at touchdown and
+//! liftoff), $\tau(s) = \tau_b + \tau_1 s + \tau_2 s^2$ through $\tau_{td} = m g l_0
+//! \sin\theta_{td}$, $\tau_b = m g r_b \sin\theta_b$, $\tau_{lo} = m g l_0 \sin\theta_{lo}$:
+//! $\tau_1 = (\tau_{lo} - \tau_{td})/T$, $\tau_2 = 2(\tau_{lo} + \tau_{td} - 2\tau_b)/T^2$. Then
+//! $p(s) = p_{td} + \int_{-T/2}^{s} \tau$ in closed form, and
+//! $$P_c = p(T/2) - p_{td} = \frac{T}{6}(\tau_{td} + 4\tau_b + \tau_{lo}), \qquad \bar p = \frac1T \int p\,ds = p_{td} + \frac{T}{6}(\tau_{td} + 2\tau_b), \qquad p_b = p(0) = p_{td} + \frac{\tau_b T}{2} - \frac{\tau_1 T^2}{8} + \frac{\tau_2 T^3}{24}.$$
+//! ($\bar p$ is exact for the quadratic $\tau$: $\int \tau(s)(T/2 - s)\,ds$ is a cubic's
+//! integral, which Simpson's rule gives exactly.) The paper's rule (`torque = "trapezoid"`)
+//! is the constant torque $P_c/T$ with its $P_c$ of Sec. III.
+//!
+//! *(ii) Radial gravity.* $g_s = g \langle\cos\theta\rangle = \frac{g}{6}(\cos\theta_{td} +
+//! 4\cos\theta_b + \cos\theta_{lo})$ (Simpson; Geyer's $g_s = g$ is `radial-gravity =
+//! "vertical"`).
+//!
+//! *(iii) Radial motion.* The radial force with the mean momentum $\bar\omega = \bar p / I$,
+//! $F(\rho) = \bar\omega^2 (1+\rho)^{-3} - \omega_0^2 \rho - g_s/l_0$, is linearised about the
+//! mean compression of the previous pass, $\bar\rho = \bar q / l_0 - 1$:
+//! $$F(\rho) \approx F(\bar\rho) - K (\rho - \bar\rho), \qquad K = \omega_0^2 + \frac{3\bar\omega^2}{(1+\bar\rho)^4}, \qquad \hat\omega_0 = \sqrt K, \qquad a = \bar\rho + \frac{F(\bar\rho)}{K},$$
+//! so $\ddot\rho = -\hat\omega_0^2 (\rho - a)$. At $\bar\rho = 0$, $g_s = g$ this is eq. (3)'s
+//! $\hat\omega_0^2 = \omega_0^2 + 3\omega^2$, $a = (\omega^2 - g/l_0)/\hat\omega_0^2$; but with
+//! up to 25 % compression the centrifugal stiffness $3\bar\omega^2/(1+\rho)^4$ at the mean
+//! compression is up to twice its touchdown value. Through $\rho = 0$ with $\dot\rho_{td}$ at
+//! touchdown, $b^2 = a^2 + \dot\rho_{td}^2/\hat\omega_0^2$, and eqs. (4)–(6) give the times
+//! ([`GeyerTrajectory::with_radial_motion`]). In the phase from the bottom, $y = \hat\omega_0 s$,
+//! $\rho = a - b\cos y$ for $y \in [-Y, Y]$ with $\cos Y = a/b$, $\sin Y = -\dot\rho_{td}/(b
+//! \hat\omega_0)$, and $\bar q = l_0 (1 + a - b \sin Y / Y)$.
+//!
+//! *(iv) Angle.* $\dot\theta = p/(I(1+\rho)^2)$ is integrated without eq. (7)'s
+//! linearisation for the main part $p_b$ of the momentum. With $c = 1 + a$ and $c > b$
+//! (the leg stays longer than zero), by the reduction
+//! $\frac{d}{dy}\frac{\sin y}{c - b\cos y} = \frac{c^2 - b^2}{b (c - b\cos y)^2} - \frac{c}{b (c - b\cos y)}$:
+//! $$J(y) = \int_0^y \frac{d\sigma}{(c - b\cos\sigma)^2} = \frac{b \sin y}{(c^2 - b^2)(c - b\cos y)} + \frac{2c}{(c^2 - b^2)^{3/2}} \arctan\left(\sqrt{\frac{c+b}{c-b}} \tan\frac y2\right), \qquad |y| < \pi.$$
+//! The small variation $p(s) - p_b = \alpha_1 y + \alpha_2 y^2 + \alpha_3 y^3$ ($\alpha_1 =
+//! \tau_b/\hat\omega_0$, $\alpha_2 = \tau_1/(2\hat\omega_0^2)$, $\alpha_3 =
+//! \tau_2/(3\hat\omega_0^3)$) is integrated with eq. (7)'s $1/(1+\rho)^2 \approx (1 - 2a) + 2b
+//! \cos y$, through $M_n(y) = \int y^n ((1-2a) + 2b\cos y)\,dy$ in closed form:
+//! $$\theta(y) = \theta_{td} + \frac{1}{I \hat\omega_0}\Big[p_b \big(J(y) + J(Y)\big) + \sum_{n=1}^{3} \alpha_n \big(M_n(y) - M_n(-Y)\big)\Big].$$
+//! The bottom angle is $\theta_b = \theta(0)$, the liftoff angle $\theta_{lo} = \theta(Y)$
+//! (where the odd terms cancel: $r$ is symmetric about the bottom).
+//!
+//! **Liftoff.** $\theta_{lo}$ of the last pass; the angular momentum at its final value,
+//! $p_{lo} = p_{td} + P_c$ from the last torque estimate, $\dot\theta_{lo} = p_{lo}/I$; and
+//! $\dot r_{lo}$ from the exact energy $E = \frac m2 (\dot r^2 + r^2\dot\theta^2) + \frac k2
+//! (l_0 - r)^2 + m g r \cos\theta$ at $r = l_0$ at both ends:
+//! $$\dot r_{lo} = \sqrt{\dot r_{td}^2 + l_0^2 (\dot\theta_{td}^2 - \dot\theta_{lo}^2) + 2 g l_0 (\cos\theta_{td} - \cos\theta_{lo})}.$$
+//! Geyer's $\dot r_{lo} = -\dot r_{td}$ (`liftoff-rate = "harmonic"`) breaks energy
+//! conservation as soon as $\theta_{lo} \ne -\theta_{td}$ or $p_{lo} \ne p_{td}$. Stance time
+//! and maximum compression are those of the last pass.
+//!
+//! # Known cases
+//!
+//! Hopping in place ($\theta_{td} = 0$, $\dot\theta_{td} = 0$): no torque, $\bar\omega = 0$,
+//! $g_s = g$, $K = \omega_0^2$, $a = -g/(l_0\omega_0^2)$ and $\dot r_{lo} = -\dot r_{td}$: Geyer's
+//! map, which is then exact. With the options of [`GravityAveragedOptions::paper`] the map
+//! is the paper's gravity correction ([`super::GravityCorrected`]).
+//!
+//! # Outcomes
+//!
+//! - `no_solution`: pass 0 (Geyer) or a pass has no real harmonic ($b = 0$, $|a/b| > 1$), a
+//!   linearisation point at or beyond zero leg length, or $\dot r_{lo}^2 < 0$ (the predicted
+//!   liftoff angle and momentum leave too little energy to reach $l_0$).
+//! - `falls`: a pass's bottom at or below zero leg length ($c \le b$), or the body below the
+//!   toe ($|\theta| \ge \pi/2$) at the bottom or at liftoff.
+//!
+//! # Cost
+//!
+//! One Geyer evaluation and, per pass, one harmonic, one arctangent and two `sin_cos`: within
+//! 2× of the gravity-corrected map (`cargo bench --bench improved_map`).
+
+use std::fmt;
+
+use super::geyer::{approximate_stance_result, GeyerTrajectory};
+use super::gravity_corrected::paper_correction;
+use super::{check_touchdown, StanceMap, StanceResult};
+use crate::error::SlipError;
+use crate::model::{Outcome, PolarState, SlipParams};
+
+/// An option with named values, spelled the same in study files, names and `Display`.
+macro_rules! switch {
+    ($(#[$meta:meta])* $name:ident { $($(#[$vmeta:meta])* $variant:ident = $text:literal,)+ }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+        pub enum $name {
+            $($(#[$vmeta])* #[serde(rename = $text)] $variant,)+
+        }
+
+        impl $name {
+            /// The value's name in study files.
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $($name::$variant => $text,)+
+                }
+            }
+        }
+
+        impl fmt::Display for $name {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+    };
+}
+
+switch! {
+    /// How the gravity torque integral is estimated (step i).
+    TorqueRule {
+        /// The paper's eq. (9) with two points and the mean leg length: a constant torque.
+        Trapezoid = "trapezoid",
+        /// Simpson's rule on touchdown, bottom and liftoff: a quadratic torque in time.
+        Simpson = "simpson",
+    }
+}
+
+switch! {
+    /// The angular momentum of the radial motion (step iii).
+    TrajectoryMomentum {
+        /// $p_{td} + P_c$, the final value, as the paper.
+        Corrected = "corrected",
+        /// The stance mean $\bar p$.
+        Mean = "mean",
+    }
+}
+
+switch! {
+    /// The angular momentum of the angle integral (step iv).
+    AngleMomentum {
+        /// The radial motion's constant momentum.
+        Constant = "constant",
+        /// The modelled $p(t)$.
+        Profile = "profile",
+    }
+}
+
+switch! {
+    /// The kernel $1/(1+\rho)^2$ of $\dot\theta = p/(I(1+\rho)^2)$ (step iv).
+    AngleRate {
+        /// Eq. (7)'s $1 - 2\rho$.
+        Linear = "linear",
+        /// The closed-form integral $J$.
+        Exact = "exact",
+    }
+}
+
+switch! {
+    /// The radial component of gravity (step ii).
+    RadialGravity {
+        /// $g_s = g$ (Geyer).
+        Vertical = "vertical",
+        /// $g_s = g \langle\cos\theta\rangle$.
+        MeanCos = "mean-cos",
+    }
+}
+
+switch! {
+    /// Where the radial force is linearised (step iii).
+    RadialLinearisation {
+        /// Tangent at $\rho = 0$ (eq. 3).
+        Touchdown = "touchdown",
+        /// Tangent at half the previous pass's bottom compression.
+        Midpoint = "midpoint",
+        /// Secant through $\rho = 0$ and the previous pass's bottom.
+        Secant = "secant",
+        /// Tangent at the previous pass's mean compression $\bar\rho$.
+        Mean = "mean",
+    }
+}
+
+switch! {
+    /// The liftoff radial rate.
+    LiftoffRate {
+        /// The harmonic's, $-\dot r_{td}$ (eq. 3).
+        Harmonic = "harmonic",
+        /// From the conserved energy.
+        Energy = "energy",
+    }
+}
+
+/// The options of [`GravityAveraged`]: each step of the derivation can be switched back to
+/// the paper's choice, which is how `docs/improved-variants.toml` measures them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(default, rename_all = "kebab-case", deny_unknown_fields)]
+pub struct GravityAveragedOptions {
+    /// Correction passes after Geyer's (1 to [`GravityAveraged::MAX_PASSES`]; default 2).
+    pub passes: usize,
+    /// Torque quadrature (default `simpson`).
+    pub torque: TorqueRule,
+    /// Momentum of the radial motion (default `mean`).
+    pub trajectory_momentum: TrajectoryMomentum,
+    /// Momentum of the angle integral (default `profile`).
+    pub angle_momentum: AngleMomentum,
+    /// Kernel of the angle integral (default `exact`).
+    pub angle_rate: AngleRate,
+    /// Radial gravity (default `mean-cos`).
+    pub radial_gravity: RadialGravity,
+    /// Linearisation point of the radial force (default `mean`).
+    pub radial_linearisation: RadialLinearisation,
+    /// Liftoff radial rate (default `energy`).
+    pub liftoff_rate: LiftoffRate,
+}
+
+impl Default for GravityAveragedOptions {
+    fn default() -> Self {
+        GravityAveragedOptions {
+            passes: GravityAveraged::DEFAULT_PASSES,
+            torque: TorqueRule::Simpson,
+            trajectory_momentum: TrajectoryMomentum::Mean,
+            angle_momentum: AngleMomentum::Profile,
+            angle_rate: AngleRate::Exact,
+            radial_gravity: RadialGravity::MeanCos,
+            radial_linearisation: RadialLinearisation::Mean,
+            liftoff_rate: LiftoffRate::Energy,
+        }
+    }
+}
+
+impl GravityAveragedOptions {
+    /// Every step switched to the paper's choice: the gravity-corrected map (SPEC §3.2).
+    pub fn paper() -> Self {
+        GravityAveragedOptions {
+            passes: 1,
+            torque: TorqueRule::Trapezoid,
+            trajectory_momentum: TrajectoryMomentum::Corrected,
+            angle_momentum: AngleMomentum::Constant,
+            angle_rate: AngleRate::Linear,
+            radial_gravity: RadialGravity::Vertical,
+            radial_linearisation: RadialLinearisation::Touchdown,
+            liftoff_rate: LiftoffRate::Harmonic,
+        }
+    }
+}
+
+/// The gravity-averaged stance map (see the [module docs](self)).
+///
+/// Its [`name`](StanceMap::name) is `gravity-averaged` with the default options; each
+/// non-default option appends its value (passes as `p1`), in the order of the fields:
+/// `gravity-averaged-p1`, `gravity-averaged-trapezoid-linear`.
+///
+/// ```
+/// use slipmap::stance::{stance, ExactStance, GravityAveraged, GravityCorrected};
+/// use slipmap::{PolarState, SlipParams};
+///
+/// let params = SlipParams::paper(500.0)?;
+/// // Leg placed well ahead: gravity slows the sweep during the whole stance.
+/// let td = PolarState { length: 1.0, angle: 0.5, length_rate: -1.5, angle_rate: -2.5 };
+/// let truth = stance(&ExactStance::default(), &params, &td)?.liftoff.unwrap();
+/// let paper = stance(&GravityCorrected, &params, &td)?.liftoff.unwrap();
+/// let averaged = stance(&GravityAveraged::default(), &params, &td)?.liftoff.unwrap();
+/// let error = |lo: PolarState| (lo.angle - truth.angle).abs();
+/// assert!(error(averaged) < error(paper) / 5.0);
+/// # Ok::<(), slipmap::SlipError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GravityAveraged {
+    options: GravityAveragedOptions,
+    name: String,
+}
+
+impl Default for GravityAveraged {
+    fn default() -> Self {
+        GravityAveraged {
+            options: GravityAveragedOptions::default(),
+            name: "gravity-averaged".to_string(),
+        }
+    }
+}
+
+/// The torque model of step (i): $\tau(s) = \tau_b + \tau_1 s + \tau_2 s^2$ over a stance of
+/// duration $T$, $s$ from the bottom.
+#[derive(Debug, Clone, Copy)]
+struct Torque {
+    p_td: f64,
+    tau_b: f64,
+    tau1: f64,
+    tau2: f64,
+    duration: f64,
+}
+
+impl Torque {
+    /// $P_c = p(T/2) - p_{td}$.
+    fn correction(&self) -> f64 {
+        let t = self.duration;
+        self.tau_b * t + self.tau2 * t * t * t / 12.0
+    }
+
+    /// $\bar p$, the time mean of $p(s)$.
+    fn mean(&self) -> f64 {
+        let t = self.duration;
+        self.p_td + self.tau_b * t / 2.0 - self.tau1 * t * t / 12.0 + self.tau2 * t * t * t / 24.0
+    }
+
+    /// $p_b = p(0)$.
+    fn at_bottom(&self) -> f64 {
+        let t = self.duration;
+        self.p_td + self.tau_b * t / 2.0 - self.tau1 * t * t / 8.0 + self.tau2 * t * t * t / 24.0
+    }
+}
+
+/// What a pass hands to the next: the summary of its stance.
+#[derive(Debug, Clone, Copy)]
+struct Sweep {
+    duration: f64,
+    bottom_length: f64,
+    mean_length: f64,
+    bottom_angle: f64,
+    liftoff_angle: f64,
+}
+
+impl Sweep {
+    fn of_geyer(trajectory: &GeyerTrajectory) -> Self {
+        Sweep {
+            duration: trajectory.stance_time(),
+            bottom_length: trajectory.bottom_length(),
+            mean_length: trajectory.mean_leg_length(),
+            bottom_angle: trajectory.leg_angle_at(trajectory.bottom_time()),
+            liftoff_angle: trajectory.liftoff().angle,
+        }
+    }
+}
+
+/// One corrected pass: the harmonic radial motion and the angle model on it.
+#[derive(Debug, Clone, Copy)]
+struct Pass {
+    radial: GeyerTrajectory,
+    angle_rate: AngleRate,
+    inertia: f64,
+    touchdown_angle: f64,
+    /// $p_b$ and $\alpha_{1,2,3}$ of step (iv) ($\alpha = 0$ for a constant momentum).
+    p_b: f64,
+    alpha: [f64; 3],
+    /// $J(Y)$ and $M_n(-Y)$.
+    j_half: f64,
+    m_td: [f64; 3],
+    /// The stance summary, for the next pass.
+    sweep: Sweep,
+}
+
+/// $J(y)$ of step (iv) given $\sin y$, $\cos y$, or eq. (7)'s $\int_0^y (1 - 2a + 2b\cos)$.
+/// `None` when $c = 1 + a \le b$ (the leg would pass through zero length).
+fn kernel(rate: AngleRate, a: f64, b: f64, y: f64, sin_y: f64, cos_y: f64) -> Option<f64> {
+    match rate {
+        AngleRate::Linear => Some((1.0 - 2.0 * a) * y + 2.0 * b * sin_y),
+        AngleRate::Exact => {
+            let c = 1.0 + a;
+            if !(c > b) {
+                return None;
+            }
+            let d_sq = (c - b) * (c + b);
+            let d = d_sq.sqrt();
+            // tan(y/2) = sin y / (1 + cos y), finite for |y| < π.
+            let half_tan = sin_y / (1.0 + cos_y);
+            Some(
+                b * sin_y / (d_sq * (c - b * cos_y))
+                    + 2.0 * c / (d_sq * d) * (((c + b) / (c - b)).sqrt() * half_tan).atan(),
+            )
+        }
+    }
+}
+
+/// $M_n(y) = \int y^n ((1-2a) + 2b\cos y)\,dy$ for $n = 1, 2, 3$, given $\sin y$, $\cos y$.
+fn moments(a: f64, b: f64, y: f64, s: f64, c: f64) -> [f64; 3] {
+    let (c0, c1, y2) = (1.0 - 2.0 * a, 2.0 * b, y * y);
+    [
+        c0 * y2 / 2.0 + c1 * (y * s + c),
+        c0 * y2 * y / 3.0 + c1 * (y2 * s + 2.0 * y * c - 2.0 * s),
+        c0 * y2 * y2 / 4.0 + c1 * (y2 * y * s + 3.0 * y2 * c - 6.0 * y * s - 6.0 * c),
+    ]
+}
+
+impl Pass {
+    /// $\theta(y)$ of step (iv), $y = \hat\omega_0 s$ from the bottom, given $\sin y$, $\cos y$.
+    fn angle(&self, y: f64, sin_y: f64, cos_y: f64) -> Option<f64> {
+        let (a, b) = (self.radial.a(), self.radial.b());
+        let j = kernel(self.angle_rate, a, b, y, sin_y, cos_y)? + self.j_half;
+        let m = moments(a, b, y, sin_y, cos_y);
+        let variation: f64 = (0..3).map(|n| self.alpha[n] * (m[n] - self.m_td[n])).sum();
+        Some(
+            self.touchdown_angle
+                + (self.p_b * j + variation) / (self.inertia * self.radial.omega_hat0()),
+        )
+    }
+
+    /// $p(y)$ of step (i).
+    fn momentum(&self, y: f64) -> f64 {
+        self.p_b + y * (self.alpha[0] + y * (self.alpha[1] + y * self.alpha[2]))
+    }
+}
+
+impl GravityAveraged {
+    /// Correction passes by default.
+    pub const DEFAULT_PASSES: usize = 2;
+    /// Most correction passes accepted (more change nothing measurable).
+    pub const MAX_PASSES: usize = 4;
+
+    /// The map with `options`; errors on a number of passes outside 1 to
+    /// [`MAX_PASSES`](Self::MAX_PASSES).
+    pub fn new(options: GravityAveragedOptions) -> Result<Self, SlipError> {
+        if !(1..=Self::MAX_PASSES).contains(&options.passes) {
+            return Err(SlipError::InvalidOption {
+                name: "passes",
+                value: options.passes.to_string(),
+                rule: format!("must be 1 to {}", Self::MAX_PASSES),
+            });
+        }
+        let d = GravityAveragedOptions::default();
+        let mut name = "gravity-averaged".to_string();
+        if options.passes != d.passes {
+            name += &format!("-p{}", options.passes);
+        }
+        let values = [
+            (options.torque.as_str(), d.torque.as_str()),
+            (
+                options.trajectory_momentum.as_str(),
+                d.trajectory_momentum.as_str(),
+            ),
+            (options.angle_momentum.as_str(), d.angle_momentum.as_str()),
+            (options.angle_rate.as_str(), d.angle_rate.as_str()),
+            (options.radial_gravity.as_str(), d.radial_gravity.as_str()),
+            (
+                options.radial_linearisation.as_str(),
+                d.radial_linearisation.as_str(),
+            ),
+            (options.liftoff_rate.as_str(), d.liftoff_rate.as_str()),
+        ];
+        for (value, default) in values {
+            if value != default {
+                name = name + "-" + value;
+            }
+        }
+        Ok(GravityAveraged { options, name })
+    }
+
+    /// The options.
+    pub fn options(&self) -> GravityAveragedOptions {
+        self.options
+    }
+
+    /// Step (i) on the previous pass's stance.
+    fn torque(&self, params: &SlipParams, td: &PolarState, prev: &Sweep) -> Torque {
+        let (m, l0, g) = (params.mass(), params.leg_length(), params.gravity());
+        let p_td = m * l0 * l0 * td.angle_rate;
+        let duration = prev.duration;
+        match self.options.torque {
+            TorqueRule::Trapezoid => Torque {
+                p_td,
+                tau_b: paper_correction(
+                    params,
+                    duration,
+                    prev.mean_length,
+                    td.angle,
+                    prev.liftoff_angle,
+                ) / duration,
+                tau1: 0.0,
+                tau2: 0.0,
+                duration,
+            },
+            TorqueRule::Simpson => {
+                let tau_td = m * g * l0 * td.angle.sin();
+                let tau_b = m * g * prev.bottom_length * prev.bottom_angle.sin();
+                let tau_lo = m * g * l0 * prev.liftoff_angle.sin();
+                Torque {
+                    p_td,
+                    tau_b,
+                    tau1: (tau_lo - tau_td) / duration,
+                    tau2: 2.0 * (tau_lo + tau_td - 2.0 * tau_b) / (duration * duration),
+                    duration,
+                }
+            }
+        }
+    }
+
+    /// Steps (ii)–(iv): one corrected pass. `Err` is the outcome when there is none.
+    fn pass(
+        &self,
+        params: &SlipParams,
+        td: &PolarState,
+        torque: &Torque,
+        prev: &Sweep,
+    ) -> Result<Pass, Outcome> {
+        let o = &self.options;
+        let (m, l0, g) = (params.mass(), params.leg_length(), params.gravity());
+        let inertia = m * l0 * l0;
+        let omega0_sq = params.stiffness() / m;
+        let omega = match o.trajectory_momentum {
+            TrajectoryMomentum::Corrected => td.angle_rate + torque.correction() / inertia,
+            TrajectoryMomentum::Mean => torque.mean() / inertia,
+        };
+        let g_s = match o.radial_gravity {
+            RadialGravity::Vertical => g,
+            RadialGravity::MeanCos => {
+                g * (td.angle.cos() + 4.0 * prev.bottom_angle.cos() + prev.liftoff_angle.cos())
+                    / 6.0
+            }
+        };
+        // Step (iii): F(ρ) ≈ F(ρ*) − K (ρ − ρ*), so a = ρ* + F(ρ*)/K.
+        let w2 = omega * omega;
+        let force = |rho: f64| w2 / (1.0 + rho).powi(3) - omega0_sq * rho - g_s / l0;
+        let tangent = |rho: f64| {
+            let k = omega0_sq + 3.0 * w2 / (1.0 + rho).powi(4);
+            (k, rho + force(rho) / k)
+        };
+        let prev_bottom = prev.bottom_length / l0 - 1.0;
+        let (k, a) = match o.radial_linearisation {
+            RadialLinearisation::Touchdown => tangent(0.0),
+            RadialLinearisation::Midpoint => tangent(prev_bottom / 2.0),
+            RadialLinearisation::Mean => tangent(prev.mean_length / l0 - 1.0),
+            RadialLinearisation::Secant => {
+                if !(prev_bottom < 0.0) {
+                    return Err(Outcome::NoSolution);
+                }
+                let k = (force(prev_bottom) - force(0.0)) / -prev_bottom;
+                (k, force(0.0) / k)
+            }
+        };
+        // A linearisation point at zero leg length (the previous pass fell) has no tangent.
+        if !(k > 0.0) || !(prev.mean_length > 0.0 && prev.bottom_length > 0.0) {
+            return Err(Outcome::NoSolution);
+        }
+        let omega_hat0 = k.sqrt();
+        let radial = GeyerTrajectory::with_radial_motion(params, td, omega, omega_hat0, a)
+            .ok_or(Outcome::NoSolution)?;
+        let (a, b) = (radial.a(), radial.b());
+        if !(radial.bottom_length() > 0.0) {
+            return Err(Outcome::Falls);
+        }
+        let half_phase = omega_hat0 * radial.stance_time() / 2.0;
+        // cos Y = a/b (ρ = 0 at touchdown), sin Y = −ρ̇_td/(b ω̂0) (the touchdown rate).
+        let (sin_y, cos_y) = (-td.length_rate / (l0 * b * omega_hat0), a / b);
+        let (p_b, alpha) = match o.angle_momentum {
+            AngleMomentum::Constant => (omega * inertia, [0.0; 3]),
+            AngleMomentum::Profile => (
+                torque.at_bottom(),
+                [
+                    torque.tau_b / omega_hat0,
+                    torque.tau1 / (2.0 * omega_hat0 * omega_hat0),
+                    torque.tau2 / (3.0 * omega_hat0.powi(3)),
+                ],
+            ),
+        };
+        let mut pass = Pass {
+            radial,
+            angle_rate: o.angle_rate,
+            inertia,
+            touchdown_angle: td.angle,
+            p_b,
+            alpha,
+            j_half: kernel(o.angle_rate, a, b, half_phase, sin_y, cos_y).ok_or(Outcome::Falls)?,
+            m_td: moments(a, b, -half_phase, -sin_y, cos_y),
+            sweep: *prev,
+        };
+        let angle = |y, s, c| pass.angle(y, s, c).ok_or(Outcome::Falls);
+        pass.sweep = Sweep {
+            duration: radial.stance_time(),
+            bottom_length: radial.bottom_length(),
+            mean_length: l0 * (1.0 + a - b * sin_y / half_phase),
+            bottom_angle: angle(0.0, 0.0, 1.0)?,
+            liftoff_angle: angle(half_phase, sin_y, cos_y)?,
+        };
+        Ok(pass)
+    }
+
+    /// Pass 0 and the corrected passes, and the liftoff state.
+    fn predict(&self, params: &SlipParams, td: &PolarState) -> Result<(Pass, PolarState), Outcome> {
+        let geyer = GeyerTrajectory::with_angular_rate(params, td, td.angle_rate)
+            .ok_or(Outcome::NoSolution)?;
+        let mut sweep = Sweep::of_geyer(&geyer);
+        let mut last = None;
+        for _ in 0..self.options.passes {
+            let torque = self.torque(params, td, &sweep);
+            let pass = self.pass(params, td, &torque, &sweep)?;
+            sweep = pass.sweep;
+            last = Some((pass, torque));
+        }
+        let (pass, torque) = last.ok_or(Outcome::NoSolution)?;
+        let (l0, g) = (params.leg_length(), params.gravity());
+        // p_lo = p_td + P_c: the momentum at its final value.
+        let angle_rate = td.angle_rate + torque.correction() / (params.mass() * l0 * l0);
+        let length_rate = match self.options.liftoff_rate {
+            LiftoffRate::Harmonic => pass.radial.liftoff().length_rate,
+            LiftoffRate::Energy => {
+                let sq = td.length_rate * td.length_rate
+                    + l0 * l0 * (td.angle_rate * td.angle_rate - angle_rate * angle_rate)
+                    + 2.0 * g * l0 * (td.angle.cos() - sweep.liftoff_angle.cos());
+                if !(sq >= 0.0) {
+                    return Err(Outcome::NoSolution);
+                }
+                sq.sqrt()
+            }
+        };
+        let liftoff = PolarState {
+            length: l0,
+            angle: sweep.liftoff_angle,
+            length_rate,
+            angle_rate,
+        };
+        Ok((pass, liftoff))
+    }
+
+    fn result(&self, params: &SlipParams, td: &PolarState) -> StanceResult {
+        match self.predict(params, td) {
+            Ok((pass, liftoff)) => approximate_stance_result(
+                params.leg_length(),
+                liftoff,
+                pass.sweep.bottom_length,
+                Some(pass.sweep.bottom_angle),
+                pass.sweep.duration,
+            ),
+            Err(outcome) => StanceResult::without_liftoff(outcome),
+        }
+    }
+}
+
+impl StanceMap for GravityAveraged {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn reference(&self) -> &str {
+        "slipmap gravity-averaged map (docs/improved-map.md): Geyer, Seyfarth, Blickhan, \
+         J. Theor. Biol. 232 (2005) 315-328 with the gravity correction of Arslan, Saranli, \
+         Morgul, Proc. IEEE ICRA 2009, the momentum averaged, Simpson torque, exact angle \
+         kernel, radial force linearised at the mean compression, energy-consistent liftoff"
+    }
+
+    fn liftoff(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+    ) -> Result<StanceResult, SlipError> {
+        Ok(self.result(params, touchdown))
+    }
+
+    /// Samples of the last pass, evenly in time: $r$, $\dot r$ of its harmonic, $\theta$ and
+    /// $\dot\theta = p/(m r^2)$ of steps (i) and (iv); the last sample is the predicted liftoff
+    /// state (with the energy's $\dot r_{lo}$).
+    fn path(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+        samples: usize,
+    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+        check_touchdown(params, touchdown)?;
+        if touchdown.length_rate >= 0.0 || self.result(params, touchdown).liftoff.is_none() {
+            return Ok(None);
+        }
+        let Ok((pass, liftoff)) = self.predict(params, touchdown) else {
+            return Ok(None);
+        };
+        let radial = &pass.radial;
+        let (t_td, duration) = (radial.touchdown_time(), radial.stance_time());
+        let mut path = Vec::with_capacity(samples);
+        for i in 0..samples {
+            let s = duration * i as f64 / (samples - 1).max(1) as f64;
+            if i + 1 == samples && i > 0 {
+                path.push((duration, liftoff));
+                break;
+            }
+            let t = t_td + s;
+            let y = radial.omega_hat0() * (t - radial.bottom_time());
+            let (sin_y, cos_y) = y.sin_cos();
+            let length = radial.leg_length_at(t);
+            let Some(angle) = pass.angle(y, sin_y, cos_y) else {
+                return Ok(None);
+            };
+            let state = PolarState {
+                length,
+                angle,
+                length_rate: radial.leg_length_rate_at(t),
+                angle_rate: pass.momentum(y) / (params.mass() * length * length),
+            };
+            path.push((s, state));
+        }
+        Ok(Some(path))
+    }
+}
