@@ -114,6 +114,28 @@ mod tests {
             panic!("{spec:?}")
         };
         assert_eq!((o.iterations, o.mean_point.as_str()), (3, "turning-point"));
+        let spec: MethodSpec = serde_json::from_str(
+            r#"{"method": "gravity-averaged", "passes": 1, "radial-linearisation": "secant"}"#,
+        )
+        .unwrap();
+        let MethodSpec::GravityAveraged(o) = spec else {
+            panic!("{spec:?}")
+        };
+        assert_eq!((o.passes, o.radial_linearisation.as_str()), (1, "secant"));
+        assert_eq!(o.torque, GravityAveragedOptions::default().torque);
+        assert!(serde_json::from_str::<MethodSpec>(
+            r#"{"method": "gravity-averaged", "torque": "gauss"}"#
+        )
+        .is_err());
+        let e = MethodSpec::GravityAveraged(GravityAveragedOptions {
+            passes: 9,
+            ..Default::default()
+        })
+        .build()
+        .err()
+        .unwrap()
+        .to_string();
+        assert!(e.contains("passes"), "{e}");
         let spec: MethodSpec = serde_json::from_str(r#"{"method": "gravity-corrected"}"#).unwrap();
         assert_eq!(spec, MethodSpec::GravityCorrected);
         assert!(
