@@ -86,7 +86,11 @@ fn summary_json_agrees_with_conditions_csv() {
         .iter()
         .map(|m| m.as_str().unwrap().to_string())
         .collect();
-    assert_eq!(methods.len(), 4, "the default study's four methods");
+    let defaults: Vec<String> = slipmap::experiments::config::default_methods()
+        .into_iter()
+        .map(|m| m.name)
+        .collect();
+    assert_eq!(methods, defaults, "the default study's methods");
     for m in &methods {
         let errors = |what: &str, subset: &[&csv::StringRecord]| -> Vec<f64> {
             subset
