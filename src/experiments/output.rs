@@ -253,23 +253,30 @@ pub fn report_markdown(summary: &Summary, figures: &[(&str, &str)], command: &st
             pct(m.pe_lov.max)
         );
     }
-    let _ = writeln!(s, "\n## Mean PE_ap by relative touchdown angle (%)\n");
-    let _ = write!(s, "| θ_rel (rad) | valid |");
-    for key in &summary.method_order {
-        let _ = write!(s, " {key} |");
-    }
-    let _ = write!(s, "\n|---:|---:|");
-    for _ in &summary.method_order {
-        let _ = write!(s, "---:|");
-    }
-    s.push('\n');
-    for bin in &summary.by_relative_angle {
-        let _ = write!(s, "| {:.3} | {} |", bin.relative_angle, bin.count);
+    // Figs. 5 and 6 of the paper as tables.
+    type BinMean = fn(&super::stats::BinStats) -> Option<f64>;
+    let measures: [(&str, BinMean); 2] =
+        [("PE_ap", |m| m.pe_ap_mean), ("PE_lov", |m| m.pe_lov_mean)];
+    for (measure, mean) in measures {
+        let _ = writeln!(s, "\n## Mean {measure} by relative touchdown angle (%)\n");
+        let _ = write!(s, "| θ_rel (rad) | valid |");
         for key in &summary.method_order {
-            let _ = write!(s, " {} |", pct(bin.methods[key].pe_ap_mean));
+            let _ = write!(s, " {key} |");
+        }
+        let _ = write!(s, "\n|---:|---:|");
+        for _ in &summary.method_order {
+            let _ = write!(s, "---:|");
         }
         s.push('\n');
+        for bin in &summary.by_relative_angle {
+            let _ = write!(s, "| {:.3} | {} |", bin.relative_angle, bin.count);
+            for key in &summary.method_order {
+                let _ = write!(s, " {} |", pct(mean(&bin.methods[key])));
+            }
+            s.push('\n');
+        }
     }
+    s.push('\n');
     if !figures.is_empty() {
         let _ = writeln!(s, "\n## Figures\n");
         for (file, caption) in figures {
