@@ -409,13 +409,15 @@ impl Pass {
     /// $\theta(y)$ of step (iv), $y = \hat\omega_0 s$ from the bottom, given $\sin y$, $\cos y$.
     fn angle(&self, y: f64, sin_y: f64, cos_y: f64) -> Option<f64> {
         let (a, b) = (self.radial.a(), self.radial.b());
-        let j = kernel(self.angle_rate, a, b, y, sin_y, cos_y)? + self.j_half;
-        let m = moments(a, b, y, sin_y, cos_y);
+        let j = kernel(self.angle_rate, a, b, y, sin_y, cos_y)?;
+        Some(self.angle_from(j, moments(a, b, y, sin_y, cos_y)))
+    }
+
+    /// $\theta(y)$ given $J(y)$ and $M_n(y)$.
+    fn angle_from(&self, j: f64, m: [f64; 3]) -> f64 {
         let variation: f64 = (0..3).map(|n| self.alpha[n] * (m[n] - self.m_td[n])).sum();
-        Some(
-            self.touchdown_angle
-                + (self.p_b * j + variation) / (self.inertia * self.radial.omega_hat0()),
-        )
+        self.touchdown_angle
+            + (self.p_b * (j + self.j_half) + variation) / (self.inertia * self.radial.omega_hat0())
     }
 
     /// $p(y)$ of step (i).
@@ -589,13 +591,14 @@ impl GravityAveraged {
             m_td: moments(a, b, -half_phase, -sin_y, cos_y),
             sweep: *prev,
         };
-        let angle = |y, s, c| pass.angle(y, s, c).ok_or(Outcome::Falls);
+        // J(0) = 0; at Y, J(Y) and M_n(Y) follow from −Y by parity (M_1, M_3 even, M_2 odd).
+        let m_td = pass.m_td;
         pass.sweep = Sweep {
             duration: radial.stance_time(),
             bottom_length: radial.bottom_length(),
             mean_length: l0 * (1.0 + a - b * sin_y / half_phase),
-            bottom_angle: angle(0.0, 0.0, 1.0)?,
-            liftoff_angle: angle(half_phase, sin_y, cos_y)?,
+            bottom_angle: pass.angle_from(0.0, moments(a, b, 0.0, 0.0, 1.0)),
+            liftoff_angle: pass.angle_from(pass.j_half, [m_td[0], -m_td[1], m_td[2]]),
         };
         Ok(pass)
     }
