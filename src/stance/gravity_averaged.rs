@@ -317,12 +317,14 @@ struct Torque {
 impl Torque {
     /// $P_c = p(T/2) - p_{td}$.
     fn correction(&self) -> f64 {
+        // Step (i): T (τ_td + 4 τ_b + τ_lo)/6, Simpson's rule in place of eq. (9).
         let t = self.duration;
         self.tau_b * t + self.tau2 * t * t * t / 12.0
     }
 
     /// $\bar p$, the time mean of $p(s)$.
     fn mean(&self) -> f64 {
+        // Step (i): p_td + T (τ_td + 2 τ_b)/6.
         let t = self.duration;
         self.p_td + self.tau_b * t / 2.0 - self.tau1 * t * t / 12.0 + self.tau2 * t * t * t / 24.0
     }
@@ -481,6 +483,7 @@ impl GravityAveraged {
         let p_td = m * l0 * l0 * td.angle_rate;
         let duration = prev.duration;
         match self.options.torque {
+            // The paper's Sec. III P_c, as a constant torque P_c/T.
             TorqueRule::Trapezoid => Torque {
                 p_td,
                 tau_b: paper_correction(
@@ -528,6 +531,7 @@ impl GravityAveraged {
         let g_s = match o.radial_gravity {
             RadialGravity::Vertical => g,
             RadialGravity::MeanCos => {
+                // Step (ii): Simpson's mean of cos θ over the previous pass.
                 g * (td.angle.cos() + 4.0 * prev.bottom_angle.cos() + prev.liftoff_angle.cos())
                     / 6.0
             }
@@ -560,6 +564,7 @@ impl GravityAveraged {
             return Err(Outcome::NoSolution);
         }
         let omega_hat0 = k.sqrt();
+        // b² = a² + ρ̇_td²/ω̂0², times of eqs. (4) and (6).
         let radial = GeyerTrajectory::with_radial_motion(params, td, omega, omega_hat0, a)
             .ok_or(Outcome::NoSolution)?;
         let (a, b) = (radial.a(), radial.b());
@@ -569,6 +574,8 @@ impl GravityAveraged {
         let half_phase = omega_hat0 * radial.stance_time() / 2.0;
         // cos Y = a/b (ρ = 0 at touchdown), sin Y = −ρ̇_td/(b ω̂0) (the touchdown rate).
         let (sin_y, cos_y) = (-td.length_rate / (l0 * b * omega_hat0), a / b);
+        // Step (iv): θ(y) = θ_td + [p_b (J(y) + J(Y)) + Σ α_n (M_n(y) − M_n(−Y))]/(I ω̂0);
+        // a constant momentum is eq. (8) with the exact kernel (or eq. 8 itself with `linear`).
         let (p_b, alpha) = match o.angle_momentum {
             AngleMomentum::Constant => (omega * inertia, [0.0; 3]),
             AngleMomentum::Profile => (
@@ -622,6 +629,7 @@ impl GravityAveraged {
         let length_rate = match self.options.liftoff_rate {
             LiftoffRate::Harmonic => pass.radial.liftoff().length_rate,
             LiftoffRate::Energy => {
+                // E at r = l0 at touchdown and liftoff (SPEC §1 stance energy).
                 let sq = td.length_rate * td.length_rate
                     + l0 * l0 * (td.angle_rate * td.angle_rate - angle_rate * angle_rate)
                     + 2.0 * g * l0 * (td.angle.cos() - sweep.liftoff_angle.cos());
