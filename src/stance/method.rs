@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::exact::{ExactStance, DEFAULT_TOLERANCE};
+use super::gravity_averaged::{GravityAveraged, GravityAveragedOptions};
 use super::{Geyer, GravityCorrected, Schwind, SchwindOptions, StanceMap};
 use crate::error::SlipError;
 
@@ -20,6 +21,7 @@ fn default_tolerance() -> f64 {
 /// | `geyer` | [`Geyer`] | – |
 /// | `gravity-corrected` | [`GravityCorrected`] | – |
 /// | `schwind` | [`Schwind`] | `iterations` (10), `bottom` (`quartic` or `geyer`), `mean-point` (`printed` or `turning-point`) |
+/// | `gravity-averaged` | [`GravityAveraged`] | `passes` (2), `torque`, `trajectory-momentum`, `angle-momentum`, `angle-rate`, `radial-gravity`, `radial-linearisation`, `liftoff-rate` (see [`GravityAveragedOptions`]) |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(
     tag = "method",
@@ -39,11 +41,19 @@ pub enum MethodSpec {
     GravityCorrected,
     /// Schwind & Koditschek 2000 ([`Schwind`]).
     Schwind(SchwindOptions),
+    /// The gravity-averaged map ([`GravityAveraged`]).
+    GravityAveraged(GravityAveragedOptions),
 }
 
 impl MethodSpec {
     /// The names accepted by [`MethodSpec::from_name`].
-    pub const NAMES: [&'static str; 4] = ["exact", "geyer", "gravity-corrected", "schwind"];
+    pub const NAMES: [&'static str; 5] = [
+        "exact",
+        "geyer",
+        "gravity-corrected",
+        "schwind",
+        "gravity-averaged",
+    ];
 
     /// The method `name` with default options.
     pub fn from_name(name: &str) -> Result<Self, SlipError> {
@@ -54,6 +64,9 @@ impl MethodSpec {
             "geyer" => Ok(MethodSpec::Geyer),
             "gravity-corrected" => Ok(MethodSpec::GravityCorrected),
             "schwind" => Ok(MethodSpec::Schwind(SchwindOptions::default())),
+            "gravity-averaged" => Ok(MethodSpec::GravityAveraged(
+                GravityAveragedOptions::default(),
+            )),
             _ => Err(SlipError::InvalidOption {
                 name: "method",
                 value: name.to_string(),
@@ -69,6 +82,7 @@ impl MethodSpec {
             MethodSpec::Geyer => Box::new(Geyer::new()),
             MethodSpec::GravityCorrected => Box::new(GravityCorrected::new()),
             MethodSpec::Schwind(options) => Box::new(Schwind::new(*options)?),
+            MethodSpec::GravityAveraged(options) => Box::new(GravityAveraged::new(*options)?),
         })
     }
 }
@@ -100,6 +114,28 @@ mod tests {
             panic!("{spec:?}")
         };
         assert_eq!((o.iterations, o.mean_point.as_str()), (3, "turning-point"));
+        let spec: MethodSpec = serde_json::from_str(
+            r#"{"method": "gravity-averaged", "passes": 1, "radial-linearisation": "secant"}"#,
+        )
+        .unwrap();
+        let MethodSpec::GravityAveraged(o) = spec else {
+            panic!("{spec:?}")
+        };
+        assert_eq!((o.passes, o.radial_linearisation.as_str()), (1, "secant"));
+        assert_eq!(o.torque, GravityAveragedOptions::default().torque);
+        assert!(serde_json::from_str::<MethodSpec>(
+            r#"{"method": "gravity-averaged", "torque": "gauss"}"#
+        )
+        .is_err());
+        let e = MethodSpec::GravityAveraged(GravityAveragedOptions {
+            passes: 9,
+            ..Default::default()
+        })
+        .build()
+        .err()
+        .unwrap()
+        .to_string();
+        assert!(e.contains("passes"), "{e}");
         let spec: MethodSpec = serde_json::from_str(r#"{"method": "gravity-corrected"}"#).unwrap();
         assert_eq!(spec, MethodSpec::GravityCorrected);
         assert!(
