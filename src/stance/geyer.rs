@@ -40,6 +40,14 @@
 //! $= -\dot r_{td}$, $\dot\theta_{lo} = \omega$; stance time $t_{lo} - t_{td}$; bottom
 //! $r_b = r(t_b) = l_0 (1 + a - b)$, maximum compression $(l_0 - r_b)/l_0$.
 //!
+//! *Evaluation.* With $\phi = \arcsin(-a/b)$, the two event phases are
+//! $\hat\omega_0 t_{td} = \pi - \phi$ and $\hat\omega_0 t_{lo} = 2\pi + \phi$, so
+//! $\cos \hat\omega_0 t_{lo} = -\cos \hat\omega_0 t_{td} = \cos\phi = \sqrt{b^2 - a^2}/b$, and
+//! $\phi = \operatorname{atan2}(-a, \sqrt{b^2 - a^2})$. These identities are used instead of
+//! evaluating $\arcsin$ and $\cos$ at the rounded phase: near $|a/b| = 1$ (a slow compression)
+//! that evaluation loses all digits of $\cos\phi$ and can even give $\dot r_{lo} < 0$. Where
+//! it is well conditioned the two agree to rounding error.
+//!
 //! # Outcomes
 //!
 //! - `no_solution` when the formulas have no real value: $b = 0$ (so $-a/b$ is undefined) or
@@ -177,17 +185,23 @@ impl GeyerTrajectory {
         let omega_hat0_sq = omega0_sq + 3.0 * omega_sq;
         let omega_hat0 = omega_hat0_sq.sqrt();
         let a = (omega_sq - g_over_l0) / omega_hat0_sq;
-        let b_sq = a * a + (epsilon - omega_sq - 2.0 * g_over_l0) / omega_hat0_sq;
-        // b = 0 leaves −a/b undefined; a negative b² (only by rounding) has no real root.
+        // b² − a², the second term under b's root.
+        let excess = (epsilon - omega_sq - 2.0 * g_over_l0) / omega_hat0_sq;
+        let b_sq = a * a + excess;
+        // b = 0 leaves −a/b undefined.
         if !(b_sq > 0.0) {
             return None;
         }
         let b = b_sq.sqrt();
-        let sin_phase = -a / b;
-        if !(sin_phase.abs() <= 1.0) {
+        // arcsin(−a/b) is real iff |a/b| ≤ 1, i.e. b² − a² ≥ 0 (with SPEC's ε it is ρ̇_td²
+        // exactly, so only rounding can make it negative).
+        if !(excess >= 0.0) {
             return None;
         }
-        let phase = sin_phase.asin();
+        // φ = arcsin(−a/b), computed as atan2 because arcsin loses digits near ±π/2 (|a/b| → 1,
+        // a slow compression); cos φ = √(1 − a²/b²) = √(b² − a²)/b likewise.
+        let phase = (-a).atan2(excess.sqrt());
+        let cos_phase = excess.sqrt() / b;
         let t_td = (PI - phase) / omega_hat0; // eq. (4)
         let t_lo = (2.0 * PI + phase) / omega_hat0; // eq. (6)
         let trajectory = GeyerTrajectory {
@@ -200,8 +214,10 @@ impl GeyerTrajectory {
             b,
             t_td,
             t_lo,
-            cos_td: (omega_hat0 * t_td).cos(),
-            cos_lo: (omega_hat0 * t_lo).cos(),
+            // cos ω̂0 t_td = cos(π − φ) and cos ω̂0 t_lo = cos(2π + φ), without the rounding
+            // of ω̂0 t near 3π/2 that would leave ṙ_lo of the wrong sign when cos φ ≈ 0.
+            cos_td: -cos_phase,
+            cos_lo: cos_phase,
         };
         trajectory.is_finite().then_some(trajectory)
     }
