@@ -5,7 +5,7 @@
 //! in their stance.
 
 use crate::error::SlipError;
-use crate::flight::{apex_to_touchdown, liftoff_to_apex, Touchdown};
+use crate::flight::{apex_to_touchdown, ascent, Touchdown};
 use crate::model::{ApexState, Outcome, SlipParams};
 use crate::stance::{stance, StanceMap, StanceResult};
 
@@ -48,11 +48,13 @@ pub fn apex_return_map<M: StanceMap + ?Sized>(
 ) -> Result<Step, SlipError> {
     let touchdown = apex_to_touchdown(params, apex, touchdown_angle)?;
     let result = stance(map, params, &touchdown.state)?;
-    let liftoff_velocity = result.liftoff.map(|lo| lo.velocity());
-    let next_apex = match (result.outcome, result.liftoff) {
-        (Outcome::Ok, Some(lo)) => liftoff_to_apex(params, &lo).map(|ascent| NextApex {
+    // One evaluation of sin θ_lo, cos θ_lo for the liftoff velocity and the ascent.
+    let liftoff = result.liftoff.map(|lo| lo.to_cartesian());
+    let liftoff_velocity = liftoff.map(|c| (c.vx, c.vy));
+    let next_apex = match (result.outcome, liftoff) {
+        (Outcome::Ok, Some(c)) => ascent(params, &c).map(|ascent| NextApex {
             // The body at liftoff is −l0 sin θ_lo ahead of the toe.
-            x: touchdown.toe_x + lo.to_cartesian().x + ascent.distance,
+            x: touchdown.toe_x + c.x + ascent.distance,
             height: ascent.height,
             speed: ascent.speed,
         }),

@@ -70,16 +70,14 @@ pub fn apex_to_touchdown(
         ));
     }
     let fall_time = (2.0 * drop / g).sqrt();
-    let body = CartesianState {
-        x: -l0 * s,
-        y: l0 * c,
-        vx: apex.speed,
-        vy: -g * fall_time,
+    let (vx, vy) = (apex.speed, -g * fall_time);
+    // SPEC §1 at r = l0 and θ = θ_td, exact by construction: no atan2/hypot round trip.
+    let state = PolarState {
+        length: l0,
+        angle: theta,
+        length_rate: -vx * s + vy * c,
+        angle_rate: (-vx * c - vy * s) / l0,
     };
-    let mut state = PolarState::from_cartesian(&body);
-    // Exact by construction; avoids atan2/hypot rounding in the stance's initial state.
-    state.length = l0;
-    state.angle = theta;
     Ok(Touchdown {
         fall_time,
         toe_x: apex.speed * fall_time + l0 * s,
@@ -92,7 +90,11 @@ pub fn apex_to_touchdown(
 ///
 /// $t_r = \dot y_{lo}/g$, $y_a' = y_{lo} + \dot y_{lo}^2/(2g)$, $\Delta x = \dot x_{lo} t_r$.
 pub fn liftoff_to_apex(params: &SlipParams, liftoff: &PolarState) -> Option<Ascent> {
-    let c = liftoff.to_cartesian();
+    ascent(params, &liftoff.to_cartesian())
+}
+
+/// [`liftoff_to_apex`] from the liftoff in Cartesian coordinates (about the toe).
+pub(crate) fn ascent(params: &SlipParams, c: &CartesianState) -> Option<Ascent> {
     if !(c.vy > 0.0) {
         return None;
     }

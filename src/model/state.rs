@@ -83,7 +83,7 @@ impl PolarState {
     /// `ẏ = ṙ cos θ − r θ̇ sin θ`).
     pub fn to_cartesian(&self) -> CartesianState {
         let (s, c) = self.angle.sin_cos();
-        let (vx, vy) = self.velocity();
+        let (vx, vy) = self.velocity_at(s, c);
         CartesianState {
             x: -self.length * s,
             y: self.length * c,
@@ -95,6 +95,12 @@ impl PolarState {
     /// Cartesian body velocity `(ẋ, ẏ)`.
     pub fn velocity(&self) -> (f64, f64) {
         let (s, c) = self.angle.sin_cos();
+        self.velocity_at(s, c)
+    }
+
+    /// The velocity given `sin θ` and `cos θ`, so that callers needing both the position and
+    /// the velocity evaluate them once.
+    fn velocity_at(&self, s: f64, c: f64) -> (f64, f64) {
         let tangential = self.length * self.angle_rate;
         (
             -self.length_rate * s - tangential * c,
