@@ -43,7 +43,7 @@
 //! *Evaluation.* With $\phi = \arcsin(-a/b)$, the two event phases are
 //! $\hat\omega_0 t_{td} = \pi - \phi$ and $\hat\omega_0 t_{lo} = 2\pi + \phi$, so
 //! $\cos \hat\omega_0 t_{lo} = -\cos \hat\omega_0 t_{td} = \cos\phi = \sqrt{b^2 - a^2}/b$, and
-//! $\phi = \operatorname{atan2}(-a, \sqrt{b^2 - a^2})$. These identities are used instead of
+//! $\phi = \arctan\left(-a / \sqrt{b^2 - a^2}\right)$. These identities are used instead of
 //! evaluating $\arcsin$ and $\cos$ at the rounded phase: near $|a/b| = 1$ (a slow compression)
 //! that evaluation loses all digits of $\cos\phi$ and can even give $\dot r_{lo} < 0$. Where
 //! it is well conditioned the two agree to rounding error.
@@ -118,6 +118,7 @@ impl StanceMap for Geyer {
          in Arslan, Saranli, Morgul, ICRA 2009, Sec. II-B, eqs. 3-8"
     }
 
+    #[inline]
     fn liftoff(
         &self,
         params: &SlipParams,
@@ -153,6 +154,7 @@ pub struct GeyerTrajectory {
     omega: f64,
     epsilon: f64,
     omega_hat0: f64,
+    inv_omega_hat0: f64,
     a: f64,
     b: f64,
     t_td: f64,
@@ -170,23 +172,34 @@ impl GeyerTrajectory {
     /// [`Geyer`] uses `omega = θ̇_td`; the gravity correction uses its corrected rate
     /// $\hat\omega$ ("$\hat p_\theta$ replaces $p_\theta$ in all derivations", SPEC §3.2).
     /// `None` when the formulas have no real solution or an intermediate is not finite.
+    #[inline]
     pub fn with_angular_rate(
         params: &SlipParams,
         touchdown: &PolarState,
         omega: f64,
     ) -> Option<Self> {
-        let l0 = params.leg_length();
-        let g_over_l0 = params.gravity() / l0;
-        let omega0_sq = params.stiffness() / params.mass();
+        Self::evaluate(&TouchdownConstants::new(params, touchdown), omega)
+    }
+
+    /// The formulas for the angular rate `omega`, from what does not depend on it.
+    #[inline]
+    pub(super) fn evaluate(constants: &TouchdownConstants, omega: f64) -> Option<Self> {
+        let TouchdownConstants {
+            leg_length: l0,
+            touchdown_angle,
+            g_over_l0,
+            omega0_sq,
+            rho_dot_td,
+        } = *constants;
         let omega_sq = omega * omega;
-        let rho_dot_td = touchdown.length_rate / l0;
         // eq. (2) at touchdown (ρ = 0).
         let epsilon = rho_dot_td * rho_dot_td + omega_sq + 2.0 * g_over_l0;
         let omega_hat0_sq = omega0_sq + 3.0 * omega_sq;
         let omega_hat0 = omega_hat0_sq.sqrt();
-        let a = (omega_sq - g_over_l0) / omega_hat0_sq;
+        let inv_omega_hat0_sq = 1.0 / omega_hat0_sq;
+        let a = (omega_sq - g_over_l0) * inv_omega_hat0_sq;
         // b² − a², the second term under b's root.
-        let excess = (epsilon - omega_sq - 2.0 * g_over_l0) / omega_hat0_sq;
+        let excess = (epsilon - omega_sq - 2.0 * g_over_l0) * inv_omega_hat0_sq;
         let b_sq = a * a + excess;
         // b = 0 leaves −a/b undefined.
         if !(b_sq > 0.0) {
@@ -198,18 +211,23 @@ impl GeyerTrajectory {
         if !(excess >= 0.0) {
             return None;
         }
-        // φ = arcsin(−a/b), computed as atan2 because arcsin loses digits near ±π/2 (|a/b| → 1,
-        // a slow compression); cos φ = √(1 − a²/b²) = √(b² − a²)/b likewise.
-        let phase = (-a).atan2(excess.sqrt());
-        let cos_phase = excess.sqrt() / b;
-        let t_td = (PI - phase) / omega_hat0; // eq. (4)
-        let t_lo = (2.0 * PI + phase) / omega_hat0; // eq. (6)
+        // φ = arcsin(−a/b) = arctan(−a/√(b² − a²)), which unlike arcsin keeps its digits near
+        // ±π/2 (|a/b| → 1, a slow compression; b² − a² = 0 gives ±∞ and φ = ±π/2 exactly);
+        // cos φ = √(1 − a²/b²) = √(b² − a²)/b likewise.
+        let root_excess = excess.sqrt();
+        let phase = (-a / root_excess).atan();
+        let cos_phase = root_excess / b;
+        // Reciprocals: this runs twice per gravity-corrected stance, and divisions dominate.
+        let inv_omega_hat0 = omega_hat0 * inv_omega_hat0_sq;
+        let t_td = (PI - phase) * inv_omega_hat0; // eq. (4)
+        let t_lo = (2.0 * PI + phase) * inv_omega_hat0; // eq. (6)
         let trajectory = GeyerTrajectory {
             leg_length: l0,
-            touchdown_angle: touchdown.angle,
+            touchdown_angle,
             omega,
             epsilon,
             omega_hat0,
+            inv_omega_hat0,
             a,
             b,
             t_td,
@@ -222,12 +240,14 @@ impl GeyerTrajectory {
         trajectory.is_finite().then_some(trajectory)
     }
 
+    #[inline]
     fn is_finite(&self) -> bool {
         [
             self.touchdown_angle,
             self.omega,
             self.epsilon,
             self.omega_hat0,
+            self.inv_omega_hat0,
             self.a,
             self.b,
             self.t_td,
@@ -240,6 +260,7 @@ impl GeyerTrajectory {
     }
 
     /// The constant angular rate $\omega$ (rad/s).
+    #[inline]
     pub fn angular_rate(&self) -> f64 {
         self.omega
     }
@@ -276,15 +297,17 @@ impl GeyerTrajectory {
 
     /// $t_b = 3\pi / (2 \hat\omega_0)$, eq. (5), in the formulas' time (s).
     pub fn bottom_time(&self) -> f64 {
-        1.5 * PI / self.omega_hat0
+        1.5 * PI * self.inv_omega_hat0
     }
 
     /// The stance duration $t_{lo} - t_{td}$ (s).
+    #[inline]
     pub fn stance_time(&self) -> f64 {
         self.t_lo - self.t_td
     }
 
     /// The approximate bottom leg length $r_b = l_0 (1 + a - b)$ (m).
+    #[inline]
     pub fn bottom_length(&self) -> f64 {
         self.leg_length * (1.0 + self.a - self.b)
     }
@@ -328,6 +351,7 @@ impl GeyerTrajectory {
 
     /// The predicted liftoff state (SPEC §3.1): `r = l0`, $\theta_{lo} = \theta(t_{lo})$,
     /// $\dot r_{lo} = l_0 b \hat\omega_0 \cos \hat\omega_0 t_{lo}$, $\dot\theta_{lo} = \omega$.
+    #[inline]
     pub fn liftoff(&self) -> PolarState {
         PolarState {
             length: self.leg_length,
@@ -341,11 +365,12 @@ impl GeyerTrajectory {
     /// on the second term that the paper drops):
     /// $\bar q = l_0 (1 + a) - \frac{l_0 b}{\hat\omega_0 T} \left( \cos \hat\omega_0 t_{lo} - \cos \hat\omega_0 t_{td} \right)$,
     /// $T = t_{lo} - t_{td}$ (m).
+    #[inline]
     pub fn mean_leg_length(&self) -> f64 {
         let l0 = self.leg_length;
         let stance_time = self.stance_time();
         l0 * (1.0 + self.a)
-            - l0 * self.b / (self.omega_hat0 * stance_time) * (self.cos_lo - self.cos_td)
+            - l0 * self.b * self.inv_omega_hat0 / stance_time * (self.cos_lo - self.cos_td)
     }
 
     /// `samples` pairs (time since touchdown, state), evenly spaced in time from touchdown
@@ -365,6 +390,7 @@ impl GeyerTrajectory {
     }
 
     /// The map's prediction: liftoff, or `falls` when the predicted body reaches the ground.
+    #[inline]
     pub fn stance_result(&self) -> StanceResult {
         // θ(t) is monotone (eq. 7 with ρ ≤ 0): its end values bound the sweep.
         approximate_stance_result(
@@ -387,10 +413,11 @@ impl GeyerTrajectory {
     }
 
     /// eq. (8), given $\cos \hat\omega_0 t$.
+    #[inline]
     fn angle(&self, t: f64, cos_omega_hat0_t: f64) -> f64 {
         self.touchdown_angle
             + self.omega * (1.0 - 2.0 * self.a) * (t - self.t_td)
-            + 2.0 * self.b * self.omega / self.omega_hat0 * (cos_omega_hat0_t - self.cos_td)
+            + 2.0 * self.b * self.omega * self.inv_omega_hat0 * (cos_omega_hat0_t - self.cos_td)
     }
 
     /// eq. (7), given $\rho$.
@@ -399,10 +426,37 @@ impl GeyerTrajectory {
     }
 }
 
+/// What Geyer's formulas take from the parameters and the touchdown state, independent of
+/// the angular rate: computed once for the two evaluations of the gravity correction.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct TouchdownConstants {
+    leg_length: f64,
+    touchdown_angle: f64,
+    g_over_l0: f64,
+    omega0_sq: f64,
+    rho_dot_td: f64,
+}
+
+impl TouchdownConstants {
+    #[inline]
+    pub(super) fn new(params: &SlipParams, touchdown: &PolarState) -> Self {
+        let l0 = params.leg_length();
+        let inv_l0 = 1.0 / l0;
+        TouchdownConstants {
+            leg_length: l0,
+            touchdown_angle: touchdown.angle,
+            g_over_l0: params.gravity() * inv_l0,
+            omega0_sq: params.stiffness() / params.mass(),
+            rho_dot_td: touchdown.length_rate * inv_l0,
+        }
+    }
+}
+
 /// An approximate map's prediction, checked for the body reaching the ground (SPEC §1
 /// `falls`): the body is at height $r \cos\theta$ above the toe, so it must have $r > 0$ and
 /// $|\theta| < \pi/2$ at the bottom (`bottom_length`, and `bottom_angle` where the map
 /// predicts one) and at liftoff. Shared by the approximate maps.
+#[inline]
 pub(super) fn approximate_stance_result(
     leg_length: f64,
     liftoff: PolarState,

@@ -42,7 +42,7 @@
 //! `no_solution` when either evaluation has no real solution; `falls` as for
 //! [`super::geyer`], judged on the second evaluation.
 
-use super::geyer::GeyerTrajectory;
+use super::geyer::{GeyerTrajectory, TouchdownConstants};
 use super::{check_touchdown, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::model::{Outcome, PolarState, SlipParams};
@@ -82,6 +82,7 @@ pub struct GravityCorrection {
 
 impl GravityCorrection {
     /// Steps 2 and 3 from the first (uncorrected) evaluation of Geyer's map for `touchdown`.
+    #[inline]
     pub fn from_uncorrected(
         params: &SlipParams,
         touchdown: &PolarState,
@@ -132,14 +133,15 @@ impl GravityCorrected {
 }
 
 /// Steps 1–4 of SPEC §3.2.
+#[inline]
 fn corrected(
     params: &SlipParams,
     touchdown: &PolarState,
 ) -> Option<(GravityCorrection, GeyerTrajectory)> {
-    let uncorrected = GeyerTrajectory::with_angular_rate(params, touchdown, touchdown.angle_rate)?; // step 1
+    let constants = TouchdownConstants::new(params, touchdown);
+    let uncorrected = GeyerTrajectory::evaluate(&constants, touchdown.angle_rate)?; // step 1
     let correction = GravityCorrection::from_uncorrected(params, touchdown, &uncorrected);
-    let trajectory =
-        GeyerTrajectory::with_angular_rate(params, touchdown, correction.corrected_angular_rate)?; // step 4
+    let trajectory = GeyerTrajectory::evaluate(&constants, correction.corrected_angular_rate)?; // step 4
     Some((correction, trajectory))
 }
 
@@ -154,6 +156,7 @@ impl StanceMap for GravityCorrected {
          Sec. III (correcting Geyer, Seyfarth, Blickhan, J. Theor. Biol. 232 (2005) 315-328)"
     }
 
+    #[inline]
     fn liftoff(
         &self,
         params: &SlipParams,
