@@ -360,7 +360,6 @@ proptest! {
     #![proptest_config(ProptestConfig {
         cases: 1000,
         max_global_rejects: 100_000,
-        failure_persistence: None,
         ..ProptestConfig::default()
     })]
 
