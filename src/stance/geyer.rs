@@ -206,8 +206,8 @@ impl GeyerTrajectory {
             return None;
         }
         let b = b_sq.sqrt();
-        // arcsin(−a/b) is real iff |a/b| ≤ 1, i.e. b² − a² ≥ 0 (with SPEC's ε it is ρ̇_td²
-        // exactly, so only rounding can make it negative).
+        // arcsin(−a/b) is real iff |a/b| ≤ 1, i.e. b² − a² ≥ 0 (with SPEC's ε it is
+        // algebraically ρ̇_td²/ω̂0², so only rounding can make it negative).
         if !(excess >= 0.0) {
             return None;
         }
