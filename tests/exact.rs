@@ -288,3 +288,68 @@ fn path_samples_run_from_touchdown_to_liftoff() {
     assert!(path.windows(2).all(|w| w[1].0 > w[0].0));
     assert!(path.iter().all(|(_, s)| s.length <= 1.0 + 1e-12));
 }
+
+#[test]
+fn a_stance_much_shorter_than_a_step_is_still_found() {
+    // A fast sweep flings the leg off almost at once: the centrifugal pull r θ̇² beats the
+    // compression rate within a dip of 6e-11 l0, which the integrator finds by sampling its
+    // first step. Against the polar RK4 reference with a step far below the dip's 4e-8 s.
+    let exact = ExactStance::default();
+    let params = SlipParams::new(1.0, 0.6151032453437112, 1.0, 68.19541743281995).unwrap();
+    let td = PolarState {
+        length: params.leg_length(),
+        angle: -0.9526355186327053,
+        length_rate: -0.003293066006489443,
+        angle_rate: 496.96828727813005,
+    };
+    let ours = stance(&exact, &params, &td).unwrap();
+    let lo = ours.liftoff.expect("lifts off");
+    assert!(lo.length_rate > 0.0, "{lo:?}");
+    let Reference::Liftoff(reference, t, _) = reference::stance(&params, &td, 1e-10) else {
+        panic!("the reference falls");
+    };
+    // ṙ_lo is tiny beside the sweep speed l0 θ̇ that sets the integrator's error scale, so it
+    // is compared on that scale; the rest to 1e-9 as everywhere.
+    let speed = params.leg_length() * td.angle_rate;
+    let t_unit = (params.leg_length() / params.gravity()).sqrt();
+    assert!(
+        close(lo.length_rate, reference.length_rate, 1e-9, speed),
+        "{lo:?} vs {reference:?}"
+    );
+    assert!(
+        close(lo.angle, reference.angle, 1e-9, 1.0),
+        "{lo:?} vs {reference:?}"
+    );
+    assert!(
+        close(lo.angle_rate, reference.angle_rate, 1e-9, 0.0),
+        "{lo:?} vs {reference:?}"
+    );
+    assert!(close(ours.stance_time.unwrap(), t, 1e-9, t_unit));
+}
+
+#[test]
+fn a_dip_below_resolution_is_expanded_at_touchdown() {
+    // Here the dip, ṙ²/(2 r̈) ≈ 8e-17 l0, is below the resolution of a double: no integrator
+    // (the RK4 reference included) sees the leg compress. The limit of the exact dynamics for a
+    // vanishing dip is a mirror bounce: ṙ_lo = −ṙ_td after τ = −2ṙ_td/r̈_td, energy kept.
+    let exact = ExactStance::default();
+    let params = SlipParams::new(1.0, 1.0, 1.0, 1.0).unwrap();
+    let td = PolarState {
+        length: 1.0,
+        angle: 0.0,
+        length_rate: -1.1308828543663705e-5,
+        angle_rate: 912.3434301985967,
+    };
+    let result = stance(&exact, &params, &td).unwrap();
+    let lo = result.liftoff.expect("lifts off");
+    let r_ddot = td.angle_rate.powi(2) - 1.0; // r θ̇² − g cos θ at r = l0 = g = 1
+    assert!(close(lo.length_rate, -td.length_rate, 1e-9, 0.0), "{lo:?}");
+    assert!(close(
+        result.stance_time.unwrap(),
+        -2.0 * td.length_rate / r_ddot,
+        1e-9,
+        0.0
+    ));
+    let e0 = td.stance_energy(&params);
+    assert!(close(lo.stance_energy(&params), e0, 1e-14, 0.0));
+}

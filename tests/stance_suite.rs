@@ -11,12 +11,14 @@
 //! | `schwind` | 0.352, 0.011, 0.232: the printed mean point sits near each half's start, far from the bottom where `1/p_r` is singular, so the stance time and sweep come out short | 0.5 |
 //! | `schwind-turning-point` | 0.149, 0.010, 0.033 | 0.25 |
 //! | `schwind-geyer` | 0.274, 0.009, 0.211 (one condition has no solution) | 0.4 |
-//!
-//! The exact simulator should be added with a tolerance near 1e-6.
+//! | `exact` | about 1e-10 (the neutral angles themselves come from the suite's RK4) | 1e-6 |
 
 mod suite;
 
-use slipmap::stance::{BottomRule, Geyer, GravityCorrected, MeanPoint, Schwind, SchwindOptions};
+use slipmap::stance::{
+    BottomRule, ExactStance, Geyer, GravityAveraged, GravityCorrected, MeanPoint, Schwind,
+    SchwindOptions,
+};
 
 fn schwind(bottom: BottomRule, mean_point: MeanPoint) -> Schwind {
     Schwind::new(SchwindOptions {
@@ -28,6 +30,7 @@ fn schwind(bottom: BottomRule, mean_point: MeanPoint) -> Schwind {
 }
 
 stance_suite! {
+    exact => (ExactStance::default(), 1e-6),
     geyer => (Geyer, 0.1),
     gravity_corrected => (GravityCorrected, 0.15),
     schwind_default => (Schwind::default(), 0.5),

@@ -17,7 +17,9 @@
 //! state at the event is the dense output there. A guard that *starts* at exactly zero (the
 //! liftoff guard `r − l0` at touchdown) is not an event at the start: its sign is unknown until
 //! it leaves zero, and if the first step ends on the requested side the dense output is sampled
-//! inside the step to find where it returned. Events come back as data ([`EventHit`]), in time
+//! inside the step, evenly and then geometrically closer to the start, to find where it
+//! returned. A guard that should start at zero must be exactly zero there: one that is only
+//! within rounding of zero may be reported as an event at the start. Events come back as data ([`EventHit`]), in time
 //! order, as in SciPy's `solve_ivp`.
 //!
 //! # Why not a crate
@@ -157,8 +159,24 @@ pub struct Solution<const N: usize> {
     pub evaluations: usize,
 }
 
-/// Samples of the dense output used to find where a guard that started at zero returned.
-const START_SAMPLES: usize = 16;
+/// Where the dense output is sampled, as fractions of the step, to find where a guard that
+/// started at zero returned through zero: evenly across the step, then geometrically towards
+/// its start (down to 16⁻¹³ of the step), for a dip far shorter than the step.
+const START_SAMPLES: [f64; 27] = {
+    let mut f = [0.0; 27];
+    let mut i = 0;
+    while i < 15 {
+        f[i] = (15 - i) as f64 / 16.0;
+        i += 1;
+    }
+    let mut scale = 1.0 / 256.0;
+    while i < 27 {
+        f[i] = scale;
+        scale /= 16.0;
+        i += 1;
+    }
+    f
+};
 
 /// Integrates from `(t0, y0)` to the first terminal event or `t_end`, reporting events to
 /// `observer`.
@@ -197,17 +215,25 @@ where
         for i in 0..M {
             let (g0, g1) = (previous[i], current[i]);
             let bracket_start = if g0 == 0.0 {
-                if g1 == 0.0 {
+                // Leaving zero away from the event side cannot be an event (a return within
+                // the same step is missed as any double crossing is).
+                let away = match events[i].direction {
+                    Direction::Rising => g1 < 0.0,
+                    Direction::Falling => g1 > 0.0,
+                    Direction::Either => false,
+                };
+                if g1 == 0.0 || away {
                     continue;
                 }
                 // Sign unknown at the start: find the last sample of the other sign.
                 let d = *dense.get_or_insert_with(|| stepper.dense_output());
                 let t_old = d.t_start();
                 let h = t_new - t_old;
-                (1..START_SAMPLES)
-                    .rev()
-                    .map(|j| {
-                        let t = t_old + h * j as f64 / START_SAMPLES as f64;
+                // The latest sample of the other sign brackets the return with t_new.
+                START_SAMPLES
+                    .iter()
+                    .map(|f| {
+                        let t = t_old + h * f;
                         (t, guards.guard(i, t, &d.eval(t)))
                     })
                     .find(|&(_, g)| g != 0.0 && g.signum() != g1.signum())

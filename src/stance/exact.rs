@@ -21,7 +21,11 @@
 //! - falls: the body reaches the ground $y = 0$ (terminal).
 //!
 //! A stance longer than [`ExactStance::max_stance_time`] is reported as `falls` (the leg never
-//! returns to its rest length).
+//! returns to its rest length). A touchdown whose outward (centrifugal) acceleration is so
+//! large against its compression rate that the leg compresses by less than
+//! [`MIN_COMPRESSION`] `l0` (a dip too shallow for any integrator to resolve) is not
+//! integrated: its stance lasts $\tau = -2\dot r_{td}/\ddot r_{td}$ and the liftoff state is
+//! the second-order Taylor expansion of the dynamics at touchdown, exact to $O(\tau^2)$.
 
 use crate::error::SlipError;
 use crate::model::{CartesianState, Outcome, PolarState, SlipParams};
@@ -30,6 +34,10 @@ use crate::ode::{
     Options,
 };
 use crate::stance::{StanceMap, StanceResult};
+
+/// Smallest compression (in leg lengths) that a stance is integrated for; shallower dips are
+/// expanded in a Taylor series (see the module documentation).
+pub const MIN_COMPRESSION: f64 = 1e-14;
 
 /// Default integration tolerance (SPEC §2): truth accurate to about `1e-9` relative.
 pub const DEFAULT_TOLERANCE: f64 = 1e-12;
@@ -80,7 +88,12 @@ const LIFTOFF: usize = 0;
 const BOTTOM: usize = 1;
 // Guard 2 is the ground, y = 0.
 
-struct Guards;
+/// The guards; `r0` is the touchdown leg length as rounded in the dimensionless state, so that
+/// the liftoff guard is exactly zero at touchdown (see [`crate::ode`] on guards that start at
+/// zero).
+struct Guards {
+    r0: f64,
+}
 
 impl EventFunctions<4, 3> for Guards {
     fn events(&self) -> [Event; 3] {
@@ -103,7 +116,7 @@ impl EventFunctions<4, 3> for Guards {
     #[inline]
     fn guard(&self, index: usize, _t: f64, z: &[f64; 4]) -> f64 {
         match index {
-            LIFTOFF => (z[0] * z[0] + z[1] * z[1]).sqrt() - 1.0,
+            LIFTOFF => (z[0] * z[0] + z[1] * z[1]).sqrt() - self.r0,
             // r ṙ: zero at the bottom, rising through it.
             BOTTOM => z[0] * z[2] + z[1] * z[3],
             _ => z[1],
@@ -201,10 +214,43 @@ impl ExactStance {
         let dynamics = Dynamics {
             kappa: params.dimensionless_stiffness(),
         };
+        // At touchdown the spring is slack; when the centrifugal pull beats gravity the leg
+        // only dips by ṙ²/(2 r̈) for τ = −2ṙ/r̈. Below MIN_COMPRESSION no integration resolves
+        // that dip, but the Taylor expansion at touchdown is exact to O(τ²) there.
+        let r_dot = touchdown.length_rate / speed_unit;
+        let r_ddot = (touchdown.angle_rate * time_unit).powi(2) - touchdown.angle.cos();
+        if r_ddot > 0.0 && r_dot * r_dot / (2.0 * r_ddot) < MIN_COMPRESSION {
+            let tau = -2.0 * r_dot / r_ddot;
+            let a0 = dynamics.derivative(0.0, &z0);
+            let z = std::array::from_fn(|i| {
+                if i < 2 {
+                    z0[i] + tau * (z0[i + 2] + 0.5 * tau * a0[i + 2])
+                } else {
+                    z0[i] + tau * a0[i]
+                }
+            });
+            let mut liftoff = PolarState::from_cartesian(&to_physical(&z));
+            liftoff.length = l0;
+            let compression = r_dot * r_dot / (2.0 * r_ddot);
+            return Ok(ExactRun {
+                result: StanceResult::lifted_off(liftoff, Some(tau * time_unit), Some(compression)),
+                bottom: None,
+                samples: if sample_dt.is_some() {
+                    vec![(0.0, c), (tau * time_unit, to_physical(&z))]
+                } else {
+                    Vec::new()
+                },
+                steps: 0,
+                evaluations: 1,
+            });
+        }
         let t_max = Self::max_stance_time(params) / time_unit;
+        let guards = Guards {
+            r0: (z0[0] * z0[0] + z0[1] * z0[1]).sqrt(),
+        };
         let solution = integrate(
             &dynamics,
-            &Guards,
+            &guards,
             0.0,
             z0,
             t_max,
