@@ -11,7 +11,8 @@
 //! | `schwind` | 0.352, 0.011, 0.232: the printed mean point sits near each half's start, far from the bottom where `1/p_r` is singular, so the stance time and sweep come out short | 0.5 |
 //! | `schwind-turning-point` | 0.149, 0.010, 0.033 | 0.25 |
 //! | `schwind-geyer` | 0.274, 0.009, 0.211 (one condition has no solution) | 0.4 |
-//! | `exact` | about 1e-10 (the neutral angles themselves come from the suite's RK4) | 1e-6 |
+//! | `gravity-averaged` | 0.0099, 0.0016, 0.0014 | 0.015 |
+//! | `exact` | 9.5e-13, 4.7e-12, 4.3e-13 (integration and the suite's own RK4 neutral angles) | 1e-11 |
 
 mod suite;
 
@@ -30,9 +31,10 @@ fn schwind(bottom: BottomRule, mean_point: MeanPoint) -> Schwind {
 }
 
 stance_suite! {
-    exact => (ExactStance::default(), 1e-6),
+    exact => (ExactStance::default(), 1e-11),
     geyer => (Geyer, 0.1),
     gravity_corrected => (GravityCorrected, 0.15),
+    gravity_averaged => (GravityAveraged::default(), 0.015),
     schwind_default => (Schwind::default(), 0.5),
     schwind_turning_point => (schwind(BottomRule::Quartic, MeanPoint::TurningPoint), 0.25),
     schwind_geyer_bottom => (schwind(BottomRule::Geyer, MeanPoint::Printed), 0.4),
