@@ -40,6 +40,7 @@ pub struct Step {
 ///
 /// Errors only on invalid input (see [`apex_to_touchdown`] and [`stance`]) or a numerical
 /// failure of the map; physical outcomes are in [`Step::outcome`].
+#[inline]
 pub fn apex_return_map<M: StanceMap + ?Sized>(
     map: &M,
     params: &SlipParams,
@@ -48,8 +49,7 @@ pub fn apex_return_map<M: StanceMap + ?Sized>(
 ) -> Result<Step, SlipError> {
     let touchdown = apex_to_touchdown(params, apex, touchdown_angle)?;
     let result = stance(map, params, &touchdown.state)?;
-    // One evaluation of sin θ_lo, cos θ_lo for the liftoff velocity and the ascent.
-    let liftoff = result.liftoff.map(|lo| lo.to_cartesian());
+    let liftoff = result.liftoff_cartesian;
     let liftoff_velocity = liftoff.map(|c| (c.vx, c.vy));
     let next_apex = match (result.outcome, liftoff) {
         (Outcome::Ok, Some(c)) => ascent(params, &c).map(|ascent| NextApex {

@@ -31,6 +31,7 @@ pub struct Ascent {
 }
 
 /// Validates a touchdown angle: finite and `|θ_td| < π/2`.
+#[inline]
 pub fn check_touchdown_angle(touchdown_angle: f64) -> Result<f64, SlipError> {
     if finite("touchdown_angle", touchdown_angle)?.abs() >= std::f64::consts::FRAC_PI_2 {
         return Err(SlipError::invalid(
@@ -48,6 +49,7 @@ pub fn check_touchdown_angle(touchdown_angle: f64) -> Result<f64, SlipError> {
 /// $t_f = \sqrt{2 (y_a - y_{td}) / g}$, $\dot y_{td} = -g t_f$, $\dot x_{td} = \dot x_a$.
 ///
 /// Errors when the angle is not in `(−π/2, π/2)` or the apex is not above `y_td`.
+#[inline]
 pub fn apex_to_touchdown(
     params: &SlipParams,
     apex: &ApexState,
@@ -89,6 +91,7 @@ pub fn apex_to_touchdown(
 /// is not moving up (`ẏ ≤ 0`): there is no apex ahead.
 ///
 /// $t_r = \dot y_{lo}/g$, $y_a' = y_{lo} + \dot y_{lo}^2/(2g)$, $\Delta x = \dot x_{lo} t_r$.
+#[inline]
 pub fn liftoff_to_apex(params: &SlipParams, liftoff: &PolarState) -> Option<Ascent> {
     ascent(params, &liftoff.to_cartesian())
 }

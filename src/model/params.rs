@@ -14,6 +14,7 @@ pub struct SlipParams {
 
 impl SlipParams {
     /// Mass `m` (kg), rest leg length `l0` (m), leg stiffness `k` (N/m), gravity `g` (m/s²).
+    #[inline]
     pub fn new(
         mass: f64,
         leg_length: f64,
@@ -35,6 +36,7 @@ impl SlipParams {
     }
 
     /// The same parameters with another leg stiffness (the stiffness is a control input).
+    #[inline]
     pub fn with_stiffness(self, stiffness: f64) -> Result<Self, SlipError> {
         Ok(SlipParams {
             stiffness: positive("stiffness", stiffness)?,

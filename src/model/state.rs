@@ -15,6 +15,7 @@ impl ApexState {
     ///
     /// Whether the height is above the touchdown height depends on the touchdown angle and is
     /// checked by [`crate::flight::apex_to_touchdown`].
+    #[inline]
     pub fn new(height: f64, speed: f64) -> Result<Self, SlipError> {
         if finite("apex_height", height)? <= 0.0 {
             return Err(SlipError::invalid(
@@ -67,6 +68,7 @@ pub struct CartesianState {
 impl PolarState {
     /// The polar state of a body at `(x, y)` relative to the toe with velocity `(vx, vy)`
     /// (SPEC §1: `ṙ = −ẋ sin θ + ẏ cos θ`, `r θ̇ = −ẋ cos θ − ẏ sin θ`).
+    #[inline]
     pub fn from_cartesian(c: &CartesianState) -> Self {
         let r = c.x.hypot(c.y);
         let angle = (-c.x).atan2(c.y);
@@ -81,6 +83,7 @@ impl PolarState {
 
     /// The Cartesian state relative to the toe (SPEC §1: `ẋ = −ṙ sin θ − r θ̇ cos θ`,
     /// `ẏ = ṙ cos θ − r θ̇ sin θ`).
+    #[inline]
     pub fn to_cartesian(&self) -> CartesianState {
         let (s, c) = self.angle.sin_cos();
         let (vx, vy) = self.velocity_at(s, c);
@@ -93,6 +96,7 @@ impl PolarState {
     }
 
     /// Cartesian body velocity `(ẋ, ẏ)`.
+    #[inline]
     pub fn velocity(&self) -> (f64, f64) {
         let (s, c) = self.angle.sin_cos();
         self.velocity_at(s, c)
@@ -125,6 +129,7 @@ impl PolarState {
     }
 
     /// True when every field is finite.
+    #[inline]
     pub fn is_finite(&self) -> bool {
         self.length.is_finite()
             && self.angle.is_finite()

@@ -198,12 +198,13 @@ impl GeyerTrajectory {
         let a = (omega_sq - g_over_l0) / omega_hat0_sq;
         // b² − a², the second term under b's root.
         let excess = (epsilon - omega_sq - 2.0 * g_over_l0) / omega_hat0_sq;
+        let omega_hat0 = omega_hat0_sq.sqrt();
         Self::harmonic(
             l0,
             touchdown_angle,
             omega,
             epsilon,
-            omega_hat0_sq,
+            (omega_hat0, omega_hat0 / omega_hat0_sq),
             a,
             excess,
         )
@@ -225,34 +226,33 @@ impl GeyerTrajectory {
         let l0 = params.leg_length();
         let rho_dot_td = touchdown.length_rate / l0;
         let epsilon = rho_dot_td * rho_dot_td + omega * omega + 2.0 * params.gravity() / l0;
-        let omega_hat0_sq = omega_hat0 * omega_hat0;
-        let excess = rho_dot_td * rho_dot_td / omega_hat0_sq;
+        let inv_omega_hat0 = 1.0 / omega_hat0;
+        let root_excess = rho_dot_td * inv_omega_hat0;
         Self::harmonic(
             l0,
             touchdown.angle,
             omega,
             epsilon,
-            omega_hat0_sq,
+            (omega_hat0, inv_omega_hat0),
             a,
-            excess,
+            root_excess * root_excess,
         )
     }
 
     /// eqs. (4) and (6) for the harmonic $\rho = a + b \sin \hat\omega_0 t$ with
     /// $b^2 = a^2 + $ `excess`. The excess is passed rather than $b^2$: recomputing it as
-    /// $b^2 - a^2$ would lose exactly the digits that matter for a slow compression.
+    /// $b^2 - a^2$ would lose exactly the digits that matter for a slow compression. The
+    /// frequency comes with its reciprocal, `(ω̂0, 1/ω̂0)`, as the callers have them.
     #[inline]
     fn harmonic(
         l0: f64,
         touchdown_angle: f64,
         omega: f64,
         epsilon: f64,
-        omega_hat0_sq: f64,
+        (omega_hat0, inv_omega_hat0): (f64, f64),
         a: f64,
         excess: f64,
     ) -> Option<Self> {
-        let omega_hat0 = omega_hat0_sq.sqrt();
-        let inv_omega_hat0_sq = 1.0 / omega_hat0_sq;
         let b_sq = a * a + excess;
         // b = 0 leaves −a/b undefined.
         if !(b_sq > 0.0) {
@@ -270,8 +270,6 @@ impl GeyerTrajectory {
         let root_excess = excess.sqrt();
         let phase = (-a / root_excess).atan();
         let cos_phase = root_excess / b;
-        // Reciprocals: this runs twice per gravity-corrected stance, and divisions dominate.
-        let inv_omega_hat0 = omega_hat0 * inv_omega_hat0_sq;
         let t_td = (PI - phase) * inv_omega_hat0; // eq. (4)
         let t_lo = (2.0 * PI + phase) * inv_omega_hat0; // eq. (6)
         let trajectory = GeyerTrajectory {
@@ -378,6 +376,12 @@ impl GeyerTrajectory {
     /// Leg length rate $\dot r(t) = l_0 b \hat\omega_0 \cos \hat\omega_0 t$, from eq. (3) (m/s).
     pub fn leg_length_rate_at(&self, t: f64) -> f64 {
         self.leg_length * self.b * self.omega_hat0 * (self.omega_hat0 * t).cos()
+    }
+
+    /// Leg angle at the bottom, eq. (8) at $t_b$ of eq. (5), where $\cos \hat\omega_0 t_b = 0$
+    /// (rad).
+    pub fn bottom_angle(&self) -> f64 {
+        self.angle(self.bottom_time(), 0.0)
     }
 
     /// Leg angle $\theta(t)$, eq. (8) (rad).

@@ -352,10 +352,18 @@ impl Sweep {
             duration: trajectory.stance_time(),
             bottom_length: trajectory.bottom_length(),
             mean_length: trajectory.mean_leg_length(),
-            bottom_angle: trajectory.leg_angle_at(trajectory.bottom_time()),
+            bottom_angle: trajectory.bottom_angle(),
             liftoff_angle: trajectory.liftoff().angle,
         }
     }
+}
+
+/// `(sin, cos)` of the angles a pass reads: touchdown, and the previous pass's bottom and
+/// liftoff, each evaluated once.
+struct Trig {
+    touchdown: (f64, f64),
+    bottom: (f64, f64),
+    liftoff: (f64, f64),
 }
 
 /// One corrected pass: the harmonic radial motion and the angle model on it.
@@ -387,11 +395,11 @@ fn kernel(rate: AngleRate, a: f64, b: f64, y: f64, sin_y: f64, cos_y: f64) -> Op
             }
             let d_sq = (c - b) * (c + b);
             let d = d_sq.sqrt();
-            // tan(y/2) = sin y / (1 + cos y), finite for |y| < π.
+            // tan(y/2) = sin y / (1 + cos y), finite for |y| < π; √((c+b)/(c−b)) = (c+b)/d.
             let half_tan = sin_y / (1.0 + cos_y);
             Some(
                 b * sin_y / (d_sq * (c - b * cos_y))
-                    + 2.0 * c / (d_sq * d) * (((c + b) / (c - b)).sqrt() * half_tan).atan(),
+                    + 2.0 * c / (d_sq * d) * ((c + b) / d * half_tan).atan(),
             )
         }
     }
@@ -478,7 +486,9 @@ impl GravityAveraged {
     }
 
     /// Step (i) on the previous pass's stance.
-    fn torque(&self, params: &SlipParams, td: &PolarState, prev: &Sweep) -> Torque {
+    /// `trig` holds `sin_cos` of the touchdown angle and of the previous pass's bottom and
+    /// liftoff angles, shared with [`Self::pass`].
+    fn torque(&self, params: &SlipParams, td: &PolarState, trig: &Trig, prev: &Sweep) -> Torque {
         let (m, l0, g) = (params.mass(), params.leg_length(), params.gravity());
         let p_td = m * l0 * l0 * td.angle_rate;
         let duration = prev.duration;
@@ -498,9 +508,9 @@ impl GravityAveraged {
                 duration,
             },
             TorqueRule::Simpson => {
-                let tau_td = m * g * l0 * td.angle.sin();
-                let tau_b = m * g * prev.bottom_length * prev.bottom_angle.sin();
-                let tau_lo = m * g * l0 * prev.liftoff_angle.sin();
+                let tau_td = m * g * l0 * trig.touchdown.0;
+                let tau_b = m * g * prev.bottom_length * trig.bottom.0;
+                let tau_lo = m * g * l0 * trig.liftoff.0;
                 Torque {
                     p_td,
                     tau_b,
@@ -517,6 +527,7 @@ impl GravityAveraged {
         &self,
         params: &SlipParams,
         td: &PolarState,
+        trig: &Trig,
         torque: &Torque,
         prev: &Sweep,
     ) -> Result<Pass, Outcome> {
@@ -532,8 +543,7 @@ impl GravityAveraged {
             RadialGravity::Vertical => g,
             RadialGravity::MeanCos => {
                 // Step (ii): Simpson's mean of cos θ over the previous pass.
-                g * (td.angle.cos() + 4.0 * prev.bottom_angle.cos() + prev.liftoff_angle.cos())
-                    / 6.0
+                g * (trig.touchdown.1 + 4.0 * trig.bottom.1 + trig.liftoff.1) / 6.0
             }
         };
         // Step (iii): F(ρ) ≈ F(ρ*) − K (ρ − ρ*), so a = ρ* + F(ρ*)/K.
@@ -615,10 +625,16 @@ impl GravityAveraged {
         let geyer = GeyerTrajectory::with_angular_rate(params, td, td.angle_rate)
             .ok_or(Outcome::NoSolution)?;
         let mut sweep = Sweep::of_geyer(&geyer);
+        let touchdown_trig = td.angle.sin_cos();
         let mut last = None;
         for _ in 0..self.options.passes {
-            let torque = self.torque(params, td, &sweep);
-            let pass = self.pass(params, td, &torque, &sweep)?;
+            let trig = Trig {
+                touchdown: touchdown_trig,
+                bottom: sweep.bottom_angle.sin_cos(),
+                liftoff: sweep.liftoff_angle.sin_cos(),
+            };
+            let torque = self.torque(params, td, &trig, &sweep);
+            let pass = self.pass(params, td, &trig, &torque, &sweep)?;
             sweep = pass.sweep;
             last = Some((pass, torque));
         }
@@ -632,7 +648,7 @@ impl GravityAveraged {
                 // E at r = l0 at touchdown and liftoff (SPEC §1 stance energy).
                 let sq = td.length_rate * td.length_rate
                     + l0 * l0 * (td.angle_rate * td.angle_rate - angle_rate * angle_rate)
-                    + 2.0 * g * l0 * (td.angle.cos() - sweep.liftoff_angle.cos());
+                    + 2.0 * g * l0 * (touchdown_trig.1 - sweep.liftoff_angle.cos());
                 if !(sq >= 0.0) {
                     return Err(Outcome::NoSolution);
                 }

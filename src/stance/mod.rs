@@ -34,7 +34,7 @@ pub mod method;
 pub use exact::ExactStance;
 pub use method::MethodSpec;
 
-use crate::model::{Outcome, PolarState, SlipParams};
+use crate::model::{CartesianState, Outcome, PolarState, SlipParams};
 
 pub mod geyer;
 pub mod gravity_averaged;
@@ -53,6 +53,9 @@ pub struct StanceResult {
     pub outcome: Outcome,
     /// Liftoff state (`r = l0`), present when the leg lifts off.
     pub liftoff: Option<PolarState>,
+    /// The same liftoff state in Cartesian coordinates about the toe (body position and
+    /// velocity), computed once by [`StanceResult::lifted_off`].
+    pub liftoff_cartesian: Option<CartesianState>,
     /// Duration of the stance (s), where the map predicts it.
     pub stance_time: Option<f64>,
     /// Maximum relative compression `(l0 − r_min)/l0`, where the map predicts it.
@@ -62,12 +65,14 @@ pub struct StanceResult {
 impl StanceResult {
     /// A stance that ends in liftoff; the outcome is `Ok` when the body rises (`ẏ > 0`) and
     /// `DescendingLiftoff` otherwise.
+    #[inline]
     pub fn lifted_off(
         liftoff: PolarState,
         stance_time: Option<f64>,
         max_compression: Option<f64>,
     ) -> Self {
-        let outcome = if liftoff.velocity().1 > 0.0 {
+        let body = liftoff.to_cartesian();
+        let outcome = if body.vy > 0.0 {
             Outcome::Ok
         } else {
             Outcome::DescendingLiftoff
@@ -75,16 +80,19 @@ impl StanceResult {
         StanceResult {
             outcome,
             liftoff: Some(liftoff),
+            liftoff_cartesian: Some(body),
             stance_time,
             max_compression,
         }
     }
 
     /// A stance without liftoff (`Falls`, `NoStance`, `NoSolution`).
+    #[inline]
     pub fn without_liftoff(outcome: Outcome) -> Self {
         StanceResult {
             outcome,
             liftoff: None,
+            liftoff_cartesian: None,
             stance_time: None,
             max_compression: None,
         }
@@ -133,6 +141,7 @@ const TOUCHDOWN_LENGTH_TOLERANCE: f64 = 1e-12;
 /// Errors on invalid input (non-finite values, `r_td ≠ l0`, `|θ_td| ≥ π/2`). Returns
 /// [`Outcome::NoStance`] when `ṙ_td ≥ 0`, and [`Outcome::NoSolution`] when the map's
 /// prediction is not finite.
+#[inline]
 pub fn stance<M: StanceMap + ?Sized>(
     map: &M,
     params: &SlipParams,
@@ -145,6 +154,9 @@ pub fn stance<M: StanceMap + ?Sized>(
     let result = map.liftoff(params, touchdown)?;
     let finite = |v: Option<f64>| v.is_none_or(f64::is_finite);
     let sane = result.liftoff.is_none_or(|lo| lo.is_finite())
+        && result
+            .liftoff_cartesian
+            .is_none_or(|c| [c.x, c.y, c.vx, c.vy].iter().all(|v| v.is_finite()))
         && finite(result.stance_time)
         && finite(result.max_compression);
     Ok(if sane {
@@ -154,6 +166,7 @@ pub fn stance<M: StanceMap + ?Sized>(
     })
 }
 
+#[inline]
 fn check_touchdown(params: &SlipParams, td: &PolarState) -> Result<(), SlipError> {
     use crate::error::finite;
     crate::flight::check_touchdown_angle(td.angle)?;
