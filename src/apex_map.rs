@@ -60,6 +60,12 @@ pub fn apex_return_map<M: StanceMap + ?Sized>(
         }),
         _ => None,
     };
+    if next_apex.is_some_and(|a| !(a.x.is_finite() && a.height.is_finite() && a.speed.is_finite()))
+    {
+        return Err(SlipError::Overflow {
+            quantity: "the next apex",
+        });
+    }
     Ok(Step {
         outcome: result.outcome,
         touchdown,

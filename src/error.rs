@@ -53,6 +53,12 @@ pub enum SlipError {
         /// The operating system's message.
         message: String,
     },
+    /// A result does not fit in a double: the inputs are too large in magnitude.
+    #[error("{quantity} overflows (is not finite); the inputs are too large in magnitude")]
+    Overflow {
+        /// What overflowed.
+        quantity: &'static str,
+    },
     /// The integrator took its maximum number of steps without reaching a terminal event.
     #[error("integrator stopped after its limit of {max_steps} steps at t = {t}")]
     StepLimit {

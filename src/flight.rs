@@ -80,9 +80,15 @@ pub fn apex_to_touchdown(
         length_rate: -vx * s + vy * c,
         angle_rate: (-vx * c - vy * s) / l0,
     };
+    let toe_x = apex.speed * fall_time + l0 * s;
+    if !(state.is_finite() && toe_x.is_finite() && fall_time.is_finite()) {
+        return Err(SlipError::Overflow {
+            quantity: "the touchdown state",
+        });
+    }
     Ok(Touchdown {
         fall_time,
-        toe_x: apex.speed * fall_time + l0 * s,
+        toe_x,
         state,
     })
 }
@@ -106,7 +112,8 @@ pub(crate) fn ascent(params: &SlipParams, c: &CartesianState) -> Option<Ascent> 
     Some(Ascent {
         rise_time,
         distance: c.vx * rise_time,
-        height: c.y + 0.5 * c.vy * c.vy / g,
+        // ẏ² / (2g) as ẏ t_r / 2: no intermediate overflow of ẏ².
+        height: c.y + 0.5 * c.vy * rise_time,
         speed: c.vx,
     })
 }

@@ -15,6 +15,15 @@ fn message<T: std::fmt::Debug>(r: Result<T, slipmap::SlipError>) -> String {
 fn library_rules() {
     let p = SlipParams::paper(500.0).unwrap();
     let cases: Vec<(String, &str)> = vec![
+        (
+            message(apex_return_map(
+                &ExactStance::default(),
+                &p,
+                &ApexState::new(1e308, 1.0).unwrap(),
+                0.1,
+            )),
+            "the touchdown state overflows",
+        ),
         (message(SlipParams::new(-1.0, 1.0, 500.0, 9.81)), "invalid mass = -1: must be greater than zero"),
         (message(SlipParams::new(1.0, 0.0, 500.0, 9.81)), "invalid leg_length = 0: must be greater than zero"),
         (message(SlipParams::new(1.0, 1.0, f64::NAN, 9.81)), "invalid stiffness = NaN: must be a finite number"),
@@ -85,6 +94,31 @@ fn cli(args: &[&str]) -> (Option<i32>, String) {
         o.status.code(),
         String::from_utf8_lossy(&o.stderr).into_owned(),
     )
+}
+
+#[test]
+fn huge_but_finite_inputs_give_finite_results() {
+    // Found by the fuzzer (fuzz/fuzz_targets/apex_map.rs): the next apex height was computed
+    // as ẏ²/(2g), whose ẏ² overflowed to infinity although the height itself is finite.
+    let params = SlipParams::new(
+        1.24e-322,
+        4.0609376730189925e202,
+        2.8731398991209885e-188,
+        2.3070046928266707e132,
+    )
+    .unwrap();
+    let apex = ApexState::new(2.2305253627166746e285, 9.394807308560754e-308).unwrap();
+    let step = apex_return_map(
+        &slipmap::stance::Geyer,
+        &params,
+        &apex,
+        4.244402210096447e-87,
+    )
+    .unwrap();
+    let next = step.next_apex.unwrap();
+    assert!(next.height.is_finite() && next.x.is_finite(), "{next:?}");
+    // Energy is conserved by Geyer's map for a vertical stance: the apex height returns.
+    assert!((next.height / apex.height - 1.0).abs() < 1e-9, "{next:?}");
 }
 
 #[test]

@@ -94,7 +94,11 @@ pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs) -> RowResult {
             }
         }
         Err(e) => RowResult {
-            outcome: if matches!(e, SlipError::InvalidValue { .. }) {
+            // Inputs so large that a result overflows are invalid input too.
+            outcome: if matches!(
+                e,
+                SlipError::InvalidValue { .. } | SlipError::Overflow { .. }
+            ) {
                 INVALID_INPUT
             } else {
                 FAILED
