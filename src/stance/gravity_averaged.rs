@@ -103,8 +103,9 @@
 //!
 //! # Cost
 //!
-//! One Geyer evaluation and, per pass, one harmonic, one arctangent and two `sin_cos`: within
-//! 2× of the gravity-corrected map (`cargo bench --bench improved_map`).
+//! One Geyer evaluation and, per pass, one harmonic (with its arctangent), the kernel's
+//! arctangent and two `sin_cos`: 2.1–2.4 times the cost of the gravity-corrected map
+//! (`cargo bench --bench maps`; see `docs/improved-map.md`).
 
 use std::fmt;
 
