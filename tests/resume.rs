@@ -50,184 +50,97 @@ fn files(dir: &Path) -> Vec<String> {
     names
 }
 
-#[test]
-fn an_interrupted_study_resumes_to_the_same_files() {
+/// `slipmap reproduce --config CONFIG --out OUT --quiet EXTRA…`.
+fn reproduce(
+    config: &Path,
+    out: &Path,
+    extra: &[&str],
+    abort_after: Option<usize>,
+) -> std::process::ExitStatus {
+    let (config, out) = (config.to_str().unwrap(), out.to_str().unwrap());
+    let mut args = vec!["reproduce", "--config", config, "--out", out, "--quiet"];
+    args.extend(extra);
+    slipmap(&args, abort_after)
+}
+
+/// The two finished studies are the same, file by file.
+fn assert_same_study(a: &Path, b: &Path) {
+    assert_eq!(files(a), files(b));
+    for f in files(a) {
+        assert_eq!(read(&a.join(&f)), read(&b.join(&f)), "{f} differs");
+    }
+    assert_eq!(
+        summary_without_timing(&a.join("summary.json")),
+        summary_without_timing(&b.join("summary.json"))
+    );
+}
+
+/// A temporary directory holding the study file, and the uninterrupted run of it.
+fn study() -> (tempfile::TempDir, std::path::PathBuf, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("study.toml");
     std::fs::write(&config, STUDY).unwrap();
-    let path = |name: &str| dir.path().join(name);
-    let full = path("full");
-    let cut = path("cut");
-    let cfg = config.to_str().unwrap();
-    assert!(slipmap(
-        &[
-            "reproduce",
-            "--config",
-            cfg,
-            "--out",
-            full.to_str().unwrap(),
-            "--quiet"
-        ],
-        None
-    )
-    .success());
+    let full = dir.path().join("full");
+    assert!(reproduce(&config, &full, &[], None).success());
+    (dir, config, full)
+}
+
+#[test]
+fn an_interrupted_study_resumes_to_the_same_files() {
+    let (dir, config, full) = study();
+    let cut = dir.path().join("cut");
     // Killed (exit without cleanup) after 2 of 4 chunks: no final files, chunks kept.
-    let status = slipmap(
-        &[
-            "reproduce",
-            "--config",
-            cfg,
-            "--out",
-            cut.to_str().unwrap(),
-            "--quiet",
-        ],
-        Some(2),
-    );
-    assert_eq!(status.code(), Some(3));
+    assert_eq!(reproduce(&config, &cut, &[], Some(2)).code(), Some(3));
     assert!(!cut.join("conditions.csv").exists());
-    assert_eq!(
-        std::fs::read_dir(cut.join("chunks"))
-            .unwrap()
-            .filter(|e| e
-                .as_ref()
-                .unwrap()
-                .file_name()
-                .to_string_lossy()
-                .ends_with(".csv"))
-            .count(),
-        2
-    );
-    assert!(slipmap(
-        &[
-            "reproduce",
-            "--config",
-            cfg,
-            "--out",
-            cut.to_str().unwrap(),
-            "--quiet",
-            "--resume"
-        ],
-        None
-    )
-    .success());
-    assert_eq!(files(&full), files(&cut));
-    for f in files(&full) {
-        assert_eq!(read(&full.join(&f)), read(&cut.join(&f)), "{f} differs");
-    }
-    assert_eq!(
-        summary_without_timing(&full.join("summary.json")),
-        summary_without_timing(&cut.join("summary.json"))
-    );
+    let kept = std::fs::read_dir(cut.join("chunks"))
+        .unwrap()
+        .filter(|e| {
+            let name = e.as_ref().unwrap().file_name();
+            name.to_string_lossy().ends_with(".csv")
+        })
+        .count();
+    assert_eq!(kept, 2);
+    assert!(reproduce(&config, &cut, &["--resume"], None).success());
+    assert_same_study(&full, &cut);
     assert!(
         !cut.join("chunks").exists(),
         "chunks are removed once assembled"
     );
     // Resuming with another configuration is refused.
     std::fs::write(&config, STUDY.replace("1e-5", "1e-6")).unwrap();
-    let status = slipmap(
-        &[
-            "reproduce",
-            "--config",
-            cfg,
-            "--out",
-            cut.to_str().unwrap(),
-            "--quiet",
-        ],
-        Some(1),
-    );
-    assert_eq!(status.code(), Some(3));
+    assert_eq!(reproduce(&config, &cut, &[], Some(1)).code(), Some(3));
     std::fs::write(&config, STUDY).unwrap();
-    let status = slipmap(
-        &[
-            "reproduce",
-            "--config",
-            cfg,
-            "--out",
-            cut.to_str().unwrap(),
-            "--quiet",
-            "--resume",
-        ],
-        None,
+    assert_eq!(
+        reproduce(&config, &cut, &["--resume"], None).code(),
+        Some(1)
     );
-    assert_eq!(status.code(), Some(1));
 }
 
 #[test]
 fn three_shards_merge_to_the_same_files() {
-    let dir = tempfile::tempdir().unwrap();
-    let config = dir.path().join("study.toml");
-    std::fs::write(&config, STUDY).unwrap();
-    let cfg = config.to_str().unwrap();
-    let full = dir.path().join("full");
-    assert!(slipmap(
-        &[
-            "reproduce",
-            "--config",
-            cfg,
-            "--out",
-            full.to_str().unwrap(),
-            "--quiet"
-        ],
-        None
-    )
-    .success());
-    let shards: Vec<String> = (0..3)
-        .map(|i| {
-            dir.path()
-                .join(format!("shard-{i}"))
-                .to_string_lossy()
-                .into_owned()
-        })
+    let (dir, config, full) = study();
+    let shards: Vec<std::path::PathBuf> = (0..3)
+        .map(|i| dir.path().join(format!("shard-{i}")))
         .collect();
     for (i, s) in shards.iter().enumerate() {
         let shard = format!("{i}/3");
-        assert!(slipmap(
-            &[
-                "reproduce",
-                "--config",
-                cfg,
-                "--shard",
-                &shard,
-                "--out",
-                s,
-                "--quiet"
-            ],
-            None
-        )
-        .success());
+        assert!(reproduce(&config, s, &["--shard", &shard], None).success());
         assert!(
-            !Path::new(s).join("conditions.csv").exists(),
+            !s.join("conditions.csv").exists(),
             "a shard writes only its chunks"
         );
     }
     let merged = dir.path().join("merged");
+    let merge = |shards: &[&std::path::PathBuf]| {
+        let mut args = vec!["merge"];
+        args.extend(shards.iter().map(|s| s.to_str().unwrap()));
+        args.extend(["--out", merged.to_str().unwrap()]);
+        slipmap(&args, None)
+    };
     // Two of three shards are not the whole grid.
-    assert_eq!(
-        slipmap(
-            &[
-                "merge",
-                &shards[0],
-                &shards[2],
-                "--out",
-                merged.to_str().unwrap()
-            ],
-            None
-        )
-        .code(),
-        Some(1)
-    );
-    let mut args = vec!["merge"];
-    args.extend(shards.iter().map(String::as_str));
-    args.extend(["--out", merged.to_str().unwrap()]);
-    assert!(slipmap(&args, None).success());
-    assert_eq!(files(&full), files(&merged));
-    for f in files(&full) {
-        assert_eq!(read(&full.join(&f)), read(&merged.join(&f)), "{f} differs");
-    }
-    assert_eq!(
-        summary_without_timing(&full.join("summary.json")),
-        summary_without_timing(&merged.join("summary.json"))
-    );
+    assert_eq!(merge(&[&shards[0], &shards[2]]).code(), Some(1));
+    assert!(merge(&shards.iter().collect::<Vec<_>>()).success());
+    assert_same_study(&full, &merged);
 }
 
 #[test]
