@@ -480,3 +480,37 @@ fn schwind_iterates_settle() {
     // Most conditions have a solution at every iterate; the check is not vacuous.
     assert!(settled > 150, "only {settled} conditions settled");
 }
+
+/// Issue 3: at the true neutral angle of moderate conditions (y_a 1.1–1.3 m, ẋ_a 2–5 m/s,
+/// k 500–1000 N/m), Geyer's map predicts the next apex within 0.5 % (PE_ap).
+#[test]
+fn geyer_is_within_half_a_percent_at_the_neutral_angle() {
+    use slipmap::apex_map::apex_return_map;
+    use slipmap::experiments::study::percentage_error;
+    use slipmap::neutral::neutral_angle;
+    use slipmap::stance::ExactStance;
+    use slipmap::ApexState;
+    let exact = ExactStance::default();
+    let mut worst = 0.0f64;
+    for h in [1.1, 1.2, 1.3] {
+        for v in [2.0, 3.5, 5.0] {
+            for k in [500.0, 750.0, 1000.0] {
+                let p = SlipParams::paper(k).unwrap();
+                let apex = ApexState::new(h, v).unwrap();
+                let theta = neutral_angle(&exact, &p, &apex).unwrap().angle().unwrap();
+                let truth = apex_return_map(&exact, &p, &apex, theta)
+                    .unwrap()
+                    .next_apex
+                    .unwrap();
+                let geyer = apex_return_map(&Geyer, &p, &apex, theta)
+                    .unwrap()
+                    .next_apex
+                    .unwrap();
+                let pe = percentage_error((truth.x, truth.height), (geyer.x, geyer.height));
+                worst = worst.max(pe);
+            }
+        }
+    }
+    println!("worst PE_ap of Geyer at the neutral angle: {worst:.4} %");
+    assert!(worst < 0.5, "{worst}");
+}
