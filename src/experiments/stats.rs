@@ -217,43 +217,39 @@ impl Summary {
                 .map(|(m, key)| (key.clone(), bin_stats(subset, m)))
                 .collect()
         };
-        let index_of = |c: &Condition| grid.index(c.index);
-        let by_relative_angle = (0..grid.relative_angle.count)
-            .map(|a| {
-                let subset: Vec<&Condition> = valid
-                    .iter()
-                    .copied()
-                    .filter(|c| index_of(c).angle == a)
-                    .collect();
-                AngleBin {
-                    relative_angle: grid.relative_angle.value(a),
-                    count: subset.len(),
-                    methods: per_method(&subset),
-                }
+        // One pass sorts the valid conditions into their bins, each in grid order.
+        let (na, nk) = (grid.relative_angle.count, grid.stiffness.count);
+        let mut by_angle: Vec<Vec<&Condition>> = vec![Vec::new(); na];
+        let mut by_cell: Vec<Vec<&Condition>> = vec![Vec::new(); nk * na];
+        for c in &valid {
+            let i = grid.index(c.index);
+            by_angle[i.angle].push(c);
+            by_cell[i.stiffness * na + i.angle].push(c);
+        }
+        let by_relative_angle = by_angle
+            .iter()
+            .enumerate()
+            .map(|(a, subset)| AngleBin {
+                relative_angle: grid.relative_angle.value(a),
+                count: subset.len(),
+                methods: per_method(subset),
             })
             .collect();
-        let mut by_stiffness_and_angle = Vec::new();
-        for k in 0..grid.stiffness.count {
-            for a in 0..grid.relative_angle.count {
-                let subset: Vec<&Condition> = valid
-                    .iter()
-                    .copied()
-                    .filter(|c| {
-                        let i = index_of(c);
-                        i.stiffness == k && i.angle == a
-                    })
-                    .collect();
-                let methods = per_method(&subset);
-                by_stiffness_and_angle.push(Cell {
-                    stiffness: grid.stiffness.value(k),
-                    relative_angle: grid.relative_angle.value(a),
+        let by_stiffness_and_angle = by_cell
+            .iter()
+            .enumerate()
+            .map(|(cell, subset)| {
+                let methods = per_method(subset);
+                Cell {
+                    stiffness: grid.stiffness.value(cell / na),
+                    relative_angle: grid.relative_angle.value(cell % na),
                     count: subset.len(),
                     best_pe_ap: best(&methods, order, |s| s.pe_ap_mean),
                     best_pe_lov: best(&methods, order, |s| s.pe_lov_mean),
                     methods,
-                });
-            }
-        }
+                }
+            })
+            .collect();
         Summary {
             grid: *grid,
             parameters,
