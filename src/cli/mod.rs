@@ -47,6 +47,23 @@ enum Command {
     Neutral(neutral::NeutralArgs),
 }
 
+/// The apex a step starts from.
+#[derive(Args, Clone, Debug)]
+pub struct ApexArgs {
+    /// Apex height (m).
+    #[arg(long, allow_negative_numbers = true)]
+    apex_height: f64,
+    /// Apex horizontal speed (m/s).
+    #[arg(long, allow_negative_numbers = true)]
+    apex_speed: f64,
+}
+
+impl ApexArgs {
+    fn apex(&self) -> Result<slipmap::ApexState> {
+        Ok(slipmap::ApexState::new(self.apex_height, self.apex_speed)?)
+    }
+}
+
 /// The body's parameters other than the (per-stride) stiffness.
 #[derive(Args, Clone, Debug)]
 pub struct BodyArgs {

@@ -1,7 +1,6 @@
 use anyhow::Result;
 use clap::Args;
 use slipmap::neutral::{neutral_angle, Neutral};
-use slipmap::ApexState;
 
 pub const EXAMPLE: &str = "Example:
   slipmap neutral --apex-height 1.2 --apex-speed 4 --stiffness 500
@@ -13,12 +12,8 @@ Prints the touchdown angle (rad) whose stance the method predicts symmetric (θ_
 pub struct NeutralArgs {
     #[command(flatten)]
     method: super::MethodArgs,
-    /// Apex height (m).
-    #[arg(long, allow_negative_numbers = true)]
-    apex_height: f64,
-    /// Apex horizontal speed (m/s).
-    #[arg(long, allow_negative_numbers = true)]
-    apex_speed: f64,
+    #[command(flatten)]
+    apex: super::ApexArgs,
     /// Leg stiffness (N/m).
     #[arg(long, allow_negative_numbers = true)]
     stiffness: f64,
@@ -29,7 +24,7 @@ pub struct NeutralArgs {
 pub fn run(args: NeutralArgs) -> Result<()> {
     let map = args.method.build()?;
     let params = args.body.params(args.stiffness)?;
-    let apex = ApexState::new(args.apex_height, args.apex_speed)?;
+    let apex = args.apex.apex()?;
     match neutral_angle(&*map, &params, &apex)? {
         Neutral::Angle(a) => println!("{a}"),
         Neutral::None(reason) => println!("none: {reason}"),

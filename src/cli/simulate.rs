@@ -5,7 +5,6 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use slipmap::io::AtomicFile;
 use slipmap::simulate::{simulate, Controls, Simulation};
-use slipmap::ApexState;
 
 pub const EXAMPLE: &str = "Examples:
   slipmap simulate --apex-height 1.2 --apex-speed 3 --touchdown-angle 0.25 --stiffness 500 \\
@@ -20,12 +19,8 @@ gives one value per stride (then --strides defaults to its length).";
 pub struct SimulateArgs {
     #[command(flatten)]
     method: super::MethodArgs,
-    /// Initial apex height (m).
-    #[arg(long, allow_negative_numbers = true)]
-    apex_height: f64,
-    /// Initial apex horizontal speed (m/s).
-    #[arg(long, allow_negative_numbers = true)]
-    apex_speed: f64,
+    #[command(flatten)]
+    apex: super::ApexArgs,
     /// Touchdown angle(s) (rad from the vertical, positive with the toe ahead).
     #[arg(long, value_delimiter = ',', num_args = 1.., required = true, allow_negative_numbers = true)]
     touchdown_angle: Vec<f64>,
@@ -59,7 +54,7 @@ fn per_stride(name: &str, values: &[f64], strides: usize) -> Result<Vec<f64>> {
 pub fn run(args: SimulateArgs) -> Result<()> {
     let map = args.method.build()?;
     let params = args.body.params(args.stiffness[0])?;
-    let apex = ApexState::new(args.apex_height, args.apex_speed)?;
+    let apex = args.apex.apex()?;
     let listed = args.touchdown_angle.len().max(args.stiffness.len());
     let strides = match (args.strides, listed) {
         (Some(n), _) => n,
