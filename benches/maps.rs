@@ -9,7 +9,9 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use slipmap::apex_map::apex_return_map;
-use slipmap::stance::{Geyer, GravityAveraged, GravityCorrected, MethodSpec, StanceMap};
+use slipmap::stance::{
+    Geyer, GravityAveraged, GravityAveragedOptions, GravityCorrected, MethodSpec, StanceMap,
+};
 use slipmap::{ApexState, SlipParams};
 
 /// 5 heights × 10 speeds × 5 stiffnesses × 4 touchdown angles, endpoints included.
@@ -60,6 +62,16 @@ fn bench(c: &mut Criterion) {
     let averaged = GravityAveraged::default();
     group.bench_function("gravity-averaged (static)", |b| {
         b.iter(|| run(&averaged, &conditions))
+    });
+    // Its schedule before momentum passes (two full passes), for docs/improved-map.md.
+    let two_full = GravityAveraged::new(GravityAveragedOptions {
+        passes: 2,
+        momentum_passes: 0,
+        ..Default::default()
+    })
+    .unwrap();
+    group.bench_function("gravity-averaged-p2-m0 (static)", |b| {
+        b.iter(|| run(&two_full, &conditions))
     });
     group.finish();
 }

@@ -206,7 +206,7 @@ impl GeyerTrajectory {
             epsilon,
             (omega_hat0, omega_hat0 / omega_hat0_sq),
             a,
-            excess,
+            (excess, excess.sqrt()),
         )
     }
 
@@ -227,7 +227,7 @@ impl GeyerTrajectory {
         let rho_dot_td = touchdown.length_rate / l0;
         let epsilon = rho_dot_td * rho_dot_td + omega * omega + 2.0 * params.gravity() / l0;
         let inv_omega_hat0 = 1.0 / omega_hat0;
-        let root_excess = rho_dot_td * inv_omega_hat0;
+        let root_excess = (rho_dot_td * inv_omega_hat0).abs();
         Self::harmonic(
             l0,
             touchdown.angle,
@@ -235,14 +235,15 @@ impl GeyerTrajectory {
             epsilon,
             (omega_hat0, inv_omega_hat0),
             a,
-            root_excess * root_excess,
+            (root_excess * root_excess, root_excess),
         )
     }
 
     /// eqs. (4) and (6) for the harmonic $\rho = a + b \sin \hat\omega_0 t$ with
     /// $b^2 = a^2 + $ `excess`. The excess is passed rather than $b^2$: recomputing it as
     /// $b^2 - a^2$ would lose exactly the digits that matter for a slow compression. The
-    /// frequency comes with its reciprocal, `(ω̂0, 1/ω̂0)`, as the callers have them.
+    /// frequency comes with its reciprocal, `(ω̂0, 1/ω̂0)`, and the excess with its root
+    /// (NaN when it is negative), as the callers have them.
     #[inline]
     fn harmonic(
         l0: f64,
@@ -251,7 +252,7 @@ impl GeyerTrajectory {
         epsilon: f64,
         (omega_hat0, inv_omega_hat0): (f64, f64),
         a: f64,
-        excess: f64,
+        (excess, root_excess): (f64, f64),
     ) -> Option<Self> {
         let b_sq = a * a + excess;
         // b = 0 leaves −a/b undefined.
@@ -267,7 +268,6 @@ impl GeyerTrajectory {
         // φ = arcsin(−a/b) = arctan(−a/√(b² − a²)), which unlike arcsin keeps its digits near
         // ±π/2 (|a/b| → 1, a slow compression; b² − a² = 0 gives ±∞ and φ = ±π/2 exactly);
         // cos φ = √(1 − a²/b²) = √(b² − a²)/b likewise.
-        let root_excess = excess.sqrt();
         let phase = (-a / root_excess).atan();
         let cos_phase = root_excess / b;
         let t_td = (PI - phase) * inv_omega_hat0; // eq. (4)
@@ -326,6 +326,11 @@ impl GeyerTrajectory {
         self.omega_hat0
     }
 
+    /// $1/\hat\omega_0$ (s).
+    pub(super) fn inverse_omega_hat0(&self) -> f64 {
+        self.inv_omega_hat0
+    }
+
     /// The offset $a$ of the relative compression $\rho = a + b \sin \hat\omega_0 t$.
     pub fn a(&self) -> f64 {
         self.a
@@ -349,6 +354,18 @@ impl GeyerTrajectory {
     /// $t_b = 3\pi / (2 \hat\omega_0)$, eq. (5), in the formulas' time (s).
     pub fn bottom_time(&self) -> f64 {
         1.5 * PI * self.inv_omega_hat0
+    }
+
+    /// The phase $Y = \hat\omega_0 (t_{lo} - t_b) = \hat\omega_0 (t_b - t_{td})$ from the bottom
+    /// to liftoff, with $\sin Y = \cos \hat\omega_0 t_{lo}$ and $\cos Y = a/b$ (ρ = 0 at
+    /// liftoff): `(Y, sin Y, cos Y)`.
+    #[inline]
+    pub(super) fn half_phase(&self) -> (f64, f64, f64) {
+        (
+            0.5 * self.omega_hat0 * self.stance_time(),
+            self.cos_lo,
+            self.a / self.b,
+        )
     }
 
     /// The stance duration $t_{lo} - t_{td}$ (s).
@@ -450,9 +467,11 @@ impl GeyerTrajectory {
     #[inline]
     pub fn stance_result(&self) -> StanceResult {
         // θ(t) is monotone (eq. 7 with ρ ≤ 0): its end values bound the sweep.
+        let liftoff = self.liftoff();
         approximate_stance_result(
             self.leg_length,
-            self.liftoff(),
+            liftoff,
+            liftoff.angle.sin_cos(),
             self.bottom_length(),
             None,
             self.stance_time(),
@@ -507,19 +526,22 @@ impl TouchdownConstants {
 /// An approximate map's prediction, checked for the body reaching the ground (SPEC §1
 /// `falls`): the body is at height $r \cos\theta$ above the toe, so it must have $r > 0$ and
 /// $|\theta| < \pi/2$ at the bottom (`bottom_length`, and `bottom_angle` where the map
-/// predicts one) and at liftoff. Shared by the approximate maps.
+/// predicts one) and at liftoff. Shared by the approximate maps; `liftoff_sin_cos` is
+/// $(\sin\theta_{lo}, \cos\theta_{lo})$, which a map may have computed already.
 #[inline]
 pub(super) fn approximate_stance_result(
     leg_length: f64,
     liftoff: PolarState,
+    liftoff_sin_cos: (f64, f64),
     bottom_length: f64,
     bottom_angle: Option<f64>,
     stance_time: f64,
 ) -> StanceResult {
     let upright = |angle: f64| angle.abs() < FRAC_PI_2;
     if bottom_length > 0.0 && bottom_angle.is_none_or(upright) && upright(liftoff.angle) {
-        StanceResult::lifted_off(
+        StanceResult::lifted_off_at(
             liftoff,
+            liftoff.to_cartesian_with(liftoff_sin_cos),
             Some(stance_time),
             Some((leg_length - bottom_length) / leg_length),
         )

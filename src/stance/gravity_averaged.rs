@@ -32,9 +32,15 @@
 //! # Equations
 //!
 //! **Pass 0** is Geyer's map (eqs. 3–8) with $\omega = \dot\theta_{td}$. Each of the
-//! `passes` that follow (default 2) takes from the previous one its stance time $T$, bottom
-//! length $r_b$, mean leg length $\bar q$, bottom angle $\theta_b$ and liftoff angle
-//! $\theta_{lo}$, and computes:
+//! `passes` full passes that follow (default 1) takes from the previous one its stance time
+//! $T$, bottom length $r_b$, mean leg length $\bar q$, bottom angle $\theta_b$ and liftoff
+//! angle $\theta_{lo}$, and computes steps (i)–(iv). Each of the `momentum-passes` after them
+//! (default 1) computes only steps (i) and (iv): the torque on the previous pass's angles and
+//! the angle on the previous pass's radial motion, whose stance time the torque model then
+//! spans exactly. The radial motion changes little after the first full pass, the angles
+//! still do: one full and one momentum pass are as accurate as two full passes on the study
+//! grid (mean PE_ap 0.105 % against 0.103 %), and the apex map takes 24 % less time with them
+//! (`docs/improved-map.md`).
 //!
 //! *(i) Torque and momentum.* With $s$ the time from the bottom ($s = \pm T/2$ at touchdown and
 //! liftoff), $\tau(s) = \tau_b + \tau_1 s + \tau_2 s^2$ through $\tau_{td} = m g l_0
@@ -74,7 +80,9 @@
 //! \cos y$, through $M_n(y) = \int y^n ((1-2a) + 2b\cos y)\,dy$ in closed form:
 //! $$\theta(y) = \theta_{td} + \frac{1}{I \hat\omega_0}\Big[p_b \big(J(y) + J(Y)\big) + \sum_{n=1}^{3} \alpha_n \big(M_n(y) - M_n(-Y)\big)\Big].$$
 //! The bottom angle is $\theta_b = \theta(0)$, the liftoff angle $\theta_{lo} = \theta(Y)$
-//! (where the odd terms cancel: $r$ is symmetric about the bottom).
+//! (where the odd terms cancel: $r$ is symmetric about the bottom). At $y = Y$ the kernel's
+//! $c - b\cos Y = 1$ and $\tan(Y/2) = \sin Y/(1 + \cos Y)$ with $\sin Y$, $\cos Y$ of the
+//! harmonic ([`GeyerTrajectory::with_radial_motion`]), so no further trigonometry is needed.
 //!
 //! **Liftoff.** $\theta_{lo}$ of the last pass; the angular momentum at its final value,
 //! $p_{lo} = p_{td} + P_c$ from the last torque estimate, $\dot\theta_{lo} = p_{lo}/I$; and
@@ -103,9 +111,11 @@
 //!
 //! # Cost
 //!
-//! One Geyer evaluation and, per pass, one harmonic (with its arctangent), the kernel's
-//! arctangent and two `sin_cos`: 2.1–2.4 times the cost of the gravity-corrected map
-//! (`cargo bench --bench maps`; see `docs/improved-map.md`).
+//! One Geyer evaluation; per full pass one harmonic (with its arctangent), the kernel's
+//! arctangent and `sin_cos` of the previous bottom and liftoff angles; per momentum pass
+//! their two sines; and one `sin_cos` of the liftoff angle, shared by the energy and the
+//! Cartesian liftoff state. With the defaults, `cargo bench --bench maps` measures it at
+//! about 1.4–1.6 times the cost of the gravity-corrected map (`docs/improved-map.md`).
 
 use std::fmt;
 
@@ -220,8 +230,12 @@ switch! {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(default, rename_all = "kebab-case", deny_unknown_fields)]
 pub struct GravityAveragedOptions {
-    /// Correction passes after Geyer's (1 to [`GravityAveraged::MAX_PASSES`]; default 2).
+    /// Full correction passes after Geyer's (1 to [`GravityAveraged::MAX_PASSES`]; default 1).
     pub passes: usize,
+    /// Momentum passes after the last full one (0 to [`GravityAveraged::MAX_PASSES`];
+    /// default 1): each re-estimates the torque on the previous pass's angles and updates the
+    /// momentum and the angle on the same radial motion.
+    pub momentum_passes: usize,
     /// Torque quadrature (default `simpson`).
     pub torque: TorqueRule,
     /// Momentum of the radial motion (default `mean`).
@@ -242,6 +256,7 @@ impl Default for GravityAveragedOptions {
     fn default() -> Self {
         GravityAveragedOptions {
             passes: GravityAveraged::DEFAULT_PASSES,
+            momentum_passes: GravityAveraged::DEFAULT_MOMENTUM_PASSES,
             torque: TorqueRule::Simpson,
             trajectory_momentum: TrajectoryMomentum::Mean,
             angle_momentum: AngleMomentum::Profile,
@@ -258,6 +273,7 @@ impl GravityAveragedOptions {
     pub fn paper() -> Self {
         GravityAveragedOptions {
             passes: 1,
+            momentum_passes: 0,
             torque: TorqueRule::Trapezoid,
             trajectory_momentum: TrajectoryMomentum::Corrected,
             angle_momentum: AngleMomentum::Constant,
@@ -359,20 +375,13 @@ impl Sweep {
     }
 }
 
-/// `(sin, cos)` of the angles a pass reads: touchdown, and the previous pass's bottom and
-/// liftoff, each evaluated once.
-struct Trig {
-    touchdown: (f64, f64),
-    bottom: (f64, f64),
-    liftoff: (f64, f64),
-}
-
 /// One corrected pass: the harmonic radial motion and the angle model on it.
 #[derive(Debug, Clone, Copy)]
 struct Pass {
     radial: GeyerTrajectory,
     angle_rate: AngleRate,
-    inertia: f64,
+    /// $1/(I \hat\omega_0)$, the scale of step (iv)'s bracket.
+    angle_scale: f64,
     touchdown_angle: f64,
     /// $p_b$ and $\alpha_{1,2,3}$ of step (iv) ($\alpha = 0$ for a constant momentum).
     p_b: f64,
@@ -394,13 +403,14 @@ fn kernel(rate: AngleRate, a: f64, b: f64, y: f64, sin_y: f64, cos_y: f64) -> Op
             if !(c > b) {
                 return None;
             }
-            let d_sq = (c - b) * (c + b);
-            let d = d_sq.sqrt();
+            // d = √(c² − b²).
+            let inv_d = 1.0 / ((c - b) * (c + b)).sqrt();
+            let inv_d_sq = inv_d * inv_d;
             // tan(y/2) = sin y / (1 + cos y), finite for |y| < π; √((c+b)/(c−b)) = (c+b)/d.
             let half_tan = sin_y / (1.0 + cos_y);
             Some(
-                b * sin_y / (d_sq * (c - b * cos_y))
-                    + 2.0 * c / (d_sq * d) * ((c + b) / d * half_tan).atan(),
+                b * sin_y * inv_d_sq / (c - b * cos_y)
+                    + 2.0 * c * inv_d_sq * inv_d * ((c + b) * inv_d * half_tan).atan(),
             )
         }
     }
@@ -427,8 +437,20 @@ impl Pass {
     /// $\theta(y)$ given $J(y)$ and $M_n(y)$.
     fn angle_from(&self, j: f64, m: [f64; 3]) -> f64 {
         let variation: f64 = (0..3).map(|n| self.alpha[n] * (m[n] - self.m_td[n])).sum();
-        self.touchdown_angle
-            + (self.p_b * (j + self.j_half) + variation) / (self.inertia * self.radial.omega_hat0())
+        self.touchdown_angle + (self.p_b * (j + self.j_half) + variation) * self.angle_scale
+    }
+
+    /// Step (iv) with the momentum model `(p_b, α)`: the sweep's bottom and liftoff angles,
+    /// $\theta(y) = \theta_{td} + [p_b (J(y) + J(Y)) + \sum \alpha_n (M_n(y) - M_n(-Y))]/(I \hat\omega_0)$
+    /// at $y = 0$ and $y = Y$.
+    fn set_momentum(&mut self, (p_b, alpha): (f64, [f64; 3])) {
+        self.p_b = p_b;
+        self.alpha = alpha;
+        let (a, b) = (self.radial.a(), self.radial.b());
+        // J(0) = 0; at Y, J(Y) and M_n(Y) follow from −Y by parity (M_1, M_3 even, M_2 odd).
+        let m_td = self.m_td;
+        self.sweep.bottom_angle = self.angle_from(0.0, moments(a, b, 0.0, 0.0, 1.0));
+        self.sweep.liftoff_angle = self.angle_from(self.j_half, [m_td[0], -m_td[1], m_td[2]]);
     }
 
     /// $p(y)$ of step (i).
@@ -438,25 +460,35 @@ impl Pass {
 }
 
 impl GravityAveraged {
-    /// Correction passes by default.
-    pub const DEFAULT_PASSES: usize = 2;
-    /// Most correction passes accepted (more change nothing measurable).
+    /// Full correction passes by default.
+    pub const DEFAULT_PASSES: usize = 1;
+    /// Momentum passes by default.
+    pub const DEFAULT_MOMENTUM_PASSES: usize = 1;
+    /// Most passes of either kind accepted (more change nothing measurable).
     pub const MAX_PASSES: usize = 4;
 
-    /// The map with `options`; errors on a number of passes outside 1 to
-    /// [`MAX_PASSES`](Self::MAX_PASSES).
+    /// The map with `options`; errors on a number of full passes outside 1 to
+    /// [`MAX_PASSES`](Self::MAX_PASSES) or of momentum passes above it.
     pub fn new(options: GravityAveragedOptions) -> Result<Self, SlipError> {
-        if !(1..=Self::MAX_PASSES).contains(&options.passes) {
-            return Err(SlipError::InvalidOption {
-                name: "passes",
-                value: options.passes.to_string(),
-                rule: format!("must be 1 to {}", Self::MAX_PASSES),
-            });
+        for (name, value, least) in [
+            ("passes", options.passes, 1),
+            ("momentum-passes", options.momentum_passes, 0),
+        ] {
+            if !(least..=Self::MAX_PASSES).contains(&value) {
+                return Err(SlipError::InvalidOption {
+                    name,
+                    value: value.to_string(),
+                    rule: format!("must be {least} to {}", Self::MAX_PASSES),
+                });
+            }
         }
         let d = GravityAveragedOptions::default();
         let mut name = "gravity-averaged".to_string();
         if options.passes != d.passes {
             name += &format!("-p{}", options.passes);
+        }
+        if options.momentum_passes != d.momentum_passes {
+            name += &format!("-m{}", options.momentum_passes);
         }
         let values = [
             (options.torque.as_str(), d.torque.as_str()),
@@ -487,9 +519,14 @@ impl GravityAveraged {
     }
 
     /// Step (i) on the previous pass's stance.
-    /// `trig` holds `sin_cos` of the touchdown angle and of the previous pass's bottom and
-    /// liftoff angles, shared with [`Self::pass`].
-    fn torque(&self, params: &SlipParams, td: &PolarState, trig: &Trig, prev: &Sweep) -> Torque {
+    /// `sines` holds $\sin\theta$ at touchdown and at the previous pass's bottom and liftoff.
+    fn torque(
+        &self,
+        params: &SlipParams,
+        td: &PolarState,
+        [sin_td, sin_b, sin_lo]: [f64; 3],
+        prev: &Sweep,
+    ) -> Torque {
         let (m, l0, g) = (params.mass(), params.leg_length(), params.gravity());
         let p_td = m * l0 * l0 * td.angle_rate;
         let duration = prev.duration;
@@ -509,14 +546,15 @@ impl GravityAveraged {
                 duration,
             },
             TorqueRule::Simpson => {
-                let tau_td = m * g * l0 * trig.touchdown.0;
-                let tau_b = m * g * prev.bottom_length * trig.bottom.0;
-                let tau_lo = m * g * l0 * trig.liftoff.0;
+                let tau_td = m * g * l0 * sin_td;
+                let tau_b = m * g * prev.bottom_length * sin_b;
+                let tau_lo = m * g * l0 * sin_lo;
+                let inv_duration = 1.0 / duration;
                 Torque {
                     p_td,
                     tau_b,
-                    tau1: (tau_lo - tau_td) / duration,
-                    tau2: 2.0 * (tau_lo + tau_td - 2.0 * tau_b) / (duration * duration),
+                    tau1: (tau_lo - tau_td) * inv_duration,
+                    tau2: 2.0 * (tau_lo + tau_td - 2.0 * tau_b) * inv_duration * inv_duration,
                     duration,
                 }
             }
@@ -528,7 +566,7 @@ impl GravityAveraged {
         &self,
         params: &SlipParams,
         td: &PolarState,
-        trig: &Trig,
+        cos_td: f64,
         torque: &Torque,
         prev: &Sweep,
     ) -> Result<Pass, Outcome> {
@@ -536,23 +574,25 @@ impl GravityAveraged {
         let (m, l0, g) = (params.mass(), params.leg_length(), params.gravity());
         let inertia = m * l0 * l0;
         let omega0_sq = params.stiffness() / m;
-        let omega = match o.trajectory_momentum {
-            TrajectoryMomentum::Corrected => td.angle_rate + torque.correction() / inertia,
-            TrajectoryMomentum::Mean => torque.mean() / inertia,
-        };
+        let omega = self.trajectory_momentum(torque) / inertia;
         let g_s = match o.radial_gravity {
             RadialGravity::Vertical => g,
             RadialGravity::MeanCos => {
                 // Step (ii): Simpson's mean of cos θ over the previous pass.
-                g * (trig.touchdown.1 + 4.0 * trig.bottom.1 + trig.liftoff.1) / 6.0
+                let (cos_b, cos_lo) = (prev.bottom_angle.cos(), prev.liftoff_angle.cos());
+                g * (cos_td + 4.0 * cos_b + cos_lo) / 6.0
             }
         };
         // Step (iii): F(ρ) ≈ F(ρ*) − K (ρ − ρ*), so a = ρ* + F(ρ*)/K.
         let w2 = omega * omega;
-        let force = |rho: f64| w2 / (1.0 + rho).powi(3) - omega0_sq * rho - g_s / l0;
+        // F(ρ) from its centrifugal term ω̄²/(1+ρ)³.
+        let force_with = |rho: f64, centrifugal: f64| centrifugal - omega0_sq * rho - g_s / l0;
+        let force = |rho: f64| force_with(rho, w2 / (1.0 + rho).powi(3));
         let tangent = |rho: f64| {
-            let k = omega0_sq + 3.0 * w2 / (1.0 + rho).powi(4);
-            (k, rho + force(rho) / k)
+            let inv = 1.0 / (1.0 + rho);
+            let centrifugal = w2 * inv * inv * inv;
+            let k = omega0_sq + 3.0 * centrifugal * inv;
+            (k, rho + force_with(rho, centrifugal) / k)
         };
         let prev_bottom = prev.bottom_length / l0 - 1.0;
         let (k, a) = match o.radial_linearisation {
@@ -582,65 +622,85 @@ impl GravityAveraged {
         if !(radial.bottom_length() > 0.0) {
             return Err(Outcome::Falls);
         }
-        let half_phase = omega_hat0 * radial.stance_time() / 2.0;
-        // cos Y = a/b (ρ = 0 at touchdown), sin Y = −ρ̇_td/(b ω̂0) (the touchdown rate).
-        let (sin_y, cos_y) = (-td.length_rate / (l0 * b * omega_hat0), a / b);
-        // Step (iv): θ(y) = θ_td + [p_b (J(y) + J(Y)) + Σ α_n (M_n(y) − M_n(−Y))]/(I ω̂0);
-        // a constant momentum is eq. (8) with the exact kernel (or eq. 8 itself with `linear`).
-        let (p_b, alpha) = match o.angle_momentum {
-            AngleMomentum::Constant => (omega * inertia, [0.0; 3]),
-            AngleMomentum::Profile => (
-                torque.at_bottom(),
-                [
-                    torque.tau_b / omega_hat0,
-                    torque.tau1 / (2.0 * omega_hat0 * omega_hat0),
-                    torque.tau2 / (3.0 * omega_hat0.powi(3)),
-                ],
-            ),
-        };
+        let (half_phase, sin_y, cos_y) = radial.half_phase();
         let mut pass = Pass {
             radial,
             angle_rate: o.angle_rate,
-            inertia,
+            angle_scale: radial.inverse_omega_hat0() / inertia,
             touchdown_angle: td.angle,
-            p_b,
-            alpha,
+            p_b: 0.0,
+            alpha: [0.0; 3],
             j_half: kernel(o.angle_rate, a, b, half_phase, sin_y, cos_y).ok_or(Outcome::Falls)?,
             m_td: moments(a, b, -half_phase, -sin_y, cos_y),
-            sweep: *prev,
+            sweep: Sweep {
+                duration: radial.stance_time(),
+                bottom_length: radial.bottom_length(),
+                mean_length: l0 * (1.0 + a - b * sin_y / half_phase),
+                bottom_angle: prev.bottom_angle,
+                liftoff_angle: prev.liftoff_angle,
+            },
         };
-        // J(0) = 0; at Y, J(Y) and M_n(Y) follow from −Y by parity (M_1, M_3 even, M_2 odd).
-        let m_td = pass.m_td;
-        pass.sweep = Sweep {
-            duration: radial.stance_time(),
-            bottom_length: radial.bottom_length(),
-            mean_length: l0 * (1.0 + a - b * sin_y / half_phase),
-            bottom_angle: pass.angle_from(0.0, moments(a, b, 0.0, 0.0, 1.0)),
-            liftoff_angle: pass.angle_from(pass.j_half, [m_td[0], -m_td[1], m_td[2]]),
-        };
+        pass.set_momentum(self.momentum_model(torque, &radial));
         Ok(pass)
     }
 
-    /// Pass 0 and the corrected passes, and the liftoff state.
-    fn predict(&self, params: &SlipParams, td: &PolarState) -> Result<(Pass, PolarState), Outcome> {
+    /// The momentum of the radial motion (step iii): the final $p_{td} + P_c$ or the mean
+    /// $\bar p$.
+    fn trajectory_momentum(&self, torque: &Torque) -> f64 {
+        match self.options.trajectory_momentum {
+            TrajectoryMomentum::Corrected => torque.p_td + torque.correction(),
+            TrajectoryMomentum::Mean => torque.mean(),
+        }
+    }
+
+    /// $p_b$ and $\alpha_{1,2,3}$ of step (iv) on a radial motion of frequency $\hat\omega_0$;
+    /// a constant momentum is eq. (8) with the exact kernel (or eq. 8 itself with `linear`).
+    fn momentum_model(&self, torque: &Torque, radial: &GeyerTrajectory) -> (f64, [f64; 3]) {
+        let inv = radial.inverse_omega_hat0();
+        match self.options.angle_momentum {
+            AngleMomentum::Constant => (self.trajectory_momentum(torque), [0.0; 3]),
+            AngleMomentum::Profile => (
+                torque.at_bottom(),
+                [
+                    torque.tau_b * inv,
+                    torque.tau1 * inv * inv / 2.0,
+                    torque.tau2 * inv * inv * inv / 3.0,
+                ],
+            ),
+        }
+    }
+
+    /// Pass 0, the full and the momentum passes: the last pass, the liftoff state and
+    /// $(\sin\theta_{lo}, \cos\theta_{lo})$.
+    fn predict(
+        &self,
+        params: &SlipParams,
+        td: &PolarState,
+    ) -> Result<(Pass, PolarState, (f64, f64)), Outcome> {
         let geyer = GeyerTrajectory::with_angular_rate(params, td, td.angle_rate)
             .ok_or(Outcome::NoSolution)?;
         let mut sweep = Sweep::of_geyer(&geyer);
-        let touchdown_trig = td.angle.sin_cos();
-        let mut last = None;
-        for _ in 0..self.options.passes {
-            let trig = Trig {
-                touchdown: touchdown_trig,
-                bottom: sweep.bottom_angle.sin_cos(),
-                liftoff: sweep.liftoff_angle.sin_cos(),
+        let (sin_td, cos_td) = td.angle.sin_cos();
+        let mut last: Option<(Pass, Torque)> = None;
+        for i in 0..self.options.passes + self.options.momentum_passes {
+            // A momentum pass needs no cosines: it keeps the radial gravity.
+            let sines = [sin_td, sweep.bottom_angle.sin(), sweep.liftoff_angle.sin()];
+            let torque = self.torque(params, td, sines, &sweep);
+            let pass = match last {
+                // A momentum pass: the previous pass's radial motion, whose stance time the
+                // torque model already spans.
+                Some((mut pass, _)) if i >= self.options.passes => {
+                    pass.set_momentum(self.momentum_model(&torque, &pass.radial));
+                    pass
+                }
+                _ => self.pass(params, td, cos_td, &torque, &sweep)?,
             };
-            let torque = self.torque(params, td, &trig, &sweep);
-            let pass = self.pass(params, td, &trig, &torque, &sweep)?;
             sweep = pass.sweep;
             last = Some((pass, torque));
         }
         let (pass, torque) = last.ok_or(Outcome::NoSolution)?;
         let (l0, g) = (params.leg_length(), params.gravity());
+        let liftoff_sin_cos = sweep.liftoff_angle.sin_cos();
         // p_lo = p_td + P_c: the momentum at its final value.
         let angle_rate = td.angle_rate + torque.correction() / (params.mass() * l0 * l0);
         let length_rate = match self.options.liftoff_rate {
@@ -649,7 +709,7 @@ impl GravityAveraged {
                 // E at r = l0 at touchdown and liftoff (SPEC §1 stance energy).
                 let sq = td.length_rate * td.length_rate
                     + l0 * l0 * (td.angle_rate * td.angle_rate - angle_rate * angle_rate)
-                    + 2.0 * g * l0 * (touchdown_trig.1 - sweep.liftoff_angle.cos());
+                    + 2.0 * g * l0 * (cos_td - liftoff_sin_cos.1);
                 if !(sq >= 0.0) {
                     return Err(Outcome::NoSolution);
                 }
@@ -662,14 +722,15 @@ impl GravityAveraged {
             length_rate,
             angle_rate,
         };
-        Ok((pass, liftoff))
+        Ok((pass, liftoff, liftoff_sin_cos))
     }
 
     fn result(&self, params: &SlipParams, td: &PolarState) -> StanceResult {
         match self.predict(params, td) {
-            Ok((pass, liftoff)) => approximate_stance_result(
+            Ok((pass, liftoff, liftoff_sin_cos)) => approximate_stance_result(
                 params.leg_length(),
                 liftoff,
+                liftoff_sin_cos,
                 pass.sweep.bottom_length,
                 Some(pass.sweep.bottom_angle),
                 pass.sweep.duration,
@@ -712,7 +773,7 @@ impl StanceMap for GravityAveraged {
         if touchdown.length_rate >= 0.0 || self.result(params, touchdown).liftoff.is_none() {
             return Ok(None);
         }
-        let Ok((pass, liftoff)) = self.predict(params, touchdown) else {
+        let Ok((pass, liftoff, _)) = self.predict(params, touchdown) else {
             return Ok(None);
         };
         let radial = &pass.radial;
@@ -921,9 +982,20 @@ mod tests {
         assert_relative_eq!(first.length, 1.0, max_relative = 1e-12);
         assert_relative_eq!(first.angle, td.angle, max_relative = 1e-12);
         assert_relative_eq!(first.length_rate, td.length_rate, max_relative = 1e-12);
-        // The momentum model starts at p_td on the previous pass's stance time, which differs
-        // from this pass's by 0.1 % here: p at this touchdown is off by about 3e-5.
-        assert_relative_eq!(first.angle_rate, td.angle_rate, max_relative = 1e-4);
+        // The momentum model starts at p_td on the stance time of the pass before it. The
+        // momentum pass keeps the radial motion whose stance time its torque spans, so p
+        // starts at p_td exactly; a full pass as the last one is off by the relative change
+        // of the stance time between passes (0.1 % here, so about 3e-5 in p).
+        assert_relative_eq!(first.angle_rate, td.angle_rate, max_relative = 1e-12);
+        let full_last = GravityAveraged::new(GravityAveragedOptions {
+            passes: 2,
+            momentum_passes: 0,
+            ..Default::default()
+        })
+        .unwrap();
+        let first = full_last.path(&params, &td, 41).unwrap().unwrap()[0].1;
+        let off = (first.angle_rate / td.angle_rate - 1.0).abs();
+        assert!(off > 1e-6 && off < 1e-4, "{off}");
         assert_eq!(
             path[40],
             (result.stance_time.unwrap(), result.liftoff.unwrap())
@@ -963,17 +1035,27 @@ mod tests {
         assert_eq!(map.path(&params, &td, 5).unwrap(), None);
         // The leg behind the hip, barely compressing: the body falls forward over the toe, and
         // the predicted liftoff angle is so far back that the energy cannot lift the leg to
-        // l0 (ṙ_lo² < 0). The truth lifts off while descending.
+        // l0 (ṙ_lo² < 0). The truth lifts off while descending; so does the same map with
+        // the harmonic's ṙ_lo, which shows that the energy is what has no solution.
         let params = SlipParams::paper(100.0).unwrap();
         let td = PolarState {
             length: 1.0,
             angle: -0.6,
             length_rate: -0.02,
-            angle_rate: -0.4,
+            angle_rate: -0.8,
         };
         assert_eq!(
             map.liftoff(&params, &td).unwrap().outcome,
             Outcome::NoSolution
+        );
+        let harmonic = GravityAveraged::new(GravityAveragedOptions {
+            liftoff_rate: LiftoffRate::Harmonic,
+            ..Default::default()
+        })
+        .unwrap();
+        assert_eq!(
+            harmonic.liftoff(&params, &td).unwrap().outcome,
+            Outcome::DescendingLiftoff
         );
         // Overflow is no solution either.
         let td = PolarState {
@@ -992,16 +1074,17 @@ mod tests {
         let paper = GravityAveraged::new(GravityAveragedOptions::paper()).unwrap();
         assert_eq!(
             paper.name(),
-            "gravity-averaged-p1-trapezoid-corrected-constant-linear-vertical-touchdown-harmonic"
+            "gravity-averaged-m0-trapezoid-corrected-constant-linear-vertical-touchdown-harmonic"
         );
-        let one = GravityAveragedOptions {
-            passes: 1,
+        let two = GravityAveragedOptions {
+            passes: 2,
+            momentum_passes: 0,
             radial_linearisation: RadialLinearisation::Secant,
             ..Default::default()
         };
         assert_eq!(
-            GravityAveraged::new(one).unwrap().name(),
-            "gravity-averaged-p1-secant"
+            GravityAveraged::new(two).unwrap().name(),
+            "gravity-averaged-p2-m0-secant"
         );
         for passes in [0, GravityAveraged::MAX_PASSES + 1] {
             let e = GravityAveraged::new(GravityAveragedOptions {
@@ -1010,8 +1093,15 @@ mod tests {
             })
             .unwrap_err()
             .to_string();
-            assert!(e.contains("passes"), "{e}");
+            assert!(e.contains("passes") && e.contains("1 to 4"), "{e}");
         }
+        let e = GravityAveraged::new(GravityAveragedOptions {
+            momentum_passes: GravityAveraged::MAX_PASSES + 1,
+            ..Default::default()
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("momentum-passes") && e.contains("0 to 4"), "{e}");
         // Study-file spelling is the names' spelling.
         let text = serde_json::to_string(&GravityAveragedOptions::paper()).unwrap();
         for value in [

@@ -21,7 +21,7 @@ fn default_tolerance() -> f64 {
 /// | `geyer` | [`Geyer`] | – |
 /// | `gravity-corrected` | [`GravityCorrected`] | – |
 /// | `schwind` | [`Schwind`] | `iterations` (10), `bottom` (`quartic` or `geyer`), `mean-point` (`printed` or `turning-point`) |
-/// | `gravity-averaged` | [`GravityAveraged`] | `passes` (2), `torque`, `trajectory-momentum`, `angle-momentum`, `angle-rate`, `radial-gravity`, `radial-linearisation`, `liftoff-rate` (see [`GravityAveragedOptions`]) |
+/// | `gravity-averaged` | [`GravityAveraged`] | `passes` (1), `momentum-passes` (1), `torque`, `trajectory-momentum`, `angle-momentum`, `angle-rate`, `radial-gravity`, `radial-linearisation`, `liftoff-rate` (see [`GravityAveragedOptions`]) |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(
     tag = "method",

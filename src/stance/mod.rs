@@ -71,7 +71,23 @@ impl StanceResult {
         stance_time: Option<f64>,
         max_compression: Option<f64>,
     ) -> Self {
-        let body = liftoff.to_cartesian();
+        Self::lifted_off_at(
+            liftoff,
+            liftoff.to_cartesian(),
+            stance_time,
+            max_compression,
+        )
+    }
+
+    /// [`lifted_off`](Self::lifted_off) with the liftoff's Cartesian `body` state already
+    /// computed.
+    #[inline]
+    pub(crate) fn lifted_off_at(
+        liftoff: PolarState,
+        body: CartesianState,
+        stance_time: Option<f64>,
+        max_compression: Option<f64>,
+    ) -> Self {
         let outcome = if body.vy > 0.0 {
             Outcome::Ok
         } else {

@@ -552,6 +552,7 @@ impl StanceMap for Schwind {
             Ok(p) => approximate_stance_result(
                 params.leg_length(),
                 p.liftoff,
+                p.liftoff.angle.sin_cos(),
                 p.up.r_start,
                 Some(p.up.theta_start),
                 p.compression_time + p.decompression_time,
