@@ -2,8 +2,8 @@
 //! own: the paper's ranges, offset from the default grid's nodes so that none is shared.
 //!
 //! The bounds are the claims of `docs/improved-map.md` with sampling margin, not fitted to
-//! pass: on the default 25 500-condition grid the map has mean PE_ap 0.103 %, max 1.90 %,
-//! mean PE_lov 0.146 % and no failures, against 2.19 %, 14.3 % and 2.35 % for the paper's
+//! pass: on the default 25 500-condition grid the map has mean PE_ap 0.105 %, max 2.09 %,
+//! mean PE_lov 0.149 % and no failures, against 2.19 %, 14.3 % and 2.35 % for the paper's
 //! gravity correction.
 
 use slipmap::experiments::config::StudyConfig;
@@ -77,9 +77,10 @@ fn more_accurate_than_the_paper_on_an_offset_grid() {
     );
     assert!(valid.len() > 300, "{} valid conditions", valid.len());
     assert_eq!(averaged.failures, 0);
-    // Measured on this grid: 648 valid; mean PE_ap 0.104 %, max 1.45 %, mean PE_lov 0.145 %
-    // (paper: 2.18 %, 12.3 %, 2.35 %). Bounds: the full-grid values with about 50 % margin for
-    // the smaller sample, far below the targets (0.35 %, 4 %, 0.6 %) and the paper.
+    // Measured on this grid: 648 valid; mean PE_ap 0.106 %, max 1.58 %, mean PE_lov 0.148 %
+    // (paper: 2.18 %, 12.3 %, 2.35 %). Bounds: the full-grid means with about 40 % margin for
+    // the smaller sample, the full-grid maximum (2.09 %) with 19 %; all far below the issue's
+    // targets (0.35 %, 4 %, 0.6 %) and the paper.
     assert!(
         averaged.mean_ap() < 0.15,
         "mean PE_ap {}",

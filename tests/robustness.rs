@@ -7,13 +7,21 @@ use proptest::prelude::*;
 use slipmap::apex_map::apex_return_map;
 use slipmap::io::batch::map_csv;
 use slipmap::neutral::neutral_angle;
-use slipmap::stance::{MethodSpec, StanceMap};
+use slipmap::stance::{GravityAveraged, GravityAveragedOptions, MethodSpec, StanceMap};
 use slipmap::{ApexState, SlipError, SlipParams};
 
+/// Every map by name, and the gravity-averaged map with its longest schedule of passes.
 fn maps() -> Vec<Box<dyn StanceMap>> {
+    let longest = GravityAveraged::new(GravityAveragedOptions {
+        passes: GravityAveraged::MAX_PASSES,
+        momentum_passes: GravityAveraged::MAX_PASSES,
+        ..Default::default()
+    })
+    .unwrap();
     MethodSpec::NAMES
         .iter()
         .map(|n| MethodSpec::from_name(n).unwrap().build().unwrap())
+        .chain([Box::new(longest) as Box<dyn StanceMap>])
         .collect()
 }
 

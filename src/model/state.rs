@@ -85,13 +85,13 @@ impl PolarState {
     /// `ẏ = ṙ cos θ − r θ̇ sin θ`).
     #[inline]
     pub fn to_cartesian(&self) -> CartesianState {
-        self.to_cartesian_with(self.angle.sin_cos())
+        self.cartesian_given(self.angle.sin_cos())
     }
 
     /// [`to_cartesian`](Self::to_cartesian) given `(sin θ, cos θ)`, for a caller that has
     /// them already.
     #[inline]
-    pub fn to_cartesian_with(&self, (s, c): (f64, f64)) -> CartesianState {
+    pub(crate) fn cartesian_given(&self, (s, c): (f64, f64)) -> CartesianState {
         let (vx, vy) = self.velocity_at(s, c);
         CartesianState {
             x: -self.length * s,

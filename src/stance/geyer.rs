@@ -539,9 +539,9 @@ pub(super) fn approximate_stance_result(
 ) -> StanceResult {
     let upright = |angle: f64| angle.abs() < FRAC_PI_2;
     if bottom_length > 0.0 && bottom_angle.is_none_or(upright) && upright(liftoff.angle) {
-        StanceResult::lifted_off_at(
+        StanceResult::lifted_off_with_body(
             liftoff,
-            liftoff.to_cartesian_with(liftoff_sin_cos),
+            liftoff.cartesian_given(liftoff_sin_cos),
             Some(stance_time),
             Some((leg_length - bottom_length) / leg_length),
         )

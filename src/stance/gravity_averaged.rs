@@ -66,8 +66,8 @@
 //! compression is up to twice its touchdown value. Through $\rho = 0$ with $\dot\rho_{td}$ at
 //! touchdown, $b^2 = a^2 + \dot\rho_{td}^2/\hat\omega_0^2$, and eqs. (4)–(6) give the times
 //! ([`GeyerTrajectory::with_radial_motion`]). In the phase from the bottom, $y = \hat\omega_0 s$,
-//! $\rho = a - b\cos y$ for $y \in [-Y, Y]$ with $\cos Y = a/b$, $\sin Y = -\dot\rho_{td}/(b
-//! \hat\omega_0)$, and $\bar q = l_0 (1 + a - b \sin Y / Y)$.
+//! $\rho = a - b\cos y$ for $y \in [-Y, Y]$ with $\cos Y = a/b$, $\sin Y = |\dot\rho_{td}|/(b
+//! \hat\omega_0)$ (the harmonic compresses at touchdown), and $\bar q = l_0 (1 + a - b \sin Y / Y)$.
 //!
 //! *(iv) Angle.* $\dot\theta = p/(I(1+\rho)^2)$ is integrated without eq. (7)'s
 //! linearisation for the main part $p_b$ of the momentum. With $c = 1 + a$ and $c > b$
@@ -112,9 +112,9 @@
 //! # Cost
 //!
 //! One Geyer evaluation; per full pass one harmonic (with its arctangent), the kernel's
-//! arctangent and `sin_cos` of the previous bottom and liftoff angles; per momentum pass
-//! their two sines; and one `sin_cos` of the liftoff angle, shared by the energy and the
-//! Cartesian liftoff state. With the defaults, `cargo bench --bench maps` measures it at
+//! arctangent, and the sines and (for `mean-cos`) cosines of the previous bottom and liftoff
+//! angles; per momentum pass their two sines; and one `sin_cos` of the liftoff angle, shared
+//! by the energy and the Cartesian liftoff state. With the defaults, `cargo bench --bench maps` measures it at
 //! about 1.4–1.6 times the cost of the gravity-corrected map (`docs/improved-map.md`).
 
 use std::fmt;
@@ -174,7 +174,8 @@ switch! {
 switch! {
     /// The angular momentum of the angle integral (step iv).
     AngleMomentum {
-        /// The radial motion's constant momentum.
+        /// A constant momentum, that of the radial motion (step iii) from the pass's torque
+        /// estimate.
         Constant = "constant",
         /// The modelled $p(t)$.
         Profile = "profile",
@@ -288,8 +289,10 @@ impl GravityAveragedOptions {
 /// The gravity-averaged stance map (see the [module docs](self)).
 ///
 /// Its [`name`](StanceMap::name) is `gravity-averaged` with the default options; each
-/// non-default option appends its value (passes as `p1`), in the order of the fields:
-/// `gravity-averaged-p1`, `gravity-averaged-trapezoid-linear`.
+/// non-default option appends its value (full passes as `p2`, momentum passes as `m0`), in
+/// the order of the fields: `gravity-averaged-p2-m0`, `gravity-averaged-trapezoid-linear`.
+/// Study files written for the first version, whose default was two full passes, get that
+/// schedule with `passes = 2` and `momentum-passes = 0`.
 ///
 /// ```
 /// use slipmap::stance::{stance, ExactStance, GravityAveraged, GravityCorrected};
@@ -579,6 +582,7 @@ impl GravityAveraged {
             RadialGravity::Vertical => g,
             RadialGravity::MeanCos => {
                 // Step (ii): Simpson's mean of cos θ over the previous pass.
+                // The only cosines of a pass: a momentum pass keeps the radial gravity.
                 let (cos_b, cos_lo) = (prev.bottom_angle.cos(), prev.liftoff_angle.cos());
                 g * (cos_td + 4.0 * cos_b + cos_lo) / 6.0
             }
@@ -628,16 +632,17 @@ impl GravityAveraged {
             angle_rate: o.angle_rate,
             angle_scale: radial.inverse_omega_hat0() / inertia,
             touchdown_angle: td.angle,
-            p_b: 0.0,
-            alpha: [0.0; 3],
+            // The momentum model and the angles are set by `set_momentum` below.
+            p_b: f64::NAN,
+            alpha: [f64::NAN; 3],
             j_half: kernel(o.angle_rate, a, b, half_phase, sin_y, cos_y).ok_or(Outcome::Falls)?,
             m_td: moments(a, b, -half_phase, -sin_y, cos_y),
             sweep: Sweep {
                 duration: radial.stance_time(),
                 bottom_length: radial.bottom_length(),
                 mean_length: l0 * (1.0 + a - b * sin_y / half_phase),
-                bottom_angle: prev.bottom_angle,
-                liftoff_angle: prev.liftoff_angle,
+                bottom_angle: f64::NAN,
+                liftoff_angle: f64::NAN,
             },
         };
         pass.set_momentum(self.momentum_model(torque, &radial));
@@ -683,7 +688,6 @@ impl GravityAveraged {
         let (sin_td, cos_td) = td.angle.sin_cos();
         let mut last: Option<(Pass, Torque)> = None;
         for i in 0..self.options.passes + self.options.momentum_passes {
-            // A momentum pass needs no cosines: it keeps the radial gravity.
             let sines = [sin_td, sweep.bottom_angle.sin(), sweep.liftoff_angle.sin()];
             let torque = self.torque(params, td, sines, &sweep);
             let pass = match last {

@@ -71,7 +71,7 @@ impl StanceResult {
         stance_time: Option<f64>,
         max_compression: Option<f64>,
     ) -> Self {
-        Self::lifted_off_at(
+        Self::lifted_off_with_body(
             liftoff,
             liftoff.to_cartesian(),
             stance_time,
@@ -82,7 +82,7 @@ impl StanceResult {
     /// [`lifted_off`](Self::lifted_off) with the liftoff's Cartesian `body` state already
     /// computed.
     #[inline]
-    pub(crate) fn lifted_off_at(
+    pub(crate) fn lifted_off_with_body(
         liftoff: PolarState,
         body: CartesianState,
         stance_time: Option<f64>,
