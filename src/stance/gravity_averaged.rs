@@ -115,7 +115,7 @@
 //! arctangent, and the sines and (for `mean-cos`) cosines of the previous bottom and liftoff
 //! angles; per momentum pass their two sines; and one `sin_cos` of the liftoff angle, shared
 //! by the energy and the Cartesian liftoff state. With the defaults, `cargo bench --bench maps` measures it at
-//! about 1.4–1.6 times the cost of the gravity-corrected map (`docs/improved-map.md`).
+//! 1.4–1.8 times the cost of the gravity-corrected map (`docs/improved-map.md`).
 
 use std::fmt;
 
