@@ -67,7 +67,8 @@
 //! touchdown, $b^2 = a^2 + \dot\rho_{td}^2/\hat\omega_0^2$, and eqs. (4)–(6) give the times
 //! ([`GeyerTrajectory::with_radial_motion`]). In the phase from the bottom, $y = \hat\omega_0 s$,
 //! $\rho = a - b\cos y$ for $y \in [-Y, Y]$ with $\cos Y = a/b$, $\sin Y = |\dot\rho_{td}|/(b
-//! \hat\omega_0)$ (the harmonic compresses at touchdown), and $\bar q = l_0 (1 + a - b \sin Y / Y)$.
+//! \hat\omega_0)$ (the harmonic compresses at touchdown), and $\bar q = l_0 (1 + a - b \sin Y / Y)$
+//! ([`GeyerTrajectory::mean_leg_length`]).
 //!
 //! *(iv) Angle.* $\dot\theta = p/(I(1+\rho)^2)$ is integrated without eq. (7)'s
 //! linearisation for the main part $p_b$ of the momentum. With $c = 1 + a$ and $c > b$
@@ -640,7 +641,7 @@ impl GravityAveraged {
             sweep: Sweep {
                 duration: radial.stance_time(),
                 bottom_length: radial.bottom_length(),
-                mean_length: l0 * (1.0 + a - b * sin_y / half_phase),
+                mean_length: radial.mean_leg_length(),
                 bottom_angle: f64::NAN,
                 liftoff_angle: f64::NAN,
             },
