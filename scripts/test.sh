@@ -1,0 +1,5 @@
+#!/usr/bin/env bash
+# The test suite: everything CI runs after formatting and lints.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo test
