@@ -1,6 +1,7 @@
 #![doc = include_str!("../docs/crate.md")]
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod apex_map;
 pub mod error;
 pub mod experiments;
