@@ -1,5 +1,6 @@
 //! Subcommands. Exit codes: 0 success, 1 failure, 2 usage error (clap).
 
+mod gaits;
 mod map;
 mod neutral;
 mod progress;
@@ -45,6 +46,12 @@ enum Command {
     /// The neutral touchdown angle (symmetric stance) of a map.
     #[command(after_help = neutral::EXAMPLE)]
     Neutral(neutral::NeutralArgs),
+    /// Periodic gaits, their stability and survival over stiffness and angle of attack.
+    #[command(after_help = gaits::GAITS_EXAMPLE)]
+    Gaits(gaits::StudyArgs),
+    /// Viability kernel and measure on a state-action grid (vibly's definition).
+    #[command(after_help = gaits::VIABILITY_EXAMPLE)]
+    Viability(gaits::StudyArgs),
 }
 
 /// The apex a step starts from.
@@ -161,5 +168,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Merge(args) => reproduce::run_merge(args),
         Command::Neutral(args) => neutral::run(args),
+        Command::Gaits(args) => gaits::run_gaits_command(args),
+        Command::Viability(args) => gaits::run_viability_command(args),
     }
 }

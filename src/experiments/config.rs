@@ -129,16 +129,44 @@ pub fn default_methods() -> Vec<MethodConfig> {
     .collect()
 }
 
+/// Parses a TOML file into `T`, naming the line of the first error.
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, SlipError> {
+    toml::from_str(text).map_err(|e| SlipError::Config {
+        line: e.span().map_or(1, |span| {
+            text.get(..span.start)
+                .map_or(1, |t| t.matches('\n').count() + 1)
+        }),
+        message: e.message().to_string(),
+    })
+}
+
+/// Checks that every method has its own, file-safe name and builds.
+pub(crate) fn check_methods(methods: &[MethodConfig]) -> Result<(), SlipError> {
+    let mut seen = std::collections::BTreeSet::new();
+    for m in methods {
+        if m.name.is_empty() || m.name.contains([',', '"', '\n']) {
+            return Err(SlipError::InvalidOption {
+                name: "methods.name",
+                value: m.name.clone(),
+                rule: "must be non-empty, without commas, quotes or newlines".into(),
+            });
+        }
+        if !seen.insert(&m.name) {
+            return Err(SlipError::InvalidOption {
+                name: "methods.name",
+                value: m.name.clone(),
+                rule: "each method needs its own name".into(),
+            });
+        }
+        m.spec.build()?;
+    }
+    Ok(())
+}
+
 impl StudyConfig {
     /// Parses a TOML study file.
     pub fn from_toml(text: &str) -> Result<Self, SlipError> {
-        let config: StudyConfig = toml::from_str(text).map_err(|e| SlipError::Config {
-            line: e.span().map_or(1, |span| {
-                text.get(..span.start)
-                    .map_or(1, |t| t.matches('\n').count() + 1)
-            }),
-            message: e.message().to_string(),
-        })?;
+        let config: StudyConfig = parse_toml(text)?;
         config.check()?;
         Ok(config)
     }
@@ -156,25 +184,7 @@ impl StudyConfig {
         ExactStance::new(p.truth_tolerance)?;
         positive("validity.max_compression", self.validity.max_compression)?;
         crate::error::finite("validity.min_next_apex", self.validity.min_next_apex)?;
-        let mut seen = std::collections::BTreeSet::new();
-        for m in &self.methods {
-            if m.name.is_empty() || m.name.contains([',', '"', '\n']) {
-                return Err(SlipError::InvalidOption {
-                    name: "methods.name",
-                    value: m.name.clone(),
-                    rule: "must be non-empty, without commas, quotes or newlines".into(),
-                });
-            }
-            if !seen.insert(&m.name) {
-                return Err(SlipError::InvalidOption {
-                    name: "methods.name",
-                    value: m.name.clone(),
-                    rule: "each method needs its own name".into(),
-                });
-            }
-            m.spec.build()?;
-        }
-        Ok(())
+        check_methods(&self.methods)
     }
 
     /// The study this configuration describes.

@@ -19,6 +19,8 @@ use plotters::prelude::*;
 use plotters::style::register_font;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+pub mod gaits;
+
 use super::example::{Curve, StrideExample};
 use super::grid::Axis;
 use super::stats::{BinStats, Cell, MethodSummary, Moments, Summary};
@@ -248,8 +250,19 @@ fn io_error(path: &Path, message: impl std::fmt::Display) -> SlipError {
     }
 }
 
+/// Something drawn the same way on every backend.
+trait Draw {
+    fn draw<DB: DrawingBackend>(&self, root: &Root<DB>) -> Drawn<DB>;
+}
+
+impl Draw for Fig<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &Root<DB>) -> Drawn<DB> {
+        Fig::draw(self, root)
+    }
+}
+
 /// Writes `<stem>.svg` and `<stem>.png`, each under a temporary name renamed when complete.
-fn write_figure(out_dir: &Path, stem: &str, fig: &Fig) -> Result<(), SlipError> {
+fn write_figure(out_dir: &Path, stem: &str, fig: &impl Draw) -> Result<(), SlipError> {
     let svg_path = out_dir.join(format!("{stem}.svg"));
     let mut svg = String::new();
     {

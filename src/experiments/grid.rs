@@ -38,7 +38,7 @@ impl Axis {
         (0..self.count).map(|i| self.value(i)).collect()
     }
 
-    fn check(&self, name: &'static str) -> Result<(), SlipError> {
+    pub(crate) fn check(&self, name: &'static str) -> Result<(), SlipError> {
         finite(name, self.min)?;
         finite(name, self.max)?;
         if self.count == 0 {

@@ -145,7 +145,7 @@ pub fn summarize(
 }
 
 /// The chunks of `shard` (all of them without a shard).
-fn owned_chunks(total: usize, shard: Option<Shard>) -> std::ops::Range<usize> {
+pub(crate) fn owned_chunks(total: usize, shard: Option<Shard>) -> std::ops::Range<usize> {
     match shard {
         None => 0..total,
         Some(s) => s.index * total / s.count..(s.index + 1) * total / s.count,

@@ -1,0 +1,159 @@
+//! `slipmap gaits` and `slipmap viability`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::Args;
+use slipmap::experiments::gaits::{merge_gaits, run_gaits, stability_accuracy, GaitsConfig};
+use slipmap::experiments::reproduce::{RunOptions, Shard};
+use slipmap::experiments::viability::{
+    kernel_extent, merge_viability, run_viability, ViabilityConfig,
+};
+
+pub const GAITS_EXAMPLE: &str = "Examples:
+  slipmap gaits                              # Seyfarth et al. 2002's setup, into results/gaits/
+  slipmap gaits --config gaits.toml --out my-gaits/
+  slipmap gaits --resume                     # continue an interrupted run
+  slipmap gaits --shard 0/2 --out g0/ && slipmap gaits --shard 1/2 --out g1/
+  slipmap gaits --merge g0/ g1/ --out results/gaits/
+
+Writes gaits.csv, report.md, gaits.toml and the figures stable_region and multiplier (PNG and
+SVG). The file format is documented in slipmap::experiments::gaits.";
+
+pub const VIABILITY_EXAMPLE: &str = "Examples:
+  slipmap viability                          # vibly's SLIP demo, into results/viability/
+  slipmap viability --config viability.toml --out my-viability/
+  slipmap viability --shard 0/2 --out v0/ && slipmap viability --shard 1/2 --out v1/
+  slipmap viability --merge v0/ v1/ --out results/viability/
+
+Writes viability.json, report.md, viability.toml and one figure viability_<method> per map
+(PNG and SVG). The file format is documented in slipmap::experiments::viability.";
+
+/// The flags shared by both studies.
+#[derive(Args)]
+pub struct StudyArgs {
+    /// Study configuration (TOML); default: the built-in study.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Output directory (default: results/gaits or results/viability).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Continue an interrupted run in --out, redoing only its unfinished chunks.
+    #[arg(long)]
+    resume: bool,
+    /// Compute only slice I of N (0-based) and leave it for --merge.
+    #[arg(long, value_name = "I/N", conflicts_with = "merge")]
+    shard: Option<Shard>,
+    /// Combine these shard directories into --out instead of computing.
+    #[arg(long, num_args = 1.., value_name = "DIR", conflicts_with_all = ["config", "resume"])]
+    merge: Vec<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Test hook: exit abruptly, as if killed, once this many chunks are on disk.
+const ABORT_AFTER: &str = "SLIPMAP_TEST_ABORT_AFTER_CHUNKS";
+
+impl StudyArgs {
+    fn out(&self, default: &str) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| Path::new("results").join(default))
+    }
+
+    /// The configuration read from --config with `parse`, or `default()` without one.
+    fn config<T>(
+        &self,
+        parse: impl Fn(&str) -> Result<T, slipmap::SlipError>,
+        default: impl Fn() -> T,
+    ) -> Result<T> {
+        match &self.config {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("reading {}", path.display()))?;
+                parse(&text).with_context(|| format!("in {}", path.display()))
+            }
+            None => Ok(default()),
+        }
+    }
+
+    fn options(&self) -> RunOptions {
+        RunOptions {
+            resume: self.resume,
+            shard: self.shard,
+        }
+    }
+}
+
+/// Calls `on_chunk` hooks: the test hook that simulates a kill.
+fn chunk_hook() -> impl FnMut(usize) {
+    let abort_after: Option<usize> = std::env::var(ABORT_AFTER).ok().and_then(|v| v.parse().ok());
+    let mut done = 0;
+    move |_| {
+        done += 1;
+        if abort_after == Some(done) {
+            std::process::exit(3);
+        }
+    }
+}
+
+pub fn run_gaits_command(args: StudyArgs) -> Result<()> {
+    let out = args.out("gaits");
+    let run = if args.merge.is_empty() {
+        let config = args.config(GaitsConfig::from_toml, GaitsConfig::default)?;
+        let bar = super::progress::bar(args.quiet, config.work(), "gaits");
+        let run = run_gaits(&config, &out, args.options(), &|n| bar.inc(n), &mut chunk_hook())?;
+        bar.finish_and_clear();
+        run
+    } else {
+        merge_gaits(&args.merge, &out)?
+    };
+    match &run.records {
+        None => println!("shard written to {}", out.join("chunks").display()),
+        Some(records) => {
+            let text = std::fs::read_to_string(out.join("gaits.toml"))?;
+            let config = GaitsConfig::from_toml(&text)?;
+            let names: Vec<String> = config.methods.iter().map(|m| m.name.clone()).collect();
+            let reference = &names[0];
+            let stable = records
+                .iter()
+                .filter(|r| &r.method == reference && r.stable().is_some())
+                .count();
+            println!(
+                "{reference}: {stable} of {} cells hold a self-stable gait",
+                records.iter().filter(|r| &r.method == reference).count()
+            );
+            println!("{:<24} {:>22}", "method", "classified differently");
+            for a in stability_accuracy(&names, records) {
+                println!("{:<24} {:>15} of {}", a.method, a.classified_differently, a.cells);
+            }
+            println!("wrote {} files to {}", run.files.len(), out.display());
+        }
+    }
+    Ok(())
+}
+
+pub fn run_viability_command(args: StudyArgs) -> Result<()> {
+    let out = args.out("viability");
+    let run = if args.merge.is_empty() {
+        let config = args.config(ViabilityConfig::from_toml, ViabilityConfig::default)?;
+        let bar = super::progress::bar(args.quiet, config.work(), "viability");
+        let run = run_viability(&config, &out, args.options(), &|n| bar.inc(n), &mut chunk_hook())?;
+        bar.finish_and_clear();
+        run
+    } else {
+        merge_viability(&args.merge, &out)?
+    };
+    match &run.result {
+        None => println!("shard written to {}", out.join("chunks").display()),
+        Some(r) => {
+            println!("{:<24} {:>14} {:>14}", "method", "viable states", "kernel s range");
+            for m in &r.methods {
+                let (range, count) = kernel_extent(&r.states, &m.kernel.viable_states)
+                    .map_or(("empty".to_string(), 0), |(a, b, n)| (format!("{a}–{b}"), n));
+                println!("{:<24} {count:>14} {range:>14}", m.name);
+            }
+            println!("wrote {} files to {}", run.files.len(), out.display());
+        }
+    }
+    Ok(())
+}

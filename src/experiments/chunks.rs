@@ -1,0 +1,135 @@
+//! Resumable, shardable runs of a grid cut into chunks, for the gaits and viability studies:
+//! the chunk directory and its manifest are [`crate::io::checkpoint`]'s, the slices
+//! [`Shard`]s as in `reproduce`.
+//!
+//! Each finished chunk is one JSON file `chunk-NNNNN.json` of its records, so an
+//! interrupted run loses only the chunks in progress and `--resume` redoes only those. A
+//! record round-trips through JSON exactly (shortest float representation), so resumed,
+//! sharded and uninterrupted runs produce the same bytes.
+
+use std::path::{Path, PathBuf};
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use super::reproduce::{owned_chunks, RunOptions, Shard, CHUNK_DIR};
+use crate::error::SlipError;
+use crate::io::checkpoint::{open_chunk_dir, read_manifest, write_atomic};
+use crate::io::io_error;
+
+/// What a chunk directory belongs to.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Manifest<C> {
+    /// The study kind (`gaits`, `viability`), so that merging refuses the other's shards.
+    study: String,
+    config: C,
+    chunks: usize,
+    shard: Option<Shard>,
+}
+
+fn chunk_path(dir: &Path, chunk: usize) -> PathBuf {
+    dir.join(format!("chunk-{chunk:05}.json"))
+}
+
+/// Runs the `chunks` chunks of `config` (those of the shard in `options`) in
+/// `out_dir/chunks`, computing the missing ones with `compute`, in order; `skipped(chunk)` is
+/// called for each chunk found finished, `done(chunk)` after each computed one is on disk.
+/// Returns every record of the study, or `None` for a shard (its chunks stay for
+/// [`merge_chunks`]). A complete run removes its chunk directory.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_chunks<C, T>(
+    study: &str,
+    config: &C,
+    chunks: usize,
+    out_dir: &Path,
+    options: RunOptions,
+    mut compute: impl FnMut(usize) -> Result<Vec<T>, SlipError>,
+    mut skipped: impl FnMut(usize),
+    mut done: impl FnMut(usize),
+) -> Result<Option<Vec<T>>, SlipError>
+where
+    C: Serialize + DeserializeOwned + PartialEq + Clone,
+    T: Serialize + DeserializeOwned,
+{
+    let dir = out_dir.join(CHUNK_DIR);
+    let manifest = Manifest {
+        study: study.to_string(),
+        config: config.clone(),
+        chunks,
+        shard: options.shard,
+    };
+    open_chunk_dir(&dir, &manifest, options.resume, "configuration or shard")?;
+    for chunk in owned_chunks(chunks, options.shard) {
+        let path = chunk_path(&dir, chunk);
+        if path.exists() {
+            skipped(chunk);
+            continue;
+        }
+        let records = compute(chunk)?;
+        let json = serde_json::to_string(&records).map_err(|e| io_error(&path, e))?;
+        write_atomic(&path, json.as_bytes())?;
+        done(chunk);
+    }
+    if options.shard.is_some() {
+        return Ok(None);
+    }
+    let records = read_chunks(chunks, std::slice::from_ref(&dir))?;
+    std::fs::remove_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
+    Ok(Some(records))
+}
+
+/// The configuration and every record of the shards `dirs` of a `study` (each `DIR/chunks`
+/// or the chunk directory itself). Errors when they are of different configurations or a
+/// chunk is missing.
+pub(crate) fn merge_chunks<C, T>(study: &str, dirs: &[PathBuf]) -> Result<(C, Vec<T>), SlipError>
+where
+    C: DeserializeOwned + PartialEq,
+    T: DeserializeOwned,
+{
+    let mut first: Option<(C, usize)> = None;
+    let mut chunk_dirs = Vec::new();
+    for d in dirs {
+        let d = if d.join("manifest.json").exists() {
+            d.clone()
+        } else {
+            d.join(CHUNK_DIR)
+        };
+        let m: Manifest<C> = read_manifest(&d)?
+            .filter(|m: &Manifest<C>| m.study == study)
+            .ok_or_else(|| io_error(&d, format!("not a shard of `slipmap {study} --shard`")))?;
+        match &first {
+            Some((c, n)) if *c != m.config || *n != m.chunks => {
+                return Err(io_error(&d, "is a shard of a different configuration"))
+            }
+            Some(_) => {}
+            None => first = Some((m.config, m.chunks)),
+        }
+        chunk_dirs.push(d);
+    }
+    let (config, chunks) = first.ok_or_else(|| SlipError::InvalidOption {
+        name: "merge",
+        value: String::new(),
+        rule: "needs at least one shard directory".into(),
+    })?;
+    Ok((config, read_chunks(chunks, &chunk_dirs)?))
+}
+
+fn read_chunks<T: DeserializeOwned>(chunks: usize, dirs: &[PathBuf]) -> Result<Vec<T>, SlipError> {
+    let mut records = Vec::new();
+    for chunk in 0..chunks {
+        let path = dirs
+            .iter()
+            .map(|d| chunk_path(d, chunk))
+            .find(|p| p.exists())
+            .ok_or_else(|| {
+                io_error(
+                    &chunk_path(Path::new("<shards>"), chunk),
+                    "missing: no shard directory holds this chunk",
+                )
+            })?;
+        let text = std::fs::read_to_string(&path).map_err(|e| io_error(&path, e))?;
+        let mut part: Vec<T> = serde_json::from_str(&text).map_err(|e| io_error(&path, e))?;
+        records.append(&mut part);
+    }
+    Ok(records)
+}
