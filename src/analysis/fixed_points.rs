@@ -23,8 +23,13 @@
 //! difference amplifies by $1/h$: with the exact map's $\varepsilon \approx 10^{-12}\,l_0$ the
 //! default $h = 4\cdot 10^{-3}\,l_0$ leaves both near $10^{-10}$ (the extrapolated truncation
 //! error is $O(h^6)$, the noise at the smallest step $\varepsilon/(h/4)$). The estimate
-//! [`Derivative::error`] is the difference between the last two extrapolants. Near the ends of
-//! the admissible range the step shrinks to fit.
+//! [`Derivative::error`] is the difference between the last two extrapolants: it estimates the
+//! truncation error (of the less accurate one, so it overestimates that), not the map's own
+//! error amplified by the difference. At the touchdown height
+//! $P_E$ has a square-root singularity (the fall time $\sqrt{2(y - l_0\cos\theta_{td})/g}$), so
+//! its Taylor series converges only within the distance $d$ to it: the step is at most
+//! $d/32$, which brought the stable gaits of steep legs (often within $0.01\,l_0$ of
+//! touchdown) from errors of $10^{-4}$ at $h = d/2$ to $10^{-9}$.
 //!
 //! # Fixed apex speed
 //! [`fixed_points_at_speed`] finds the fixed points of $y \mapsto y'(y, \dot x_a)$ at a
@@ -265,7 +270,9 @@ pub fn multiplier<M: StanceMap + ?Sized>(
         return Ok(None);
     }
     let p = |y: f64| next_height(map, level, y, touchdown_angle);
-    let mut h = (options.derivative_step * level.params().leg_length()).min(0.5 * room);
+    // P has a square-root singularity at the touchdown height (the fall time), so its Taylor
+    // series converges only within `room`: the stencil keeps well inside it.
+    let mut h = (options.derivative_step * level.params().leg_length()).min(room / 32.0);
     // A failure inside the stencil (a fold or a fall nearby): retry with smaller steps.
     for _ in 0..4 {
         let mut d = [0.0; 3];
