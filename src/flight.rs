@@ -134,7 +134,12 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn params() -> SlipParams {
-        SlipParams::new(2.0, 0.8, 3000.0, 9.5).unwrap()
+        SlipParams::builder(3000.0)
+            .mass(2.0)
+            .leg_length(0.8)
+            .gravity(9.5)
+            .build()
+            .unwrap()
     }
 
     #[test]

@@ -41,7 +41,12 @@ fn condition() -> impl Strategy<Value = (SlipParams, PolarState)> {
         -4.0..1.0f64,
     )
         .prop_map(|(m, l0, g, kappa, angle, radial, swing)| {
-            let params = SlipParams::new(m, l0, kappa * m * g / l0, g).unwrap();
+            let params = SlipParams::builder(kappa * m * g / l0)
+                .mass(m)
+                .leg_length(l0)
+                .gravity(g)
+                .build()
+                .unwrap();
             let touchdown = PolarState {
                 length: l0,
                 angle,

@@ -16,7 +16,12 @@ fn condition(rng: &mut Rng) -> (SlipParams, ApexState, f64) {
     let l0 = rng.uniform(0.1, 1.5);
     let g = rng.uniform(1.0, 25.0);
     let kappa = rng.log_uniform(8.0, 120.0);
-    let params = SlipParams::new(m, l0, kappa * m * g / l0, g).unwrap();
+    let params = SlipParams::builder(kappa * m * g / l0)
+        .mass(m)
+        .leg_length(l0)
+        .gravity(g)
+        .build()
+        .unwrap();
     let apex = ApexState::new(
         l0 * rng.uniform(1.02, 1.7),
         rng.uniform(0.0, 2.6) * (g * l0).sqrt(),
@@ -252,7 +257,11 @@ fn vertical_bounce_matches_the_closed_form_stance_time() {
     // the stance time is (π + 2 asin(δ/A))/ω0 with δ = mg/k the static sag and
     // A = sqrt(δ² + (ṙ_td/ω0)²), and the maximum compression is (δ + A)/l0.
     let exact = ExactStance::default();
-    let params = SlipParams::new(2.0, 0.9, 800.0, 9.81).unwrap();
+    let params = SlipParams::builder(800.0)
+        .mass(2.0)
+        .leg_length(0.9)
+        .build()
+        .unwrap();
     let td = apex_to_touchdown(&params, &ApexState::new(1.2, 0.0).unwrap(), 0.0).unwrap();
     let w0 = params.spring_frequency();
     let delta = params.mass() * params.gravity() / params.stiffness();
@@ -295,7 +304,11 @@ fn a_stance_much_shorter_than_a_step_is_still_found() {
     // compression rate within a dip of 6e-11 l0, which the integrator finds by sampling its
     // first step. Against the polar RK4 reference with a step far below the dip's 4e-8 s.
     let exact = ExactStance::default();
-    let params = SlipParams::new(1.0, 0.6151032453437112, 1.0, 68.19541743281995).unwrap();
+    let params = SlipParams::builder(1.0)
+        .leg_length(0.6151032453437112)
+        .gravity(68.19541743281995)
+        .build()
+        .unwrap();
     let td = PolarState {
         length: params.leg_length(),
         angle: -0.9526355186327053,
@@ -333,7 +346,7 @@ fn a_dip_below_resolution_is_expanded_at_touchdown() {
     // (the RK4 reference included) sees the leg compress. The limit of the exact dynamics for a
     // vanishing dip is a mirror bounce: ṙ_lo = −ṙ_td after τ = −2ṙ_td/r̈_td, energy kept.
     let exact = ExactStance::default();
-    let params = SlipParams::new(1.0, 1.0, 1.0, 1.0).unwrap();
+    let params = SlipParams::builder(1.0).gravity(1.0).build().unwrap();
     let td = PolarState {
         length: 1.0,
         angle: 0.0,

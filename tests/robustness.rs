@@ -77,7 +77,7 @@ proptest! {
         // Up to within 1e-9 rad of the horizontal.
         angle in -(FRAC_PI_2 - 1e-9)..(FRAC_PI_2 - 1e-9),
     ) {
-        let params = SlipParams::new(m, l0, k, g).unwrap();
+        let params = SlipParams::builder(k).mass(m).leg_length(l0).gravity(g).build().unwrap();
         // The apex just (or well) above the touchdown height of this angle.
         let apex = ApexState::new(l0 * angle.cos() + lift * l0, speed_scale).unwrap();
         for map in maps() {
@@ -90,7 +90,7 @@ proptest! {
         m in any_finite(), l0 in any_finite(), k in any_finite(), g in any_finite(),
         h in any_finite(), v in any_finite(), angle in any_finite(),
     ) {
-        let (Ok(params), Ok(apex)) = (SlipParams::new(m, l0, k, g), ApexState::new(h, v)) else {
+        let (Ok(params), Ok(apex)) = (SlipParams::builder(k).mass(m).leg_length(l0).gravity(g).build(), ApexState::new(h, v)) else {
             return Ok(());
         };
         for map in maps() {

@@ -24,10 +24,10 @@ fn library_rules() {
             )),
             "the touchdown state overflows",
         ),
-        (message(SlipParams::new(-1.0, 1.0, 500.0, 9.81)), "invalid mass = -1: must be greater than zero"),
-        (message(SlipParams::new(1.0, 0.0, 500.0, 9.81)), "invalid leg_length = 0: must be greater than zero"),
-        (message(SlipParams::new(1.0, 1.0, f64::NAN, 9.81)), "invalid stiffness = NaN: must be a finite number"),
-        (message(SlipParams::new(1.0, 1.0, 500.0, f64::INFINITY)), "invalid gravity = inf: must be a finite number"),
+        (message(SlipParams::builder(500.0).mass(-1.0).build()), "invalid mass = -1: must be greater than zero"),
+        (message(SlipParams::builder(500.0).leg_length(0.0).build()), "invalid leg_length = 0: must be greater than zero"),
+        (message(SlipParams::builder(f64::NAN).build()), "invalid stiffness = NaN: must be a finite number"),
+        (message(SlipParams::builder(500.0).gravity(f64::INFINITY).build()), "invalid gravity = inf: must be a finite number"),
         (message(ApexState::new(1.2, -0.5)), "invalid apex_speed = -0.5: must be non-negative"),
         (message(ApexState::new(-1.0, 1.0)), "invalid apex_height = -1: must be above the ground"),
         (
@@ -100,13 +100,12 @@ fn cli(args: &[&str]) -> (Option<i32>, String) {
 fn huge_but_finite_inputs_give_finite_results() {
     // Found by the fuzzer (fuzz/fuzz_targets/apex_map.rs): the next apex height was computed
     // as ẏ²/(2g), whose ẏ² overflowed to infinity although the height itself is finite.
-    let params = SlipParams::new(
-        1.24e-322,
-        4.0609376730189925e202,
-        2.8731398991209885e-188,
-        2.3070046928266707e132,
-    )
-    .unwrap();
+    let params = SlipParams::builder(2.8731398991209885e-188)
+        .mass(1.24e-322)
+        .leg_length(4.0609376730189925e202)
+        .gravity(2.3070046928266707e132)
+        .build()
+        .unwrap();
     let apex = ApexState::new(2.2305253627166746e285, 9.394807308560754e-308).unwrap();
     let step = apex_return_map(
         &slipmap::stance::Geyer,

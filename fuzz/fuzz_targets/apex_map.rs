@@ -21,7 +21,7 @@ fuzz_target!(|data: &[u8]| {
         .iter()
         .map(|n| MethodSpec::from_name(n).unwrap().build().unwrap())
         .collect();
-    let Ok(params) = SlipParams::new(m, l0, k, g) else { return };
+    let Ok(params) = SlipParams::builder(k).mass(m).leg_length(l0).gravity(g).build() else { return };
     let Ok(apex) = ApexState::new(h, v) else { return };
     for map in &maps {
         if let Ok(step) = apex_return_map(&**map, &params, &apex, th) {

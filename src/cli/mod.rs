@@ -68,24 +68,23 @@ impl ApexArgs {
 #[derive(Args, Clone, Debug)]
 pub struct BodyArgs {
     /// Body mass (kg).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = slipmap::SlipParams::PAPER_MASS, allow_negative_numbers = true)]
     mass: f64,
     /// Rest leg length (m).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = slipmap::SlipParams::PAPER_LEG_LENGTH, allow_negative_numbers = true)]
     leg_length: f64,
     /// Gravity (m/s²).
-    #[arg(long, default_value_t = 9.81, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = slipmap::SlipParams::PAPER_GRAVITY, allow_negative_numbers = true)]
     gravity: f64,
 }
 
 impl BodyArgs {
     fn params(&self, stiffness: f64) -> Result<slipmap::SlipParams> {
-        Ok(slipmap::SlipParams::new(
-            self.mass,
-            self.leg_length,
-            stiffness,
-            self.gravity,
-        )?)
+        Ok(slipmap::SlipParams::builder(stiffness)
+            .mass(self.mass)
+            .leg_length(self.leg_length)
+            .gravity(self.gravity)
+            .build()?)
     }
 }
 

@@ -56,9 +56,9 @@ pub struct StudyParameters {
 impl Default for StudyParameters {
     fn default() -> Self {
         StudyParameters {
-            mass: 1.0,
-            leg_length: 1.0,
-            gravity: 9.81,
+            mass: crate::SlipParams::PAPER_MASS,
+            leg_length: crate::SlipParams::PAPER_LEG_LENGTH,
+            gravity: crate::SlipParams::PAPER_GRAVITY,
             truth_tolerance: DEFAULT_TOLERANCE,
         }
     }
@@ -152,7 +152,11 @@ impl StudyConfig {
     pub fn check(&self) -> Result<(), SlipError> {
         self.grid.check()?;
         let p = &self.parameters;
-        crate::SlipParams::new(p.mass, p.leg_length, 1.0, p.gravity)?;
+        crate::SlipParams::builder(1.0)
+            .mass(p.mass)
+            .leg_length(p.leg_length)
+            .gravity(p.gravity)
+            .build()?;
         ExactStance::new(p.truth_tolerance)?;
         positive("validity.max_compression", self.validity.max_compression)?;
         crate::error::finite("validity.min_next_apex", self.validity.min_next_apex)?;

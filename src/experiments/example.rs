@@ -100,7 +100,11 @@ fn curve<M: StanceMap + ?Sized>(
     stiffness: f64,
     angle: f64,
 ) -> Result<Curve, SlipError> {
-    let params = crate::SlipParams::new(study.mass, study.leg_length, stiffness, study.gravity)?;
+    let params = crate::SlipParams::builder(stiffness)
+        .mass(study.mass)
+        .leg_length(study.leg_length)
+        .gravity(study.gravity)
+        .build()?;
     let step = apex_return_map(map, &params, apex, angle)?;
     let toe = step.touchdown.toe_x;
     let world = |c: CartesianState| CartesianState { x: c.x + toe, ..c };
@@ -135,12 +139,11 @@ impl Study {
         condition: &ExampleCondition,
     ) -> Result<Option<StrideExample>, SlipError> {
         let apex = ApexState::new(condition.apex_height, condition.apex_speed)?;
-        let params = crate::SlipParams::new(
-            self.mass,
-            self.leg_length,
-            condition.stiffness,
-            self.gravity,
-        )?;
+        let params = crate::SlipParams::builder(condition.stiffness)
+            .mass(self.mass)
+            .leg_length(self.leg_length)
+            .gravity(self.gravity)
+            .build()?;
         let Some(neutral) = neutral_angle(&*self.truth, &params, &apex)?.angle() else {
             return Ok(None);
         };

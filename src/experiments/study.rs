@@ -189,7 +189,11 @@ pub fn percentage_error(truth: (f64, f64), approx: (f64, f64)) -> f64 {
 impl Study {
     /// The parameters of a grid point with stiffness `k`.
     fn params(&self, stiffness: f64) -> Result<SlipParams, SlipError> {
-        SlipParams::new(self.mass, self.leg_length, stiffness, self.gravity)
+        SlipParams::builder(stiffness)
+            .mass(self.mass)
+            .leg_length(self.leg_length)
+            .gravity(self.gravity)
+            .build()
     }
 
     fn apex(&self, index: usize) -> Result<(ApexState, f64, f64), SlipError> {

@@ -25,8 +25,11 @@ pub const REQUIRED_COLUMNS: [&str; 4] =
     ["apex_height", "apex_speed", "touchdown_angle", "stiffness"];
 
 /// Optional input columns and their defaults (the paper's `m`, `l0`, `g`).
-pub const OPTIONAL_COLUMNS: [(&str, f64); 3] =
-    [("mass", 1.0), ("leg_length", 1.0), ("gravity", 9.81)];
+pub const OPTIONAL_COLUMNS: [(&str, f64); 3] = [
+    ("mass", SlipParams::PAPER_MASS),
+    ("leg_length", SlipParams::PAPER_LEG_LENGTH),
+    ("gravity", SlipParams::PAPER_GRAVITY),
+];
 
 /// Columns appended to each row.
 pub const OUTPUT_COLUMNS: [&str; 10] = [
@@ -69,10 +72,15 @@ pub struct RowResult {
 /// Evaluates one row with `map`. Never fails: invalid values become [`INVALID_INPUT`].
 pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs) -> RowResult {
     let [height, speed, angle, stiffness, mass, leg_length, gravity] = *inputs;
-    let step = SlipParams::new(mass, leg_length, stiffness, gravity).and_then(|params| {
-        let apex = ApexState::new(height, speed)?;
-        apex_return_map(map, &params, &apex, angle)
-    });
+    let step = SlipParams::builder(stiffness)
+        .mass(mass)
+        .leg_length(leg_length)
+        .gravity(gravity)
+        .build()
+        .and_then(|params| {
+            let apex = ApexState::new(height, speed)?;
+            apex_return_map(map, &params, &apex, angle)
+        });
     match step {
         Ok(step) => {
             let lo = step.stance.liftoff;

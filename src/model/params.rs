@@ -13,26 +13,37 @@ pub struct SlipParams {
 }
 
 impl SlipParams {
-    /// Mass `m` (kg), rest leg length `l0` (m), leg stiffness `k` (N/m), gravity `g` (m/s²).
+    /// The paper's body mass `m` (kg, Table II).
+    pub const PAPER_MASS: f64 = 1.0;
+    /// The paper's rest leg length `l0` (m, Table II).
+    pub const PAPER_LEG_LENGTH: f64 = 1.0;
+    /// The paper's gravitational acceleration `g` (m/s², Table II).
+    pub const PAPER_GRAVITY: f64 = 9.81;
+
+    /// Starts parameters with leg stiffness `k` (N/m) and the paper's body
+    /// ([`PAPER_MASS`](Self::PAPER_MASS), [`PAPER_LEG_LENGTH`](Self::PAPER_LEG_LENGTH),
+    /// [`PAPER_GRAVITY`](Self::PAPER_GRAVITY)); set the others by name, then
+    /// [`build`](SlipParamsBuilder::build):
+    ///
+    /// ```
+    /// let params = slipmap::SlipParams::builder(3000.0).mass(2.0).leg_length(0.8).build()?;
+    /// assert_eq!((params.mass(), params.gravity()), (2.0, 9.81));
+    /// # Ok::<(), slipmap::SlipError>(())
+    /// ```
     #[inline]
-    pub fn new(
-        mass: f64,
-        leg_length: f64,
-        stiffness: f64,
-        gravity: f64,
-    ) -> Result<Self, SlipError> {
-        Ok(SlipParams {
-            mass: positive("mass", mass)?,
-            leg_length: positive("leg_length", leg_length)?,
-            stiffness: positive("stiffness", stiffness)?,
-            gravity: positive("gravity", gravity)?,
-        })
+    pub fn builder(stiffness: f64) -> SlipParamsBuilder {
+        SlipParamsBuilder {
+            mass: Self::PAPER_MASS,
+            leg_length: Self::PAPER_LEG_LENGTH,
+            stiffness,
+            gravity: Self::PAPER_GRAVITY,
+        }
     }
 
     /// The paper's parameters (`m = 1` kg, `l0 = 1` m, `g = 9.81` m/s², Table II) with the
     /// given leg stiffness.
     pub fn paper(stiffness: f64) -> Result<Self, SlipError> {
-        SlipParams::new(1.0, 1.0, stiffness, 9.81)
+        Self::builder(stiffness).build()
     }
 
     /// The same parameters with another leg stiffness (the stiffness is a control input).
@@ -75,6 +86,48 @@ impl SlipParams {
     }
 }
 
+/// Named construction of [`SlipParams`], started by [`SlipParams::builder`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[must_use = "call build() to get the parameters"]
+pub struct SlipParamsBuilder {
+    mass: f64,
+    leg_length: f64,
+    stiffness: f64,
+    gravity: f64,
+}
+
+impl SlipParamsBuilder {
+    /// Body mass `m` (kg).
+    #[inline]
+    pub fn mass(self, mass: f64) -> Self {
+        SlipParamsBuilder { mass, ..self }
+    }
+
+    /// Rest leg length `l0` (m).
+    #[inline]
+    pub fn leg_length(self, leg_length: f64) -> Self {
+        SlipParamsBuilder { leg_length, ..self }
+    }
+
+    /// Gravitational acceleration `g` (m/s²).
+    #[inline]
+    pub fn gravity(self, gravity: f64) -> Self {
+        SlipParamsBuilder { gravity, ..self }
+    }
+
+    /// Checks the four values (finite and strictly positive; the first one that is not is
+    /// named in the error, in the order mass, leg_length, stiffness, gravity).
+    #[inline]
+    pub fn build(self) -> Result<SlipParams, SlipError> {
+        Ok(SlipParams {
+            mass: positive("mass", self.mass)?,
+            leg_length: positive("leg_length", self.leg_length)?,
+            stiffness: positive("stiffness", self.stiffness)?,
+            gravity: positive("gravity", self.gravity)?,
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -88,7 +141,12 @@ mod tests {
             for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
                 let mut v = [1.0, 1.0, 100.0, 9.81];
                 v[i] = bad;
-                let err = SlipParams::new(v[0], v[1], v[2], v[3]).unwrap_err();
+                let err = SlipParams::builder(v[2])
+                    .mass(v[0])
+                    .leg_length(v[1])
+                    .gravity(v[3])
+                    .build()
+                    .unwrap_err();
                 assert!(
                     err.to_string().starts_with(&format!("invalid {name} = ")),
                     "{err}"

@@ -556,7 +556,11 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn running() -> (SlipParams, PolarState) {
-        let params = SlipParams::new(1.3, 0.9, 800.0, 9.81).unwrap();
+        let params = SlipParams::builder(800.0)
+            .mass(1.3)
+            .leg_length(0.9)
+            .build()
+            .unwrap();
         let touchdown = PolarState {
             length: 0.9,
             angle: 0.25,
@@ -641,7 +645,7 @@ mod tests {
     fn no_real_solution_is_explicit() {
         // ṙ_td = 0 and ω² = g/l0 exactly (g = 4, l0 = 1, ω = 2): a = 0 and b = 0, so −a/b
         // is undefined.
-        let params = SlipParams::new(1.0, 1.0, 500.0, 4.0).unwrap();
+        let params = SlipParams::builder(500.0).gravity(4.0).build().unwrap();
         let td = PolarState {
             length: 1.0,
             angle: 0.1,

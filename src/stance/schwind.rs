@@ -652,7 +652,11 @@ mod tests {
 
     #[test]
     fn hopping_in_place_is_symmetric_for_every_option() {
-        let params = SlipParams::new(2.0, 0.8, 3000.0, 9.81).unwrap();
+        let params = SlipParams::builder(3000.0)
+            .mass(2.0)
+            .leg_length(0.8)
+            .build()
+            .unwrap();
         let td = PolarState {
             length: 0.8,
             angle: 0.0,

@@ -232,7 +232,12 @@ pub fn hopping_in_place_is_symmetric(map: &dyn StanceMap) {
     );
     runner(256)
         .run(&conditions, |(m, l0, g, kappa, radial)| {
-            let params = SlipParams::new(m, l0, kappa * m * g / l0, g).unwrap();
+            let params = SlipParams::builder(kappa * m * g / l0)
+                .mass(m)
+                .leg_length(l0)
+                .gravity(g)
+                .build()
+                .unwrap();
             let r_dot = -radial * (g * l0).sqrt();
             let td = PolarState {
                 length: l0,
@@ -317,7 +322,12 @@ pub fn neutral_running_is_near_symmetric(map: &dyn StanceMap, asymmetry: f64) {
 /// stiffness 1e-3–1e9 N/m, gravity 0.1–100 m/s².
 fn any_params() -> impl Strategy<Value = SlipParams> {
     (-3.0..3.0f64, -2.0..1.0f64, -3.0..9.0f64, -1.0..2.0f64).prop_map(|(m, l0, k, g)| {
-        SlipParams::new(10f64.powf(m), 10f64.powf(l0), 10f64.powf(k), 10f64.powf(g)).unwrap()
+        SlipParams::builder(10f64.powf(k))
+            .mass(10f64.powf(m))
+            .leg_length(10f64.powf(l0))
+            .gravity(10f64.powf(g))
+            .build()
+            .unwrap()
     })
 }
 
