@@ -49,9 +49,9 @@ pub fn apex_return_map<M: StanceMap + ?Sized>(
 ) -> Result<Step, SlipError> {
     let touchdown = apex_to_touchdown(params, apex, touchdown_angle)?;
     let result = stance(map, params, &touchdown.state)?;
-    let liftoff = result.liftoff_cartesian;
+    let liftoff = result.liftoff_cartesian();
     let liftoff_velocity = liftoff.map(|c| (c.vx, c.vy));
-    let next_apex = match (result.outcome, liftoff) {
+    let next_apex = match (result.outcome(), liftoff) {
         (Outcome::Ok, Some(c)) => ascent(params, &c).map(|ascent| NextApex {
             // The body at liftoff is −l0 sin θ_lo ahead of the toe.
             x: touchdown.toe_x + c.x + ascent.distance,
@@ -67,7 +67,7 @@ pub fn apex_return_map<M: StanceMap + ?Sized>(
         });
     }
     Ok(Step {
-        outcome: result.outcome,
+        outcome: result.outcome(),
         touchdown,
         stance: result,
         liftoff_velocity,

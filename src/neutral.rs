@@ -49,7 +49,7 @@ fn symmetry_defect<M: StanceMap + ?Sized>(
     angle: f64,
 ) -> Result<Option<f64>, SlipError> {
     let step = apex_return_map(map, params, apex, angle)?;
-    Ok(step.stance.liftoff.map(|lo| lo.angle + angle))
+    Ok(step.stance.liftoff().map(|lo| lo.angle + angle))
 }
 
 /// The neutral touchdown angle of `map` for `apex` and the stiffness in `params`.

@@ -6,7 +6,7 @@ use crate::apex_map::{apex_return_map, Step};
 use crate::error::SlipError;
 use crate::flight::ballistic;
 use crate::model::{ApexState, CartesianState, Outcome, SlipParams};
-use crate::stance::StanceMap;
+use crate::stance::{stance_path, StanceMap};
 
 /// Controls of one stride.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -135,7 +135,7 @@ pub fn simulate<M: StanceMap + ?Sized>(
             step,
         });
         let (Outcome::Ok, Some(next), Some(t_stance)) =
-            (step.outcome, step.next_apex, step.stance.stance_time)
+            (step.outcome, step.next_apex, step.stance.stance_time())
         else {
             return Ok(sim);
         };
@@ -184,12 +184,12 @@ fn sample_stride<M: StanceMap + ?Sized>(
     };
     let fall = step.touchdown.fall_time;
     flight(&apex_state, start.t, fall, out);
-    let (Some(t_stance), Some(liftoff)) = (step.stance.stance_time, step.stance.liftoff) else {
+    let (Some(t_stance), Some(liftoff)) = (step.stance.stance_time(), step.stance.liftoff()) else {
         return Ok(());
     };
     let toe_x = start.x + step.touchdown.toe_x;
     let samples = (t_stance / dt).ceil().max(1.0) as usize + 1;
-    if let Some(path) = map.path(params, &step.touchdown.state, samples)? {
+    if let Some(path) = stance_path(map, params, &step.touchdown.state, samples)? {
         for (t, s) in path {
             let mut body = s.to_cartesian();
             body.x += toe_x;

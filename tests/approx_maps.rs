@@ -314,7 +314,7 @@ fn check(
     let result = stance(map, p, td).unwrap();
     let Some(e) = expected else {
         assert_eq!(
-            result.outcome,
+            result.outcome(),
             Outcome::NoSolution,
             "{}: {p:?} {td:?}",
             map.name()
@@ -324,7 +324,7 @@ fn check(
     let upright = |angle: f64| angle.abs() < FRAC_PI_2;
     if !(e.r_b > 0.0 && upright(e.theta_lo) && e.theta_b.is_none_or(upright)) {
         assert_eq!(
-            result.outcome,
+            result.outcome(),
             Outcome::Falls,
             "{}: {p:?} {td:?}",
             map.name()
@@ -332,8 +332,8 @@ fn check(
         return;
     }
     let lo = result
-        .liftoff
-        .unwrap_or_else(|| panic!("{}: {:?} for {p:?} {td:?}", map.name(), result.outcome));
+        .liftoff()
+        .unwrap_or_else(|| panic!("{}: {:?} for {p:?} {td:?}", map.name(), result.outcome()));
     let (l0, g) = (p.leg_length(), p.gravity());
     let agreement = agreement.max(100.0 * f64::EPSILON / e.least_relative_radicand);
     let close = |name: &str, got: f64, want: f64, scale: f64| {
@@ -349,13 +349,13 @@ fn check(
     close("θ̇_lo", lo.angle_rate, e.theta_dot_lo, (g / l0).sqrt());
     close(
         "stance time",
-        result.stance_time.unwrap(),
+        result.stance_time().unwrap(),
         e.stance_time,
         (l0 / g).sqrt(),
     );
     close(
         "max compression",
-        result.max_compression.unwrap(),
+        result.max_compression().unwrap(),
         (l0 - e.r_b) / l0,
         0.1,
     );
@@ -407,7 +407,7 @@ proptest! {
         let scale = (p.gravity() * l0).sqrt();
         prop_assert!((tr.leg_length_rate_at(tr.touchdown_time()) - td.length_rate).abs() <= 1e-12 * scale);
         let lo = stance(&Geyer, &p, &td).unwrap();
-        if let Some(lo) = lo.liftoff {
+        if let Some(lo) = lo.liftoff() {
             prop_assert!((lo.length_rate + td.length_rate).abs() <= 1e-12 * scale);
         }
     }
@@ -462,7 +462,7 @@ fn schwind_iterates_settle() {
                     ..Default::default()
                 })
                 .unwrap();
-                stance(&map, &p, &td).unwrap().liftoff.map(|lo| lo.angle)
+                stance(&map, &p, &td).unwrap().liftoff().map(|lo| lo.angle)
             })
             .collect();
         let Some(angles) = angles else {

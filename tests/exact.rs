@@ -6,7 +6,7 @@ use common::reference::{self, Reference};
 use common::Rng;
 use slipmap::apex_map::apex_return_map;
 use slipmap::flight::{apex_to_touchdown, liftoff_to_apex};
-use slipmap::stance::{stance, ExactStance, StanceMap};
+use slipmap::stance::{stance, stance_path, ExactStance};
 use slipmap::{ApexState, Outcome, PolarState, SlipParams};
 
 /// A random condition in the ranges of issue 2: m 0.2–100 kg, l0 0.1–1.5 m, g 1–25 m/s²,
@@ -61,7 +61,7 @@ fn agrees_with_an_independent_polar_rk4_on_random_conditions() {
                 assert_eq!(step.outcome, Outcome::Falls, "{params:?} {apex:?} {angle}")
             }
             Reference::Liftoff(lo, t, r_min) => {
-                let ours = step.stance.liftoff.expect("lifts off like the reference");
+                let ours = step.stance.liftoff().expect("lifts off like the reference");
                 let (vx, vy) = lo.velocity();
                 // Outcomes agree away from the ok/descending boundary ẏ_lo = 0.
                 if vy.abs() > 1e-9 * v_scale {
@@ -82,10 +82,10 @@ fn agrees_with_an_independent_polar_rk4_on_random_conditions() {
                 assert!(close(ovx, vx, 1e-9, v_scale), "ẋ_lo {ovx} vs {vx}");
                 assert!(close(ovy, vy, 1e-9, v_scale), "ẏ_lo {ovy} vs {vy}");
                 let t_unit = (l0 / params.gravity()).sqrt();
-                assert!(close(step.stance.stance_time.unwrap(), t, 1e-9, t_unit));
+                assert!(close(step.stance.stance_time().unwrap(), t, 1e-9, t_unit));
                 let compression = (l0 - r_min) / l0;
                 assert!(close(
-                    step.stance.max_compression.unwrap(),
+                    step.stance.max_compression().unwrap(),
                     compression,
                     1e-9,
                     1.0
@@ -138,7 +138,7 @@ fn matches_itself_at_a_much_tighter_tolerance_on_many_conditions() {
                 assert_eq!(a.outcome, b.outcome);
             }
             assert!(close(va.0, vb.0, 1e-9, vs) && close(va.1, vb.1, 1e-9, vs));
-            let (la, lb) = (a.stance.liftoff.unwrap(), b.stance.liftoff.unwrap());
+            let (la, lb) = (a.stance.liftoff().unwrap(), b.stance.liftoff().unwrap());
             assert!(close(la.angle, lb.angle, 1e-9, 1.0));
             checked += 1;
         } else {
@@ -166,7 +166,7 @@ fn energy_is_conserved_through_a_stance() {
         let Ok(result) = stance(&exact, &params, &td.state) else {
             continue;
         };
-        if let Some(lo) = result.liftoff {
+        if let Some(lo) = result.liftoff() {
             let e0 = td.state.stance_energy(&params);
             let rel = ((lo.stance_energy(&params) - e0) / e0).abs();
             worst = worst.max(rel);
@@ -190,14 +190,16 @@ fn time_reversal_returns_to_the_touchdown_state() {
         let Ok(forward) = stance(&exact, &params, &td.state) else {
             continue;
         };
-        let Some(lo) = forward.liftoff else { continue };
+        let Some(lo) = forward.liftoff() else {
+            continue;
+        };
         let reversed = PolarState {
             length_rate: -lo.length_rate,
             angle_rate: -lo.angle_rate,
             ..lo
         };
         let back = stance(&exact, &params, &reversed).unwrap();
-        let end = back.liftoff.expect("the reversed stance lifts off");
+        let end = back.liftoff().expect("the reversed stance lifts off");
         let l0 = params.leg_length();
         let rate = (params.gravity() / l0).sqrt();
         assert!(
@@ -214,8 +216,8 @@ fn time_reversal_returns_to_the_touchdown_state() {
         ));
         assert!(close(-end.angle_rate, td.state.angle_rate, 1e-9, rate));
         assert!(close(
-            back.stance_time.unwrap(),
-            forward.stance_time.unwrap(),
+            back.stance_time().unwrap(),
+            forward.stance_time().unwrap(),
             1e-9,
             1.0 / rate
         ));
@@ -240,7 +242,7 @@ fn hopping_in_place_returns_to_the_same_apex() {
         );
         assert!(next.x.abs() < 1e-12 && next.speed.abs() < 1e-12);
         // The vertical bounce has θ ≡ 0 and ṙ_lo = −ṙ_td.
-        let lo = step.stance.liftoff.unwrap();
+        let lo = step.stance.liftoff().unwrap();
         assert!(lo.angle.abs() < 1e-15);
         assert!(close(
             lo.length_rate,
@@ -269,12 +271,12 @@ fn vertical_bounce_matches_the_closed_form_stance_time() {
     let t = (std::f64::consts::PI + 2.0 * (delta / amp).asin()) / w0;
     let result = stance(&exact, &params, &td.state).unwrap();
     assert!(
-        close(result.stance_time.unwrap(), t, 1e-10, 0.0),
+        close(result.stance_time().unwrap(), t, 1e-10, 0.0),
         "{:?} vs {t}",
-        result.stance_time
+        result.stance_time()
     );
     assert!(close(
-        result.max_compression.unwrap(),
+        result.max_compression().unwrap(),
         (delta + amp) / 0.9,
         1e-10,
         0.0
@@ -286,14 +288,21 @@ fn path_samples_run_from_touchdown_to_liftoff() {
     let exact = ExactStance::default();
     let params = SlipParams::paper(500.0).unwrap();
     let td = apex_to_touchdown(&params, &ApexState::new(1.2, 3.0).unwrap(), 0.25).unwrap();
-    let path = exact.path(&params, &td.state, 50).unwrap().unwrap();
+    let path = stance_path(&exact, &params, &td.state, 50)
+        .unwrap()
+        .unwrap();
     let result = stance(&exact, &params, &td.state).unwrap();
     assert!(path.len() >= 50 && path.len() <= 52, "{}", path.len());
     assert_eq!(path[0].0, 0.0);
     assert!((path[0].1.angle - 0.25).abs() < 1e-15);
     let (t_end, last) = path.last().unwrap();
-    assert!(close(*t_end, result.stance_time.unwrap(), 1e-12, 0.0));
-    assert!(close(last.angle, result.liftoff.unwrap().angle, 1e-12, 1.0));
+    assert!(close(*t_end, result.stance_time().unwrap(), 1e-12, 0.0));
+    assert!(close(
+        last.angle,
+        result.liftoff().unwrap().angle,
+        1e-12,
+        1.0
+    ));
     assert!(path.windows(2).all(|w| w[1].0 > w[0].0));
     assert!(path.iter().all(|(_, s)| s.length <= 1.0 + 1e-12));
 }
@@ -316,7 +325,7 @@ fn a_stance_much_shorter_than_a_step_is_still_found() {
         angle_rate: 496.96828727813005,
     };
     let ours = stance(&exact, &params, &td).unwrap();
-    let lo = ours.liftoff.expect("lifts off");
+    let lo = ours.liftoff().expect("lifts off");
     assert!(lo.length_rate > 0.0, "{lo:?}");
     let Reference::Liftoff(reference, t, _) = reference::stance(&params, &td, 1e-10) else {
         panic!("the reference falls");
@@ -337,7 +346,7 @@ fn a_stance_much_shorter_than_a_step_is_still_found() {
         close(lo.angle_rate, reference.angle_rate, 1e-9, 0.0),
         "{lo:?} vs {reference:?}"
     );
-    assert!(close(ours.stance_time.unwrap(), t, 1e-9, t_unit));
+    assert!(close(ours.stance_time().unwrap(), t, 1e-9, t_unit));
 }
 
 #[test]
@@ -354,11 +363,11 @@ fn a_dip_below_resolution_is_expanded_at_touchdown() {
         angle_rate: 912.3434301985967,
     };
     let result = stance(&exact, &params, &td).unwrap();
-    let lo = result.liftoff.expect("lifts off");
+    let lo = result.liftoff().expect("lifts off");
     let r_ddot = td.angle_rate.powi(2) - 1.0; // r θ̇² − g cos θ at r = l0 = g = 1
     assert!(close(lo.length_rate, -td.length_rate, 1e-9, 0.0), "{lo:?}");
     assert!(close(
-        result.stance_time.unwrap(),
+        result.stance_time().unwrap(),
         -2.0 * td.length_rate / r_ddot,
         1e-9,
         0.0

@@ -27,7 +27,7 @@ fn the_neutral_stance_is_symmetric_and_the_apex_repeats() {
         assert!(theta > 0.0 && theta < std::f64::consts::FRAC_PI_2);
         let step = apex_return_map(&exact, &params, &apex, theta).unwrap();
         assert_eq!(step.outcome, Outcome::Ok);
-        let lo = step.stance.liftoff.unwrap();
+        let lo = step.stance.liftoff().unwrap();
         assert!(
             (lo.angle + theta).abs() < 1e-10,
             "{h} {v} {k}: θ_lo {} θ_n {theta}",
@@ -42,7 +42,7 @@ fn the_neutral_stance_is_symmetric_and_the_apex_repeats() {
             apex_return_map(&exact, &params, &apex, a)
                 .unwrap()
                 .stance
-                .liftoff
+                .liftoff()
                 .unwrap()
                 .angle
                 + a

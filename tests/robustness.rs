@@ -40,11 +40,11 @@ fn assert_finite_step(map: &dyn StanceMap, params: &SlipParams, apex: &ApexState
         Ok(step) => {
             let s = step.stance;
             let mut values: Vec<f64> = Vec::new();
-            if let Some(lo) = s.liftoff {
+            if let Some(lo) = s.liftoff() {
                 values.extend([lo.length, lo.angle, lo.length_rate, lo.angle_rate]);
             }
-            values.extend(s.stance_time);
-            values.extend(s.max_compression);
+            values.extend(s.stance_time());
+            values.extend(s.max_compression());
             if let Some(a) = step.next_apex {
                 values.extend([a.x, a.height, a.speed]);
             }

@@ -9,7 +9,7 @@ use crate::error::SlipError;
 use crate::flight::ballistic;
 use crate::model::{ApexState, CartesianState, Outcome};
 use crate::neutral::neutral_angle;
-use crate::stance::StanceMap;
+use crate::stance::{stance_path, StanceMap};
 
 /// Points of a path in the world frame `(x, y)` (m), the apex at `x = 0`.
 pub type Path = Vec<(f64, f64)>;
@@ -108,8 +108,7 @@ fn curve<M: StanceMap + ?Sized>(
     let step = apex_return_map(map, &params, apex, angle)?;
     let toe = step.touchdown.toe_x;
     let world = |c: CartesianState| CartesianState { x: c.x + toe, ..c };
-    let stance = map
-        .path(&params, &step.touchdown.state, SAMPLES)?
+    let stance = stance_path(map, &params, &step.touchdown.state, SAMPLES)?
         .unwrap_or_default()
         .iter()
         .map(|(_, s)| {
@@ -117,7 +116,7 @@ fn curve<M: StanceMap + ?Sized>(
             (c.x, c.y)
         })
         .collect();
-    let lo = step.stance.liftoff.map(|lo| world(lo.to_cartesian()));
+    let lo = step.stance.liftoff().map(|lo| world(lo.to_cartesian()));
     let flight = match (lo, step.outcome) {
         (Some(lo), Outcome::Ok) => flight_path(&lo, study.gravity, lo.vy / study.gravity),
         _ => Vec::new(),

@@ -316,7 +316,7 @@ impl Study {
             outcome: step.outcome,
             next_apex: step.next_apex,
             liftoff_velocity: step.liftoff_velocity,
-            max_compression: step.stance.max_compression,
+            max_compression: step.stance.max_compression(),
         });
         c.invalid = match (step.outcome, step.next_apex) {
             (Outcome::Ok, Some(next)) => {
@@ -324,7 +324,7 @@ impl Study {
                     Some(InvalidReason::LowNextApex)
                 } else if step
                     .stance
-                    .max_compression
+                    .max_compression()
                     .is_some_and(|c| c > self.validity.max_compression)
                 {
                     Some(InvalidReason::OverCompressed)

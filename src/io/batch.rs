@@ -83,7 +83,7 @@ pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs) -> RowResult {
         });
     match step {
         Ok(step) => {
-            let lo = step.stance.liftoff;
+            let lo = step.stance.liftoff();
             let v = step.liftoff_velocity;
             let next = step.next_apex;
             RowResult {
@@ -95,8 +95,8 @@ pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs) -> RowResult {
                     v.map(|v| v.0),
                     v.map(|v| v.1),
                     lo.map(|lo| lo.angle),
-                    step.stance.stance_time,
-                    step.stance.max_compression,
+                    step.stance.stance_time(),
+                    step.stance.max_compression(),
                 ],
                 message: String::new(),
             }

@@ -28,12 +28,12 @@
 //! the second-order Taylor expansion of the dynamics at touchdown, exact to $O(\tau^2)$.
 
 use crate::error::SlipError;
-use crate::model::{CartesianState, Outcome, PolarState, SlipParams};
+use crate::model::{CartesianState, PolarState, SlipParams};
 use crate::ode::{
     integrate, DenseOutput, Direction, Event, EventFunctions, EventHit, Observer, OdeSystem,
     Options,
 };
-use crate::stance::{StanceMap, StanceResult};
+use crate::stance::{NoLiftoff, StanceMap, StanceResult};
 
 /// Smallest compression (in leg lengths) that a stance is integrated for; shallower dips are
 /// expanded in a Taylor series (see the module documentation).
@@ -280,7 +280,7 @@ impl ExactStance {
                 )
             }
             // The ground (GROUND), or still in stance at t_max.
-            _ => StanceResult::without_liftoff(Outcome::Falls),
+            _ => StanceResult::without_liftoff(NoLiftoff::Falls),
         };
         Ok(ExactRun {
             result,

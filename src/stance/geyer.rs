@@ -61,9 +61,9 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use super::{check_touchdown, StanceMap, StanceResult};
+use super::{check_touchdown, NoLiftoff, StanceMap, StanceResult};
 use crate::error::SlipError;
-use crate::model::{Outcome, PolarState, SlipParams};
+use crate::model::{PolarState, SlipParams};
 
 /// The stance map of Geyer, Seyfarth and Blickhan (2005) (see the [module docs](self)).
 ///
@@ -74,7 +74,7 @@ use crate::model::{Outcome, PolarState, SlipParams};
 /// let params = SlipParams::paper(500.0)?;
 /// let touchdown = PolarState { length: 1.0, angle: 0.2, length_rate: -1.0, angle_rate: -3.0 };
 /// let result = stance(&Geyer, &params, &touchdown)?;
-/// let liftoff = result.liftoff.unwrap();
+/// let liftoff = result.liftoff().unwrap();
 /// // Geyer's radial motion is symmetric: ṙ_lo = −ṙ_td, and θ̇_lo = θ̇_td.
 /// assert!((liftoff.length_rate - 1.0).abs() < 1e-12);
 /// assert_eq!(liftoff.angle_rate, -3.0);
@@ -127,7 +127,7 @@ impl StanceMap for Geyer {
         Ok(
             match GeyerTrajectory::with_angular_rate(params, touchdown, touchdown.angle_rate) {
                 Some(trajectory) => trajectory.stance_result(),
-                None => StanceResult::without_liftoff(Outcome::NoSolution),
+                None => StanceResult::without_liftoff(NoLiftoff::NoSolution),
             },
         )
     }
@@ -138,9 +138,10 @@ impl StanceMap for Geyer {
         touchdown: &PolarState,
         samples: usize,
     ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
-        Ok(self
-            .trajectory(params, touchdown)?
-            .and_then(|trajectory| trajectory.path(samples)))
+        Ok(
+            GeyerTrajectory::with_angular_rate(params, touchdown, touchdown.angle_rate)
+                .and_then(|trajectory| trajectory.path(samples)),
+        )
     }
 }
 
@@ -546,13 +547,15 @@ pub(super) fn approximate_stance_result(
             Some((leg_length - bottom_length) / leg_length),
         )
     } else {
-        StanceResult::without_liftoff(Outcome::Falls)
+        StanceResult::without_liftoff(NoLiftoff::Falls)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Outcome;
+    use crate::stance::stance_path;
     use approx::assert_relative_eq;
 
     fn running() -> (SlipParams, PolarState) {
@@ -636,7 +639,7 @@ mod tests {
         assert!(s.windows(2).all(|w| w[0].0 < w[1].0));
         assert_eq!(tr.samples(1).len(), 1);
         assert!(tr.samples(0).is_empty());
-        let path = Geyer.path(&params, &td, 7).unwrap().unwrap();
+        let path = stance_path(&Geyer, &params, &td, 7).unwrap().unwrap();
         assert_eq!(path.len(), 7);
         assert_relative_eq!(path[6].1.angle, tr.liftoff().angle, max_relative = 1e-15);
     }
@@ -687,7 +690,7 @@ mod tests {
         let tr = GeyerTrajectory::with_angular_rate(&params, &td, td.angle_rate).unwrap();
         assert!(tr.bottom_length() < 0.0);
         assert_eq!(Geyer.liftoff(&params, &td).unwrap().outcome, Outcome::Falls);
-        assert_eq!(Geyer.path(&params, &td, 10).unwrap(), None);
+        assert_eq!(stance_path(&Geyer, &params, &td, 10).unwrap(), None);
         // A fast sweep past the horizontal falls too.
         let params = SlipParams::paper(5.0).unwrap();
         let td = PolarState {

@@ -123,9 +123,9 @@ use std::fmt;
 
 use super::geyer::{approximate_stance_result, GeyerTrajectory};
 use super::gravity_corrected::paper_correction;
-use super::{check_touchdown, StanceMap, StanceResult};
+use super::{NoLiftoff, StanceMap, StanceResult};
 use crate::error::SlipError;
-use crate::model::{Outcome, PolarState, SlipParams};
+use crate::model::{PolarState, SlipParams};
 
 /// An option with named values, spelled the same in study files, names and `Display`.
 macro_rules! switch {
@@ -303,9 +303,9 @@ impl GravityAveragedOptions {
 /// let params = SlipParams::paper(500.0)?;
 /// // Leg placed well ahead: gravity slows the sweep during the whole stance.
 /// let td = PolarState { length: 1.0, angle: 0.5, length_rate: -1.5, angle_rate: -2.5 };
-/// let truth = stance(&ExactStance::default(), &params, &td)?.liftoff.unwrap();
-/// let paper = stance(&GravityCorrected, &params, &td)?.liftoff.unwrap();
-/// let averaged = stance(&GravityAveraged::default(), &params, &td)?.liftoff.unwrap();
+/// let truth = stance(&ExactStance::default(), &params, &td)?.liftoff().unwrap();
+/// let paper = stance(&GravityCorrected, &params, &td)?.liftoff().unwrap();
+/// let averaged = stance(&GravityAveraged::default(), &params, &td)?.liftoff().unwrap();
 /// let error = |lo: PolarState| (lo.angle - truth.angle).abs();
 /// assert!(error(averaged) < error(paper) / 5.0);
 /// # Ok::<(), slipmap::SlipError>(())
@@ -574,7 +574,7 @@ impl GravityAveraged {
         cos_td: f64,
         torque: &Torque,
         prev: &Sweep,
-    ) -> Result<Pass, Outcome> {
+    ) -> Result<Pass, NoLiftoff> {
         let o = &self.options;
         let (m, l0, g) = (params.mass(), params.leg_length(), params.gravity());
         let inertia = m * l0 * l0;
@@ -607,7 +607,7 @@ impl GravityAveraged {
             RadialLinearisation::Mean => tangent(prev.mean_length / l0 - 1.0),
             RadialLinearisation::Secant => {
                 if !(prev_bottom < 0.0) {
-                    return Err(Outcome::NoSolution);
+                    return Err(NoLiftoff::NoSolution);
                 }
                 let k = (force(prev_bottom) - force(0.0)) / -prev_bottom;
                 (k, force(0.0) / k)
@@ -615,18 +615,18 @@ impl GravityAveraged {
         };
         // A previous stance through zero leg length has fallen: nothing to correct.
         if !(prev.mean_length > 0.0 && prev.bottom_length > 0.0) {
-            return Err(Outcome::Falls);
+            return Err(NoLiftoff::Falls);
         }
         if !(k > 0.0) {
-            return Err(Outcome::NoSolution);
+            return Err(NoLiftoff::NoSolution);
         }
         let omega_hat0 = k.sqrt();
         // b² = a² + ρ̇_td²/ω̂0², times of eqs. (4) and (6).
         let radial = GeyerTrajectory::with_radial_motion(params, td, omega, omega_hat0, a)
-            .ok_or(Outcome::NoSolution)?;
+            .ok_or(NoLiftoff::NoSolution)?;
         let (a, b) = (radial.a(), radial.b());
         if !(radial.bottom_length() > 0.0) {
-            return Err(Outcome::Falls);
+            return Err(NoLiftoff::Falls);
         }
         let (half_phase, sin_y, cos_y) = radial.half_phase();
         let mut pass = Pass {
@@ -637,7 +637,7 @@ impl GravityAveraged {
             // The momentum model and the angles are set by `set_momentum` below.
             p_b: f64::NAN,
             alpha: [f64::NAN; 3],
-            j_half: kernel(o.angle_rate, a, b, half_phase, sin_y, cos_y).ok_or(Outcome::Falls)?,
+            j_half: kernel(o.angle_rate, a, b, half_phase, sin_y, cos_y).ok_or(NoLiftoff::Falls)?,
             m_td: moments(a, b, -half_phase, -sin_y, cos_y),
             sweep: Sweep {
                 duration: radial.stance_time(),
@@ -683,9 +683,9 @@ impl GravityAveraged {
         &self,
         params: &SlipParams,
         td: &PolarState,
-    ) -> Result<(Pass, PolarState, (f64, f64)), Outcome> {
+    ) -> Result<(Pass, PolarState, (f64, f64)), NoLiftoff> {
         let geyer = GeyerTrajectory::with_angular_rate(params, td, td.angle_rate)
-            .ok_or(Outcome::NoSolution)?;
+            .ok_or(NoLiftoff::NoSolution)?;
         let mut sweep = Sweep::of_geyer(&geyer);
         let (sin_td, cos_td) = td.angle.sin_cos();
         let mut last: Option<(Pass, Torque)> = None;
@@ -704,7 +704,7 @@ impl GravityAveraged {
             sweep = pass.sweep;
             last = Some((pass, torque));
         }
-        let (pass, torque) = last.ok_or(Outcome::NoSolution)?;
+        let (pass, torque) = last.ok_or(NoLiftoff::NoSolution)?;
         let (l0, g) = (params.leg_length(), params.gravity());
         let liftoff_sin_cos = sweep.liftoff_angle.sin_cos();
         // p_lo = p_td + P_c: the momentum at its final value.
@@ -717,7 +717,7 @@ impl GravityAveraged {
                     + l0 * l0 * (td.angle_rate * td.angle_rate - angle_rate * angle_rate)
                     + 2.0 * g * l0 * (cos_td - liftoff_sin_cos.1);
                 if !(sq >= 0.0) {
-                    return Err(Outcome::NoSolution);
+                    return Err(NoLiftoff::NoSolution);
                 }
                 sq.sqrt()
             }
@@ -775,10 +775,6 @@ impl StanceMap for GravityAveraged {
         touchdown: &PolarState,
         samples: usize,
     ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
-        check_touchdown(params, touchdown)?;
-        if touchdown.length_rate >= 0.0 || self.result(params, touchdown).liftoff.is_none() {
-            return Ok(None);
-        }
         let Ok((pass, liftoff, _)) = self.predict(params, touchdown) else {
             return Ok(None);
         };
@@ -813,6 +809,8 @@ impl StanceMap for GravityAveraged {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Outcome;
+    use crate::stance::stance_path;
     use crate::stance::{stance, ExactStance, Geyer, GravityCorrected};
     use approx::assert_relative_eq;
 
@@ -980,7 +978,7 @@ mod tests {
     fn paths_run_from_touchdown_to_liftoff() {
         let (params, td) = running();
         let map = GravityAveraged::default();
-        let path = map.path(&params, &td, 41).unwrap().unwrap();
+        let path = stance_path(&map, &params, &td, 41).unwrap().unwrap();
         let result = stance(&map, &params, &td).unwrap();
         assert_eq!(path.len(), 41);
         let (t0, first) = path[0];
@@ -999,7 +997,7 @@ mod tests {
             ..Default::default()
         })
         .unwrap();
-        let first = full_last.path(&params, &td, 41).unwrap().unwrap()[0].1;
+        let first = stance_path(&full_last, &params, &td, 41).unwrap().unwrap()[0].1;
         let off = (first.angle_rate / td.angle_rate - 1.0).abs();
         assert!(off > 1e-6 && off < 1e-4, "{off}");
         assert_eq!(
@@ -1015,15 +1013,16 @@ mod tests {
                 / 2.0;
         assert_relative_eq!(path[40].1.angle, expected, max_relative = 1e-3);
         assert!(path.windows(2).all(|w| w[0].1.angle > w[1].1.angle));
-        assert_eq!(map.path(&params, &td, 1).unwrap().unwrap().len(), 1);
+        assert_eq!(
+            stance_path(&map, &params, &td, 1).unwrap().unwrap().len(),
+            1
+        );
         let rising = PolarState {
             length_rate: 1.0,
             ..td
         };
-        assert_eq!(map.path(&params, &rising, 9).unwrap(), None);
-        assert!(map
-            .path(&params, &PolarState { length: 0.5, ..td }, 9)
-            .is_err());
+        assert_eq!(stance_path(&map, &params, &rising, 9).unwrap(), None);
+        assert!(stance_path(&map, &params, &PolarState { length: 0.5, ..td }, 9).is_err());
     }
 
     #[test]
@@ -1038,7 +1037,7 @@ mod tests {
             angle_rate: -0.5,
         };
         assert_eq!(map.liftoff(&params, &td).unwrap().outcome, Outcome::Falls);
-        assert_eq!(map.path(&params, &td, 5).unwrap(), None);
+        assert_eq!(stance_path(&map, &params, &td, 5).unwrap(), None);
         // The leg behind the hip, barely compressing: the body falls forward over the toe, and
         // the predicted liftoff angle is so far back that the energy cannot lift the leg to
         // l0 (ṙ_lo² < 0). The truth lifts off while descending; so does the same map with

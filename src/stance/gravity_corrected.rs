@@ -43,9 +43,9 @@
 //! [`super::geyer`], judged on the second evaluation.
 
 use super::geyer::{GeyerTrajectory, TouchdownConstants};
-use super::{check_touchdown, StanceMap, StanceResult};
+use super::{check_touchdown, NoLiftoff, StanceMap, StanceResult};
 use crate::error::SlipError;
-use crate::model::{Outcome, PolarState, SlipParams};
+use crate::model::{PolarState, SlipParams};
 
 /// The gravity-corrected stance map of Arslan, Saranlı and Morgül (2009) (see the
 /// [module docs](self)).
@@ -57,8 +57,8 @@ use crate::model::{Outcome, PolarState, SlipParams};
 /// let params = SlipParams::paper(500.0)?;
 /// // Leg placed far ahead: gravity slows the sweep, so the corrected |θ̇_lo| is smaller.
 /// let td = PolarState { length: 1.0, angle: 0.5, length_rate: -1.5, angle_rate: -2.5 };
-/// let geyer = stance(&Geyer, &params, &td)?.liftoff.unwrap();
-/// let corrected = stance(&GravityCorrected, &params, &td)?.liftoff.unwrap();
+/// let geyer = stance(&Geyer, &params, &td)?.liftoff().unwrap();
+/// let corrected = stance(&GravityCorrected, &params, &td)?.liftoff().unwrap();
 /// assert!(corrected.angle_rate.abs() < geyer.angle_rate.abs());
 /// # Ok::<(), slipmap::SlipError>(())
 /// ```
@@ -186,7 +186,7 @@ impl StanceMap for GravityCorrected {
     ) -> Result<StanceResult, SlipError> {
         Ok(match corrected(params, touchdown) {
             Some((_, trajectory)) => trajectory.stance_result(),
-            None => StanceResult::without_liftoff(Outcome::NoSolution),
+            None => StanceResult::without_liftoff(NoLiftoff::NoSolution),
         })
     }
 
@@ -196,15 +196,14 @@ impl StanceMap for GravityCorrected {
         touchdown: &PolarState,
         samples: usize,
     ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
-        Ok(self
-            .trajectory(params, touchdown)?
-            .and_then(|(_, trajectory)| trajectory.path(samples)))
+        Ok(corrected(params, touchdown).and_then(|(_, trajectory)| trajectory.path(samples)))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stance::stance_path;
     use crate::stance::Geyer;
     use approx::assert_relative_eq;
 
@@ -267,7 +266,9 @@ mod tests {
             length_rate: -1.0,
             angle_rate: -3.0,
         };
-        let path = GravityCorrected.path(&params, &td, 9).unwrap().unwrap();
+        let path = stance_path(&GravityCorrected, &params, &td, 9)
+            .unwrap()
+            .unwrap();
         let lo = GravityCorrected
             .liftoff(&params, &td)
             .unwrap()
@@ -280,6 +281,9 @@ mod tests {
             length_rate: 1.0,
             ..td
         };
-        assert_eq!(GravityCorrected.path(&params, &rising, 9).unwrap(), None);
+        assert_eq!(
+            stance_path(&GravityCorrected, &params, &rising, 9).unwrap(),
+            None
+        );
     }
 }

@@ -47,19 +47,39 @@ pub use gravity_corrected::{GravityCorrected, GravityCorrection};
 pub use schwind::{BottomRule, MeanPoint, Schwind, SchwindOptions};
 
 /// What a stance map predicts for one stance.
+///
+/// Built only by [`StanceResult::lifted_off`] (the outcome then follows from the liftoff
+/// velocity) and [`StanceResult::without_liftoff`] (an outcome without a liftoff state), so a
+/// result is never `Ok` without a liftoff.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct StanceResult {
-    /// `Ok` or `DescendingLiftoff` when the leg lifts off; otherwise why it does not.
-    pub outcome: Outcome,
-    /// Liftoff state (`r = l0`), present when the leg lifts off.
-    pub liftoff: Option<PolarState>,
-    /// The same liftoff state in Cartesian coordinates about the toe (body position and
-    /// velocity), computed once by [`StanceResult::lifted_off`].
-    pub liftoff_cartesian: Option<CartesianState>,
-    /// Duration of the stance (s), where the map predicts it.
-    pub stance_time: Option<f64>,
-    /// Maximum relative compression `(l0 − r_min)/l0`, where the map predicts it.
-    pub max_compression: Option<f64>,
+    outcome: Outcome,
+    liftoff: Option<PolarState>,
+    liftoff_cartesian: Option<CartesianState>,
+    stance_time: Option<f64>,
+    max_compression: Option<f64>,
+}
+
+/// Why a stance ends without liftoff: the outcomes [`StanceResult::without_liftoff`] takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum NoLiftoff {
+    /// [`Outcome::Falls`].
+    Falls,
+    /// [`Outcome::NoStance`].
+    NoStance,
+    /// [`Outcome::NoSolution`].
+    NoSolution,
+}
+
+impl From<NoLiftoff> for Outcome {
+    #[inline]
+    fn from(reason: NoLiftoff) -> Outcome {
+        match reason {
+            NoLiftoff::Falls => Outcome::Falls,
+            NoLiftoff::NoStance => Outcome::NoStance,
+            NoLiftoff::NoSolution => Outcome::NoSolution,
+        }
+    }
 }
 
 impl StanceResult {
@@ -104,14 +124,45 @@ impl StanceResult {
 
     /// A stance without liftoff (`Falls`, `NoStance`, `NoSolution`).
     #[inline]
-    pub fn without_liftoff(outcome: Outcome) -> Self {
+    pub fn without_liftoff(reason: NoLiftoff) -> Self {
         StanceResult {
-            outcome,
+            outcome: reason.into(),
             liftoff: None,
             liftoff_cartesian: None,
             stance_time: None,
             max_compression: None,
         }
+    }
+
+    /// `Ok` or `DescendingLiftoff` when the leg lifts off; otherwise why it does not.
+    #[inline]
+    pub fn outcome(&self) -> Outcome {
+        self.outcome
+    }
+
+    /// Liftoff state (`r = l0`), present exactly when the leg lifts off.
+    #[inline]
+    pub fn liftoff(&self) -> Option<PolarState> {
+        self.liftoff
+    }
+
+    /// The same liftoff state in Cartesian coordinates about the toe (body position and
+    /// velocity), computed once when the result is built.
+    #[inline]
+    pub fn liftoff_cartesian(&self) -> Option<CartesianState> {
+        self.liftoff_cartesian
+    }
+
+    /// Duration of the stance (s), where the map predicts it.
+    #[inline]
+    pub fn stance_time(&self) -> Option<f64> {
+        self.stance_time
+    }
+
+    /// Maximum relative compression `(l0 − r_min)/l0`, where the map predicts it.
+    #[inline]
+    pub fn max_compression(&self) -> Option<f64> {
+        self.max_compression
     }
 }
 
@@ -125,8 +176,10 @@ pub trait StanceMap: Send + Sync {
     /// Short name, as used on the command line and in output files.
     fn name(&self) -> &str;
 
-    /// The literature reference of the method.
-    fn reference(&self) -> &str;
+    /// The literature reference of the method (by default none is given).
+    fn reference(&self) -> &str {
+        "no reference given"
+    }
 
     /// Predicts the liftoff state from the touchdown state.
     fn liftoff(
@@ -138,6 +191,9 @@ pub trait StanceMap: Send + Sync {
     /// The predicted stance trajectory for plotting: about `samples` pairs `(time since
     /// touchdown, state)` from touchdown to liftoff; `None` for maps that predict only the
     /// liftoff state.
+    ///
+    /// Implementations receive a touchdown state that [`stance_path`] has validated as
+    /// [`stance`] does and whose stance lifts off; call maps through [`stance_path`].
     fn path(
         &self,
         _params: &SlipParams,
@@ -165,7 +221,7 @@ pub fn stance<M: StanceMap + ?Sized>(
 ) -> Result<StanceResult, SlipError> {
     check_touchdown(params, touchdown)?;
     if touchdown.length_rate >= 0.0 {
-        return Ok(StanceResult::without_liftoff(Outcome::NoStance));
+        return Ok(StanceResult::without_liftoff(NoLiftoff::NoStance));
     }
     let result = map.liftoff(params, touchdown)?;
     let finite = |v: Option<f64>| v.is_none_or(f64::is_finite);
@@ -178,8 +234,23 @@ pub fn stance<M: StanceMap + ?Sized>(
     Ok(if sane {
         result
     } else {
-        StanceResult::without_liftoff(Outcome::NoSolution)
+        StanceResult::without_liftoff(NoLiftoff::NoSolution)
     })
+}
+
+/// The predicted stance trajectory of `map` (see [`StanceMap::path`]) from a touchdown state
+/// checked as by [`stance`]: errors on invalid input, `None` when the stance does not lift
+/// off or the map predicts only the liftoff state.
+pub fn stance_path<M: StanceMap + ?Sized>(
+    map: &M,
+    params: &SlipParams,
+    touchdown: &PolarState,
+    samples: usize,
+) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    if stance(map, params, touchdown)?.liftoff.is_none() {
+        return Ok(None);
+    }
+    map.path(params, touchdown, samples)
 }
 
 #[inline]

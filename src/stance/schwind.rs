@@ -70,10 +70,10 @@ use std::fmt;
 use std::str::FromStr;
 
 use super::geyer::{approximate_stance_result, GeyerTrajectory};
-use super::{check_touchdown, stance, StanceMap, StanceResult};
+use super::{check_touchdown, NoLiftoff, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::quartic_real_roots;
-use crate::model::{Outcome, PolarState, SlipParams};
+use crate::model::{PolarState, SlipParams};
 
 /// How the bottom leg length $r_b$ is found (SPEC §3.3).
 #[derive(
@@ -214,7 +214,7 @@ impl Default for SchwindOptions {
 /// assert_eq!(map.name(), "schwind-n4");
 /// let params = SlipParams::paper(500.0)?;
 /// let td = PolarState { length: 1.0, angle: 0.2, length_rate: -1.0, angle_rate: -3.0 };
-/// let liftoff = stance(&map, &params, &td)?.liftoff.unwrap();
+/// let liftoff = stance(&map, &params, &td)?.liftoff().unwrap();
 /// assert!(liftoff.angle < 0.0 && liftoff.length_rate > 0.0);
 /// assert_eq!("geyer".parse::<BottomRule>()?, BottomRule::Geyer);
 /// # Ok::<(), slipmap::SlipError>(())
@@ -300,17 +300,12 @@ impl Schwind {
     /// (`2⌊(samples − 1)/2⌋ + 1` states, at least 3). At the bottom, where the halves meet,
     /// `ṙ = 0`; elsewhere `ṙ = ∓H†/m` at the sample's iterates, and samples where that is
     /// imaginary (near the bottom, when the iterates' energy balance is off) are left out.
-    ///
-    /// Errors on an invalid touchdown state; `None` when the stance does not lift off.
-    pub fn samples(
+    fn samples(
         &self,
         params: &SlipParams,
         touchdown: &PolarState,
         samples: usize,
     ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
-        if stance(self, params, touchdown)?.liftoff.is_none() {
-            return Ok(None);
-        }
         let Ok(prediction) = self.predict(params, touchdown) else {
             return Ok(None);
         };
@@ -374,14 +369,18 @@ impl Schwind {
     }
 
     /// The stance from touchdown to liftoff, or why there is none.
-    fn predict(&self, params: &SlipParams, touchdown: &PolarState) -> Result<Prediction, Outcome> {
+    fn predict(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+    ) -> Result<Prediction, NoLiftoff> {
         let energy = Energy::new(params, touchdown);
         let (m, l0, g) = (energy.m, energy.l0, energy.g);
         let r_b = self
             .bottom(&energy, params, touchdown)
-            .ok_or(Outcome::NoSolution)?;
+            .ok_or(NoLiftoff::NoSolution)?;
         if !(r_b > 0.0) {
-            return Err(Outcome::Falls);
+            return Err(NoLiftoff::Falls);
         }
         let down = Half {
             r_start: l0,
@@ -395,7 +394,7 @@ impl Schwind {
         };
         let bottom = self
             .iterate(&energy, &down, r_b)
-            .ok_or(Outcome::NoSolution)?;
+            .ok_or(NoLiftoff::NoSolution)?;
         let up = Half {
             r_start: r_b,
             theta_start: bottom.angle,
@@ -403,12 +402,14 @@ impl Schwind {
             sign: 1.0,
             weight: 0.25,
         };
-        let lift = self.iterate(&energy, &up, l0).ok_or(Outcome::NoSolution)?;
+        let lift = self
+            .iterate(&energy, &up, l0)
+            .ok_or(NoLiftoff::NoSolution)?;
         let (theta_lo, p_lo) = (lift.angle, lift.momentum);
         let radicand =
             2.0 * (energy.energy - m * g * l0 * theta_lo.cos()) / m - (p_lo / (m * l0)).powi(2);
         if !(radicand >= 0.0) {
-            return Err(Outcome::NoSolution);
+            return Err(NoLiftoff::NoSolution);
         }
         Ok(Prediction {
             energy,
@@ -574,6 +575,8 @@ impl StanceMap for Schwind {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Outcome;
+    use crate::stance::{stance, stance_path};
     use approx::assert_relative_eq;
 
     fn schwind(iterations: usize, bottom: BottomRule, mean_point: MeanPoint) -> Schwind {
@@ -758,7 +761,7 @@ mod tests {
             max_relative = 1e-15
         );
         assert!(samples.windows(2).all(|w| w[0].0 <= w[1].0));
-        let path = map.path(&params, &td, 11).unwrap().unwrap();
+        let path = stance_path(&map, &params, &td, 11).unwrap().unwrap();
         assert_eq!(path.len(), samples.len());
     }
 }

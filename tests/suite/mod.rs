@@ -202,7 +202,7 @@ pub fn liftoff_energy_errors(map: &dyn StanceMap) -> Vec<Option<f64>> {
             let e_td = td.stance_energy(params);
             out.push(
                 step.stance
-                    .liftoff
+                    .liftoff()
                     .map(|lo| (lo.stance_energy(params) - e_td) / e_td),
             );
         }
@@ -246,8 +246,14 @@ pub fn hopping_in_place_is_symmetric(map: &dyn StanceMap) {
                 angle_rate: 0.0,
             };
             let result = stance(map, &params, &td).unwrap();
-            prop_assert_eq!(result.outcome, Outcome::Ok, "{}: {:?}", map.name(), params);
-            let lo = result.liftoff.unwrap();
+            prop_assert_eq!(
+                result.outcome(),
+                Outcome::Ok,
+                "{}: {:?}",
+                map.name(),
+                params
+            );
+            let lo = result.liftoff().unwrap();
             prop_assert!(
                 lo.angle.abs() <= 1e-9,
                 "{}: θ_lo = {}",
@@ -278,9 +284,9 @@ pub fn neutral_running_is_near_symmetric(map: &dyn StanceMap, asymmetry: f64) {
     for (params, apex, theta_n) in conditions {
         let td = apex_to_touchdown(params, apex, *theta_n).unwrap().state;
         let result = stance(map, params, &td).unwrap();
-        let Some(lo) = result.liftoff else {
+        let Some(lo) = result.liftoff() else {
             assert_eq!(
-                result.outcome,
+                result.outcome(),
                 Outcome::NoSolution,
                 "{}: {apex:?}",
                 map.name()
@@ -384,7 +390,7 @@ pub fn every_touchdown_gives_a_finite_prediction_or_an_outcome(map: &dyn StanceM
             };
             let result = stance(map, &params, &td).unwrap();
             if r_dot >= 0.0 {
-                prop_assert_eq!(result.outcome, Outcome::NoStance);
+                prop_assert_eq!(result.outcome(), Outcome::NoStance);
                 return Ok(());
             }
             let direct = map.liftoff(&params, &td).unwrap();
@@ -394,10 +400,10 @@ pub fn every_touchdown_gives_a_finite_prediction_or_an_outcome(map: &dyn StanceM
                 "{}: the map's own result is not finite",
                 map.name()
             );
-            match direct.liftoff {
+            match direct.liftoff() {
                 Some(lo) => {
                     prop_assert!(matches!(
-                        direct.outcome,
+                        direct.outcome(),
                         Outcome::Ok | Outcome::DescendingLiftoff
                     ));
                     prop_assert!(lo.is_finite() && lo.length == params.leg_length(), "{lo:?}");
@@ -407,15 +413,15 @@ pub fn every_touchdown_gives_a_finite_prediction_or_an_outcome(map: &dyn StanceM
                         map.name(),
                         lo.length_rate
                     );
-                    if let Some(t) = direct.stance_time {
+                    if let Some(t) = direct.stance_time() {
                         prop_assert!(t.is_finite() && t >= 0.0, "stance time {t}");
                     }
-                    if let Some(c) = direct.max_compression {
+                    if let Some(c) = direct.max_compression() {
                         prop_assert!(c.is_finite() && (0.0..1.0).contains(&c), "compression {c}");
                     }
                 }
                 None => prop_assert!(matches!(
-                    direct.outcome,
+                    direct.outcome(),
                     Outcome::Falls | Outcome::NoSolution
                 )),
             }
@@ -447,9 +453,9 @@ pub fn every_apex_gives_a_finite_step_or_an_input_error(map: &dyn StanceMap) {
                 Err(e) => return Err(TestCaseError::fail(format!("{}: {e}", map.name()))),
             };
             prop_assert!(step.touchdown.state.is_finite() && step.touchdown.fall_time.is_finite());
-            prop_assert!(step.stance.liftoff.is_none_or(|lo| lo.is_finite()));
-            prop_assert!(step.stance.stance_time.is_none_or(f64::is_finite));
-            prop_assert!(step.stance.max_compression.is_none_or(f64::is_finite));
+            prop_assert!(step.stance.liftoff().is_none_or(|lo| lo.is_finite()));
+            prop_assert!(step.stance.stance_time().is_none_or(f64::is_finite));
+            prop_assert!(step.stance.max_compression().is_none_or(f64::is_finite));
             prop_assert!(step
                 .liftoff_velocity
                 .is_none_or(|(vx, vy)| vx.is_finite() && vy.is_finite()));
