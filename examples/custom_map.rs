@@ -51,8 +51,7 @@ fn main() -> Result<(), SlipError> {
         let truth = apex_return_map(&exact, &params, &apex, angle)?;
         let ours = apex_return_map(&Mirror, &params, &apex, angle)?;
         if let (Some(t), Some(m)) = (truth.next_apex, ours.next_apex) {
-            let pe =
-                slipmap::experiments::study::percentage_error((t.x, t.height), (m.x, m.height));
+            let pe = slipmap::apex_map::apex_error(&t, &m);
             println!(
                 "{relative:>10.2} {:>12.6} {:>12.6} {pe:>10.3}",
                 t.height, m.height

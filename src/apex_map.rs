@@ -20,6 +20,20 @@ pub struct NextApex {
     pub speed: f64,
 }
 
+/// Percentage error of `approx` against `truth`, `100 ‖truth − approx‖ / ‖truth‖`: the
+/// measure of the paper's Sec. IV-B, applied to the next apex position ([`apex_error`],
+/// PE_ap) and to the liftoff velocity ([`Step::liftoff_velocity`], PE_lov).
+#[inline]
+pub fn percentage_error(truth: (f64, f64), approx: (f64, f64)) -> f64 {
+    100.0 * (truth.0 - approx.0).hypot(truth.1 - approx.1) / truth.0.hypot(truth.1)
+}
+
+/// PE_ap: the percentage error of the next apex position `(x_a', y_a')`.
+#[inline]
+pub fn apex_error(truth: &NextApex, approx: &NextApex) -> f64 {
+    percentage_error((truth.x, truth.height), (approx.x, approx.height))
+}
+
 /// One step of the apex return map.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Step {

@@ -59,11 +59,11 @@ pub fn apex_to_touchdown(
     let l0 = params.leg_length();
     let g = params.gravity();
     let (s, c) = theta.sin_cos();
-    let drop = apex.height - l0 * c;
+    let drop = apex.height() - l0 * c;
     if !(drop > 0.0) {
         return Err(SlipError::invalid(
             "apex_height",
-            apex.height,
+            apex.height(),
             format!(
                 "must be above the touchdown height l0 cos θ_td = {} for touchdown_angle = {}",
                 l0 * c,
@@ -72,7 +72,7 @@ pub fn apex_to_touchdown(
         ));
     }
     let fall_time = (2.0 * drop / g).sqrt();
-    let (vx, vy) = (apex.speed, -g * fall_time);
+    let (vx, vy) = (apex.speed(), -g * fall_time);
     // SPEC §1 at r = l0 and θ = θ_td, exact by construction: no atan2/hypot round trip.
     let state = PolarState {
         length: l0,
@@ -80,7 +80,7 @@ pub fn apex_to_touchdown(
         length_rate: -vx * s + vy * c,
         angle_rate: (-vx * c - vy * s) / l0,
     };
-    let toe_x = apex.speed * fall_time + l0 * s;
+    let toe_x = apex.speed() * fall_time + l0 * s;
     if !(state.is_finite() && toe_x.is_finite() && fall_time.is_finite()) {
         return Err(SlipError::Overflow {
             quantity: "the touchdown state",

@@ -8,6 +8,7 @@ pub mod flight;
 pub mod io;
 pub mod math;
 pub mod model;
+mod names;
 pub mod neutral;
 pub mod ode;
 pub mod simulate;

@@ -139,14 +139,16 @@ pub fn simulate<M: StanceMap + ?Sized>(
         else {
             return Ok(sim);
         };
+        // A next apex that runs backwards (ẋ < 0) is not an apex the model steps from: the
+        // run ends there, with that step recorded.
+        let Ok(apex) = ApexState::new(next.height, next.speed) else {
+            return Ok(sim);
+        };
         let vy_lo = step.liftoff_velocity.map_or(0.0, |v| v.1);
         current = WorldApex {
             t: current.t + step.touchdown.fall_time + t_stance + vy_lo / p.gravity(),
             x: current.x + next.x,
-            apex: ApexState {
-                height: next.height,
-                speed: next.speed,
-            },
+            apex,
         };
     }
     sim.final_apex = Some(current);
@@ -165,8 +167,8 @@ fn sample_stride<M: StanceMap + ?Sized>(
     let g = params.gravity();
     let apex_state = CartesianState {
         x: start.x,
-        y: start.apex.height,
-        vx: start.apex.speed,
+        y: start.apex.height(),
+        vx: start.apex.speed(),
         vy: 0.0,
     };
     let flight = |from: &CartesianState, t0: f64, duration: f64, out: &mut Vec<_>| {

@@ -490,8 +490,8 @@ fn schwind_iterates_settle() {
 /// k 500–1000 N/m), Geyer's map predicts the next apex within 0.5 % (PE_ap).
 #[test]
 fn geyer_is_within_half_a_percent_at_the_neutral_angle() {
+    use slipmap::apex_map::apex_error;
     use slipmap::apex_map::apex_return_map;
-    use slipmap::experiments::study::percentage_error;
     use slipmap::neutral::neutral_angle;
     use slipmap::stance::ExactStance;
     use slipmap::ApexState;
@@ -511,7 +511,7 @@ fn geyer_is_within_half_a_percent_at_the_neutral_angle() {
                     .unwrap()
                     .next_apex
                     .unwrap();
-                let pe = percentage_error((truth.x, truth.height), (geyer.x, geyer.height));
+                let pe = apex_error(&truth, &geyer);
                 worst = worst.max(pe);
             }
         }

@@ -117,7 +117,7 @@ fn huge_but_finite_inputs_give_finite_results() {
     let next = step.next_apex.unwrap();
     assert!(next.height.is_finite() && next.x.is_finite(), "{next:?}");
     // Energy is conserved by Geyer's map for a vertical stance: the apex height returns.
-    assert!((next.height / apex.height - 1.0).abs() < 1e-9, "{next:?}");
+    assert!((next.height / apex.height() - 1.0).abs() < 1e-9, "{next:?}");
 }
 
 #[test]

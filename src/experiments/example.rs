@@ -150,8 +150,8 @@ impl Study {
         let td = crate::flight::apex_to_touchdown(&params, &apex, angle)?;
         let start = CartesianState {
             x: 0.0,
-            y: apex.height,
-            vx: apex.speed,
+            y: apex.height(),
+            vx: apex.speed(),
             vy: 0.0,
         };
         let truth = curve(

@@ -98,10 +98,6 @@ pub fn write_conditions<W: Write>(
     w.flush().map_err(io_err)
 }
 
-fn parse_outcome(s: &str) -> Option<Outcome> {
-    Outcome::ALL.into_iter().find(|o| o.as_str() == s)
-}
-
 /// Reads `conditions.csv` back: the method keys and the conditions, bit for bit as written.
 pub fn read_conditions<R: Read>(input: R) -> Result<(Vec<String>, Vec<Condition>), SlipError> {
     let mut r = csv::Reader::from_reader(input);
@@ -146,9 +142,9 @@ pub fn read_conditions<R: Read>(input: R) -> Result<(Vec<String>, Vec<Condition>
             if s.is_empty() {
                 return Ok(None);
             }
-            parse_outcome(s)
+            s.parse::<Outcome>()
                 .map(Some)
-                .ok_or_else(|| malformed(line, &header[i], format!("unknown outcome {s:?}")))
+                .map_err(|_| malformed(line, &header[i], format!("unknown outcome {s:?}")))
         };
         let pair = |a: Option<f64>, b: Option<f64>| a.zip(b);
         let truth = outcome(9)?.map(|o| -> Result<Truth, SlipError> {
@@ -162,12 +158,13 @@ pub fn read_conditions<R: Read>(input: R) -> Result<(Vec<String>, Vec<Condition>
                 max_compression: opt(15)?,
             })
         });
-        let invalid = match field(8) {
-            "" => None,
-            s => Some(InvalidReason::parse(s).ok_or_else(|| {
-                malformed(line, "invalid_reason", format!("unknown reason {s:?}"))
-            })?),
-        };
+        let invalid =
+            match field(8) {
+                "" => None,
+                s => Some(s.parse::<InvalidReason>().map_err(|_| {
+                    malformed(line, "invalid_reason", format!("unknown reason {s:?}"))
+                })?),
+            };
         let mut method_results = Vec::with_capacity(methods.len());
         for m in 0..methods.len() {
             let i = fixed + m * METHOD_COLUMNS.len();

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::grid::Grid;
-use crate::apex_map::{apex_return_map, NextApex};
+use crate::apex_map::{apex_error, apex_return_map, percentage_error, NextApex};
 use crate::error::SlipError;
 use crate::model::{ApexState, Outcome, SlipParams};
 use crate::neutral::neutral_angle;
@@ -59,58 +59,26 @@ pub struct Study {
     pub methods: Vec<NamedMap>,
 }
 
-/// Why a condition is left out of the statistics.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum InvalidReason {
-    /// No true neutral angle exists for `(y_a, ẋ_a, k)`.
-    NoNeutralAngle,
-    /// `θ_n + θ_rel` is not a valid touchdown angle (`|θ_td| ≥ π/2` or below the apex).
-    TouchdownOutOfRange,
-    /// The true step falls.
-    Falls,
-    /// The true step lifts off moving down.
-    DescendingLiftoff,
-    /// The true step has no stance (`ṙ_td ≥ 0`).
-    NoStance,
-    /// The true next apex is below the limit.
-    LowNextApex,
-    /// The true compression exceeds the limit.
-    OverCompressed,
-    /// The truth map has no solution (only possible with an approximate map as truth).
-    NoSolution,
-}
-
-impl InvalidReason {
-    /// Every reason.
-    pub const ALL: [InvalidReason; 8] = [
-        InvalidReason::NoNeutralAngle,
-        InvalidReason::TouchdownOutOfRange,
-        InvalidReason::Falls,
-        InvalidReason::DescendingLiftoff,
-        InvalidReason::NoStance,
-        InvalidReason::LowNextApex,
-        InvalidReason::OverCompressed,
-        InvalidReason::NoSolution,
-    ];
-
-    /// The snake_case name used in files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            InvalidReason::NoNeutralAngle => "no_neutral_angle",
-            InvalidReason::TouchdownOutOfRange => "touchdown_out_of_range",
-            InvalidReason::Falls => "falls",
-            InvalidReason::DescendingLiftoff => "descending_liftoff",
-            InvalidReason::NoStance => "no_stance",
-            InvalidReason::LowNextApex => "low_next_apex",
-            InvalidReason::OverCompressed => "over_compressed",
-            InvalidReason::NoSolution => "no_solution",
-        }
-    }
-
-    /// Parses [`InvalidReason::as_str`].
-    pub fn parse(s: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|r| r.as_str() == s)
+crate::names::named_enum! {
+    /// Why a condition is left out of the statistics.
+    #[derive(PartialOrd, Ord)]
+    pub enum InvalidReason as "invalid_reason" {
+        /// No true neutral angle exists for `(y_a, ẋ_a, k)`.
+        NoNeutralAngle = "no_neutral_angle",
+        /// `θ_n + θ_rel` is not a valid touchdown angle (`|θ_td| ≥ π/2` or below the apex).
+        TouchdownOutOfRange = "touchdown_out_of_range",
+        /// The true step falls.
+        Falls = "falls",
+        /// The true step lifts off moving down.
+        DescendingLiftoff = "descending_liftoff",
+        /// The true step has no stance (`ṙ_td ≥ 0`).
+        NoStance = "no_stance",
+        /// The true next apex is below the limit.
+        LowNextApex = "low_next_apex",
+        /// The true compression exceeds the limit.
+        OverCompressed = "over_compressed",
+        /// The truth map has no solution (only possible with an approximate map as truth).
+        NoSolution = "no_solution",
     }
 }
 
@@ -179,11 +147,6 @@ pub struct Timing {
     pub truth: f64,
     /// Each method, in the study's order.
     pub methods: Vec<f64>,
-}
-
-/// Percentage error of `approx` against `truth`, `100 ‖truth − approx‖ / ‖truth‖`.
-pub fn percentage_error(truth: (f64, f64), approx: (f64, f64)) -> f64 {
-    100.0 * (truth.0 - approx.0).hypot(truth.1 - approx.1) / truth.0.hypot(truth.1)
 }
 
 impl Study {
@@ -290,8 +253,8 @@ impl Study {
         let (apex, k, relative_angle) = self.apex(index)?;
         let mut c = Condition {
             index,
-            apex_height: apex.height,
-            apex_speed: apex.speed,
+            apex_height: apex.height(),
+            apex_speed: apex.speed(),
             stiffness: k,
             relative_angle,
             neutral_angle: neutral,
@@ -352,7 +315,7 @@ impl Study {
         let step = apex_return_map(map, &self.params(c.stiffness)?, &apex, angle)?;
         let (pe_ap, pe_lov) = match (truth.next_apex, step.next_apex) {
             (Some(t), Some(a)) => (
-                Some(percentage_error((t.x, t.height), (a.x, a.height))),
+                Some(apex_error(&t, &a)),
                 truth
                     .liftoff_velocity
                     .zip(step.liftoff_velocity)

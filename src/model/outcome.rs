@@ -1,46 +1,17 @@
-/// What happened in one step (SPEC §1). These are data, not errors.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum Outcome {
-    /// Lifts off with `ẏ > 0`; the next apex exists.
-    Ok,
-    /// Lifts off with `ẏ ≤ 0`: no next apex (the liftoff state is still reported).
-    DescendingLiftoff,
-    /// The body reaches the ground, or the leg never returns to its rest length.
-    Falls,
-    /// At touchdown `ṙ ≥ 0`: the leg would leave the ground at once.
-    NoStance,
-    /// An approximate map has no real solution here.
-    NoSolution,
-}
-
-impl Outcome {
-    /// All outcomes, in the order of SPEC §1.
-    pub const ALL: [Outcome; 5] = [
-        Outcome::Ok,
-        Outcome::DescendingLiftoff,
-        Outcome::Falls,
-        Outcome::NoStance,
-        Outcome::NoSolution,
-    ];
-
-    /// The snake_case name used in files and on the command line.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Outcome::Ok => "ok",
-            Outcome::DescendingLiftoff => "descending_liftoff",
-            Outcome::Falls => "falls",
-            Outcome::NoStance => "no_stance",
-            Outcome::NoSolution => "no_solution",
-        }
-    }
-}
-
-impl std::fmt::Display for Outcome {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.as_str())
+crate::names::named_enum! {
+    /// What happened in one step (SPEC §1). These are data, not errors.
+    #[derive(PartialOrd, Ord)]
+    pub enum Outcome as "outcome" {
+        /// Lifts off with `ẏ > 0`; the next apex exists.
+        Ok = "ok",
+        /// Lifts off with `ẏ ≤ 0`: no next apex (the liftoff state is still reported).
+        DescendingLiftoff = "descending_liftoff",
+        /// The body reaches the ground, or the leg never returns to its rest length.
+        Falls = "falls",
+        /// At touchdown `ṙ ≥ 0`: the leg would leave the ground at once.
+        NoStance = "no_stance",
+        /// An approximate map has no real solution here.
+        NoSolution = "no_solution",
     }
 }
 
@@ -52,6 +23,12 @@ mod tests {
     fn names_match_serde() {
         for o in Outcome::ALL {
             assert_eq!(serde_json::to_string(&o).unwrap(), format!("\"{o}\""));
+            assert_eq!(o.as_str().parse::<Outcome>().unwrap(), o);
         }
+        let e = "fell".parse::<Outcome>().unwrap_err().to_string();
+        assert!(
+            e.starts_with("invalid outcome = \"fell\": must be one of ok, "),
+            "{e}"
+        );
     }
 }

@@ -2,12 +2,13 @@ use crate::error::{finite, SlipError};
 
 /// Apex of a flight phase: height `y_a` above the ground (m) and horizontal speed `ẋ_a ≥ 0`
 /// (m/s). The apex is at `x = 0` by convention.
+///
+/// Built only by [`ApexState::new`], so every apex is finite, above the ground and not
+/// running backwards.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct ApexState {
-    /// Apex height `y_a` (m).
-    pub height: f64,
-    /// Horizontal speed `ẋ_a` (m/s).
-    pub speed: f64,
+    height: f64,
+    speed: f64,
 }
 
 impl ApexState {
@@ -33,10 +34,27 @@ impl ApexState {
         }
         Ok(ApexState { height, speed })
     }
+
+    /// Apex height `y_a` (m).
+    #[inline]
+    pub fn height(&self) -> f64 {
+        self.height
+    }
+
+    /// Horizontal speed `ẋ_a` (m/s).
+    #[inline]
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
 }
 
 /// Body state in polar coordinates about the toe: leg length `r`, leg angle `θ` (from the
 /// vertical, positive with the toe ahead of the hip) and their rates.
+///
+/// The fields are free: a polar state is any point of the state space (maps build them
+/// mid-stance, tests build them from formulas). The rules hold where a state becomes an
+/// input: [`crate::stance::stance`] checks a touchdown state (finite, `r = l0`,
+/// `|θ| < π/2`) before any map sees it.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PolarState {
     /// Leg length `r` (m).
@@ -50,6 +68,9 @@ pub struct PolarState {
 }
 
 /// Body position and velocity in Cartesian coordinates (`x` forward, `y` up from the ground).
+///
+/// The fields are free for the same reason as [`PolarState`]'s: this is any state, and inputs
+/// are checked where they enter a computation.
 ///
 /// In stance the position is relative to the toe; in flight (trajectories) it is in the world
 /// frame with the first apex at `x = 0`.

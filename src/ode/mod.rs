@@ -47,19 +47,15 @@ pub trait OdeSystem<const N: usize> {
     fn derivative(&self, t: f64, y: &[f64; N]) -> [f64; N];
 }
 
-/// Integrator settings.
+/// Integrator settings, built by [`Options::with_tolerance`] and refined by the checked
+/// `with_…` methods, so every value the integrator reads has passed its rule.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
-    /// Relative tolerance per component.
-    pub relative_tolerance: f64,
-    /// Absolute tolerance per component.
-    pub absolute_tolerance: f64,
-    /// Largest step size.
-    pub max_step: f64,
-    /// First step size; `None` chooses it automatically.
-    pub initial_step: Option<f64>,
-    /// Maximum number of accepted steps before [`SlipError::StepLimit`].
-    pub max_steps: usize,
+    relative_tolerance: f64,
+    absolute_tolerance: f64,
+    max_step: f64,
+    initial_step: Option<f64>,
+    max_steps: usize,
 }
 
 /// Smallest tolerance accepted: below it the error estimate is dominated by rounding.
@@ -71,14 +67,7 @@ impl Options {
     /// Relative and absolute tolerance both `tolerance`, which must lie in
     /// [`MIN_TOLERANCE`, `MAX_TOLERANCE`]; at most 100 000 steps.
     pub fn with_tolerance(tolerance: f64) -> Result<Self, SlipError> {
-        positive("tolerance", tolerance)?;
-        if !(MIN_TOLERANCE..=MAX_TOLERANCE).contains(&tolerance) {
-            return Err(SlipError::invalid(
-                "tolerance",
-                tolerance,
-                format!("must lie in [{MIN_TOLERANCE:e}, {MAX_TOLERANCE:e}]"),
-            ));
-        }
+        check_tolerance("tolerance", tolerance)?;
         Ok(Options {
             relative_tolerance: tolerance,
             absolute_tolerance: tolerance,
@@ -87,6 +76,88 @@ impl Options {
             max_steps: 100_000,
         })
     }
+
+    /// The same options with absolute tolerance `tolerance` (same rule as the relative one).
+    pub fn with_absolute_tolerance(self, tolerance: f64) -> Result<Self, SlipError> {
+        Ok(Options {
+            absolute_tolerance: check_tolerance("absolute_tolerance", tolerance)?,
+            ..self
+        })
+    }
+
+    /// The same options with a first step of `step` (finite, > 0) instead of the automatic
+    /// choice.
+    pub fn with_initial_step(self, step: f64) -> Result<Self, SlipError> {
+        Ok(Options {
+            initial_step: Some(positive("initial_step", step)?),
+            ..self
+        })
+    }
+
+    /// The same options with steps of at most `step` (> 0; infinite means no limit).
+    pub fn with_max_step(self, step: f64) -> Result<Self, SlipError> {
+        if !(step > 0.0) {
+            return Err(SlipError::invalid(
+                "max_step",
+                step,
+                "must be greater than zero",
+            ));
+        }
+        Ok(Options {
+            max_step: step,
+            ..self
+        })
+    }
+
+    /// The same options with at most `steps` (≥ 1) accepted steps before
+    /// [`SlipError::StepLimit`].
+    pub fn with_max_steps(self, steps: usize) -> Result<Self, SlipError> {
+        if steps == 0 {
+            return Err(SlipError::invalid("max_steps", 0.0, "must be at least 1"));
+        }
+        Ok(Options {
+            max_steps: steps,
+            ..self
+        })
+    }
+
+    /// Relative tolerance per component.
+    pub fn relative_tolerance(&self) -> f64 {
+        self.relative_tolerance
+    }
+
+    /// Absolute tolerance per component.
+    pub fn absolute_tolerance(&self) -> f64 {
+        self.absolute_tolerance
+    }
+
+    /// Largest step size.
+    pub fn max_step(&self) -> f64 {
+        self.max_step
+    }
+
+    /// First step size; `None` chooses it automatically (`hinit` of `dop853.f`).
+    pub fn initial_step(&self) -> Option<f64> {
+        self.initial_step
+    }
+
+    /// Maximum number of accepted steps.
+    pub fn max_steps(&self) -> usize {
+        self.max_steps
+    }
+}
+
+/// `tolerance` when it lies in [`MIN_TOLERANCE`, `MAX_TOLERANCE`].
+fn check_tolerance(name: &'static str, tolerance: f64) -> Result<f64, SlipError> {
+    positive(name, tolerance)?;
+    if !(MIN_TOLERANCE..=MAX_TOLERANCE).contains(&tolerance) {
+        return Err(SlipError::invalid(
+            name,
+            tolerance,
+            format!("must lie in [{MIN_TOLERANCE:e}, {MAX_TOLERANCE:e}]"),
+        ));
+    }
+    Ok(tolerance)
 }
 
 /// Which sign changes of a guard count as its event.

@@ -119,43 +119,15 @@
 //! maps` measures it at 1.4–1.8 times the cost of the gravity-corrected map
 //! (`docs/improved-map.md`).
 
-use std::fmt;
-
 use super::geyer::{approximate_stance_result, GeyerTrajectory};
 use super::gravity_corrected::paper_correction;
 use super::{NoLiftoff, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::model::{PolarState, SlipParams};
 
-/// An option with named values, spelled the same in study files, names and `Display`.
-macro_rules! switch {
-    ($(#[$meta:meta])* $name:ident { $($(#[$vmeta:meta])* $variant:ident = $text:literal,)+ }) => {
-        $(#[$meta])*
-        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-        pub enum $name {
-            $($(#[$vmeta])* #[serde(rename = $text)] $variant,)+
-        }
-
-        impl $name {
-            /// The value's name in study files.
-            pub fn as_str(self) -> &'static str {
-                match self {
-                    $($name::$variant => $text,)+
-                }
-            }
-        }
-
-        impl fmt::Display for $name {
-            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                f.write_str(self.as_str())
-            }
-        }
-    };
-}
-
-switch! {
+crate::names::named_enum! {
     /// How the gravity torque integral is estimated (step i).
-    TorqueRule {
+    pub enum TorqueRule as "torque" {
         /// The paper's eq. (9) with two points and the mean leg length: a constant torque.
         Trapezoid = "trapezoid",
         /// Simpson's rule on touchdown, bottom and liftoff: a quadratic torque in time.
@@ -163,9 +135,9 @@ switch! {
     }
 }
 
-switch! {
+crate::names::named_enum! {
     /// The angular momentum of the radial motion (step iii).
-    TrajectoryMomentum {
+    pub enum TrajectoryMomentum as "trajectory_momentum" {
         /// $p_{td} + P_c$, the final value, as the paper.
         Corrected = "corrected",
         /// The stance mean $\bar p$.
@@ -173,9 +145,9 @@ switch! {
     }
 }
 
-switch! {
+crate::names::named_enum! {
     /// The angular momentum of the angle integral (step iv).
-    AngleMomentum {
+    pub enum AngleMomentum as "angle_momentum" {
         /// A constant momentum, that of the radial motion (step iii) from the pass's torque
         /// estimate.
         Constant = "constant",
@@ -184,9 +156,9 @@ switch! {
     }
 }
 
-switch! {
+crate::names::named_enum! {
     /// The kernel $1/(1+\rho)^2$ of $\dot\theta = p/(I(1+\rho)^2)$ (step iv).
-    AngleRate {
+    pub enum AngleRate as "angle_rate" {
         /// Eq. (7)'s $1 - 2\rho$.
         Linear = "linear",
         /// The closed-form integral $J$.
@@ -194,9 +166,9 @@ switch! {
     }
 }
 
-switch! {
+crate::names::named_enum! {
     /// The radial component of gravity (step ii).
-    RadialGravity {
+    pub enum RadialGravity as "radial_gravity" {
         /// $g_s = g$ (Geyer).
         Vertical = "vertical",
         /// $g_s = g \langle\cos\theta\rangle$.
@@ -204,9 +176,9 @@ switch! {
     }
 }
 
-switch! {
+crate::names::named_enum! {
     /// Where the radial force is linearised (step iii).
-    RadialLinearisation {
+    pub enum RadialLinearisation as "radial_linearisation" {
         /// Tangent at $\rho = 0$ (eq. 3).
         Touchdown = "touchdown",
         /// Tangent at half the previous pass's bottom compression.
@@ -218,9 +190,9 @@ switch! {
     }
 }
 
-switch! {
+crate::names::named_enum! {
     /// The liftoff radial rate.
-    LiftoffRate {
+    pub enum LiftoffRate as "liftoff_rate" {
         /// The harmonic's, $-\dot r_{td}$ (eq. 3).
         Harmonic = "harmonic",
         /// From the conserved energy.

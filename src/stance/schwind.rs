@@ -66,115 +66,33 @@
 //! - `falls`: $r_b \le 0$ (possible with the `geyer` rule), or the body below the toe
 //!   ($|\theta| \ge \pi/2$) at the bottom or at liftoff.
 
-use std::fmt;
-use std::str::FromStr;
-
 use super::geyer::{approximate_stance_result, GeyerTrajectory};
 use super::{check_touchdown, NoLiftoff, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::quartic_real_roots;
 use crate::model::{PolarState, SlipParams};
 
-/// How the bottom leg length $r_b$ is found (SPEC §3.3).
-#[derive(
-    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "kebab-case")]
-pub enum BottomRule {
-    /// The largest real root in $(0, l_0]$ of the energy quartic.
-    #[default]
-    Quartic,
-    /// Geyer's approximate bottom $r_b = l_0 (1 + a - b)$.
-    Geyer,
-}
-
-/// The mean-value point $\xi(r)$ of the iterates (SPEC §3.3).
-#[derive(
-    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "kebab-case")]
-pub enum MeanPoint {
-    /// $\xi = \tfrac34 r_s + \tfrac14 r$ in each half, as printed.
-    #[default]
-    Printed,
-    /// The weight $\tfrac34$ on the bottom in both halves.
-    TurningPoint,
-}
-
-impl BottomRule {
-    /// Every rule, in the order of SPEC §3.3.
-    pub const ALL: [BottomRule; 2] = [BottomRule::Quartic, BottomRule::Geyer];
-
-    /// The name on the command line and in files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            BottomRule::Quartic => "quartic",
-            BottomRule::Geyer => "geyer",
-        }
+crate::names::named_enum! {
+    /// How the bottom leg length $r_b$ is found (SPEC §3.3).
+    #[derive(Default)]
+    pub enum BottomRule as "bottom" {
+        /// The largest real root in $(0, l_0]$ of the energy quartic.
+        #[default]
+        Quartic = "quartic",
+        /// Geyer's approximate bottom $r_b = l_0 (1 + a - b)$.
+        Geyer = "geyer",
     }
 }
 
-impl MeanPoint {
-    /// Every rule, in the order of SPEC §3.3.
-    pub const ALL: [MeanPoint; 2] = [MeanPoint::Printed, MeanPoint::TurningPoint];
-
-    /// The name on the command line and in files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            MeanPoint::Printed => "printed",
-            MeanPoint::TurningPoint => "turning-point",
-        }
-    }
-}
-
-/// Parses `text` as one of `all`, by [`as_str`](BottomRule::as_str) name.
-fn parse_option<T: Copy>(
-    name: &'static str,
-    text: &str,
-    all: &[T],
-    as_str: fn(T) -> &'static str,
-) -> Result<T, SlipError> {
-    all.iter()
-        .copied()
-        .find(|&v| as_str(v) == text)
-        .ok_or_else(|| SlipError::InvalidOption {
-            name,
-            value: text.to_string(),
-            rule: format!(
-                "must be one of {}",
-                all.iter()
-                    .map(|&v| as_str(v))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        })
-}
-
-impl FromStr for BottomRule {
-    type Err = SlipError;
-
-    fn from_str(text: &str) -> Result<Self, SlipError> {
-        parse_option("bottom", text, &BottomRule::ALL, BottomRule::as_str)
-    }
-}
-
-impl FromStr for MeanPoint {
-    type Err = SlipError;
-
-    fn from_str(text: &str) -> Result<Self, SlipError> {
-        parse_option("mean_point", text, &MeanPoint::ALL, MeanPoint::as_str)
-    }
-}
-
-impl fmt::Display for BottomRule {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-impl fmt::Display for MeanPoint {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
+crate::names::named_enum! {
+    /// The mean-value point $\xi(r)$ of the iterates (SPEC §3.3).
+    #[derive(Default)]
+    pub enum MeanPoint as "mean_point" {
+        /// $\xi = \tfrac34 r_s + \tfrac14 r$ in each half, as printed.
+        #[default]
+        Printed = "printed",
+        /// The weight $\tfrac34$ on the bottom in both halves.
+        TurningPoint = "turning-point",
     }
 }
 

@@ -447,7 +447,7 @@ pub fn every_apex_gives_a_finite_step_or_an_input_error(map: &dyn StanceMap) {
                     name: "apex_height",
                     ..
                 }) => {
-                    prop_assert!(apex.height <= params.leg_length() * angle.cos());
+                    prop_assert!(apex.height() <= params.leg_length() * angle.cos());
                     return Ok(());
                 }
                 Err(e) => return Err(TestCaseError::fail(format!("{}: {e}", map.name()))),
