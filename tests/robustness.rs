@@ -40,11 +40,11 @@ fn assert_finite_step(map: &dyn StanceMap, params: &SlipParams, apex: &ApexState
         Ok(step) => {
             let s = step.stance;
             let mut values: Vec<f64> = Vec::new();
-            if let Some(lo) = s.liftoff {
+            if let Some(lo) = s.liftoff() {
                 values.extend([lo.length, lo.angle, lo.length_rate, lo.angle_rate]);
             }
-            values.extend(s.stance_time);
-            values.extend(s.max_compression);
+            values.extend(s.stance_time());
+            values.extend(s.max_compression());
             if let Some(a) = step.next_apex {
                 values.extend([a.x, a.height, a.speed]);
             }
@@ -77,7 +77,7 @@ proptest! {
         // Up to within 1e-9 rad of the horizontal.
         angle in -(FRAC_PI_2 - 1e-9)..(FRAC_PI_2 - 1e-9),
     ) {
-        let params = SlipParams::new(m, l0, k, g).unwrap();
+        let params = SlipParams::builder(k).mass(m).leg_length(l0).gravity(g).build().unwrap();
         // The apex just (or well) above the touchdown height of this angle.
         let apex = ApexState::new(l0 * angle.cos() + lift * l0, speed_scale).unwrap();
         for map in maps() {
@@ -90,7 +90,7 @@ proptest! {
         m in any_finite(), l0 in any_finite(), k in any_finite(), g in any_finite(),
         h in any_finite(), v in any_finite(), angle in any_finite(),
     ) {
-        let (Ok(params), Ok(apex)) = (SlipParams::new(m, l0, k, g), ApexState::new(h, v)) else {
+        let (Ok(params), Ok(apex)) = (SlipParams::builder(k).mass(m).leg_length(l0).gravity(g).build(), ApexState::new(h, v)) else {
             return Ok(());
         };
         for map in maps() {
