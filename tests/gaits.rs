@@ -10,7 +10,12 @@ use slipmap::stance::{ExactStance, MethodSpec, StanceMap, StanceResult};
 use slipmap::{ApexState, PolarState, SlipError, SlipParams};
 
 fn seyfarth(k: f64) -> EnergyLevel {
-    let p = SlipParams::new(80.0, 1.0, k, 9.81).unwrap();
+    let p = SlipParams::builder(k)
+        .mass(80.0)
+        .leg_length(1.0)
+        .gravity(9.81)
+        .build()
+        .unwrap();
     EnergyLevel::of_apex(p, &ApexState::new(1.0, 5.0).unwrap()).unwrap()
 }
 
@@ -63,7 +68,11 @@ fn restitution_map(level: &EnergyLevel, y: f64, theta: f64) -> Dual {
     let (s, c) = theta.sin_cos();
     let y = Dual(y, 1.0);
     // Apex speed from the energy, touchdown speed from the fall.
-    let vx = y.scale(-g).add(Dual(level.energy() / m, 0.0)).scale(2.0).sqrt();
+    let vx = y
+        .scale(-g)
+        .add(Dual(level.energy() / m, 0.0))
+        .scale(2.0)
+        .sqrt();
     let vy = y.add(Dual(-l0 * c, 0.0)).scale(2.0 * g).sqrt().scale(-1.0);
     let r_dot = vx.scale(-s).add(vy.scale(c));
     let tangential = vx.scale(-c).add(vy.scale(-s));
@@ -78,11 +87,23 @@ fn multipliers_match_automatic_differentiation_of_a_closed_form_map() {
     let theta = 0.35;
     for y in [0.97, 1.1, 1.4, 1.9] {
         let exact = restitution_map(&level, y, theta);
-        let next = next_height(&Restitution, &level, y, theta).unwrap().unwrap();
-        assert!((next - exact.0).abs() < 1e-13, "map at {y}: {next} vs {}", exact.0);
-        let d = multiplier(&Restitution, &level, y, theta, &FixedPointOptions::default())
+        let next = next_height(&Restitution, &level, y, theta)
             .unwrap()
             .unwrap();
+        assert!(
+            (next - exact.0).abs() < 1e-13,
+            "map at {y}: {next} vs {}",
+            exact.0
+        );
+        let d = multiplier(
+            &Restitution,
+            &level,
+            y,
+            theta,
+            &FixedPointOptions::default(),
+        )
+        .unwrap()
+        .unwrap();
         assert!(
             (d.value - exact.1).abs() < 1e-9,
             "λ at {y}: {} vs {} (estimate {})",
@@ -107,7 +128,7 @@ fn exact_multipliers_agree_with_a_finite_difference_at_tighter_tolerance() {
         let theta = touchdown_angle(aoa);
         let gaits = fixed_points(&exact, &level, theta, &FixedPointOptions::default()).unwrap();
         let stable = gaits.iter().find(|g| g.is_stable()).expect("a stable gait");
-        let y = stable.apex.height;
+        let y = stable.apex.height();
         let h = 2e-6;
         let p = |y| next_height(&tight, &level, y, theta).unwrap().unwrap();
         let reference = (p(y + h) - p(y - h)) / (2.0 * h);
@@ -128,12 +149,18 @@ fn every_maps_fixed_points_are_fixed_when_fed_back() {
         let map = MethodSpec::from_name(name).unwrap().build().unwrap();
         for aoa in [66.75, 67.5, 68.5, 70.0] {
             let theta = touchdown_angle(aoa);
-            let gaits = fixed_points(map.as_ref(), &level, theta, &FixedPointOptions::default())
-                .unwrap();
+            let gaits =
+                fixed_points(map.as_ref(), &level, theta, &FixedPointOptions::default()).unwrap();
             for g in gaits {
-                let y = g.apex.height;
-                let next = next_height(map.as_ref(), &level, y, theta).unwrap().unwrap();
-                assert!((next - y).abs() <= 1e-9, "{name} α0 {aoa}: y' − y = {}", next - y);
+                let y = g.apex.height();
+                let next = next_height(map.as_ref(), &level, y, theta)
+                    .unwrap()
+                    .unwrap();
+                assert!(
+                    (next - y).abs() <= 1e-9,
+                    "{name} α0 {aoa}: y' − y = {}",
+                    next - y
+                );
             }
         }
     }
@@ -150,7 +177,7 @@ fn gaits_at_fixed_speed_are_the_gaits_at_their_energy() {
     let at_speed = fixed_points_at_speed(
         &exact,
         level.params(),
-        stable.apex.speed,
+        stable.apex.speed(),
         2.0,
         theta,
         &options,
@@ -158,7 +185,7 @@ fn gaits_at_fixed_speed_are_the_gaits_at_their_energy() {
     .unwrap();
     let same = at_speed
         .iter()
-        .find(|g| (g.apex.height - stable.apex.height).abs() < 1e-9)
+        .find(|g| (g.apex.height() - stable.apex.height()).abs() < 1e-9)
         .expect("the same gait at its speed");
     let (a, b) = (same.multiplier.unwrap(), stable.multiplier.unwrap());
     assert!((a.value - b.value).abs() < 1e-7, "{a:?} vs {b:?}");
@@ -178,7 +205,7 @@ fn fixed_points_do_not_change_when_the_scan_is_refined() {
         let b = fixed_points(&exact, &level, theta, &fine).unwrap();
         assert_eq!(a.len(), b.len(), "α0 {aoa}: {a:?} vs {b:?}");
         for (x, y) in a.iter().zip(&b) {
-            assert!((x.apex.height - y.apex.height).abs() < 1e-10);
+            assert!((x.apex.height() - y.apex.height()).abs() < 1e-10);
             assert_eq!(x.is_stable(), y.is_stable());
         }
     }
@@ -188,7 +215,12 @@ fn fixed_points_do_not_change_when_the_scan_is_refined() {
 fn stable_band(k: f64, step: f64) -> (f64, f64) {
     let n = (7.0 / step).round() as usize + 1;
     let grid = StabilityGrid {
-        params: SlipParams::new(80.0, 1.0, k, 9.81).unwrap(),
+        params: SlipParams::builder(k)
+            .mass(80.0)
+            .leg_length(1.0)
+            .gravity(9.81)
+            .build()
+            .unwrap(),
         start: ApexState::new(1.0, 5.0).unwrap(),
         stiffness: vec![k],
         angle_of_attack_deg: (0..n).map(|i| 64.0 + step * i as f64).collect(),
@@ -213,15 +245,28 @@ fn the_stable_band_is_resolved_by_the_default_angle_step() {
     let coarse = stable_band(20_000.0, 0.25);
     let fine = stable_band(20_000.0, 0.0625);
     // Refining moves each edge by less than one coarse step, outward only.
-    assert!(fine.0 <= coarse.0 && coarse.0 - fine.0 < 0.25, "{coarse:?} {fine:?}");
-    assert!(fine.1 >= coarse.1 && fine.1 - coarse.1 < 0.25, "{coarse:?} {fine:?}");
+    assert!(
+        fine.0 <= coarse.0 && coarse.0 - fine.0 < 0.25,
+        "{coarse:?} {fine:?}"
+    );
+    assert!(
+        fine.1 >= coarse.1 && fine.1 - coarse.1 < 0.25,
+        "{coarse:?} {fine:?}"
+    );
 }
 
 fn vibly_grid(states: usize, actions: usize) -> ViabilityGrid {
-    let p = SlipParams::new(80.0, 1.0, 8200.0, 9.81).unwrap();
+    let p = SlipParams::builder(8200.0)
+        .mass(80.0)
+        .leg_length(1.0)
+        .gravity(9.81)
+        .build()
+        .unwrap();
     let level = EnergyLevel::of_apex(p, &ApexState::new(0.85, 5.5).unwrap()).unwrap();
     let spread = |lo: f64, hi: f64, n: usize| -> Vec<f64> {
-        (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect()
+        (0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect()
     };
     ViabilityGrid {
         level,

@@ -303,7 +303,12 @@ mod tests {
     use crate::stance::{ExactStance, Geyer};
 
     fn seyfarth(k: f64) -> EnergyLevel {
-        let p = SlipParams::new(80.0, 1.0, k, 9.81).unwrap();
+        let p = SlipParams::builder(k)
+            .mass(80.0)
+            .leg_length(1.0)
+            .gravity(9.81)
+            .build()
+            .unwrap();
         EnergyLevel::of_apex(p, &ApexState::new(1.0, 5.0).unwrap()).unwrap()
     }
 
@@ -316,11 +321,11 @@ mod tests {
         assert!(!gaits.is_empty());
         for g in &gaits {
             // Fed back through the map: the residual is recomputed, not the root finder's.
-            let next = next_height(&exact, &level, g.apex.height, angle)
+            let next = next_height(&exact, &level, g.apex.height(), angle)
                 .unwrap()
                 .unwrap();
-            assert!((next - g.apex.height).abs() <= 1e-9, "{g:?}");
-            assert_eq!(next - g.apex.height, g.residual);
+            assert!((next - g.apex.height()).abs() <= 1e-9, "{g:?}");
+            assert_eq!(next - g.apex.height(), g.residual);
         }
         assert!(gaits.iter().any(FixedPoint::is_stable), "{gaits:?}");
     }
@@ -334,8 +339,8 @@ mod tests {
         };
         let e = fixed_points(&Geyer::new(), &level, 0.3, &bad).unwrap_err();
         assert!(e.to_string().contains("scan_points = 1"), "{e}");
-        let e = fixed_points_at_speed(&Geyer::new(), level.params(), 5.0, 0.5, 0.3, &bad)
-            .unwrap_err();
+        let e =
+            fixed_points_at_speed(&Geyer::new(), level.params(), 5.0, 0.5, 0.3, &bad).unwrap_err();
         assert!(e.to_string().contains("max_height = 0.5"), "{e}");
     }
 }

@@ -98,7 +98,7 @@ pub fn step_fate<M: StanceMap + ?Sized>(
     rule: FailureRule,
 ) -> Result<Fate, SlipError> {
     crate::flight::check_touchdown_angle(touchdown_angle)?;
-    if !(apex.height > params.leg_length() * touchdown_angle.cos()) {
+    if !(apex.height() > params.leg_length() * touchdown_angle.cos()) {
         return Ok(Fate::Fails(Failure::ToeInGround));
     }
     Ok(rule.classify(&apex_return_map(map, params, apex, touchdown_angle)?))
@@ -126,7 +126,7 @@ impl EnergyLevel {
         let m = params.mass();
         Self::new(
             params,
-            m * params.gravity() * apex.height + 0.5 * m * apex.speed * apex.speed,
+            m * params.gravity() * apex.height() + 0.5 * m * apex.speed() * apex.speed(),
         )
     }
 
@@ -188,7 +188,13 @@ pub fn next_height<M: StanceMap + ?Sized>(
 ) -> Result<Option<f64>, SlipError> {
     let apex = level.apex(height)?;
     Ok(
-        match step_fate(map, level.params(), &apex, touchdown_angle, FailureRule::default())? {
+        match step_fate(
+            map,
+            level.params(),
+            &apex,
+            touchdown_angle,
+            FailureRule::default(),
+        )? {
             Fate::Continues(next) => Some(next.height),
             Fate::Fails(_) => None,
         },
@@ -212,7 +218,12 @@ mod tests {
     use crate::stance::ExactStance;
 
     fn seyfarth() -> EnergyLevel {
-        let p = SlipParams::new(80.0, 1.0, 20_000.0, 9.81).unwrap();
+        let p = SlipParams::builder(20_000.0)
+            .mass(80.0)
+            .leg_length(1.0)
+            .gravity(9.81)
+            .build()
+            .unwrap();
         EnergyLevel::of_apex(p, &ApexState::new(1.0, 5.0).unwrap()).unwrap()
     }
 
@@ -221,10 +232,13 @@ mod tests {
         let level = seyfarth();
         assert!((level.energy() - 1784.8).abs() < 1e-9);
         let apex = level.apex(1.0).unwrap();
-        assert!((apex.speed - 5.0).abs() < 1e-12);
-        assert_eq!(level.apex(level.max_height()).unwrap().speed, 0.0);
+        assert!((apex.speed() - 5.0).abs() < 1e-12);
+        assert_eq!(level.apex(level.max_height()).unwrap().speed(), 0.0);
         let e = level.apex(3.0).unwrap_err().to_string();
-        assert!(e.contains("apex_height = 3") && e.contains("E/(m g)"), "{e}");
+        assert!(
+            e.contains("apex_height = 3") && e.contains("E/(m g)"),
+            "{e}"
+        );
         assert!(EnergyLevel::new(*level.params(), -1.0).is_err());
         let s = EnergyLevel::normalised_apex(level.params(), 1.0, 5.0);
         assert!((s - level.normalised(1.0)).abs() < 1e-15);

@@ -91,7 +91,11 @@ impl StabilityGrid {
     }
 
     /// Cell `index` (`stiffness` index `index / angles`, angle index `index % angles`).
-    pub fn cell<M: StanceMap + ?Sized>(&self, map: &M, index: usize) -> Result<GaitCell, SlipError> {
+    pub fn cell<M: StanceMap + ?Sized>(
+        &self,
+        map: &M,
+        index: usize,
+    ) -> Result<GaitCell, SlipError> {
         let angles = self.angle_of_attack_deg.len();
         let (k, aoa) = (
             self.stiffness[index / angles],
@@ -142,7 +146,12 @@ mod tests {
     #[test]
     fn a_stable_gait_survives_and_a_steep_leg_does_not() {
         let grid = StabilityGrid {
-            params: SlipParams::new(80.0, 1.0, 20_000.0, 9.81).unwrap(),
+            params: SlipParams::builder(20_000.0)
+                .mass(80.0)
+                .leg_length(1.0)
+                .gravity(9.81)
+                .build()
+                .unwrap(),
             start: ApexState::new(1.0, 5.0).unwrap(),
             stiffness: vec![20_000.0],
             angle_of_attack_deg: vec![68.0, 85.0],

@@ -90,7 +90,9 @@ impl ViabilityGrid {
         index: usize,
     ) -> Result<Vec<Transition>, SlipError> {
         let params = self.level.params();
-        let apex = self.level.apex(self.states[index] * self.level.max_height())?;
+        let apex = self
+            .level
+            .apex(self.states[index] * self.level.max_height())?;
         self.actions
             .iter()
             .map(|&angle| {

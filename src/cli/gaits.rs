@@ -57,7 +57,9 @@ const ABORT_AFTER: &str = "SLIPMAP_TEST_ABORT_AFTER_CHUNKS";
 
 impl StudyArgs {
     fn out(&self, default: &str) -> PathBuf {
-        self.out.clone().unwrap_or_else(|| Path::new("results").join(default))
+        self.out
+            .clone()
+            .unwrap_or_else(|| Path::new("results").join(default))
     }
 
     /// The configuration read from --config with `parse`, or `default()` without one.
@@ -101,7 +103,13 @@ pub fn run_gaits_command(args: StudyArgs) -> Result<()> {
     let run = if args.merge.is_empty() {
         let config = args.config(GaitsConfig::from_toml, GaitsConfig::default)?;
         let bar = super::progress::bar(args.quiet, config.work(), "gaits");
-        let run = run_gaits(&config, &out, args.options(), &|n| bar.inc(n), &mut chunk_hook())?;
+        let run = run_gaits(
+            &config,
+            &out,
+            args.options(),
+            &|n| bar.inc(n),
+            &mut chunk_hook(),
+        )?;
         bar.finish_and_clear();
         run
     } else {
@@ -124,7 +132,10 @@ pub fn run_gaits_command(args: StudyArgs) -> Result<()> {
             );
             println!("{:<24} {:>22}", "method", "classified differently");
             for a in stability_accuracy(&names, records) {
-                println!("{:<24} {:>15} of {}", a.method, a.classified_differently, a.cells);
+                println!(
+                    "{:<24} {:>15} of {}",
+                    a.method, a.classified_differently, a.cells
+                );
             }
             println!("wrote {} files to {}", run.files.len(), out.display());
         }
@@ -137,7 +148,13 @@ pub fn run_viability_command(args: StudyArgs) -> Result<()> {
     let run = if args.merge.is_empty() {
         let config = args.config(ViabilityConfig::from_toml, ViabilityConfig::default)?;
         let bar = super::progress::bar(args.quiet, config.work(), "viability");
-        let run = run_viability(&config, &out, args.options(), &|n| bar.inc(n), &mut chunk_hook())?;
+        let run = run_viability(
+            &config,
+            &out,
+            args.options(),
+            &|n| bar.inc(n),
+            &mut chunk_hook(),
+        )?;
         bar.finish_and_clear();
         run
     } else {
@@ -146,10 +163,15 @@ pub fn run_viability_command(args: StudyArgs) -> Result<()> {
     match &run.result {
         None => println!("shard written to {}", out.join("chunks").display()),
         Some(r) => {
-            println!("{:<24} {:>14} {:>14}", "method", "viable states", "kernel s range");
+            println!(
+                "{:<24} {:>14} {:>14}",
+                "method", "viable states", "kernel s range"
+            );
             for m in &r.methods {
                 let (range, count) = kernel_extent(&r.states, &m.kernel.viable_states)
-                    .map_or(("empty".to_string(), 0), |(a, b, n)| (format!("{a}–{b}"), n));
+                    .map_or(("empty".to_string(), 0), |(a, b, n)| {
+                        (format!("{a}–{b}"), n)
+                    });
                 println!("{:<24} {count:>14} {range:>14}", m.name);
             }
             println!("wrote {} files to {}", run.files.len(), out.display());

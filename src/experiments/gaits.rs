@@ -76,7 +76,11 @@ impl Body {
 
     /// The parameters with leg stiffness `stiffness`.
     pub fn params(&self, stiffness: f64) -> Result<SlipParams, SlipError> {
-        SlipParams::new(self.mass, self.leg_length, stiffness, self.gravity)
+        SlipParams::builder(stiffness)
+            .mass(self.mass)
+            .leg_length(self.leg_length)
+            .gravity(self.gravity)
+            .build()
     }
 }
 
@@ -303,9 +307,8 @@ fn mean_max(values: &[f64]) -> Option<(f64, f64)> {
 /// The accuracy of each method against the first one of `methods`, over `records` (each
 /// method's cells in the same order).
 pub fn stability_accuracy(methods: &[String], records: &[GaitRecord]) -> Vec<StabilityAccuracy> {
-    let of = |name: &str| -> Vec<&GaitRecord> {
-        records.iter().filter(|r| r.method == name).collect()
-    };
+    let of =
+        |name: &str| -> Vec<&GaitRecord> { records.iter().filter(|r| r.method == name).collect() };
     let Some(reference) = methods.first() else {
         return Vec::new();
     };
@@ -356,9 +359,10 @@ pub fn stable_bands(records: &[GaitRecord], method: &str) -> Vec<(f64, Option<(f
         .into_iter()
         .map(|(k, cells)| {
             let stable: Vec<usize> = (0..cells.len()).filter(|&i| cells[i].1).collect();
-            let band = stable.first().zip(stable.last()).map(|(&a, &b)| {
-                (cells[a].0, cells[b].0, stable.len() == b - a + 1)
-            });
+            let band = stable
+                .first()
+                .zip(stable.last())
+                .map(|(&a, &b)| (cells[a].0, cells[b].0, stable.len() == b - a + 1));
             (k, band)
         })
         .collect()
@@ -399,7 +403,8 @@ pub fn run_gaits(
         |chunk| {
             let mut out = Vec::new();
             for (m, map) in config.methods.iter().zip(&maps) {
-                let cells = grid.cells(map.as_ref(), chunk * angles..(chunk + 1) * angles, progress)?;
+                let cells =
+                    grid.cells(map.as_ref(), chunk * angles..(chunk + 1) * angles, progress)?;
                 out.extend(cells.into_iter().map(|c| record(&m.name, c)));
             }
             Ok(out)
@@ -432,8 +437,8 @@ fn record(method: &str, c: crate::analysis::GaitCell) -> GaitRecord {
             .fixed_points
             .iter()
             .map(|g| GaitPoint {
-                apex_height: g.apex.height,
-                apex_speed: g.apex.speed,
+                apex_height: g.apex.height(),
+                apex_speed: g.apex.speed(),
                 residual: g.residual,
                 multiplier: g.multiplier.map(|m| m.value),
                 multiplier_error: g.multiplier.map(|m| m.error),
@@ -634,7 +639,9 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("grid.stiffness"), "{e}");
-        let e = GaitsConfig::from_toml("survival_limt = 3\n").unwrap_err().to_string();
+        let e = GaitsConfig::from_toml("survival_limt = 3\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("survival_limt") && e.contains("line 1"), "{e}");
     }
 }

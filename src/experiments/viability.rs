@@ -401,7 +401,11 @@ fn viability_report(r: &ViabilityResult, figures: &[(String, String)]) -> String
         c.grid.touchdown_angle_deg.count,
         c.grid.touchdown_angle_deg.min,
         c.grid.touchdown_angle_deg.max,
-        if c.backwards_is_failure { "is" } else { "is not" },
+        if c.backwards_is_failure {
+            "is"
+        } else {
+            "is not"
+        },
     );
     let _ = writeln!(
         s,

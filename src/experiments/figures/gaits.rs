@@ -7,8 +7,8 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::{
-    cell_edges, chart, legend, mesh, register_dejavu, stroke, write_figure, Draw, Drawn,
-    Palette, Root, Swatch, LINE, Y_LABEL_AREA,
+    cell_edges, chart, legend, mesh, register_dejavu, stroke, write_figure, Draw, Drawn, Palette,
+    Root, Swatch, LINE, Y_LABEL_AREA,
 };
 use crate::error::SlipError;
 use crate::experiments::gaits::{GaitRecord, GaitsConfig};
@@ -79,7 +79,11 @@ pub fn render_gaits(
 ) -> Result<Vec<(&'static str, &'static str)>, SlipError> {
     register_dejavu()?;
     let palette = Palette(config.methods.iter().map(|m| m.name.clone()).collect());
-    write_figure(out_dir, "stable_region", &Figure::Region(config, records, &palette))?;
+    write_figure(
+        out_dir,
+        "stable_region",
+        &Figure::Region(config, records, &palette),
+    )?;
     write_figure(out_dir, "multiplier", &Figure::Multiplier(config, records))?;
     Ok(vec![
         (
@@ -136,7 +140,15 @@ fn cells<'a>(
 fn gaits_chart<'a, DB: DrawingBackend>(
     area: &'a Root<DB>,
     config: &GaitsConfig,
-) -> Drawn<DB, super::Chart<'a, DB, plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>> {
+) -> Drawn<
+    DB,
+    super::Chart<
+        'a,
+        DB,
+        plotters::coord::types::RangedCoordf64,
+        plotters::coord::types::RangedCoordf64,
+    >,
+> {
     let mut chart = chart(
         area,
         range(&kilo(&config.grid.stiffness)),
@@ -190,7 +202,11 @@ fn draw_region<DB: DrawingBackend>(
             stable[i][j] = r.stable().is_some();
         }
         let inside = |i: isize, j: isize| {
-            i >= 0 && j >= 0 && (i as usize) < nk && (j as usize) < na && stable[i as usize][j as usize]
+            i >= 0
+                && j >= 0
+                && (i as usize) < nk
+                && (j as usize) < na
+                && stable[i as usize][j as usize]
         };
         // The outline: every edge between a stable cell and a cell that is not.
         let mut edges = Vec::new();
@@ -253,9 +269,18 @@ fn draw_viability<DB: DrawingBackend>(
 ) -> Drawn<DB> {
     let entries = vec![
         (Swatch::Block(FAILS.to_rgba()), "fails".to_string()),
-        (Swatch::Block(UNSTABLE.to_rgba()), "leaves the kernel".into()),
-        (Swatch::Block(sequential(0.2).to_rgba()), "viable, low measure".into()),
-        (Swatch::Block(sequential(1.0).to_rgba()), "viable, high measure".into()),
+        (
+            Swatch::Block(UNSTABLE.to_rgba()),
+            "leaves the kernel".into(),
+        ),
+        (
+            Swatch::Block(sequential(0.2).to_rgba()),
+            "viable, low measure".into(),
+        ),
+        (
+            Swatch::Block(sequential(1.0).to_rgba()),
+            "viable, high measure".into(),
+        ),
     ];
     let area = legend(root, &entries)?;
     let axes = &result.config.grid;
@@ -281,7 +306,11 @@ fn draw_viability<DB: DrawingBackend>(
             .collect();
         bounds.iter().sum::<f64>() / bounds.len().max(1) as f64
     };
-    let top = measure.iter().cloned().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    let top = measure
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
     let mut rects = Vec::new();
     for (si, row) in m.kernel.viable.iter().enumerate() {
         for (ai, &viable) in row.iter().enumerate() {
@@ -292,7 +321,10 @@ fn draw_viability<DB: DrawingBackend>(
             } else {
                 UNSTABLE
             };
-            let (x0, x1) = cell_edges(&axes.touchdown_angle_deg, axes.touchdown_angle_deg.value(ai));
+            let (x0, x1) = cell_edges(
+                &axes.touchdown_angle_deg,
+                axes.touchdown_angle_deg.value(ai),
+            );
             let (y0, y1) = cell_edges(&axes.state, axes.state.value(si));
             rects.push(Rectangle::new([(x0, y0), (x1, y1)], color.filled()));
         }
