@@ -170,7 +170,7 @@ pub fn run_viability_command(args: StudyArgs) -> Result<()> {
             for m in &r.methods {
                 let (range, count) = kernel_extent(&r.states, &m.kernel.viable_states)
                     .map_or(("empty".to_string(), 0), |(a, b, n)| {
-                        (format!("{a}–{b}"), n)
+                        (format!("{a:.3}–{b:.3}"), n)
                     });
                 println!("{:<24} {count:>14} {range:>14}", m.name);
             }

@@ -344,9 +344,19 @@ pub fn stability_accuracy(methods: &[String], records: &[GaitRecord]) -> Vec<Sta
         .collect()
 }
 
-/// The stable band of each stiffness: the smallest and largest stable `α0` (degrees), and
-/// whether the stable cells between them are contiguous.
-pub fn stable_bands(records: &[GaitRecord], method: &str) -> Vec<(f64, Option<(f64, f64, bool)>)> {
+/// The stable band of one stiffness.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StableBand {
+    /// `k` (N/m).
+    pub stiffness: f64,
+    /// The smallest and largest stable `α0` (degrees), if any.
+    pub range: Option<(f64, f64)>,
+    /// Every cell between them is stable.
+    pub contiguous: bool,
+}
+
+/// The stable band of each stiffness of `method`.
+pub fn stable_bands(records: &[GaitRecord], method: &str) -> Vec<StableBand> {
     let mut bands: Vec<(f64, Vec<(f64, bool)>)> = Vec::new();
     for r in records.iter().filter(|r| r.method == method) {
         if bands.last().is_none_or(|(k, _)| *k != r.stiffness) {
@@ -357,13 +367,14 @@ pub fn stable_bands(records: &[GaitRecord], method: &str) -> Vec<(f64, Option<(f
     }
     bands
         .into_iter()
-        .map(|(k, cells)| {
+        .map(|(stiffness, cells)| {
             let stable: Vec<usize> = (0..cells.len()).filter(|&i| cells[i].1).collect();
-            let band = stable
-                .first()
-                .zip(stable.last())
-                .map(|(&a, &b)| (cells[a].0, cells[b].0, stable.len() == b - a + 1));
-            (k, band)
+            let ends = stable.first().zip(stable.last());
+            StableBand {
+                stiffness,
+                range: ends.map(|(&a, &b)| (cells[a].0, cells[b].0)),
+                contiguous: ends.is_some_and(|(&a, &b)| stable.len() == b - a + 1),
+            }
         })
         .collect()
 }
@@ -593,9 +604,14 @@ fn gaits_report(
         s,
         "\n## Stable bands of `{reference}` (α0 in degrees)\n\n| k (N/m) | stable α0 | contiguous |\n|---:|---|---|"
     );
-    for (k, band) in stable_bands(records, reference) {
-        let _ = match band {
-            Some((a, b, c)) => writeln!(s, "| {k} | {a}–{b} | {} |", if c { "yes" } else { "no" }),
+    for band in stable_bands(records, reference) {
+        let k = band.stiffness;
+        let _ = match band.range {
+            Some((a, b)) => writeln!(
+                s,
+                "| {k} | {a}–{b} | {} |",
+                if band.contiguous { "yes" } else { "no" }
+            ),
             None => writeln!(s, "| {k} | none | |"),
         };
     }

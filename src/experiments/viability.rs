@@ -414,7 +414,7 @@ fn viability_report(r: &ViabilityResult, figures: &[(String, String)]) -> String
     for m in &r.methods {
         let count = |v: &[Vec<bool>]| v.iter().flatten().filter(|&&b| b).count();
         let extent = kernel_extent(&r.states, &m.kernel.viable_states)
-            .map_or("empty".into(), |(a, b, _)| format!("{a}–{b}"));
+            .map_or("empty".into(), |(a, b, _)| format!("{a:.3}–{b:.3}"));
         let mean = m.kernel.measure.iter().sum::<f64>() / m.kernel.measure.len().max(1) as f64;
         let _ = writeln!(
             s,
