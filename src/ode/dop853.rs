@@ -30,6 +30,7 @@ pub struct Dop853<'a, S, const N: usize> {
     facold: f64,
     rejected: bool,
     steps: usize,
+    rejected_steps: usize,
     evaluations: usize,
 }
 
@@ -114,6 +115,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
             facold: 1e-4,
             rejected: false,
             steps: 0,
+            rejected_steps: 0,
             evaluations: 1,
         };
         s.h = match options.initial_step {
@@ -141,6 +143,12 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
     /// Accepted steps so far.
     pub fn steps(&self) -> usize {
         self.steps
+    }
+
+    /// Rejected step attempts so far (all of them; `dop853.f`'s `NREJCT` leaves out those
+    /// before the first accepted step).
+    pub fn rejected_steps(&self) -> usize {
+        self.rejected_steps
     }
 
     /// Evaluations of the right-hand side so far.
@@ -267,6 +275,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
                 return Ok(());
             }
             self.rejected = true;
+            self.rejected_steps += 1;
             self.h = if err.is_finite() {
                 h / FAC_MAX.min(fac11 / SAFETY)
             } else {

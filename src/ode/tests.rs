@@ -260,3 +260,125 @@ fn step_limit_and_bad_input_are_errors() {
         .contains("tolerance = 0.00000000000000000001"));
     assert!(Dop853::new(&Harmonic, 0.0, [f64::NAN, 0.0], opts).is_err());
 }
+
+/// Van der Pol's equation in the form of Hairer's driver `dr_dop853.f`:
+/// `y1' = y2`, `y2' = ((1 − y1²) y2 − y1)/ε`.
+struct VanDerPol {
+    epsilon: f64,
+}
+
+impl OdeSystem<2> for VanDerPol {
+    fn derivative(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+        [y[1], ((1.0 - y[0] * y[0]) * y[1] - y[0]) / self.epsilon]
+    }
+}
+
+/// `dop853.f` (Hairer's code) on Van der Pol's equation with `ε = 1e-3`, `y(0) = (2, 0)`, to
+/// `x = 2`, `RTOL = ATOL = 1e-9`, first step `1e-6`, dense output at every step (`IOUT = 3`):
+/// the setting of Hairer's driver `dr_dop853.f` with the first step given. The published
+/// output is the run of `dop853.f` recorded in russell's repository
+/// (`russell_ode/data/logs/fortran_dop853_van_der_pol.txt`, pinned by its test
+/// `test_dopri8_van_der_pol.rs`): the end state, the dense output at `x = 0.1, …, 1.9` with
+/// the number of accepted steps before each, and the counts
+/// `fcn = 21553, step = 1469, accpt = 1348, rejct = 121`.
+#[test]
+#[allow(clippy::excessive_precision)] // the digits as dop853.f prints them
+fn van_der_pol_matches_hairers_dop853() {
+    const DENSE: [(usize, f64, f64); 19] = [
+        (75, 1.931611417501184, -0.7070951240604973),
+        (128, 1.858493744364602, -0.7571048730691862),
+        (177, 1.779738552663070, -0.8207783428730331),
+        (243, 1.693630125574239, -0.9059325720860119),
+        (316, 1.597323684590663, -1.028599021502069),
+        (389, 1.485399833444327, -1.229027713191856),
+        (462, 1.344513388516560, -1.655964097245392),
+        (525, 1.102733648413240, -4.482889108091831),
+        (631, -1.959570969570627, 0.6898639929483857),
+        (687, -1.888370653007531, 0.7357375003150176),
+        (738, -1.812037940682048, 0.7932568811217787),
+        (795, -1.729133704161278, 0.8685148673473582),
+        (867, -1.637364675331517, 0.9733118754352394),
+        (940, -1.532633806061223, 1.134615914816403),
+        (1014, -1.406045188743373, 1.434684142405845),
+        (1085, -1.227570508060995, 2.379082947865465),
+        (1186, 1.986867061114394, -0.6739232474182355),
+        (1246, 1.917429871210668, -0.7162099941399320),
+        (1298, 1.843292936171062, -0.7685214701753735),
+    ];
+    let options = Options::with_tolerance(1e-9)
+        .unwrap()
+        .with_initial_step(1e-6)
+        .unwrap();
+    let system = VanDerPol { epsilon: 1e-3 };
+    let mut s = Dop853::new(&system, 0.0, [2.0, 0.0], options).unwrap();
+    let close = |a: f64, b: f64, rel: f64| (a - b).abs() <= rel * b.abs();
+    let mut next = 0;
+    while s.t() < 2.0 {
+        s.step(2.0).unwrap();
+        let d = s.dense_output();
+        while next < DENSE.len() && s.t() >= (next + 1) as f64 * 0.1 {
+            let (steps, y1, y2) = DENSE[next];
+            let y = d.eval((next + 1) as f64 * 0.1);
+            assert_eq!(s.steps(), steps, "x = {}", (next + 1) as f64 * 0.1);
+            // The interpolant agrees to rounding (the last printed digit, ~3e-15).
+            assert!(close(y[0], y1, 1e-14) && close(y[1], y2, 1e-14), "{y:?}");
+            next += 1;
+        }
+    }
+    assert_eq!(next, DENSE.len());
+    // The end state agrees in every printed digit.
+    assert!(close(s.y()[0], 1.763234540172087, 1e-15), "{:?}", s.y());
+    assert!(close(s.y()[1], -0.8356886819301910, 1e-15), "{:?}", s.y());
+    assert_eq!((s.steps(), s.rejected_steps()), (1348, 121));
+    // dop853.f adds 2 to NFCN at the start for f(x0, y0) and `hinit`'s one evaluation even
+    // when the first step is given and `hinit` is not called: it counts one evaluation it
+    // does not make. We count f(x0, y0), 11 per attempted step, 1 per accepted step and 3
+    // per dense output: 1 + 11·1469 + 4·1348 = 21552.
+    assert_eq!(s.evaluations(), 21553 - 1);
+}
+
+/// The restricted three-body problem of Arenstorf, Hairer, Nørsett & Wanner, Solving ODEs I,
+/// 2nd ed., Sec. II.0, eq. (0.1): `(y1, y2, y1', y2')`.
+struct Arenstorf;
+
+const ARENSTORF_MU: f64 = 0.012277471;
+
+impl OdeSystem<4> for Arenstorf {
+    fn derivative(&self, _t: f64, y: &[f64; 4]) -> [f64; 4] {
+        let (mu, mu1) = (ARENSTORF_MU, 1.0 - ARENSTORF_MU);
+        let d1 = ((y[0] + mu).powi(2) + y[1] * y[1]).powf(1.5);
+        let d2 = ((y[0] - mu1).powi(2) + y[1] * y[1]).powf(1.5);
+        [
+            y[2],
+            y[3],
+            y[0] + 2.0 * y[3] - mu1 * (y[0] + mu) / d1 - mu * (y[0] - mu1) / d2,
+            y[1] - 2.0 * y[2] - mu1 * y[1] / d1 - mu * y[1] / d2,
+        ]
+    }
+}
+
+/// The Arenstorf orbit is periodic: from the published initial values, after the published
+/// period (Hairer, Nørsett & Wanner, Solving ODEs I, 2nd ed., Sec. II.0, eq. (0.2):
+/// `y(0) = (0.994, 0, 0, −2.00158510637908252240537862224)`,
+/// `T = 17.0652165601579625588917206249`), the state returns to `y(0)`. The book publishes
+/// no step counts for DOP853 on this orbit, so none are pinned here; the closing error must
+/// shrink with the tolerance (measured: 6.7e-4, 7.3e-6, 7.5e-9 at 1e-7, 1e-9, 1e-11; the
+/// bound `1e4 · tol` leaves a margin of 1.4 to 13).
+#[test]
+#[allow(clippy::excessive_precision)] // the book's digits, as published
+fn arenstorf_orbit_closes_after_one_period() {
+    let y0 = [0.994, 0.0, 0.0, -2.00158510637908252240537862224];
+    let period = 17.0652165601579625588917206249;
+    for tolerance in [1e-7, 1e-9, 1e-11] {
+        let options = Options::with_tolerance(tolerance).unwrap();
+        let mut s = Dop853::new(&Arenstorf, 0.0, y0, options).unwrap();
+        while s.t() < period {
+            s.step(period).unwrap();
+        }
+        let error = (0..4).map(|i| (s.y()[i] - y0[i]).abs()).fold(0.0, f64::max);
+        assert!(
+            error < 1e4 * tolerance,
+            "tolerance {tolerance:e}: {error:e}"
+        );
+    }
+}
