@@ -110,7 +110,7 @@ pub fn read_conditions<R: Read>(input: R) -> Result<(Vec<String>, Vec<Condition>
     let fixed = CONDITION_COLUMNS.len();
     if header.len() < fixed
         || header.iter().zip(CONDITION_COLUMNS).any(|(a, b)| a != b)
-        || (header.len() - fixed) % METHOD_COLUMNS.len() != 0
+        || !(header.len() - fixed).is_multiple_of(METHOD_COLUMNS.len())
     {
         return Err(malformed(1, "-", "not a conditions.csv header".into()));
     }

@@ -421,7 +421,7 @@ fn never_panics_on_extreme_coefficients() {
     for _ in 0..20_000 {
         let mut c = [0.0; 5];
         for ci in &mut c {
-            *ci = if rng.next_u64() % 3 == 0 {
+            *ci = if rng.next_u64().is_multiple_of(3) {
                 specials[(rng.next_u64() % specials.len() as u64) as usize]
             } else {
                 rng.log_uniform(-300.0, 300.0)
