@@ -57,9 +57,29 @@ fn assert_finite_step(map: &dyn StanceMap, params: &SlipParams, apex: &ApexState
                 map.name()
             );
         }
-        // Input that breaks a rule is an error naming the value; numerical trouble (a step
-        // limit) is an error too. Neither is a panic.
-        Err(e) => assert!(!e.to_string().is_empty()),
+        // With valid parameters and apex, the only rules left to break are the touchdown
+        // angle's (|θ_td| < π/2) and the apex height above the touchdown height; each error
+        // names that input with its value. Numerical trouble is an error of its own kind.
+        Err(e @ SlipError::InvalidValue { name, value, .. }) => {
+            let given = match name {
+                "touchdown_angle" => angle,
+                "apex_height" => apex.height(),
+                _ => panic!("{}: unexpected input named in {e}", map.name()),
+            };
+            assert_eq!(value, given, "{}: {e}", map.name());
+            assert!(
+                e.to_string()
+                    .starts_with(&format!("invalid {name} = {value}: ")),
+                "{e}"
+            );
+        }
+        Err(
+            SlipError::Overflow { .. }
+            | SlipError::StepLimit { .. }
+            | SlipError::StepSizeUnderflow { .. }
+            | SlipError::NonFinite { .. },
+        ) => {}
+        Err(e) => panic!("{}: unexpected error {e:?}", map.name()),
     }
 }
 

@@ -199,6 +199,12 @@ impl ExactStance {
         }
         let c = touchdown.to_cartesian();
         let z0 = [c.x / l0, c.y / l0, c.vx / speed_unit, c.vy / speed_unit];
+        // Finite inputs can still overflow here (a huge θ̇ times l0, or a tiny √(g l0)).
+        if !z0.iter().all(|v| v.is_finite()) {
+            return Err(SlipError::Overflow {
+                quantity: "the touchdown state in the exact map's units",
+            });
+        }
         let to_physical = |z: &[f64; 4]| CartesianState {
             x: z[0] * l0,
             y: z[1] * l0,
