@@ -4,11 +4,12 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Args;
-use slipmap::experiments::gaits::{merge_gaits, run_gaits, stability_accuracy, GaitsConfig};
+use slipmap::experiments::gaits::{merge_gaits, run_gaits, GaitsConfig};
 use slipmap::experiments::reproduce::{RunOptions, Shard};
 use slipmap::experiments::viability::{
     kernel_extent, merge_viability, run_viability, ViabilityConfig,
 };
+use slipmap::SlipError;
 
 pub const GAITS_EXAMPLE: &str = "Examples:
   slipmap gaits                              # Seyfarth et al. 2002's setup, into results/gaits/
@@ -65,7 +66,7 @@ impl StudyArgs {
     /// The configuration read from --config with `parse`, or `default()` without one.
     fn config<T>(
         &self,
-        parse: impl Fn(&str) -> Result<T, slipmap::SlipError>,
+        parse: impl Fn(&str) -> Result<T, SlipError>,
         default: impl Fn() -> T,
     ) -> Result<T> {
         match &self.config {
@@ -98,12 +99,31 @@ fn chunk_hook() -> impl FnMut(usize) {
     }
 }
 
-pub fn run_gaits_command(args: StudyArgs) -> Result<()> {
-    let out = args.out("gaits");
-    let run = if args.merge.is_empty() {
-        let config = args.config(GaitsConfig::from_toml, GaitsConfig::default)?;
-        let bar = super::progress::bar(args.quiet, config.work(), "gaits");
-        let run = run_gaits(
+/// A library study run: configuration, output folder, options, progress, chunk hook.
+type Runner<C, R> =
+    fn(&C, &Path, RunOptions, &(dyn Fn(u64) + Sync), &mut dyn FnMut(usize)) -> Result<R, SlipError>;
+
+/// How a study runs: its default output folder, configuration and progress units.
+struct Study<C, R> {
+    name: &'static str,
+    parse: fn(&str) -> Result<C, SlipError>,
+    default: fn() -> C,
+    work: fn(&C) -> u64,
+    run: Runner<C, R>,
+    merge: fn(&[PathBuf], &Path) -> Result<R, SlipError>,
+}
+
+impl<C, R> Study<C, R> {
+    /// Runs (with a progress bar) or merges, as the flags say; returns the output folder.
+    fn execute(&self, args: &StudyArgs) -> Result<(PathBuf, R)> {
+        let out = args.out(self.name);
+        if !args.merge.is_empty() {
+            let run = (self.merge)(&args.merge, &out)?;
+            return Ok((out, run));
+        }
+        let config = args.config(self.parse, self.default)?;
+        let bar = super::progress::bar(args.quiet, (self.work)(&config), self.name);
+        let run = (self.run)(
             &config,
             &out,
             args.options(),
@@ -111,27 +131,35 @@ pub fn run_gaits_command(args: StudyArgs) -> Result<()> {
             &mut chunk_hook(),
         )?;
         bar.finish_and_clear();
-        run
-    } else {
-        merge_gaits(&args.merge, &out)?
-    };
+        Ok((out, run))
+    }
+}
+
+pub fn run_gaits_command(args: StudyArgs) -> Result<()> {
+    let (out, run) = Study {
+        name: "gaits",
+        parse: GaitsConfig::from_toml,
+        default: GaitsConfig::default,
+        work: GaitsConfig::work,
+        run: run_gaits,
+        merge: merge_gaits,
+    }
+    .execute(&args)?;
     match &run.records {
         None => println!("shard written to {}", out.join("chunks").display()),
         Some(records) => {
-            let text = std::fs::read_to_string(out.join("gaits.toml"))?;
-            let config = GaitsConfig::from_toml(&text)?;
-            let names: Vec<String> = config.methods.iter().map(|m| m.name.clone()).collect();
-            let reference = &names[0];
-            let stable = records
-                .iter()
-                .filter(|r| &r.method == reference && r.stable().is_some())
-                .count();
+            let reference = &run.reference;
+            let of_reference = records.iter().filter(|r| &r.method == reference);
             println!(
-                "{reference}: {stable} of {} cells hold a self-stable gait",
-                records.iter().filter(|r| &r.method == reference).count()
+                "{reference}: {} of {} cells hold a self-stable gait",
+                of_reference
+                    .clone()
+                    .filter(|r| r.stable().is_some())
+                    .count(),
+                of_reference.count()
             );
             println!("{:<24} {:>22}", "method", "classified differently");
-            for a in stability_accuracy(&names, records) {
+            for a in &run.accuracy {
                 println!(
                     "{:<24} {:>15} of {}",
                     a.method, a.classified_differently, a.cells
@@ -144,22 +172,15 @@ pub fn run_gaits_command(args: StudyArgs) -> Result<()> {
 }
 
 pub fn run_viability_command(args: StudyArgs) -> Result<()> {
-    let out = args.out("viability");
-    let run = if args.merge.is_empty() {
-        let config = args.config(ViabilityConfig::from_toml, ViabilityConfig::default)?;
-        let bar = super::progress::bar(args.quiet, config.work(), "viability");
-        let run = run_viability(
-            &config,
-            &out,
-            args.options(),
-            &|n| bar.inc(n),
-            &mut chunk_hook(),
-        )?;
-        bar.finish_and_clear();
-        run
-    } else {
-        merge_viability(&args.merge, &out)?
-    };
+    let (out, run) = Study {
+        name: "viability",
+        parse: ViabilityConfig::from_toml,
+        default: ViabilityConfig::default,
+        work: ViabilityConfig::work,
+        run: run_viability,
+        merge: merge_viability,
+    }
+    .execute(&args)?;
     match &run.result {
         None => println!("shard written to {}", out.join("chunks").display()),
         Some(r) => {

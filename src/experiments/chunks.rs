@@ -12,10 +12,12 @@ use std::path::{Path, PathBuf};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
+use super::config::{check_methods, MethodConfig};
 use super::reproduce::{owned_chunks, RunOptions, Shard, CHUNK_DIR};
 use crate::error::SlipError;
 use crate::io::checkpoint::{open_chunk_dir, read_manifest, write_atomic};
 use crate::io::io_error;
+use crate::stance::StanceMap;
 
 /// What a chunk directory belongs to.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -132,4 +134,40 @@ fn read_chunks<T: DeserializeOwned>(chunks: usize, dirs: &[PathBuf]) -> Result<V
         records.append(&mut part);
     }
     Ok(records)
+}
+
+/// Checks the methods of a comparison: at least one (the reference, first), each valid.
+pub(crate) fn check_compared_methods(methods: &[MethodConfig]) -> Result<(), SlipError> {
+    if methods.is_empty() {
+        return Err(SlipError::InvalidOption {
+            name: "methods",
+            value: String::new(),
+            rule: "needs at least one method (the first is the reference)".into(),
+        });
+    }
+    check_methods(methods)
+}
+
+/// The maps of `methods`, in order.
+pub(crate) fn build_maps(methods: &[MethodConfig]) -> Result<Vec<Box<dyn StanceMap>>, SlipError> {
+    methods.iter().map(|m| m.spec.build()).collect()
+}
+
+/// Writes the text files `files` into `out_dir` (atomically) and returns their paths after
+/// those of the figures `stems` (PNG and SVG each).
+pub(crate) fn write_outputs<S: AsRef<str>>(
+    out_dir: &Path,
+    stems: impl IntoIterator<Item = S>,
+    files: &[(&str, String)],
+) -> Result<Vec<PathBuf>, SlipError> {
+    let mut paths: Vec<PathBuf> = stems
+        .into_iter()
+        .flat_map(|stem| ["png", "svg"].map(|ext| out_dir.join(format!("{}.{ext}", stem.as_ref()))))
+        .collect();
+    for (name, text) in files {
+        let path = out_dir.join(name);
+        write_atomic(&path, text.as_bytes())?;
+        paths.push(path);
+    }
+    Ok(paths)
 }

@@ -42,13 +42,12 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::chunks::{merge_chunks, run_chunks};
-use super::config::{check_methods, default_methods, parse_toml, MethodConfig};
+use super::chunks::{build_maps, check_compared_methods, merge_chunks, run_chunks, write_outputs};
+use super::config::{default_methods, parse_toml, MethodConfig};
 use super::grid::Axis;
 use super::reproduce::RunOptions;
 use crate::analysis::{FailureRule, FixedPointOptions, StabilityGrid};
 use crate::error::SlipError;
-use crate::io::checkpoint::write_atomic;
 use crate::io::io_error;
 use crate::model::{ApexState, SlipParams};
 use crate::stance::exact::DEFAULT_TOLERANCE;
@@ -190,15 +189,7 @@ impl GaitsConfig {
         }
         self.energy.apex()?;
         self.search.check()?;
-        check_methods(&self.methods)?;
-        if self.methods.is_empty() {
-            return Err(SlipError::InvalidOption {
-                name: "methods",
-                value: String::new(),
-                rule: "needs at least one method".into(),
-            });
-        }
-        Ok(())
+        check_compared_methods(&self.methods)
     }
 
     /// The stability grid of this configuration.
@@ -383,6 +374,10 @@ pub fn stable_bands(records: &[GaitRecord], method: &str) -> Vec<StableBand> {
 pub struct GaitsRun {
     /// Every record (`None` for a shard).
     pub records: Option<Vec<GaitRecord>>,
+    /// The reference method's name.
+    pub reference: String,
+    /// Each other method against the reference (empty for a shard).
+    pub accuracy: Vec<StabilityAccuracy>,
     /// The files written.
     pub files: Vec<PathBuf>,
 }
@@ -398,11 +393,7 @@ pub fn run_gaits(
     on_chunk: &mut dyn FnMut(usize),
 ) -> Result<GaitsRun, SlipError> {
     let grid = config.grid()?;
-    let maps = config
-        .methods
-        .iter()
-        .map(|m| m.spec.build())
-        .collect::<Result<Vec<_>, _>>()?;
+    let maps = build_maps(&config.methods)?;
     let angles = grid.angle_of_attack_deg.len();
     let per_chunk = (config.methods.len() * angles) as u64;
     let records = run_chunks(
@@ -426,16 +417,18 @@ pub fn run_gaits(
     match records {
         None => Ok(GaitsRun {
             records: None,
+            reference: config.methods[0].name.clone(),
+            accuracy: Vec::new(),
             files: vec![out_dir.join(super::reproduce::CHUNK_DIR)],
         }),
-        Some(records) => write_outputs(config, order(config, records), out_dir),
+        Some(records) => write_gaits(config, order(config, records), out_dir),
     }
 }
 
 /// Combines the shards of `slipmap gaits --shard` into the final files in `out_dir`.
 pub fn merge_gaits(dirs: &[PathBuf], out_dir: &Path) -> Result<GaitsRun, SlipError> {
     let (config, records): (GaitsConfig, Vec<GaitRecord>) = merge_chunks("gaits", dirs)?;
-    write_outputs(&config, order(&config, records), out_dir)
+    write_gaits(&config, order(&config, records), out_dir)
 }
 
 fn record(method: &str, c: crate::analysis::GaitCell) -> GaitRecord {
@@ -513,7 +506,7 @@ pub fn gaits_csv(records: &[GaitRecord]) -> String {
     s
 }
 
-fn write_outputs(
+fn write_gaits(
     config: &GaitsConfig,
     records: Vec<GaitRecord>,
     out_dir: &Path,
@@ -522,24 +515,22 @@ fn write_outputs(
     let names: Vec<String> = config.methods.iter().map(|m| m.name.clone()).collect();
     let accuracy = stability_accuracy(&names, &records);
     let figures = super::figures::gaits::render_gaits(config, &records, out_dir)?;
-    let mut files: Vec<PathBuf> = figures
-        .iter()
-        .flat_map(|(stem, _)| ["png", "svg"].map(|ext| out_dir.join(format!("{stem}.{ext}"))))
-        .collect();
-    let mut write = |name: &str, text: String| -> Result<(), SlipError> {
-        let path = out_dir.join(name);
-        write_atomic(&path, text.as_bytes())?;
-        files.push(path);
-        Ok(())
-    };
-    write("gaits.csv", gaits_csv(&records))?;
-    write("gaits.toml", config.to_toml())?;
-    write(
-        "report.md",
-        gaits_report(config, &records, &accuracy, &figures)?,
+    let files = write_outputs(
+        out_dir,
+        figures.iter().map(|(stem, _)| stem),
+        &[
+            ("gaits.csv", gaits_csv(&records)),
+            ("gaits.toml", config.to_toml()),
+            (
+                "report.md",
+                gaits_report(config, &records, &accuracy, &figures)?,
+            ),
+        ],
     )?;
     Ok(GaitsRun {
         records: Some(records),
+        reference: names[0].clone(),
+        accuracy,
         files,
     })
 }

@@ -40,15 +40,14 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::chunks::{merge_chunks, run_chunks};
-use super::config::{check_methods, parse_toml, MethodConfig};
+use super::chunks::{build_maps, check_compared_methods, merge_chunks, run_chunks, write_outputs};
+use super::config::{parse_toml, MethodConfig};
 use super::gaits::{methods_with_exact, ApexConfig, Body};
 use super::grid::Axis;
 use super::reproduce::RunOptions;
 use crate::analysis::viability::{kernel, Kernel, Transition, ViabilityGrid};
 use crate::analysis::{EnergyLevel, FailureRule};
 use crate::error::SlipError;
-use crate::io::checkpoint::write_atomic;
 use crate::io::io_error;
 
 /// States per chunk.
@@ -120,14 +119,7 @@ impl ViabilityConfig {
         self.grid
             .touchdown_angle_deg
             .check("grid.touchdown_angle_deg")?;
-        check_methods(&self.methods)?;
-        if self.methods.is_empty() {
-            return Err(SlipError::InvalidOption {
-                name: "methods",
-                value: String::new(),
-                rule: "needs at least one method".into(),
-            });
-        }
+        check_compared_methods(&self.methods)?;
         let params = self.body.params(self.stiffness)?;
         let grid = ViabilityGrid {
             level: EnergyLevel::of_apex(params, &self.energy.apex()?)?,
@@ -266,11 +258,7 @@ pub fn run_viability(
     on_chunk: &mut dyn FnMut(usize),
 ) -> Result<ViabilityRun, SlipError> {
     let grid = config.grid()?;
-    let maps = config
-        .methods
-        .iter()
-        .map(|m| m.spec.build())
-        .collect::<Result<Vec<_>, _>>()?;
+    let maps = build_maps(&config.methods)?;
     let n = grid.states.len();
     let range = |chunk: usize| chunk * CHUNK_STATES..((chunk + 1) * CHUNK_STATES).min(n);
     let rows = run_chunks(
@@ -299,7 +287,7 @@ pub fn run_viability(
             result: None,
             files: vec![out_dir.join(super::reproduce::CHUNK_DIR)],
         }),
-        Some(rows) => write_outputs(config, &grid, rows, out_dir),
+        Some(rows) => write_viability(config, &grid, rows, out_dir),
     }
 }
 
@@ -307,10 +295,10 @@ pub fn run_viability(
 pub fn merge_viability(dirs: &[PathBuf], out_dir: &Path) -> Result<ViabilityRun, SlipError> {
     let (config, rows): (ViabilityConfig, Vec<Row>) = merge_chunks("viability", dirs)?;
     let grid = config.grid()?;
-    write_outputs(&config, &grid, rows, out_dir)
+    write_viability(&config, &grid, rows, out_dir)
 }
 
-fn write_outputs(
+fn write_viability(
     config: &ViabilityConfig,
     grid: &ViabilityGrid,
     rows: Vec<Row>,
@@ -348,20 +336,16 @@ fn write_outputs(
     };
     std::fs::create_dir_all(out_dir).map_err(|e| io_error(out_dir, e))?;
     let figures = super::figures::gaits::render_viability(&result, out_dir)?;
-    let mut files: Vec<PathBuf> = figures
-        .iter()
-        .flat_map(|(stem, _)| ["png", "svg"].map(|ext| out_dir.join(format!("{stem}.{ext}"))))
-        .collect();
-    let mut write = |name: &str, text: String| -> Result<(), SlipError> {
-        let path = out_dir.join(name);
-        write_atomic(&path, text.as_bytes())?;
-        files.push(path);
-        Ok(())
-    };
     let json = serde_json::to_string(&result).map_err(|e| io_error(out_dir, e))?;
-    write("viability.json", json)?;
-    write("viability.toml", config.to_toml())?;
-    write("report.md", viability_report(&result, &figures))?;
+    let files = write_outputs(
+        out_dir,
+        figures.iter().map(|(stem, _)| stem),
+        &[
+            ("viability.json", json),
+            ("viability.toml", config.to_toml()),
+            ("report.md", viability_report(&result, &figures)),
+        ],
+    )?;
     Ok(ViabilityRun {
         result: Some(result),
         files,
