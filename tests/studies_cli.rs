@@ -209,7 +209,8 @@ fn bad_configurations_are_refused_by_name_without_output() {
     let cfg = tmp.path().join("bad.toml");
     let out = tmp.path().join("out");
     for (command, text, needle) in [
-        ("gaits", "survival_limit = -1\n", "survival_limit"),
+        ("gaits", "survival_limit = 0\n", "survival_limit = 0"),
+        ("gaits", "survival_limit = -1\n", "line 1"),
         (
             "gaits",
             "[energy]\napex_height = -1.0\napex_speed = 5.0\n",

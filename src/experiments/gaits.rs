@@ -189,6 +189,13 @@ impl GaitsConfig {
         }
         self.energy.apex()?;
         self.search.check()?;
+        if self.survival_limit == 0 {
+            return Err(SlipError::invalid(
+                "survival_limit",
+                0.0,
+                "must be at least 1 stride",
+            ));
+        }
         check_compared_methods(&self.methods)
     }
 
