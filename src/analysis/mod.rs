@@ -7,7 +7,7 @@
 //! Geyer, Günther & Blickhan, *A movement criterion for running*, J. Biomech. 35, 2002;
 //! Ghigliazza, Altendorfer, Holmes & Koditschek, SIAM J. Appl. Dyn. Syst. 2, 2003).
 //!
-//! - [`fixed_points`]: the periodic gaits $P_E(y^*) = y^*$ of a touchdown angle and their
+//! - [`mod@fixed_points`]: the periodic gaits $P_E(y^*) = y^*$ of a touchdown angle and their
 //!   multipliers $\lambda = P_E'(y^*)$; a gait is self-stable when $|\lambda| < 1$.
 //! - [`stability`]: stable regions over a grid of stiffness and angle of attack, and the
 //!   number of strides survived from an apex.
