@@ -1,0 +1,157 @@
+//! Figs. 5–6: the mean errors against the relative touchdown angle.
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+
+use super::axes::{
+    axis_range, cell_edges, chart, decades, linear_labels, log_axis, mesh, note, positive_bounds,
+    Y_LABEL_AREA,
+};
+use super::style::{legend, marker, stroke, Look, Palette, Swatch, LINE, THIN};
+use super::{Chart, Drawn, Metric, Root};
+use crate::experiments::stats::Summary;
+
+/// A logarithmic error axis when the methods' positive means span more than two decades.
+pub(super) fn angle_log_scale(s: &Summary, metric: Metric) -> bool {
+    let means = s
+        .by_relative_angle
+        .iter()
+        .flat_map(|b| b.methods.values())
+        .filter_map(|m| metric.bin(m).map(|(mean, _)| mean));
+    positive_bounds(means).is_some_and(|(lo, hi)| hi / lo > 100.0)
+}
+
+pub(super) fn method_entries(s: &Summary, palette: &Palette) -> Vec<(Swatch, String)> {
+    s.method_order
+        .iter()
+        .map(|k| (Swatch::Line(palette.look(k), true), k.clone()))
+        .collect()
+}
+
+pub(super) fn draw_angle<DB: DrawingBackend>(
+    root: &Root<DB>,
+    s: &Summary,
+    palette: &Palette,
+    metric: Metric,
+    log: bool,
+) -> Drawn<DB> {
+    let area = legend(root, &method_entries(s, palette))?;
+    let angles = &s.grid.relative_angle;
+    let (x0, x1) = axis_range(angles);
+    let series: Vec<Series> = s
+        .method_order
+        .iter()
+        .enumerate()
+        .map(|(i, key)| {
+            // Spread the methods over a third of the bin spacing, centred on the bin.
+            let spread = (cell_edges(angles, angles.min).1 - angles.min) * 2.0 / 3.0;
+            let n = s.method_order.len();
+            let shift = if n > 1 {
+                spread * (i as f64 / (n - 1) as f64 - 0.5)
+            } else {
+                0.0
+            };
+            let points = s
+                .by_relative_angle
+                .iter()
+                .map(|b| {
+                    let (mean, std) = metric.bin(b.methods.get(key)?)?;
+                    Some(Mean {
+                        x: b.relative_angle + shift,
+                        mean,
+                        std,
+                    })
+                })
+                .collect();
+            Series {
+                look: palette.look(key),
+                points,
+            }
+        })
+        .collect();
+    let points = || series.iter().flat_map(|s| s.points.iter().flatten());
+    if log {
+        let (lo, hi) =
+            decades(points().flat_map(|p| [p.mean, p.mean + p.std])).unwrap_or((0.1, 1.0));
+        let y = log_axis((lo, hi));
+        let mut chart = chart(&area, x0..x1, y.range, Y_LABEL_AREA)?;
+        mesh(&mut chart)
+            .x_desc("θ_rel (rad)")
+            .y_desc(metric.label())
+            .x_label_formatter(&linear_labels(&(x0..x1)))
+            .y_labels(y.labels)
+            .y_max_light_lines(y.minor)
+            .y_label_formatter(&y.label)
+            .draw()?;
+        draw_mean_lines(root, &chart, &series, (lo, hi))
+    } else {
+        let top = points().map(|p| p.mean + p.std).fold(0.0, f64::max);
+        let hi = if top > 0.0 { top * 1.05 } else { 1.0 };
+        let mut chart = chart(&area, x0..x1, 0.0..hi, Y_LABEL_AREA)?;
+        mesh(&mut chart)
+            .x_desc("θ_rel (rad)")
+            .y_desc(metric.label())
+            .x_label_formatter(&linear_labels(&(x0..x1)))
+            .y_label_formatter(&linear_labels(&(0.0..hi)))
+            .draw()?;
+        if points().next().is_none() {
+            note(root, &chart, "no valid conditions")?;
+        }
+        draw_mean_lines(root, &chart, &series, (0.0, hi))
+    }
+}
+
+/// One method's means against θ_rel, `None` where its bin has no data.
+pub(super) struct Series {
+    look: Look,
+    points: Vec<Option<Mean>>,
+}
+
+#[derive(Clone, Copy)]
+pub(super) struct Mean {
+    x: f64,
+    mean: f64,
+    std: f64,
+}
+
+/// Each method's line of means with its standard deviation bars, clipped to `[lo, hi]`; a
+/// clipped end has no cap. Gaps (no data in a bin) break the line.
+pub(super) fn draw_mean_lines<DB: DrawingBackend, Y: Ranged<ValueType = f64>>(
+    root: &Root<DB>,
+    chart: &Chart<DB, RangedCoordf64, Y>,
+    series: &[Series],
+    (lo, hi): (f64, f64),
+) -> Drawn<DB> {
+    for Series { look, points } in series {
+        let bar = stroke(look.color, THIN);
+        for p in points.iter().flatten() {
+            let (a, b) = ((p.mean - p.std).max(lo), (p.mean + p.std).min(hi));
+            let (pa, pb) = (
+                chart.backend_coord(&(p.x, a)),
+                chart.backend_coord(&(p.x, b)),
+            );
+            root.draw(&PathElement::new(vec![pa, pb], bar))?;
+            for (value, (x, y)) in [(a, pa), (b, pb)] {
+                if value > lo && value < hi {
+                    root.draw(&PathElement::new(vec![(x - 6, y), (x + 6, y)], bar))?;
+                }
+            }
+        }
+        for run in points.split(Option::is_none) {
+            let pixels: Vec<(i32, i32)> = run
+                .iter()
+                .flatten()
+                .map(|p| chart.backend_coord(&(p.x, p.mean.clamp(lo, hi))))
+                .collect();
+            root.draw(&PathElement::new(pixels, stroke(look.color, LINE)))?;
+        }
+        for p in points
+            .iter()
+            .flatten()
+            .filter(|p| (lo..=hi).contains(&p.mean))
+        {
+            marker(root, chart.backend_coord(&(p.x, p.mean)), *look, true)?;
+        }
+    }
+    Ok(())
+}

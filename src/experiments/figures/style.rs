@@ -1,0 +1,200 @@
+//! Shared styling: the font, text sizes, colours, markers and the legend.
+
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::axes::MARGIN;
+use super::{Drawn, Root};
+
+/// The one font family, registered from the embedded DejaVu Sans.
+pub(super) const FAMILY: &str = "sans-serif";
+/// Text sizes (plotters units; DejaVu's em is about 0.86 of this).
+pub(super) const TICK_TEXT: f64 = 24.0;
+pub(super) const LABEL_TEXT: f64 = 26.0;
+const LEGEND_TEXT: f64 = 24.0;
+/// Marker half-size (px).
+pub(super) const MARKER: i32 = 7;
+/// Line widths (px).
+pub(super) const LINE: u32 = 3;
+pub(super) const THIN: u32 = 2;
+/// Fill of regions without data.
+pub(super) const EMPTY: RGBColor = RGBColor(215, 215, 215);
+pub(super) const GRID: RGBColor = RGBColor(200, 200, 200);
+pub(super) const MINOR_GRID: RGBColor = RGBColor(235, 235, 235);
+
+pub(super) fn text(size: f64) -> TextStyle<'static> {
+    (FAMILY, size).into_font().color(&BLACK)
+}
+
+pub(super) fn anchored(size: f64, h: HPos, v: VPos) -> TextStyle<'static> {
+    text(size).pos(Pos::new(h, v))
+}
+
+#[derive(Clone, Copy, PartialEq)]
+pub(super) enum Shape {
+    Circle,
+    Square,
+    Triangle,
+    Diamond,
+    Down,
+}
+
+/// Colour and marker of one map, the same in every figure.
+#[derive(Clone, Copy)]
+pub(super) struct Look {
+    pub(super) color: RGBColor,
+    pub(super) shape: Shape,
+}
+
+pub(super) const TRUTH: Look = Look {
+    color: BLACK,
+    shape: Shape::Circle,
+};
+
+/// Okabe & Ito's colour-blind-safe palette (without its yellow, too light on white).
+pub(super) const COLORS: [RGBColor; 6] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+];
+pub(super) const SHAPES: [Shape; 5] = [
+    Shape::Square,
+    Shape::Triangle,
+    Shape::Diamond,
+    Shape::Down,
+    Shape::Circle,
+];
+
+/// Method keys in the study's order; a method's look follows from its position.
+pub(super) struct Palette(pub(super) Vec<String>);
+
+impl Palette {
+    pub(super) fn look(&self, key: &str) -> Look {
+        let i = self.0.iter().position(|k| k == key).unwrap_or(self.0.len());
+        Look {
+            color: COLORS[i % COLORS.len()],
+            shape: SHAPES[i % SHAPES.len()],
+        }
+    }
+}
+
+pub(super) fn stroke(color: RGBColor, width: u32) -> ShapeStyle {
+    ShapeStyle {
+        color: color.to_rgba(),
+        filled: false,
+        stroke_width: width,
+    }
+}
+
+/// A marker centred at the pixel `at`: filled, or white inside a coloured outline.
+pub(super) fn marker<DB: DrawingBackend>(
+    root: &Root<DB>,
+    at: (i32, i32),
+    look: Look,
+    filled: bool,
+) -> Drawn<DB> {
+    let inside = if filled {
+        look.color.filled()
+    } else {
+        WHITE.filled()
+    };
+    let edge = stroke(look.color, THIN);
+    if look.shape == Shape::Circle {
+        root.draw(&Circle::new(at, MARKER, inside))?;
+        return root.draw(&Circle::new(at, MARKER, edge));
+    }
+    let (x, y, r) = (at.0, at.1, MARKER);
+    let mut corners = match look.shape {
+        Shape::Square => vec![
+            (x - r, y - r),
+            (x + r, y - r),
+            (x + r, y + r),
+            (x - r, y + r),
+        ],
+        Shape::Triangle => vec![(x, y - r - 1), (x + r + 1, y + r), (x - r - 1, y + r)],
+        Shape::Down => vec![(x, y + r + 1), (x + r + 1, y - r), (x - r - 1, y - r)],
+        _ => vec![
+            (x, y - r - 2),
+            (x + r + 1, y),
+            (x, y + r + 2),
+            (x - r - 1, y),
+        ],
+    };
+    root.draw(&Polygon::new(corners.clone(), inside))?;
+    corners.push(corners[0]);
+    root.draw(&PathElement::new(corners, edge))
+}
+
+/// A sample of a line style in a legend.
+pub(super) enum Swatch {
+    /// A line, with the map's marker on it or not.
+    Line(Look, bool),
+    /// A marker alone, filled or hollow.
+    Marker(Look, bool),
+    /// A filled block.
+    Block(RGBAColor),
+}
+
+pub(super) const SWATCH: i32 = 44;
+pub(super) const LEGEND_ROW: i32 = 36;
+pub(super) const LEGEND_GAP: i32 = 30;
+
+/// Draws `entries` in centred rows across the top of `root` and returns the area below, so
+/// that no legend ever covers data.
+pub(super) fn legend<DB: DrawingBackend>(
+    root: &Root<DB>,
+    entries: &[(Swatch, String)],
+) -> Drawn<DB, Root<DB>> {
+    if entries.is_empty() {
+        return Ok(root.clone());
+    }
+    let style = anchored(LEGEND_TEXT, HPos::Left, VPos::Center);
+    let (width, _) = root.dim_in_pixel();
+    let available = width as i32 - 2 * MARGIN as i32;
+    let mut rows: Vec<Vec<(usize, i32)>> = vec![Vec::new()];
+    let mut used = 0;
+    for (i, (_, label)) in entries.iter().enumerate() {
+        let w = SWATCH + 8 + root.estimate_text_size(label, &style)?.0 as i32;
+        if used > 0 && used + LEGEND_GAP + w > available {
+            rows.push(Vec::new());
+            used = 0;
+        }
+        used += if used == 0 { w } else { LEGEND_GAP + w };
+        rows.last_mut().expect("one row at least").push((i, w));
+    }
+    let height = rows.len() as i32 * LEGEND_ROW + 12;
+    for (r, row) in rows.iter().enumerate() {
+        let widths: i32 = row.iter().map(|(_, w)| w).sum();
+        let total = widths + LEGEND_GAP * (row.len() as i32 - 1);
+        let mut x = (width as i32 - total) / 2;
+        let y = 10 + r as i32 * LEGEND_ROW + LEGEND_ROW / 2;
+        for &(i, w) in row {
+            let (swatch, label) = &entries[i];
+            let mid = (x + SWATCH / 2, y);
+            match *swatch {
+                Swatch::Line(look, with_marker) => {
+                    let line = vec![(x, y), (x + SWATCH, y)];
+                    root.draw(&PathElement::new(line, stroke(look.color, LINE)))?;
+                    if with_marker {
+                        marker(root, mid, look, true)?;
+                    }
+                }
+                Swatch::Marker(look, filled) => marker(root, mid, look, filled)?,
+                Swatch::Block(color) => root.draw(&Rectangle::new(
+                    [(x + 4, y - 11), (x + SWATCH - 4, y + 11)],
+                    color.filled(),
+                ))?,
+            }
+            root.draw(&Text::new(
+                label.as_str(),
+                (x + SWATCH + 8, y),
+                style.clone(),
+            ))?;
+            x += w + LEGEND_GAP;
+        }
+    }
+    Ok(root.split_vertically(height).1)
+}
