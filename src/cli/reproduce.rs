@@ -3,7 +3,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Args;
 use slipmap::experiments::config::StudyConfig;
-use slipmap::experiments::output::PAPER_VALID;
+use slipmap::experiments::output::paper_valid;
 use slipmap::experiments::reproduce::{merge, reproduce, Reproduction, RunOptions, Shard};
 use slipmap::experiments::stats::Summary;
 
@@ -95,10 +95,13 @@ fn report(done: &Reproduction, out: &std::path::Path) {
 }
 
 fn print_summary(s: &Summary) {
-    println!(
-        "{} of {} conditions valid (paper: {} of {})",
-        s.valid, s.total, PAPER_VALID.0, PAPER_VALID.1
-    );
+    match paper_valid(s) {
+        Some((valid, total)) => println!(
+            "{} of {} conditions valid (paper: {valid} of {total})",
+            s.valid, s.total
+        ),
+        None => println!("{} of {} conditions valid", s.valid, s.total),
+    }
     println!(
         "{:<24} {:>8} {:>11} {:>11} {:>11} {:>11}",
         "method", "failures", "PE_ap mean", "PE_ap max", "PE_lov mean", "PE_lov max"

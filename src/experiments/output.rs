@@ -208,6 +208,19 @@ fn pct(v: Option<f64>) -> String {
 /// The paper's count of valid conditions (Sec. IV-A).
 pub const PAPER_VALID: (usize, usize) = (10264, 25500);
 
+/// The paper's count of valid conditions when `summary` is of the paper's study (its grid,
+/// `m`, `l0`, `g` and validity limits), so that the two counts can be compared; `None` for
+/// any other study, whose count the paper does not give.
+pub fn paper_valid(summary: &Summary) -> Option<(usize, usize)> {
+    let p = &summary.parameters;
+    let defaults = super::config::StudyParameters::default();
+    let paper = summary.grid == super::grid::Grid::PAPER
+        && (p.mass, p.leg_length, p.gravity)
+            == (defaults.mass, defaults.leg_length, defaults.gravity)
+        && p.validity == super::study::Validity::default();
+    paper.then_some(PAPER_VALID)
+}
+
 /// `report.md`: the tables, the figures and how the run was made.
 pub fn report_markdown(summary: &Summary, figures: &[(&str, &str)], command: &str) -> String {
     use std::fmt::Write as _;
@@ -220,16 +233,22 @@ pub fn report_markdown(summary: &Summary, figures: &[(&str, &str)], command: &st
         env!("CARGO_PKG_VERSION")
     );
     let _ = writeln!(s, "## Conditions\n");
-    let _ = writeln!(
+    let _ = write!(
         s,
-        "{} of {} grid conditions are valid ({:.1} %); the paper found {} of {} ({:.1} %).\n",
+        "{} of {} grid conditions are valid ({:.1} %)",
         summary.valid,
         summary.total,
         100.0 * summary.valid as f64 / summary.total.max(1) as f64,
-        PAPER_VALID.0,
-        PAPER_VALID.1,
-        100.0 * PAPER_VALID.0 as f64 / PAPER_VALID.1 as f64
     );
+    match paper_valid(summary) {
+        Some((valid, total)) => {
+            let share = 100.0 * valid as f64 / total as f64;
+            let _ = writeln!(s, "; the paper found {valid} of {total} ({share:.1} %).\n");
+        }
+        None => {
+            let _ = writeln!(s, ".\n");
+        }
+    }
     let _ = writeln!(s, "| left out because | conditions |\n|---|---:|");
     for (reason, n) in &summary.invalid_reasons {
         let _ = writeln!(s, "| {reason} | {n} |");
@@ -305,4 +324,40 @@ pub fn report_markdown(summary: &Summary, figures: &[(&str, &str)], command: &st
     );
     let _ = writeln!(s, "Produced by:\n\n```sh\n{command}\n```");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiments::grid::{Axis, Grid};
+    use crate::experiments::stats::Parameters;
+    use crate::experiments::study::Validity;
+
+    fn summary(grid: Grid, gravity: f64) -> Summary {
+        let parameters = Parameters {
+            mass: 1.0,
+            leg_length: 1.0,
+            gravity,
+            validity: Validity::default(),
+        };
+        Summary::from_conditions(&grid, parameters, &[], &[], Default::default())
+    }
+
+    #[test]
+    fn the_paper_count_is_quoted_only_for_the_paper_study() {
+        let paper = summary(Grid::PAPER, 9.81);
+        assert_eq!(paper_valid(&paper), Some((10264, 25500)));
+        assert!(report_markdown(&paper, &[], "x").contains("the paper found 10264 of 25500"));
+        let mut grid = Grid::PAPER;
+        grid.stiffness = Axis::new(125.0, 1000.0, 3);
+        for other in [summary(grid, 9.81), summary(Grid::PAPER, 1.62)] {
+            assert_eq!(paper_valid(&other), None);
+            let report = report_markdown(&other, &[], "x");
+            assert!(!report.contains("paper found"), "{report}");
+            assert!(
+                report.contains("grid conditions are valid (0.0 %)."),
+                "{report}"
+            );
+        }
+    }
 }
