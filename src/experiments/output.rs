@@ -222,7 +222,7 @@ pub fn paper_valid(summary: &Summary) -> Option<(usize, usize)> {
 }
 
 /// `report.md`: the tables, the figures and how the run was made.
-pub fn report_markdown(summary: &Summary, figures: &[(&str, &str)], command: &str) -> String {
+pub fn report_markdown(summary: &Summary, figures: &[(String, String)], command: &str) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
     let _ = writeln!(

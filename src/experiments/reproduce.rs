@@ -23,6 +23,7 @@ use super::study::{Condition, Study};
 use crate::error::SlipError;
 use crate::io::checkpoint::{open_chunk_dir, read_manifest, write_atomic};
 use crate::io::io_error;
+use crate::stance::MethodSpec;
 
 /// Neutral-angle triples per chunk: 64 × 20 = 1280 conditions on the paper's grid, 20 chunks.
 pub const CHUNK_TRIPLES: usize = 64;
@@ -290,7 +291,14 @@ fn assemble(
     timing_s.insert("statistics".into(), clock.elapsed().as_secs_f64());
     let clock = Instant::now();
     let example = study.stride_example(&config.example)?;
-    let figures = render_all(&summary, example.as_ref(), out_dir)?;
+    // The maps that are not the paper's get figures of their own beside the paper's.
+    let new_methods: Vec<String> = config
+        .methods
+        .iter()
+        .filter(|m| matches!(m.spec, MethodSpec::GravityAveraged(_)))
+        .map(|m| m.name.clone())
+        .collect();
+    let figures = render_all(&summary, example.as_ref(), &new_methods, out_dir)?;
     timing_s.insert("figures".into(), clock.elapsed().as_secs_f64());
     let computed: f64 = timing_s.values().sum();
     timing_s.insert("total".into(), computed);

@@ -164,7 +164,8 @@ fn errors(conditions: &[&Condition], m: usize) -> (Vec<f64>, Vec<f64>, usize) {
     (ap, lov, failures)
 }
 
-fn best(
+/// The method of `order` with the lowest `key` in `stats` (the first of equals).
+pub(crate) fn best_method(
     stats: &BTreeMap<String, BinStats>,
     order: &[String],
     key: fn(&BinStats) -> Option<f64>,
@@ -244,8 +245,8 @@ impl Summary {
                     stiffness: grid.stiffness.value(cell / na),
                     relative_angle: grid.relative_angle.value(cell % na),
                     count: subset.len(),
-                    best_pe_ap: best(&methods, order, |s| s.pe_ap_mean),
-                    best_pe_lov: best(&methods, order, |s| s.pe_lov_mean),
+                    best_pe_ap: best_method(&methods, order, |s| s.pe_ap_mean),
+                    best_pe_lov: best_method(&methods, order, |s| s.pe_lov_mean),
                     methods,
                 }
             })

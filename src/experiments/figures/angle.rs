@@ -12,40 +12,40 @@ use super::{Chart, Drawn, Metric, Root};
 use crate::experiments::stats::Summary;
 
 /// A logarithmic error axis when the methods' positive means span more than two decades.
-pub(super) fn angle_log_scale(s: &Summary, metric: Metric) -> bool {
+pub(super) fn angle_log_scale(s: &Summary, keys: &[String], metric: Metric) -> bool {
     let means = s
         .by_relative_angle
         .iter()
-        .flat_map(|b| b.methods.values())
+        .flat_map(|b| keys.iter().filter_map(|k| b.methods.get(k)))
         .filter_map(|m| metric.bin(m).map(|(mean, _)| mean));
     positive_bounds(means).is_some_and(|(lo, hi)| hi / lo > 100.0)
 }
 
-pub(super) fn method_entries(s: &Summary, palette: &Palette) -> Vec<(Swatch, String)> {
-    s.method_order
-        .iter()
+pub(super) fn method_entries(keys: &[String], palette: &Palette) -> Vec<(Swatch, String)> {
+    keys.iter()
         .map(|k| (Swatch::Line(palette.look(k), true), k.clone()))
         .collect()
 }
 
 pub(super) fn draw_angle<DB: DrawingBackend>(
     root: &Root<DB>,
+    area: &Root<DB>,
     s: &Summary,
     palette: &Palette,
+    keys: &[String],
     metric: Metric,
     log: bool,
 ) -> Drawn<DB> {
-    let area = legend(root, &method_entries(s, palette))?;
+    let area = legend(area, &method_entries(keys, palette))?;
     let angles = &s.grid.relative_angle;
     let (x0, x1) = axis_range(angles);
-    let series: Vec<Series> = s
-        .method_order
+    let series: Vec<Series> = keys
         .iter()
         .enumerate()
         .map(|(i, key)| {
             // Spread the methods over a third of the bin spacing, centred on the bin.
             let spread = (cell_edges(angles, angles.min).1 - angles.min) * 2.0 / 3.0;
-            let n = s.method_order.len();
+            let n = keys.len();
             let shift = if n > 1 {
                 spread * (i as f64 / (n - 1) as f64 - 0.5)
             } else {
@@ -71,8 +71,14 @@ pub(super) fn draw_angle<DB: DrawingBackend>(
         .collect();
     let points = || series.iter().flat_map(|s| s.points.iter().flatten());
     if log {
-        let (lo, hi) =
-            decades(points().flat_map(|p| [p.mean, p.mean + p.std])).unwrap_or((0.1, 1.0));
+        let (lo, hi) = decades(points().flat_map(|p| {
+            [
+                p.mean,
+                p.mean + p.std,
+                (p.mean - p.std).max(p.mean / HALF_DECADE),
+            ]
+        }))
+        .unwrap_or((0.1, 1.0));
         let y = log_axis((lo, hi));
         let mut chart = chart(&area, x0..x1, y.range, Y_LABEL_AREA)?;
         mesh(&mut chart)
@@ -83,7 +89,7 @@ pub(super) fn draw_angle<DB: DrawingBackend>(
             .y_max_light_lines(y.minor)
             .y_label_formatter(&y.label)
             .draw()?;
-        draw_mean_lines(root, &chart, &series, (lo, hi))
+        draw_mean_lines(root, &chart, &series, (lo, hi), true)
     } else {
         let top = points().map(|p| p.mean + p.std).fold(0.0, f64::max);
         let hi = if top > 0.0 { top * 1.05 } else { 1.0 };
@@ -97,9 +103,12 @@ pub(super) fn draw_angle<DB: DrawingBackend>(
         if points().next().is_none() {
             note(root, &chart, "no valid conditions")?;
         }
-        draw_mean_lines(root, &chart, &series, (0.0, hi))
+        draw_mean_lines(root, &chart, &series, (0.0, hi), false)
     }
 }
+
+/// √10: half a decade on a log axis.
+const HALF_DECADE: f64 = 3.1622776601683795;
 
 /// One method's means against θ_rel, `None` where its bin has no data.
 pub(super) struct Series {
@@ -121,20 +130,34 @@ pub(super) fn draw_mean_lines<DB: DrawingBackend, Y: Ranged<ValueType = f64>>(
     chart: &Chart<DB, RangedCoordf64, Y>,
     series: &[Series],
     (lo, hi): (f64, f64),
+    log: bool,
 ) -> Drawn<DB> {
     for Series { look, points } in series {
         let bar = stroke(look.color, THIN);
         for p in points.iter().flatten() {
-            let (a, b) = ((p.mean - p.std).max(lo), (p.mean + p.std).min(hi));
+            // On a log axis a lower end far below the mean (or at zero) would draw a long line
+            // to the floor: such a bar stops half a decade below the mean, with an arrowhead.
+            let cut = log && p.mean - p.std < p.mean / HALF_DECADE;
+            let low = if cut {
+                p.mean / HALF_DECADE
+            } else {
+                p.mean - p.std
+            };
+            let (a, b) = (low.max(lo), (p.mean + p.std).min(hi));
             let (pa, pb) = (
                 chart.backend_coord(&(p.x, a)),
                 chart.backend_coord(&(p.x, b)),
             );
             root.draw(&PathElement::new(vec![pa, pb], bar))?;
             for (value, (x, y)) in [(a, pa), (b, pb)] {
-                if value > lo && value < hi {
+                if value > lo && value < hi && !(cut && value == a) {
                     root.draw(&PathElement::new(vec![(x - 6, y), (x + 6, y)], bar))?;
                 }
+            }
+            if cut && a > lo {
+                let (x, y) = pa;
+                let head = vec![(x - 6, y - 8), (x, y), (x + 6, y - 8)];
+                root.draw(&PathElement::new(head, bar))?;
             }
         }
         for run in points.split(Option::is_none) {

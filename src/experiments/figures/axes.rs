@@ -78,13 +78,18 @@ pub(super) fn positive_bounds(values: impl IntoIterator<Item = f64>) -> Option<(
         })
 }
 
-/// Whole decades `[10^a, 10^b]` around the positive `values`.
+/// Whole decades `[10^a, 10^b]` around the positive `values`, with room for a marker: the
+/// extremes stay a factor `LOG_ROOM` (a tenth of a decade) inside, so that no marker sits on
+/// the axis and is half clipped.
 pub(super) fn decades(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = positive_bounds(values)?;
-    let lo = lo.log10().floor();
-    let hi = hi.log10().ceil().max(lo + 1.0);
+    let lo = (lo / LOG_ROOM).log10().floor();
+    let hi = (hi * LOG_ROOM).log10().ceil().max(lo + 1.0);
     Some((10f64.powf(lo), 10f64.powf(hi)))
 }
+
+/// A tenth of a decade.
+const LOG_ROOM: f64 = 1.2589254117941673;
 
 /// A logarithmic axis over whole decades.
 pub(super) struct LogAxis<F> {
@@ -180,5 +185,14 @@ mod tests {
         assert_eq!(label(&-0.2), "−0.2");
         assert_eq!(label(&1.0), "1.0");
         assert_eq!(label(&-0.0), "0.0");
+    }
+
+    #[test]
+    fn log_axes_leave_room_for_markers_at_the_extremes() {
+        // Fig. 4's PE_ap on the paper's grid: the smallest mean 0.105 %, the largest max 40.6 %.
+        assert_eq!(decades([0.105, 40.64]), Some((0.01, 100.0)));
+        // Values well inside their decades keep them.
+        assert_eq!(decades([0.2, 50.0]), Some((0.1, 100.0)));
+        assert_eq!(decades([0.0, f64::NAN]), None);
     }
 }

@@ -8,18 +8,18 @@ use super::{Drawn, Metric, Root};
 use crate::experiments::stats::Summary;
 
 pub(super) fn draw_best<DB: DrawingBackend>(
-    root: &Root<DB>,
+    area: &Root<DB>,
     s: &Summary,
     palette: &Palette,
+    keys: &[String],
     metric: Metric,
 ) -> Drawn<DB> {
-    let mut entries: Vec<(Swatch, String)> = s
-        .method_order
+    let mut entries: Vec<(Swatch, String)> = keys
         .iter()
         .map(|k| (Swatch::Block(palette.look(k).color.to_rgba()), k.clone()))
         .collect();
     entries.push((Swatch::Block(EMPTY.to_rgba()), "no valid condition".into()));
-    let area = legend(root, &entries)?;
+    let area = legend(area, &entries)?;
     let (angles, stiffness) = (&s.grid.relative_angle, &s.grid.stiffness);
     let (x0, x1) = axis_range(angles);
     let (y0, y1) = axis_range(stiffness);
@@ -32,8 +32,8 @@ pub(super) fn draw_best<DB: DrawingBackend>(
         .disable_mesh()
         .draw()?;
     chart.draw_series(s.by_stiffness_and_angle.iter().map(|cell| {
-        let color = match metric.best(cell) {
-            Some(key) if cell.count > 0 => palette.look(key).color,
+        let color = match metric.best(cell, keys) {
+            Some(key) if cell.count > 0 => palette.look(&key).color,
             _ => EMPTY,
         };
         let (a0, a1) = cell_edges(angles, cell.relative_angle);

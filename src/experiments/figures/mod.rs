@@ -22,13 +22,13 @@ use plotters::prelude::*;
 use plotters::style::register_font;
 
 use super::example::StrideExample;
-use super::stats::{BinStats, Cell, MethodSummary, Moments, Summary};
+use super::stats::{best_method, BinStats, Cell, MethodSummary, Moments, Summary};
 use crate::error::SlipError;
 use crate::io::AtomicFile;
 use angle::{angle_log_scale, draw_angle};
 use best::draw_best;
 use stride::draw_stride;
-use style::{Palette, FAMILY};
+use style::{titled, Palette, FAMILY};
 use summary::draw_summary;
 
 /// Image size (px): a figure at paper-column width.
@@ -37,17 +37,29 @@ type Root<DB> = DrawingArea<DB, Shift>;
 type Drawn<DB, T = ()> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 type Chart<'a, DB, X, Y> = ChartContext<'a, DB, Cartesian2d<X, Y>>;
 
+/// The methods a figure shows, and how its title names them.
+struct MethodSet<'a> {
+    keys: &'a [String],
+    name: String,
+}
+
 /// Renders every figure into `out_dir` as `<stem>.png` and `<stem>.svg`, returning the
 /// `(stem, caption)` pairs in order, for the report.
 ///
-/// `example = None` skips `stride_example`. Methods without data in a bin are left out of
-/// it, and a summary without valid conditions still gives every figure (with empty axes).
-/// Each file appears complete or not at all; the same inputs give the same bytes.
+/// `new_methods` are the study's methods that the paper does not have (the gravity-averaged
+/// map): Figs. 5–8 are drawn over the paper's methods, as in the paper, and again over all
+/// methods (stems ending in `_all`), because a map that wins every cell flattens Figs. 7–8 and
+/// forces Figs. 5–6 onto a logarithmic axis. Without such methods, or without any of the
+/// paper's, each figure is drawn once over all methods. `example = None` skips
+/// `stride_example`. Methods without data in a bin are left out of it, and a summary without
+/// valid conditions still gives every figure (with empty axes). Each file appears complete or
+/// not at all; the same inputs give the same bytes.
 pub fn render_all(
     summary: &Summary,
     example: Option<&StrideExample>,
+    new_methods: &[String],
     out_dir: &Path,
-) -> Result<Vec<(&'static str, &'static str)>, SlipError> {
+) -> Result<Vec<(String, String)>, SlipError> {
     register_dejavu()?;
     let mut keys = summary.method_order.clone();
     for curve in example.iter().flat_map(|e| &e.methods) {
@@ -56,24 +68,109 @@ pub fn render_all(
         }
     }
     let palette = Palette(keys);
+    let all = &summary.method_order;
+    let paper: Vec<String> = all
+        .iter()
+        .filter(|k| !new_methods.contains(k))
+        .cloned()
+        .collect();
+    let all_name = if new_methods.iter().any(|k| all.contains(k)) {
+        let new: Vec<&str> = all
+            .iter()
+            .filter(|k| new_methods.contains(k))
+            .map(String::as_str)
+            .collect();
+        format!("all methods, with {}", new.join(", "))
+    } else {
+        "all methods".to_string()
+    };
+    let sets: Vec<(&str, MethodSet)> = if paper.is_empty() || paper.len() == all.len() {
+        let name = if paper.is_empty() {
+            "all methods".to_string()
+        } else {
+            "the paper's methods".to_string()
+        };
+        vec![("", MethodSet { keys: all, name })]
+    } else {
+        vec![
+            (
+                "",
+                MethodSet {
+                    keys: &paper,
+                    name: "the paper's methods".into(),
+                },
+            ),
+            (
+                "_all",
+                MethodSet {
+                    keys: all,
+                    name: all_name.clone(),
+                },
+            ),
+        ]
+    };
     let mut done = Vec::new();
-    let mut render = |stem: &'static str, caption: &'static str, figure: Fig| {
-        write_figure(out_dir, stem, &figure)?;
+    let mut render = |stem: String, caption: String, title: String, figure: Fig| {
+        write_figure(out_dir, &stem, &title, &figure)?;
         done.push((stem, caption));
         Ok::<_, SlipError>(())
     };
-    render("fig4_summary", FIG4, Fig::Summary(summary, &palette))?;
+    let everything = MethodSet {
+        keys: all,
+        name: all_name,
+    };
+    render(
+        "fig4_summary".into(),
+        FIG4.into(),
+        format!(
+            "Fig. 4 · {}: PE_ap and PE_lov over all valid conditions",
+            everything.name
+        ),
+        Fig::Summary(summary, &palette, &everything),
+    )?;
     for metric in [Metric::Ap, Metric::Lov] {
-        let log = angle_log_scale(summary, metric);
-        let figure = Fig::Angle(summary, &palette, metric, log);
-        render(metric.angle_stem(), metric.angle_caption(log), figure)?;
+        for (suffix, set) in &sets {
+            let log = angle_log_scale(summary, set.keys, metric);
+            render(
+                format!("{}{suffix}", metric.angle_stem()),
+                metric.angle_caption(log),
+                format!(
+                    "Fig. {} · {}: mean {} by θ_rel",
+                    metric.angle_fig(),
+                    set.name,
+                    metric.name()
+                ),
+                Fig::Angle(summary, &palette, set, metric, log),
+            )?;
+        }
     }
     for metric in [Metric::Ap, Metric::Lov] {
-        let figure = Fig::Best(summary, &palette, metric);
-        render(metric.best_stem(), metric.best_caption(), figure)?;
+        for (suffix, set) in &sets {
+            render(
+                format!("{}{suffix}", metric.best_stem()),
+                metric.best_caption(),
+                format!(
+                    "Fig. {} · {}: lowest mean {} per cell",
+                    metric.angle_fig() + 2,
+                    set.name,
+                    metric.name()
+                ),
+                Fig::Best(summary, &palette, set, metric),
+            )?;
+        }
     }
-    if let Some(example) = example {
-        render("stride_example", STRIDE, Fig::Stride(example, &palette))?;
+    if let Some(e) = example {
+        let c = &e.condition;
+        let title = format!(
+            "Stride example · y_a = {} m, ẋ_a = {} m/s, k = {} N/m, θ_rel = {} rad (θ_td = {:.3} rad)",
+            c.apex_height, c.apex_speed, c.stiffness, c.relative_angle, e.touchdown_angle
+        );
+        render(
+            "stride_example".into(),
+            STRIDE.into(),
+            title,
+            Fig::Stride(e, &palette),
+        )?;
     }
     Ok(done)
 }
@@ -81,7 +178,8 @@ pub fn render_all(
 const FIG4: &str = "Errors of each method over all valid conditions: mean (empty marker), \
     standard deviation (coloured bar, drawn from the axis floor) and maximum (filled marker) of \
     the apex position error PE_ap (left) and the liftoff velocity error PE_lov (right). The error \
-    axis is logarithmic so that means and maxima orders of magnitude apart are both readable.";
+    axis is logarithmic so that means and maxima orders of magnitude apart are both readable; \
+    its decades are chosen to hold every value with a margin.";
 const STRIDE: &str = "One stride from the example's non-symmetric touchdown: the flight from \
     the apex (x = 0) to touchdown, the body path in stance (solid; maps that predict only the \
     liftoff state have none), the leg at touchdown (grey) and at each map's liftoff (thin), the \
@@ -104,6 +202,20 @@ impl Metric {
         }
     }
 
+    fn name(self) -> &'static str {
+        match self {
+            Metric::Ap => "PE_ap",
+            Metric::Lov => "PE_lov",
+        }
+    }
+
+    fn long_name(self) -> &'static str {
+        match self {
+            Metric::Ap => "apex position error PE_ap",
+            Metric::Lov => "liftoff velocity error PE_lov",
+        }
+    }
+
     fn moments(self, m: &MethodSummary) -> &Moments {
         match self {
             Metric::Ap => &m.pe_ap,
@@ -120,10 +232,19 @@ impl Metric {
         mean.map(|m| (m, std.unwrap_or(0.0)))
     }
 
-    fn best(self, cell: &Cell) -> Option<&str> {
+    /// The method of `keys` with the lowest mean in `cell` (the first of equals).
+    fn best(self, cell: &Cell, keys: &[String]) -> Option<String> {
         match self {
-            Metric::Ap => cell.best_pe_ap.as_deref(),
-            Metric::Lov => cell.best_pe_lov.as_deref(),
+            Metric::Ap => best_method(&cell.methods, keys, |s| s.pe_ap_mean),
+            Metric::Lov => best_method(&cell.methods, keys, |s| s.pe_lov_mean),
+        }
+    }
+
+    /// The paper's number of the figure against θ_rel (Figs. 7–8 are two more).
+    fn angle_fig(self) -> u32 {
+        match self {
+            Metric::Ap => 5,
+            Metric::Lov => 6,
         }
     }
 
@@ -134,35 +255,21 @@ impl Metric {
         }
     }
 
-    fn angle_caption(self, log: bool) -> &'static str {
-        macro_rules! caption {
-            ($error:literal, linear) => {
-                caption!($error, "Linear error axis; a bar without a lower cap is cut at zero.")
-            };
-            ($error:literal, log) => {
-                caption!(
-                    $error,
-                    "The means span more than two decades, so the error axis is logarithmic; \
-                     a bar without a lower cap reaches below the axis."
-                )
-            };
-            ($error:literal, $axis:literal) => {
-                concat!(
-                    "Mean ",
-                    $error,
-                    " against the relative touchdown angle θ_rel, one line per method, with \
-                     bars of ± one standard deviation (each method shifted slightly in θ_rel so \
-                     that the bars do not overlap). ",
-                    $axis
-                )
-            };
-        }
-        match (self, log) {
-            (Metric::Ap, false) => caption!("apex position error PE_ap", linear),
-            (Metric::Ap, true) => caption!("apex position error PE_ap", log),
-            (Metric::Lov, false) => caption!("liftoff velocity error PE_lov", linear),
-            (Metric::Lov, true) => caption!("liftoff velocity error PE_lov", log),
-        }
+    fn angle_caption(self, log: bool) -> String {
+        let axis = if log {
+            "The means span more than two decades, so the error axis is logarithmic. There a \
+             bar whose lower end (mean − std) lies more than half a decade below the mean, or \
+             below zero, would dominate the figure: it is cut half a decade below the mean and \
+             ends in an arrowhead."
+        } else {
+            "Linear error axis; a bar without a lower cap is cut at zero."
+        };
+        format!(
+            "Mean {} against the relative touchdown angle θ_rel, one line per method, with bars \
+             of ± one standard deviation (each method shifted slightly in θ_rel so that the bars \
+             do not overlap). {axis}",
+            self.long_name()
+        )
     }
 
     fn best_stem(self) -> &'static str {
@@ -172,41 +279,35 @@ impl Metric {
         }
     }
 
-    fn best_caption(self) -> &'static str {
-        macro_rules! caption {
-            ($error:literal) => {
-                concat!(
-                    "The method with the lowest mean ",
-                    $error,
-                    " in each cell of the (relative touchdown angle θ_rel, stiffness k) plane, \
-                     over all apex heights and speeds of the cell; grey cells have no valid \
-                     condition."
-                )
-            };
-        }
-        match self {
-            Metric::Ap => caption!("apex position error PE_ap"),
-            Metric::Lov => caption!("liftoff velocity error PE_lov"),
-        }
+    fn best_caption(self) -> String {
+        format!(
+            "The method with the lowest mean {} in each cell of the (relative touchdown angle \
+             θ_rel, stiffness k) plane, over all apex heights and speeds of the cell; grey cells \
+             have no valid condition.",
+            self.long_name()
+        )
     }
 }
 
 /// A figure and what it reads.
 enum Fig<'a> {
-    Summary(&'a Summary, &'a Palette),
-    Angle(&'a Summary, &'a Palette, Metric, bool),
-    Best(&'a Summary, &'a Palette, Metric),
+    Summary(&'a Summary, &'a Palette, &'a MethodSet<'a>),
+    Angle(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric, bool),
+    Best(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric),
     Stride(&'a StrideExample, &'a Palette),
 }
 
 impl Fig<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &Root<DB>) -> Drawn<DB> {
+    fn draw<DB: DrawingBackend>(&self, root: &Root<DB>, title: &str) -> Drawn<DB> {
         root.fill(&WHITE)?;
+        let area = titled(root, title)?;
         match *self {
-            Fig::Summary(s, p) => draw_summary(root, s, p),
-            Fig::Angle(s, p, metric, log) => draw_angle(root, s, p, metric, log),
-            Fig::Best(s, p, metric) => draw_best(root, s, p, metric),
-            Fig::Stride(e, p) => draw_stride(root, e, p),
+            Fig::Summary(s, p, set) => draw_summary(root, &area, s, p, set.keys),
+            Fig::Angle(s, p, set, metric, log) => {
+                draw_angle(root, &area, s, p, set.keys, metric, log)
+            }
+            Fig::Best(s, p, set, metric) => draw_best(&area, s, p, set.keys, metric),
+            Fig::Stride(e, p) => draw_stride(root, &area, e, p),
         }
     }
 }
@@ -233,12 +334,12 @@ fn io_error(path: &Path, message: impl std::fmt::Display) -> SlipError {
 }
 
 /// Writes `<stem>.svg` and `<stem>.png`, each under a temporary name renamed when complete.
-fn write_figure(out_dir: &Path, stem: &str, fig: &Fig) -> Result<(), SlipError> {
+fn write_figure(out_dir: &Path, stem: &str, title: &str, fig: &Fig) -> Result<(), SlipError> {
     let svg_path = out_dir.join(format!("{stem}.svg"));
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        fig.draw(&root)
+        fig.draw(&root, title)
             .and_then(|()| root.present())
             .map_err(|e| io_error(&svg_path, e))?;
     }
@@ -252,7 +353,7 @@ fn write_figure(out_dir: &Path, stem: &str, fig: &Fig) -> Result<(), SlipError> 
     let partial: PathBuf = out_dir.join(format!(".{stem}.partial-{}.png", std::process::id()));
     let drawn = {
         let root = BitMapBackend::new(&partial, SIZE).into_drawing_area();
-        fig.draw(&root).and_then(|()| root.present())
+        fig.draw(&root, title).and_then(|()| root.present())
     };
     match drawn {
         Ok(()) => std::fs::rename(&partial, &png_path).map_err(|e| io_error(&png_path, e)),
@@ -386,8 +487,8 @@ mod tests {
     fn renders_every_figure_as_png_and_svg_identically_twice() {
         let (summary, example) = (summary(true), example());
         let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
-        let figures = render_all(&summary, Some(&example), a.path()).unwrap();
-        let stems: Vec<&str> = figures.iter().map(|f| f.0).collect();
+        let figures = render_all(&summary, Some(&example), &[], a.path()).unwrap();
+        let stems: Vec<&str> = figures.iter().map(|f| f.0.as_str()).collect();
         assert_eq!(stems, STEMS);
         assert!(figures.iter().all(|f| !f.1.is_empty()));
         let first = files(a.path());
@@ -409,7 +510,7 @@ mod tests {
                 assert!(svg.contains(label), "{stem}.svg lacks {label:?}");
             }
         }
-        render_all(&summary, Some(&example), b.path()).unwrap();
+        render_all(&summary, Some(&example), &[], b.path()).unwrap();
         assert!(first == files(b.path()), "a second rendering differs");
     }
 
@@ -418,7 +519,7 @@ mod tests {
         let summary = summary(false);
         assert_eq!(summary.valid, 0);
         let dir = tempfile::tempdir().unwrap();
-        let figures = render_all(&summary, None, dir.path()).unwrap();
+        let figures = render_all(&summary, None, &[], dir.path()).unwrap();
         assert_eq!(figures.len(), STEMS.len() - 1);
         let written = files(dir.path());
         for stem in &STEMS[..5] {
@@ -433,9 +534,69 @@ mod tests {
     fn a_missing_directory_is_an_io_error_naming_the_file() {
         let dir = tempfile::tempdir().unwrap();
         let missing = dir.path().join("missing");
-        match render_all(&summary(true), None, &missing) {
+        match render_all(&summary(true), None, &[], &missing) {
             Err(SlipError::Io { path, .. }) => assert!(path.contains("fig4_summary"), "{path}"),
             other => panic!("expected an I/O error, got {other:?}"),
+        }
+    }
+
+    /// Text drawn in an SVG (plotters writes each string as the content of a `<text>`).
+    fn svg_text(dir: &Path, stem: &str) -> String {
+        std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap()
+    }
+
+    #[test]
+    fn new_methods_get_figures_of_their_own_beside_the_papers() {
+        let (summary, example) = (summary(true), example());
+        let dir = tempfile::tempdir().unwrap();
+        let new = vec![METHODS[2].to_string()];
+        let figures = render_all(&summary, Some(&example), &new, dir.path()).unwrap();
+        let stems: Vec<&str> = figures.iter().map(|f| f.0.as_str()).collect();
+        assert_eq!(
+            stems,
+            [
+                "fig4_summary",
+                "fig5_pe_ap_vs_angle",
+                "fig5_pe_ap_vs_angle_all",
+                "fig6_pe_lov_vs_angle",
+                "fig6_pe_lov_vs_angle_all",
+                "fig7_best_pe_ap",
+                "fig7_best_pe_ap_all",
+                "fig8_best_pe_lov",
+                "fig8_best_pe_lov_all",
+                "stride_example",
+            ]
+        );
+        for stem in ["fig5_pe_ap_vs_angle", "fig7_best_pe_ap", "fig8_best_pe_lov"] {
+            let paper = svg_text(dir.path(), stem);
+            assert!(
+                paper.contains("the paper&apos;s methods") || paper.contains("the paper's methods"),
+                "{stem}"
+            );
+            assert!(!paper.contains(METHODS[2]), "{stem} shows the new method");
+            let all = svg_text(dir.path(), &format!("{stem}_all"));
+            assert!(
+                all.contains(&format!("all methods, with {}", METHODS[2])),
+                "{stem}_all"
+            );
+        }
+        // Every figure is titled with its error measure; the stride with its condition.
+        for (stem, measure) in [
+            ("fig4_summary", "PE_ap and PE_lov"),
+            ("fig6_pe_lov_vs_angle", "mean PE_lov by θ_rel"),
+            ("fig8_best_pe_lov_all", "lowest mean PE_lov per cell"),
+        ] {
+            assert!(svg_text(dir.path(), stem).contains(measure), "{stem}");
+        }
+        let stride = svg_text(dir.path(), "stride_example");
+        let c = ExampleCondition::default();
+        for part in [
+            format!("y_a = {} m", c.apex_height),
+            format!("ẋ_a = {} m/s", c.apex_speed),
+            format!("k = {} N/m", c.stiffness),
+            format!("θ_rel = {} rad", c.relative_angle),
+        ] {
+            assert!(stride.contains(&part), "stride title lacks {part:?}");
         }
     }
 }

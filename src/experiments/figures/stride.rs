@@ -13,6 +13,7 @@ use crate::experiments::example::{Curve, StrideExample};
 
 pub(super) fn draw_stride<DB: DrawingBackend>(
     root: &Root<DB>,
+    area: &Root<DB>,
     e: &StrideExample,
     palette: &Palette,
 ) -> Drawn<DB> {
@@ -22,7 +23,7 @@ pub(super) fn draw_stride<DB: DrawingBackend>(
             .iter()
             .map(|c| (Swatch::Line(palette.look(&c.key), true), c.key.clone())),
     );
-    let area = legend(root, &entries)?;
+    let area = legend(area, &entries)?;
     // Every point drawn, the legs sampled along their length: for the ranges and for placing
     // the inset where it covers nothing.
     let toe = (e.toe_x, 0.0);

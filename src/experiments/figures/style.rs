@@ -128,6 +128,19 @@ pub(super) fn marker<DB: DrawingBackend>(
     root.draw(&PathElement::new(corners, edge))
 }
 
+/// Writes `title` centred across the top of `root` and returns the area below.
+pub(super) fn titled<DB: DrawingBackend>(root: &Root<DB>, title: &str) -> Drawn<DB, Root<DB>> {
+    let (width, _) = root.dim_in_pixel();
+    // A long title (a stride's condition) gets smaller type rather than running off the edges.
+    let mut size = LABEL_TEXT;
+    while size > 14.0 && root.estimate_text_size(title, &text(size))?.0 + 2 * MARGIN > width {
+        size -= 1.0;
+    }
+    let style = anchored(size, HPos::Center, VPos::Top);
+    root.draw(&Text::new(title, (width as i32 / 2, 12), style))?;
+    Ok(root.split_vertically(12 + LABEL_TEXT as i32 + 4).1)
+}
+
 /// A sample of a line style in a legend.
 pub(super) enum Swatch {
     /// A line, with the map's marker on it or not.

@@ -10,15 +10,17 @@ use crate::experiments::stats::{Moments, Summary};
 
 pub(super) fn draw_summary<DB: DrawingBackend>(
     root: &Root<DB>,
+    area: &Root<DB>,
     s: &Summary,
     palette: &Palette,
+    keys: &[String],
 ) -> Drawn<DB> {
     let grey = Look {
         color: RGBColor(90, 90, 90),
         shape: Shape::Circle,
     };
     let area = legend(
-        root,
+        area,
         &[
             (Swatch::Marker(grey, false), "mean".into()),
             (
@@ -29,8 +31,7 @@ pub(super) fn draw_summary<DB: DrawingBackend>(
         ],
     )?;
     // Each row is labelled with the method's key and, below it, its failure count.
-    let names: Vec<(String, Option<String>)> = s
-        .method_order
+    let names: Vec<(String, Option<String>)> = keys
         .iter()
         .map(|k| match s.methods.get(k).map_or(0, |m| m.failures) {
             0 => (k.clone(), None),
@@ -53,10 +54,9 @@ pub(super) fn draw_summary<DB: DrawingBackend>(
     let label_area = (name_width + 16).min(width / 3);
     let plot = (width - label_area - 6 * MARGIN) / 2;
     let (left, right) = area.split_horizontally(label_area + 3 * MARGIN + plot);
-    let rows = s.method_order.len().max(1) as f64;
+    let rows = keys.len().max(1) as f64;
     for (panel, metric, label_area) in [(left, Metric::Ap, label_area), (right, Metric::Lov, 0)] {
-        let moments: Vec<Option<Moments>> = s
-            .method_order
+        let moments: Vec<Option<Moments>> = keys
             .iter()
             .map(|k| s.methods.get(k).map(|m| *metric.moments(m)))
             .collect();
@@ -80,7 +80,7 @@ pub(super) fn draw_summary<DB: DrawingBackend>(
         if range.is_none() {
             note(root, &chart, "no valid conditions")?;
         }
-        for (row, (key, m)) in s.method_order.iter().zip(&moments).enumerate() {
+        for (row, (key, m)) in keys.iter().zip(&moments).enumerate() {
             let y = rows - 1.0 - row as f64;
             if label_area > 0 {
                 let (x0, _) = chart.plotting_area().get_pixel_range();
