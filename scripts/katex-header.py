@@ -38,6 +38,11 @@ version = re.search(r"KaTeX (\d+\.\d+\.\d+)", (KATEX / "README.md").read_text())
 header = f"""<!-- KaTeX {version} (MIT licence, docs/katex/LICENSE), inlined by
      scripts/katex-header.py: do not edit. Inline math is $...$, display math is $$...$$. -->
 <style>{css}</style>
+<style>
+/* rustdoc scrolls wide blocks sideways (overflow-x: auto), which makes the vertical overflow of
+   inline formulas' struts scroll too: show a scrollbar only for real width. */
+.docblock > p, .docblock > ul, .docblock > ol {{ overflow-y: hidden; }}
+</style>
 <script>{script(KATEX / "katex.min.js")}</script>
 <script>{script(KATEX / "contrib" / "auto-render.min.js")}</script>
 <script>
