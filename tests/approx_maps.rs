@@ -481,7 +481,7 @@ fn schwind_iterates_settle() {
     assert!(settled > 150, "only {settled} conditions settled");
 }
 
-/// Issue 3: at the true neutral angle of moderate conditions (y_a 1.1–1.3 m, ẋ_a 2–5 m/s,
+/// At the true neutral angle of moderate conditions (y_a 1.1–1.3 m, ẋ_a 2–5 m/s,
 /// k 500–1000 N/m), Geyer's map predicts the next apex within 0.5 % (PE_ap).
 #[test]
 fn geyer_is_within_half_a_percent_at_the_neutral_angle() {

@@ -9,7 +9,7 @@ use slipmap::flight::{apex_to_touchdown, liftoff_to_apex};
 use slipmap::stance::{stance, ExactStance, StanceMap};
 use slipmap::{ApexState, Outcome, PolarState, SlipParams};
 
-/// A random condition in the ranges of issue 2: m 0.2–100 kg, l0 0.1–1.5 m, g 1–25 m/s²,
+/// A random condition in the robustness ranges: m 0.2–100 kg, l0 0.1–1.5 m, g 1–25 m/s²,
 /// k l0/(m g) 8–120, y_a 1.02–1.7 l0, ẋ_a 0–2.6 sqrt(g l0), θ_td −0.5–1.0 rad.
 fn condition(rng: &mut Rng) -> (SlipParams, ApexState, f64) {
     let m = rng.log_uniform(0.2, 100.0);

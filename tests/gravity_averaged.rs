@@ -1,4 +1,4 @@
-//! Accuracy of the gravity-averaged map against the exact stance (issue 6), on a grid of its
+//! Accuracy of the gravity-averaged map against the exact stance, on a grid of its
 //! own: the paper's ranges, offset from the default grid's nodes so that none is shared.
 //!
 //! The bounds are the claims of `docs/improved-map.md` with sampling margin, not fitted to
@@ -79,7 +79,7 @@ fn more_accurate_than_the_paper_on_an_offset_grid() {
     assert_eq!(averaged.failures, 0);
     // Measured on this grid: 648 valid; mean PE_ap 0.106 %, max 1.58 %, mean PE_lov 0.148 %
     // (paper: 2.18 %, 12.3 %, 2.35 %). Bounds: the full-grid means with about 40 % margin for
-    // the smaller sample, the full-grid maximum (2.09 %) with 19 %; all far below the issue's
+    // the smaller sample, the full-grid maximum (2.09 %) with 19 %; all far below the map's design
     // targets (0.35 %, 4 %, 0.6 %) and the paper.
     assert!(
         averaged.mean_ap() < 0.15,

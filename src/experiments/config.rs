@@ -103,7 +103,7 @@ impl Default for StudyConfig {
 }
 
 /// The methods of the default study: the paper's three, Schwind's map with both mean-value
-/// point rules (SPEC §3.3), and the gravity-averaged map (issue 6, `docs/improved-map.md`).
+/// point rules (SPEC §3.3), and the gravity-averaged map (`docs/improved-map.md`).
 pub fn default_methods() -> Vec<MethodConfig> {
     let schwind = |mean_point| {
         MethodSpec::Schwind(SchwindOptions {
