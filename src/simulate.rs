@@ -64,6 +64,17 @@ pub struct TrajectoryPoint {
     pub toe_x: Option<f64>,
 }
 
+impl TrajectoryPoint {
+    /// The leg in stance: its length `r` (m) and angle `θ` (rad, from the vertical, positive
+    /// with the toe ahead), from the toe to the body; `None` in flight, where the model has
+    /// no leg state (the massless leg is only placed at its touchdown angle).
+    pub fn leg(&self) -> Option<(f64, f64)> {
+        let toe_x = self.toe_x?;
+        let (dx, y) = (toe_x - self.body.x, self.body.y);
+        Some((dx.hypot(y), dx.atan2(y)))
+    }
+}
+
 /// The result of [`simulate`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Simulation {

@@ -3,6 +3,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use slipmap::experiments::figures::render_simulation;
 use slipmap::io::AtomicFile;
 use slipmap::simulate::{simulate, Controls, Simulation};
 
@@ -13,7 +14,11 @@ pub const EXAMPLE: &str = "Examples:
       --stiffness 500 --output - --trajectory path.csv --sample-dt 0.002
 
 A single --touchdown-angle or --stiffness is used for every stride; a comma-separated list
-gives one value per stride (then --strides defaults to its length).";
+gives one value per stride (then --strides defaults to its length).
+
+--trajectory columns: stride, phase (flight|stance), t, x, y, vx, vy (the body, world frame,
+first apex at x = 0), toe_x, leg_length, leg_angle (rad from the vertical, positive with the
+toe ahead). The last three are empty in flight, where the massless leg has no state.";
 
 #[derive(Args)]
 pub struct SimulateArgs {
@@ -38,7 +43,11 @@ pub struct SimulateArgs {
     /// Also write the sampled trajectory (flight and stance) to this CSV.
     #[arg(long)]
     trajectory: Option<PathBuf>,
-    /// Sampling interval of the trajectory (s).
+    /// Also draw the strides, like the study's stride example, into this PNG or SVG file
+    /// (by its extension).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Sampling interval of the trajectory and the plot (s).
     #[arg(long, default_value_t = 0.005, allow_negative_numbers = true)]
     sample_dt: f64,
 }
@@ -72,7 +81,8 @@ pub fn run(args: SimulateArgs) -> Result<()> {
             stiffness,
         })
         .collect();
-    let sample_dt = args.trajectory.as_ref().map(|_| args.sample_dt);
+    let sampled = args.trajectory.is_some() || args.plot.is_some();
+    let sample_dt = sampled.then_some(args.sample_dt);
     let sim = simulate(&*map, &params, &apex, &controls, sample_dt)?;
     // Write the trajectory first so that a failure leaves neither file behind.
     let trajectory = match &args.trajectory {
@@ -86,6 +96,9 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     }
     if let Some(t) = trajectory {
         t.commit()?;
+    }
+    if let Some(path) = &args.plot {
+        render_simulation(&sim, &args.method.method, params.leg_length(), path)?;
     }
     eprintln!(
         "{} strides, ended with {}{}",
@@ -154,8 +167,20 @@ fn write_apexes(sim: &Simulation, out: &mut impl Write) -> Result<()> {
 
 fn write_trajectory(sim: &Simulation, out: &mut impl Write) -> Result<()> {
     let mut w = csv::Writer::from_writer(out);
-    w.write_record(["stride", "phase", "t", "x", "y", "vx", "vy", "toe_x"])?;
+    w.write_record([
+        "stride",
+        "phase",
+        "t",
+        "x",
+        "y",
+        "vx",
+        "vy",
+        "toe_x",
+        "leg_length",
+        "leg_angle",
+    ])?;
     for p in &sim.trajectory {
+        let leg = p.leg();
         w.write_record([
             p.stride.to_string(),
             format!("{:?}", p.phase).to_lowercase(),
@@ -165,6 +190,8 @@ fn write_trajectory(sim: &Simulation, out: &mut impl Write) -> Result<()> {
             p.body.vx.to_string(),
             p.body.vy.to_string(),
             cell(p.toe_x),
+            cell(leg.map(|l| l.0)),
+            cell(leg.map(|l| l.1)),
         ])?;
     }
     w.flush()?;

@@ -9,6 +9,7 @@
 mod angle;
 mod axes;
 mod best;
+mod simulation;
 mod stride;
 mod style;
 mod summary;
@@ -27,9 +28,11 @@ use crate::error::SlipError;
 use crate::io::AtomicFile;
 use angle::{angle_log_scale, draw_angle};
 use best::draw_best;
-use stride::draw_stride;
-use style::{titled, Palette, FAMILY};
+use stride::{draw_stride, draw_strides, StridePaths};
+use style::{titled, Palette, Swatch, FAMILY, TRUTH};
 use summary::draw_summary;
+
+pub use simulation::render_simulation;
 
 /// Image size (px): a figure at paper-column width.
 const SIZE: (u32, u32) = (1000, 700);
@@ -295,6 +298,8 @@ enum Fig<'a> {
     Angle(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric, bool),
     Best(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric),
     Stride(&'a StrideExample, &'a Palette),
+    /// A simulation's strides, each with its map's curve, and the legend's label.
+    Strides(&'a [StridePaths<'a>], &'a str, f64, &'a Palette),
 }
 
 impl Fig<'_> {
@@ -308,6 +313,10 @@ impl Fig<'_> {
             }
             Fig::Best(s, p, set, metric) => draw_best(&area, s, p, set.keys, metric),
             Fig::Stride(e, p) => draw_stride(root, &area, e, p),
+            Fig::Strides(strides, label, leg_length, p) => {
+                let entries = [(Swatch::Line(TRUTH, false), label.to_string())];
+                draw_strides(root, &area, strides, &entries, leg_length, p, false)
+            }
         }
     }
 }
@@ -335,32 +344,39 @@ fn io_error(path: &Path, message: impl std::fmt::Display) -> SlipError {
 
 /// Writes `<stem>.svg` and `<stem>.png`, each under a temporary name renamed when complete.
 fn write_figure(out_dir: &Path, stem: &str, title: &str, fig: &Fig) -> Result<(), SlipError> {
-    let svg_path = out_dir.join(format!("{stem}.svg"));
+    write_svg(&out_dir.join(format!("{stem}.svg")), SIZE, title, fig)?;
+    write_png(&out_dir.join(format!("{stem}.png")), SIZE, title, fig)
+}
+
+fn write_svg(path: &Path, size: (u32, u32), title: &str, fig: &Fig) -> Result<(), SlipError> {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         fig.draw(&root, title)
             .and_then(|()| root.present())
-            .map_err(|e| io_error(&svg_path, e))?;
+            .map_err(|e| io_error(path, e))?;
     }
-    let mut file = AtomicFile::create(&svg_path)?;
+    let mut file = AtomicFile::create(path)?;
     file.write_all(svg.as_bytes())
-        .map_err(|e| io_error(&svg_path, e))?;
-    file.commit()?;
+        .map_err(|e| io_error(path, e))?;
+    file.commit()
+}
 
-    let png_path = out_dir.join(format!("{stem}.png"));
+fn write_png(path: &Path, size: (u32, u32), title: &str, fig: &Fig) -> Result<(), SlipError> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
     // The encoder picks the format from the extension, so the temporary name ends in `.png`.
-    let partial: PathBuf = out_dir.join(format!(".{stem}.partial-{}.png", std::process::id()));
+    let partial: PathBuf = dir.join(format!(".{stem}.partial-{}.png", std::process::id()));
     let drawn = {
-        let root = BitMapBackend::new(&partial, SIZE).into_drawing_area();
+        let root = BitMapBackend::new(&partial, size).into_drawing_area();
         fig.draw(&root, title).and_then(|()| root.present())
     };
     match drawn {
-        Ok(()) => std::fs::rename(&partial, &png_path).map_err(|e| io_error(&png_path, e)),
+        Ok(()) => std::fs::rename(&partial, path).map_err(|e| io_error(path, e)),
         Err(e) => {
             // The backend saves what it has when dropped; that file is incomplete.
             let _ = std::fs::remove_file(&partial);
-            Err(io_error(&png_path, e))
+            Err(io_error(path, e))
         }
     }
 }

@@ -11,6 +11,37 @@ use super::style::{
 use super::{Drawn, Root};
 use crate::experiments::example::{Curve, StrideExample};
 
+/// One stride to draw: the flight from its apex to touchdown, the leg at touchdown, and the
+/// curve of each map from there (the first drawn as the reference, black and thickest).
+pub(super) struct StridePaths<'a> {
+    pub(super) toe_x: f64,
+    pub(super) approach: &'a [(f64, f64)],
+    pub(super) touchdown: (f64, f64),
+    pub(super) truth: &'a Curve,
+    pub(super) methods: &'a [Curve],
+}
+
+impl<'a> From<&'a StrideExample> for StridePaths<'a> {
+    fn from(e: &'a StrideExample) -> Self {
+        StridePaths {
+            toe_x: e.toe_x,
+            approach: &e.approach,
+            touchdown: e.touchdown,
+            truth: &e.truth,
+            methods: &e.methods,
+        }
+    }
+}
+
+impl StridePaths<'_> {
+    /// The reference's curve, then each method's.
+    fn curves(&self) -> impl Iterator<Item = &Curve> {
+        std::iter::once(self.truth).chain(self.methods)
+    }
+}
+
+/// The stride example: the truth and every method from one touchdown, with an inset when the
+/// predicted apexes are too close to tell apart.
 pub(super) fn draw_stride<DB: DrawingBackend>(
     root: &Root<DB>,
     area: &Root<DB>,
@@ -23,20 +54,45 @@ pub(super) fn draw_stride<DB: DrawingBackend>(
             .iter()
             .map(|c| (Swatch::Line(palette.look(&c.key), true), c.key.clone())),
     );
-    let area = legend(area, &entries)?;
+    draw_strides(
+        root,
+        area,
+        &[e.into()],
+        &entries,
+        e.leg_length,
+        palette,
+        true,
+    )
+}
+
+/// `strides` in the x–y plane at equal scales, over the ground, with `entries` as the legend
+/// (and, with `inset`, the first stride's next apexes magnified when they are close).
+pub(super) fn draw_strides<DB: DrawingBackend>(
+    root: &Root<DB>,
+    area: &Root<DB>,
+    strides: &[StridePaths],
+    entries: &[(Swatch, String)],
+    leg_length: f64,
+    palette: &Palette,
+    inset: bool,
+) -> Drawn<DB> {
+    let area = legend(area, entries)?;
     // Every point drawn, the legs sampled along their length: for the ranges and for placing
     // the inset where it covers nothing.
-    let toe = (e.toe_x, 0.0);
-    let leg = |(x, y): (f64, f64)| {
-        (0..=20).map(move |i| {
-            let s = i as f64 / 20.0;
-            (toe.0 + s * (x - toe.0), s * y)
-        })
-    };
-    let mut points: Vec<(f64, f64)> = e.approach.iter().copied().chain(leg(e.touchdown)).collect();
-    for c in curves(e) {
-        points.extend(c.stance.iter().chain(&c.flight).chain(&c.next_apex));
-        points.extend(c.liftoff.into_iter().flat_map(leg));
+    let mut points: Vec<(f64, f64)> = Vec::new();
+    for s in strides {
+        let toe = s.toe_x;
+        let leg = |(x, y): (f64, f64)| {
+            (0..=20).map(move |i| {
+                let f = i as f64 / 20.0;
+                (toe + f * (x - toe), f * y)
+            })
+        };
+        points.extend(s.approach.iter().copied().chain(leg(s.touchdown)));
+        for c in s.curves() {
+            points.extend(c.stance.iter().chain(&c.flight).chain(&c.next_apex));
+            points.extend(c.liftoff.into_iter().flat_map(leg));
+        }
     }
     let (mut x0, mut x1, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
     for &(x, y) in points
@@ -45,12 +101,15 @@ pub(super) fn draw_stride<DB: DrawingBackend>(
     {
         (x0, x1, y1) = (x0.min(x), x1.max(x), y1.max(y));
     }
+    if x0 > x1 {
+        (x0, x1, y1) = (0.0, leg_length, leg_length);
+    }
     // Equal scales: stretch whichever range is short of the plotting area's aspect ratio.
     let (w, h) = area.dim_in_pixel();
     // (A legend of very many methods may leave no room; the figure is then merely empty.)
     let px = w.saturating_sub(3 * MARGIN + Y_LABEL_AREA).max(1) as f64;
     let py = h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1) as f64;
-    let pad = 0.05 * (x1 - x0).max(y1).max(e.leg_length);
+    let pad = 0.05 * (x1 - x0).max(y1).max(leg_length);
     let (mut x0, mut x1, y0, mut y1) = (x0 - pad, x1 + pad, -0.6 * pad, y1 + pad);
     let scale = ((x1 - x0) / px).max((y1 - y0) / py);
     let grow = (scale * px - (x1 - x0)) / 2.0;
@@ -80,16 +139,16 @@ pub(super) fn draw_stride<DB: DrawingBackend>(
             stroke(RGBColor(120, 120, 120), 1),
         ))?;
     }
-    draw_paths(root, &main, e, palette)?;
-    match zoom(e, &main, &points) {
-        Some(zoom) => draw_zoom(root, &main, &zoom, e, palette),
+    for s in strides {
+        draw_paths(root, &main, s, palette)?;
+    }
+    match strides.first().filter(|_| inset) {
+        Some(s) => match zoom(s, leg_length, &main, &points) {
+            Some(zoom) => draw_zoom(root, &main, &zoom, s, palette),
+            None => Ok(()),
+        },
         None => Ok(()),
     }
-}
-
-/// The truth's curve, then each method's.
-pub(super) fn curves(e: &StrideExample) -> impl Iterator<Item = &Curve> {
-    std::iter::once(&e.truth).chain(&e.methods)
 }
 
 /// A window `(x0, y0, x1, y1)` of the x–y plane (m) shown at equal scales in the pixel
@@ -180,11 +239,11 @@ impl View {
 pub(super) fn draw_paths<DB: DrawingBackend>(
     root: &Root<DB>,
     view: &View,
-    e: &StrideExample,
+    e: &StridePaths,
     palette: &Palette,
 ) -> Drawn<DB> {
     let toe = (e.toe_x, 0.0);
-    view.line(root, &e.approach, stroke(BLACK, THIN), false)?;
+    view.line(root, e.approach, stroke(BLACK, THIN), false)?;
     view.line(
         root,
         &[toe, e.touchdown],
@@ -192,8 +251,8 @@ pub(super) fn draw_paths<DB: DrawingBackend>(
         false,
     )?;
     // The truth first and thickest, so that every prediction stays visible on top of it.
-    for c in curves(e) {
-        let (look, width) = if std::ptr::eq(c, &e.truth) {
+    for c in e.curves() {
+        let (look, width) = if std::ptr::eq(c, e.truth) {
             (TRUTH, LINE + 2)
         } else {
             (palette.look(&c.key), LINE)
@@ -204,13 +263,13 @@ pub(super) fn draw_paths<DB: DrawingBackend>(
         }
         view.line(root, &c.flight, stroke(look.color, width), true)?;
     }
-    let apex = (0.0, e.approach.first().map_or(0.0, |p| p.1));
-    for (p, look, filled) in [(apex, TRUTH, false), (toe, TRUTH, true)] {
-        if view.contains(p) {
+    let apex = e.approach.first().copied();
+    for (p, look, filled) in [(apex, TRUTH, false), (Some(toe), TRUTH, true)] {
+        if let Some(p) = p.filter(|p| view.contains(*p)) {
             marker(root, view.pixel(p), look, filled)?;
         }
     }
-    for c in &e.methods {
+    for c in e.methods {
         if let Some(p) = c.next_apex.filter(|p| view.contains(*p)) {
             marker(root, view.pixel(p), palette.look(&c.key), true)?;
         }
@@ -230,7 +289,12 @@ pub(super) const INSET_WHEN_CLOSER: f64 = 60.0;
 /// A magnified view of the true next apex and the predictions too close to it to tell apart
 /// in `main` (`None` when there are none), placed in the corner above the ground that covers
 /// the fewest points of the stride and not the region it magnifies.
-pub(super) fn zoom(e: &StrideExample, main: &View, points: &[(f64, f64)]) -> Option<View> {
+pub(super) fn zoom(
+    e: &StridePaths,
+    leg_length: f64,
+    main: &View,
+    points: &[(f64, f64)],
+) -> Option<View> {
     let truth = e.truth.next_apex?;
     let t = main.exact(truth);
     let predicted: Vec<(f64, f64)> = e
@@ -250,7 +314,7 @@ pub(super) fn zoom(e: &StrideExample, main: &View, points: &[(f64, f64)]) -> Opt
         (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
     }
     // A margin around the apexes, at least a few centimetres of the leg's scale.
-    let least = 0.03 * e.leg_length;
+    let least = 0.03 * leg_length;
     let hx = (0.7 * (x1 - x0)).max(least);
     let hy = (0.7 * (y1 - y0)).max(least);
     let scale = (2.0 * hx / INSET.0 as f64).max(2.0 * hy / INSET.1 as f64);
@@ -297,7 +361,7 @@ pub(super) fn draw_zoom<DB: DrawingBackend>(
     root: &Root<DB>,
     main: &View,
     zoom: &View,
-    e: &StrideExample,
+    e: &StridePaths,
     palette: &Palette,
 ) -> Drawn<DB> {
     let (x0, y0, x1, y1) = zoom.window;
