@@ -7,7 +7,7 @@ use super::axes::{
     axis_range, cell_edges, chart, decades, linear_labels, log_axis, mesh, note, positive_bounds,
     Y_LABEL_AREA,
 };
-use super::style::{legend, marker, stroke, Look, Palette, Swatch, LINE, THIN};
+use super::style::{legend, marker, px, stroke, upx, Look, Palette, Swatch, LINE, THIN};
 use super::{Chart, Drawn, Metric, Root};
 use crate::experiments::stats::Summary;
 
@@ -80,7 +80,7 @@ pub(super) fn draw_angle<DB: DrawingBackend>(
         }))
         .unwrap_or((0.1, 1.0));
         let y = log_axis((lo, hi));
-        let mut chart = chart(&area, x0..x1, y.range, Y_LABEL_AREA)?;
+        let mut chart = chart(&area, x0..x1, y.range, upx(Y_LABEL_AREA))?;
         mesh(&mut chart)
             .x_desc("θ_rel (rad)")
             .y_desc(metric.label())
@@ -93,7 +93,7 @@ pub(super) fn draw_angle<DB: DrawingBackend>(
     } else {
         let top = points().map(|p| p.mean + p.std).fold(0.0, f64::max);
         let hi = if top > 0.0 { top * 1.05 } else { 1.0 };
-        let mut chart = chart(&area, x0..x1, 0.0..hi, Y_LABEL_AREA)?;
+        let mut chart = chart(&area, x0..x1, 0.0..hi, upx(Y_LABEL_AREA))?;
         mesh(&mut chart)
             .x_desc("θ_rel (rad)")
             .y_desc(metric.label())
@@ -151,12 +151,12 @@ pub(super) fn draw_mean_lines<DB: DrawingBackend, Y: Ranged<ValueType = f64>>(
             root.draw(&PathElement::new(vec![pa, pb], bar))?;
             for (value, (x, y)) in [(a, pa), (b, pb)] {
                 if value > lo && value < hi && !(cut && value == a) {
-                    root.draw(&PathElement::new(vec![(x - 6, y), (x + 6, y)], bar))?;
+                    root.draw(&PathElement::new(vec![(x - px(6), y), (x + px(6), y)], bar))?;
                 }
             }
             if cut && a > lo {
                 let (x, y) = pa;
-                let head = vec![(x - 6, y - 8), (x, y), (x + 6, y - 8)];
+                let head = vec![(x - px(6), y - px(8)), (x, y), (x + px(6), y - px(8))];
                 root.draw(&PathElement::new(head, bar))?;
             }
         }

@@ -6,7 +6,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
-use super::style::{anchored, stroke, text, GRID, LABEL_TEXT, MINOR_GRID, TICK_TEXT};
+use super::style::{anchored, px, stroke, text, upx, GRID, LABEL_TEXT, MINOR_GRID, TICK_TEXT};
 use super::{Chart, Drawn, Root};
 use crate::experiments::grid::Axis;
 
@@ -25,9 +25,9 @@ pub(super) fn chart<'a, DB: DrawingBackend, X: AsRangedCoord, Y: AsRangedCoord>(
     y_label_area: u32,
 ) -> Drawn<DB, Chart<'a, DB, X::CoordDescType, Y::CoordDescType>> {
     ChartBuilder::on(area)
-        .margin(MARGIN)
-        .margin_right(2 * MARGIN)
-        .x_label_area_size(X_LABEL_AREA)
+        .margin(upx(MARGIN))
+        .margin_right(2 * upx(MARGIN))
+        .x_label_area_size(upx(X_LABEL_AREA))
         .y_label_area_size(y_label_area)
         .build_cartesian_2d(x, y)
 }
@@ -44,11 +44,11 @@ where
     let mut mesh = chart.configure_mesh();
     mesh.label_style(text(TICK_TEXT))
         .axis_desc_style(text(LABEL_TEXT))
-        .bold_line_style(GRID)
-        .light_line_style(MINOR_GRID)
+        .bold_line_style(stroke(GRID, 1))
+        .light_line_style(stroke(MINOR_GRID, 1))
         .axis_style(stroke(BLACK, 1))
         .max_light_lines(0)
-        .set_all_tick_mark_size(6);
+        .set_all_tick_mark_size(px(6));
     mesh
 }
 

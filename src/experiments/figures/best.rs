@@ -3,7 +3,7 @@
 use plotters::prelude::*;
 
 use super::axes::{axis_range, cell_edges, chart, linear_labels, mesh, Y_LABEL_AREA};
-use super::style::{legend, stroke, Palette, Swatch, EMPTY};
+use super::style::{legend, stroke, upx, Palette, Swatch, EMPTY};
 use super::{Drawn, Metric, Root};
 use crate::experiments::stats::Summary;
 
@@ -23,7 +23,7 @@ pub(super) fn draw_best<DB: DrawingBackend>(
     let (angles, stiffness) = (&s.grid.relative_angle, &s.grid.stiffness);
     let (x0, x1) = axis_range(angles);
     let (y0, y1) = axis_range(stiffness);
-    let mut chart = chart(&area, x0..x1, y0..y1, Y_LABEL_AREA)?;
+    let mut chart = chart(&area, x0..x1, y0..y1, upx(Y_LABEL_AREA))?;
     mesh(&mut chart)
         .x_desc("θ_rel (rad)")
         .y_desc("k (N/m)")

@@ -29,7 +29,7 @@ use crate::io::AtomicFile;
 use angle::{angle_log_scale, draw_angle};
 use best::draw_best;
 use stride::{draw_stride, draw_strides, StridePaths};
-use style::{titled, Palette, Swatch, FAMILY, TRUTH};
+use style::{scaled, titled, Palette, Swatch, FAMILY, SVG_SCALE, TRUTH};
 use summary::draw_summary;
 
 pub use simulation::render_simulation;
@@ -350,12 +350,23 @@ fn write_figure(out_dir: &Path, stem: &str, title: &str, fig: &Fig) -> Result<()
 
 fn write_svg(path: &Path, size: (u32, u32), title: &str, fig: &Fig) -> Result<(), SlipError> {
     let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        fig.draw(&root, title)
-            .and_then(|()| root.present())
-            .map_err(|e| io_error(path, e))?;
+    let s = SVG_SCALE as u32;
+    let inner = (size.0 * s, size.1 * s);
+    scaled(SVG_SCALE, || {
+        let root = SVGBackend::with_string(&mut svg, inner).into_drawing_area();
+        fig.draw(&root, title).and_then(|()| root.present())
+    })
+    .map_err(|e| io_error(path, e))?;
+    // Drawn at `inner`, shown at `size`: the viewBox keeps the drawing's coordinates.
+    let drawn = format!(r#"<svg width="{}" height="{}" "#, inner.0, inner.1);
+    let shown = format!(r#"<svg width="{}" height="{}" "#, size.0, size.1);
+    if !svg.starts_with(&drawn) {
+        return Err(io_error(
+            path,
+            "unexpected SVG header from the plotting backend",
+        ));
     }
+    let svg = svg.replacen(&drawn, &shown, 1);
     let mut file = AtomicFile::create(path)?;
     file.write_all(svg.as_bytes())
         .map_err(|e| io_error(path, e))?;

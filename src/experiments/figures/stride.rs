@@ -6,7 +6,8 @@ use plotters::style::text_anchor::{HPos, VPos};
 
 use super::axes::{chart, linear_labels, mesh, MARGIN, X_LABEL_AREA, Y_LABEL_AREA};
 use super::style::{
-    anchored, legend, marker, stroke, Palette, Swatch, LINE, MARKER, THIN, TICK_TEXT, TRUTH,
+    anchored, fpx, legend, marker, px, stroke, upx, Palette, Swatch, LINE, MARKER, THIN, TICK_TEXT,
+    TRUTH,
 };
 use super::{Drawn, Root};
 use crate::experiments::example::{Curve, StrideExample};
@@ -107,14 +108,14 @@ pub(super) fn draw_strides<DB: DrawingBackend>(
     // Equal scales: stretch whichever range is short of the plotting area's aspect ratio.
     let (w, h) = area.dim_in_pixel();
     // (A legend of very many methods may leave no room; the figure is then merely empty.)
-    let px = w.saturating_sub(3 * MARGIN + Y_LABEL_AREA).max(1) as f64;
-    let py = h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1) as f64;
+    let pw = w.saturating_sub(upx(3 * MARGIN + Y_LABEL_AREA)).max(1) as f64;
+    let ph = h.saturating_sub(upx(2 * MARGIN + X_LABEL_AREA)).max(1) as f64;
     let pad = 0.05 * (x1 - x0).max(y1).max(leg_length);
     let (mut x0, mut x1, y0, mut y1) = (x0 - pad, x1 + pad, -0.6 * pad, y1 + pad);
-    let scale = ((x1 - x0) / px).max((y1 - y0) / py);
-    let grow = (scale * px - (x1 - x0)) / 2.0;
-    (x0, x1, y1) = (x0 - grow, x1 + grow, y0 + scale * py);
-    let mut chart = chart(&area, x0..x1, y0..y1, Y_LABEL_AREA)?;
+    let scale = ((x1 - x0) / pw).max((y1 - y0) / ph);
+    let grow = (scale * pw - (x1 - x0)) / 2.0;
+    (x0, x1, y1) = (x0 - grow, x1 + grow, y0 + scale * ph);
+    let mut chart = chart(&area, x0..x1, y0..y1, upx(Y_LABEL_AREA))?;
     mesh(&mut chart)
         .x_desc("x (m)")
         .y_desc("y (m)")
@@ -132,8 +133,8 @@ pub(super) fn draw_strides<DB: DrawingBackend>(
         vec![(gx0, gy), (gx1, gy)],
         stroke(BLACK, THIN),
     ))?;
-    let depth = (ys.end - gy).min(12);
-    for x in (gx0..gx1 - depth).step_by(14) {
+    let depth = (ys.end - gy).min(px(12));
+    for x in (gx0..gx1 - depth).step_by(px(14) as usize) {
         root.draw(&PathElement::new(
             vec![(x + depth, gy), (x, gy + depth)],
             stroke(RGBColor(120, 120, 120), 1),
@@ -225,7 +226,7 @@ impl View {
     ) -> Drawn<DB> {
         for run in self.clip(path) {
             if dashed {
-                root.draw(&DashedPathElement::new(run, 10, 7, style))?;
+                root.draw(&DashedPathElement::new(run, upx(10), upx(7), style))?;
             } else {
                 root.draw(&PathElement::new(run, style))?;
             }
@@ -276,7 +277,11 @@ pub(super) fn draw_paths<DB: DrawingBackend>(
     }
     // The true apex as a ring around the predictions, which may sit right on it.
     if let Some(p) = e.truth.next_apex.filter(|p| view.contains(*p)) {
-        root.draw(&Circle::new(view.pixel(p), MARKER + 5, stroke(BLACK, THIN)))?;
+        root.draw(&Circle::new(
+            view.pixel(p),
+            px(MARKER + 5),
+            stroke(BLACK, THIN),
+        ))?;
     }
     Ok(())
 }
@@ -303,7 +308,7 @@ pub(super) fn zoom(
         .filter_map(|c| c.next_apex)
         .filter(|&p| {
             let q = main.exact(p);
-            (q.0 - t.0).hypot(q.1 - t.1) < INSET_WHEN_CLOSER
+            (q.0 - t.0).hypot(q.1 - t.1) < fpx(INSET_WHEN_CLOSER)
         })
         .collect();
     if predicted.is_empty() {
@@ -317,14 +322,15 @@ pub(super) fn zoom(
     let least = 0.03 * leg_length;
     let hx = (0.7 * (x1 - x0)).max(least);
     let hy = (0.7 * (y1 - y0)).max(least);
-    let scale = (2.0 * hx / INSET.0 as f64).max(2.0 * hy / INSET.1 as f64);
+    let inset = (px(INSET.0), px(INSET.1));
+    let scale = (2.0 * hx / inset.0 as f64).max(2.0 * hy / inset.1 as f64);
     let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-    let (hx, hy) = (scale * INSET.0 as f64 / 2.0, scale * INSET.1 as f64 / 2.0);
+    let (hx, hy) = (scale * inset.0 as f64 / 2.0, scale * inset.1 as f64 / 2.0);
     let window = (cx - hx, cy - hy, cx + hx, cy + hy);
     // Above the ground, which stays in sight.
     let (l, t, r, b) = main.pixels;
     let b = b.min(main.pixel((0.0, 0.0)).1);
-    let (w, h, gap) = (INSET.0, INSET.1, 14);
+    let (w, h, gap) = (inset.0, inset.1, px(14));
     let marked = {
         let (a, b) = (
             main.pixel((window.0, window.1)),
@@ -376,7 +382,7 @@ pub(super) fn draw_zoom<DB: DrawingBackend>(
     root.draw(&Rectangle::new([(l, t), (r, b)], frame))?;
     root.draw(&Text::new(
         "next apex",
-        (l + 10, t + 8),
+        (l + px(10), t + px(8)),
         anchored(TICK_TEXT, HPos::Left, VPos::Top),
     ))?;
     // The longest 1, 2 or 5 × 10ⁿ m that fits in a third of the inset.
@@ -388,11 +394,14 @@ pub(super) fn draw_zoom<DB: DrawingBackend>(
         .find(|v| *v <= most)
         .unwrap_or(decade);
     let bar = (length / (x1 - x0) * (r - l) as f64).round() as i32;
-    let (bx, by) = (l + 14, b - 14);
+    let (bx, by) = (l + px(14), b - px(14));
     let style = stroke(BLACK, THIN);
     root.draw(&PathElement::new(vec![(bx, by), (bx + bar, by)], style))?;
     for x in [bx, bx + bar] {
-        root.draw(&PathElement::new(vec![(x, by - 5), (x, by + 5)], style))?;
+        root.draw(&PathElement::new(
+            vec![(x, by - px(5)), (x, by + px(5))],
+            style,
+        ))?;
     }
     let label = if length >= 1.0 {
         format!("{} m", length)
@@ -403,7 +412,7 @@ pub(super) fn draw_zoom<DB: DrawingBackend>(
     };
     root.draw(&Text::new(
         label,
-        (bx + bar + 8, by),
+        (bx + bar + px(8), by),
         anchored(TICK_TEXT, HPos::Left, VPos::Center),
     ))
 }

@@ -1,10 +1,45 @@
 //! Shared styling: the font, text sizes, colours, markers and the legend.
 
+use std::cell::Cell;
+
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axes::MARGIN;
 use super::{Drawn, Root};
+
+thread_local! {
+    /// Backend pixels per figure pixel while a figure is drawn. plotters' backends take whole
+    /// pixels, so an SVG is drawn at `SVG_SCALE` and shown at the figure's size by its
+    /// `viewBox`: its coordinates then have a tenth of a pixel's precision.
+    static SCALE: Cell<i32> = const { Cell::new(1) };
+}
+
+/// Backend pixels per figure pixel in an SVG.
+pub(super) const SVG_SCALE: i32 = 10;
+
+/// Runs `draw` with `scale` backend pixels per figure pixel.
+pub(super) fn scaled<T>(scale: i32, draw: impl FnOnce() -> T) -> T {
+    let before = SCALE.with(|s| s.replace(scale));
+    let result = draw();
+    SCALE.with(|s| s.set(before));
+    result
+}
+
+/// A length in figure pixels, in backend pixels.
+pub(super) fn px(v: i32) -> i32 {
+    v * SCALE.with(Cell::get)
+}
+
+/// [`px`] for the unsigned sizes of plotters' layout.
+pub(super) fn upx(v: u32) -> u32 {
+    v * SCALE.with(Cell::get) as u32
+}
+
+/// [`px`] for text sizes and distances.
+pub(super) fn fpx(v: f64) -> f64 {
+    v * SCALE.with(Cell::get) as f64
+}
 
 /// The one font family, registered from the embedded DejaVu Sans.
 pub(super) const FAMILY: &str = "sans-serif";
@@ -23,7 +58,7 @@ pub(super) const GRID: RGBColor = RGBColor(200, 200, 200);
 pub(super) const MINOR_GRID: RGBColor = RGBColor(235, 235, 235);
 
 pub(super) fn text(size: f64) -> TextStyle<'static> {
-    (FAMILY, size).into_font().color(&BLACK)
+    (FAMILY, fpx(size)).into_font().color(&BLACK)
 }
 
 pub(super) fn anchored(size: f64, h: HPos, v: VPos) -> TextStyle<'static> {
@@ -85,7 +120,7 @@ pub(super) fn stroke(color: RGBColor, width: u32) -> ShapeStyle {
     ShapeStyle {
         color: color.to_rgba(),
         filled: false,
-        stroke_width: width,
+        stroke_width: upx(width),
     }
 }
 
@@ -103,10 +138,11 @@ pub(super) fn marker<DB: DrawingBackend>(
     };
     let edge = stroke(look.color, THIN);
     if look.shape == Shape::Circle {
-        root.draw(&Circle::new(at, MARKER, inside))?;
-        return root.draw(&Circle::new(at, MARKER, edge));
+        root.draw(&Circle::new(at, px(MARKER), inside))?;
+        return root.draw(&Circle::new(at, px(MARKER), edge));
     }
-    let (x, y, r) = (at.0, at.1, MARKER);
+    let (x, y, r) = (at.0, at.1, px(MARKER));
+    let (one, two) = (px(1), px(2));
     let mut corners = match look.shape {
         Shape::Square => vec![
             (x - r, y - r),
@@ -114,13 +150,13 @@ pub(super) fn marker<DB: DrawingBackend>(
             (x + r, y + r),
             (x - r, y + r),
         ],
-        Shape::Triangle => vec![(x, y - r - 1), (x + r + 1, y + r), (x - r - 1, y + r)],
-        Shape::Down => vec![(x, y + r + 1), (x + r + 1, y - r), (x - r - 1, y - r)],
+        Shape::Triangle => vec![(x, y - r - one), (x + r + one, y + r), (x - r - one, y + r)],
+        Shape::Down => vec![(x, y + r + one), (x + r + one, y - r), (x - r - one, y - r)],
         _ => vec![
-            (x, y - r - 2),
-            (x + r + 1, y),
-            (x, y + r + 2),
-            (x - r - 1, y),
+            (x, y - r - two),
+            (x + r + one, y),
+            (x, y + r + two),
+            (x - r - one, y),
         ],
     };
     root.draw(&Polygon::new(corners.clone(), inside))?;
@@ -133,12 +169,12 @@ pub(super) fn titled<DB: DrawingBackend>(root: &Root<DB>, title: &str) -> Drawn<
     let (width, _) = root.dim_in_pixel();
     // A long title (a stride's condition) gets smaller type rather than running off the edges.
     let mut size = LABEL_TEXT;
-    while size > 14.0 && root.estimate_text_size(title, &text(size))?.0 + 2 * MARGIN > width {
+    while size > 14.0 && root.estimate_text_size(title, &text(size))?.0 + 2 * upx(MARGIN) > width {
         size -= 1.0;
     }
     let style = anchored(size, HPos::Center, VPos::Top);
-    root.draw(&Text::new(title, (width as i32 / 2, 12), style))?;
-    Ok(root.split_vertically(12 + LABEL_TEXT as i32 + 4).1)
+    root.draw(&Text::new(title, (width as i32 / 2, px(12)), style))?;
+    Ok(root.split_vertically(px(16) + fpx(LABEL_TEXT) as i32).1)
 }
 
 /// A sample of a line style in a legend.
@@ -166,30 +202,31 @@ pub(super) fn legend<DB: DrawingBackend>(
     }
     let style = anchored(LEGEND_TEXT, HPos::Left, VPos::Center);
     let (width, _) = root.dim_in_pixel();
-    let available = width as i32 - 2 * MARGIN as i32;
+    let available = width as i32 - 2 * upx(MARGIN) as i32;
+    let (sample, row_height, gap) = (px(SWATCH), px(LEGEND_ROW), px(LEGEND_GAP));
     let mut rows: Vec<Vec<(usize, i32)>> = vec![Vec::new()];
     let mut used = 0;
     for (i, (_, label)) in entries.iter().enumerate() {
-        let w = SWATCH + 8 + root.estimate_text_size(label, &style)?.0 as i32;
-        if used > 0 && used + LEGEND_GAP + w > available {
+        let w = sample + px(8) + root.estimate_text_size(label, &style)?.0 as i32;
+        if used > 0 && used + gap + w > available {
             rows.push(Vec::new());
             used = 0;
         }
-        used += if used == 0 { w } else { LEGEND_GAP + w };
+        used += if used == 0 { w } else { gap + w };
         rows.last_mut().expect("one row at least").push((i, w));
     }
-    let height = rows.len() as i32 * LEGEND_ROW + 12;
+    let height = rows.len() as i32 * row_height + px(12);
     for (r, row) in rows.iter().enumerate() {
         let widths: i32 = row.iter().map(|(_, w)| w).sum();
-        let total = widths + LEGEND_GAP * (row.len() as i32 - 1);
+        let total = widths + gap * (row.len() as i32 - 1);
         let mut x = (width as i32 - total) / 2;
-        let y = 10 + r as i32 * LEGEND_ROW + LEGEND_ROW / 2;
+        let y = px(10) + r as i32 * row_height + row_height / 2;
         for &(i, w) in row {
             let (swatch, label) = &entries[i];
-            let mid = (x + SWATCH / 2, y);
+            let mid = (x + sample / 2, y);
             match *swatch {
                 Swatch::Line(look, with_marker) => {
-                    let line = vec![(x, y), (x + SWATCH, y)];
+                    let line = vec![(x, y), (x + sample, y)];
                     root.draw(&PathElement::new(line, stroke(look.color, LINE)))?;
                     if with_marker {
                         marker(root, mid, look, true)?;
@@ -197,16 +234,16 @@ pub(super) fn legend<DB: DrawingBackend>(
                 }
                 Swatch::Marker(look, filled) => marker(root, mid, look, filled)?,
                 Swatch::Block(color) => root.draw(&Rectangle::new(
-                    [(x + 4, y - 11), (x + SWATCH - 4, y + 11)],
+                    [(x + px(4), y - px(11)), (x + sample - px(4), y + px(11))],
                     color.filled(),
                 ))?,
             }
             root.draw(&Text::new(
                 label.as_str(),
-                (x + SWATCH + 8, y),
+                (x + sample + px(8), y),
                 style.clone(),
             ))?;
-            x += w + LEGEND_GAP;
+            x += w + gap;
         }
     }
     Ok(root.split_vertically(height).1)

@@ -4,7 +4,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
 use super::axes::{chart, decades, log_axis, mesh, note, MARGIN};
-use super::style::{anchored, legend, marker, Look, Palette, Shape, Swatch, TICK_TEXT};
+use super::style::{
+    anchored, fpx, legend, marker, px, upx, Look, Palette, Shape, Swatch, TICK_TEXT,
+};
 use super::{Drawn, Metric, Root};
 use crate::experiments::stats::{Moments, Summary};
 
@@ -51,9 +53,9 @@ pub(super) fn draw_summary<DB: DrawingBackend>(
     // Equal plotting widths: the left panel also holds the method names (a third of the
     // figure at most; longer names run off its edge).
     let (width, _) = area.dim_in_pixel();
-    let label_area = (name_width + 16).min(width / 3);
-    let plot = (width - label_area - 6 * MARGIN) / 2;
-    let (left, right) = area.split_horizontally(label_area + 3 * MARGIN + plot);
+    let label_area = (name_width + upx(16)).min(width / 3);
+    let plot = (width - label_area - 6 * upx(MARGIN)) / 2;
+    let (left, right) = area.split_horizontally(label_area + 3 * upx(MARGIN) + plot);
     let rows = keys.len().max(1) as f64;
     for (panel, metric, label_area) in [(left, Metric::Ap, label_area), (right, Metric::Lov, 0)] {
         let moments: Vec<Option<Moments>> = keys
@@ -85,8 +87,8 @@ pub(super) fn draw_summary<DB: DrawingBackend>(
             if label_area > 0 {
                 let (x0, _) = chart.plotting_area().get_pixel_range();
                 let (name, failed) = &names[row];
-                let (x, y) = (x0.start - 10, chart.backend_coord(&(lo, y)).1);
-                let line = (TICK_TEXT * 0.6) as i32;
+                let (x, y) = (x0.start - px(10), chart.backend_coord(&(lo, y)).1);
+                let line = fpx(TICK_TEXT * 0.6) as i32;
                 let dy = if failed.is_some() { line } else { 0 };
                 root.draw(&Text::new(name.as_str(), (x, y - dy), name_style.clone()))?;
                 if let Some(f) = failed {
@@ -100,7 +102,7 @@ pub(super) fn draw_summary<DB: DrawingBackend>(
                 let a = chart.backend_coord(&(lo, y));
                 let b = chart.backend_coord(&(std.min(hi), y));
                 root.draw(&Rectangle::new(
-                    [(a.0, a.1 - 14), (b.0, b.1 + 14)],
+                    [(a.0, a.1 - px(14)), (b.0, b.1 + px(14))],
                     look.color.mix(0.4).filled(),
                 ))?;
             }
