@@ -84,7 +84,11 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     let sampled = args.trajectory.is_some() || args.plot.is_some();
     let sample_dt = sampled.then_some(args.sample_dt);
     let sim = simulate(&*map, &params, &apex, &controls, sample_dt)?;
-    // Write the trajectory first so that a failure leaves neither file behind.
+    // The plot first (its directory or format may be wrong), then the trajectory, so that a
+    // failure leaves none of the CSV files behind.
+    if let Some(path) = &args.plot {
+        render_simulation(&sim, &args.method.method, params.leg_length(), path)?;
+    }
     let trajectory = match &args.trajectory {
         Some(path) => Some(write_file(path, |w| write_trajectory(&sim, w))?),
         None => None,
@@ -96,9 +100,6 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     }
     if let Some(t) = trajectory {
         t.commit()?;
-    }
-    if let Some(path) = &args.plot {
-        render_simulation(&sim, &args.method.method, params.leg_length(), path)?;
     }
     eprintln!(
         "{} strides, ended with {}{}",

@@ -626,4 +626,36 @@ mod tests {
             assert!(stride.contains(&part), "stride title lacks {part:?}");
         }
     }
+
+    #[test]
+    fn svgs_have_sub_pixel_coordinates_in_a_view_box_of_their_size() {
+        let dir = tempfile::tempdir().unwrap();
+        render_all(&summary(true), Some(&example()), &[], dir.path()).unwrap();
+        let svg = svg_text(dir.path(), "stride_example");
+        let (w, h) = SIZE;
+        let scale = SVG_SCALE as u32;
+        let header = format!(
+            r#"<svg width="{w}" height="{h}" viewBox="0 0 {} {}""#,
+            w * scale,
+            h * scale
+        );
+        assert!(svg.starts_with(&header), "{}", &svg[..120]);
+        // The curves' vertices, in figure pixels: some fall between whole pixels.
+        let vertices: Vec<i64> = svg
+            .split(r#"points=""#)
+            .skip(1)
+            .flat_map(|s| s.split('"').next().unwrap().split([' ', ',']))
+            .filter_map(|v| v.parse().ok())
+            .collect();
+        assert!(vertices.len() > 1000, "{} vertices", vertices.len());
+        let between = vertices
+            .iter()
+            .filter(|v| *v % SVG_SCALE as i64 != 0)
+            .count();
+        assert!(
+            between > vertices.len() / 2,
+            "{between} of {} between pixels",
+            vertices.len()
+        );
+    }
 }
