@@ -74,7 +74,7 @@ fn pieces(sim: &Simulation, method: &str) -> Vec<(f64, Vec<(f64, f64)>, Curve)> 
                     Phase::Flight => flight.push(xy),
                 }
             }
-            let liftoff = s.step.stance.liftoff.map(|lo| {
+            let liftoff = s.step.stance.liftoff().map(|lo| {
                 let c = lo.to_cartesian();
                 (c.x + toe_x, c.y)
             });
