@@ -46,6 +46,15 @@ struct MethodSet<'a> {
     name: String,
 }
 
+impl MethodSet<'_> {
+    /// The set as the caption's first sentence: "The paper's methods."
+    fn heading(&self) -> String {
+        let mut chars = self.name.chars();
+        let first = chars.next().map(|c| c.to_uppercase().collect::<String>());
+        format!("{}{}.", first.unwrap_or_default(), chars.as_str())
+    }
+}
+
 /// Renders every figure into `out_dir` as `<stem>.png` and `<stem>.svg`, returning the
 /// `(stem, caption)` pairs in order, for the report.
 ///
@@ -136,7 +145,7 @@ pub fn render_all(
             let log = angle_log_scale(summary, set.keys, metric);
             render(
                 format!("{}{suffix}", metric.angle_stem()),
-                metric.angle_caption(log),
+                format!("{} {}", set.heading(), metric.angle_caption(log)),
                 format!(
                     "Fig. {} · {}: mean {} by θ_rel",
                     metric.angle_fig(),
@@ -151,7 +160,7 @@ pub fn render_all(
         for (suffix, set) in &sets {
             render(
                 format!("{}{suffix}", metric.best_stem()),
-                metric.best_caption(),
+                format!("{} {}", set.heading(), metric.best_caption()),
                 format!(
                     "Fig. {} · {}: lowest mean {} per cell",
                     metric.angle_fig() + 2,
