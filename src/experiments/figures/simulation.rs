@@ -116,7 +116,7 @@ fn title(sim: &Simulation, method: &str) -> String {
         .collect();
     let stiffness = sim.strides.iter().map(|s| s.controls.stiffness).collect();
     let start = sim.strides.first().map(|s| s.start.apex);
-    let (height, speed) = start.map_or((f64::NAN, f64::NAN), |a| (a.height, a.speed));
+    let (height, speed) = start.map_or((f64::NAN, f64::NAN), |a| (a.height(), a.speed()));
     format!(
         "{method} · {} strides from y_a = {height} m, ẋ_a = {speed} m/s; θ_td = {}, k = {}; {}",
         sim.strides.len(),
