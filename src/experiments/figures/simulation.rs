@@ -6,7 +6,7 @@ use super::stride::StridePaths;
 use super::style::Palette;
 use super::{register_dejavu, write_png, write_svg, Fig, SIZE};
 use crate::error::SlipError;
-use crate::experiments::example::Curve;
+use crate::experiments::example::{Curve, Path as Points};
 use crate::model::Outcome;
 use crate::simulate::{Phase, Simulation};
 
@@ -28,11 +28,11 @@ pub fn render_simulation(
     let pieces = pieces(sim, method);
     let strides: Vec<StridePaths> = pieces
         .iter()
-        .map(|(toe_x, approach, curve)| StridePaths {
-            toe_x: *toe_x,
-            approach,
-            touchdown: approach.last().copied().unwrap_or((*toe_x, leg_length)),
-            truth: curve,
+        .map(|p| StridePaths {
+            toe_x: p.toe_x,
+            approach: &p.approach,
+            touchdown: p.approach.last().copied().unwrap_or((p.toe_x, leg_length)),
+            truth: &p.curve,
             methods: &[],
         })
         .collect();
@@ -56,8 +56,15 @@ pub fn render_simulation(
     }
 }
 
-/// Each stride's toe, its flight to touchdown and its curve, from the sampled trajectory.
-fn pieces(sim: &Simulation, method: &str) -> Vec<(f64, Vec<(f64, f64)>, Curve)> {
+/// One stride of the simulation as drawn: its toe, its flight to touchdown and its curve.
+struct Piece {
+    toe_x: f64,
+    approach: Points,
+    curve: Curve,
+}
+
+/// Each stride's piece, from the sampled trajectory.
+fn pieces(sim: &Simulation, method: &str) -> Vec<Piece> {
     sim.strides
         .iter()
         .enumerate()
@@ -90,7 +97,11 @@ fn pieces(sim: &Simulation, method: &str) -> Vec<(f64, Vec<(f64, f64)>, Curve)> 
                 flight,
                 next_apex,
             };
-            (toe_x, approach, curve)
+            Piece {
+                toe_x,
+                approach,
+                curve,
+            }
         })
         .collect()
 }
