@@ -4,12 +4,12 @@
 
 use std::path::Path;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::{
-    cell_edges, chart, legend, mesh, register_dejavu, stroke, write_figure, Draw, Drawn, Palette,
-    Root, Swatch, LINE, Y_LABEL_AREA,
-};
+use super::axes::{cell_edges, chart, mesh, Y_LABEL_AREA};
+use super::style::{legend, stroke, titled, Palette, Swatch, LINE};
+use super::{register_dejavu, write_figure, Draw, Drawn, Root};
 use crate::error::SlipError;
 use crate::experiments::gaits::{GaitRecord, GaitsConfig};
 use crate::experiments::grid::Axis;
@@ -60,12 +60,13 @@ enum Figure<'a> {
 }
 
 impl Draw for Figure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &Root<DB>) -> Drawn<DB> {
+    fn draw<DB: DrawingBackend>(&self, root: &Root<DB>, title: &str) -> Drawn<DB> {
         root.fill(&WHITE)?;
+        let area = titled(root, title)?;
         match *self {
-            Figure::Region(c, r, p) => draw_region(root, c, r, p),
-            Figure::Multiplier(c, r) => draw_multiplier(root, c, r),
-            Figure::Viability(r, m) => draw_viability(root, r, m),
+            Figure::Region(c, r, p) => draw_region(&area, c, r, p),
+            Figure::Multiplier(c, r) => draw_multiplier(&area, c, r),
+            Figure::Viability(r, m) => draw_viability(&area, r, m),
         }
     }
 }
@@ -79,12 +80,19 @@ pub fn render_gaits(
 ) -> Result<Vec<(&'static str, &'static str)>, SlipError> {
     register_dejavu()?;
     let palette = Palette(config.methods.iter().map(|m| m.name.clone()).collect());
+    let reference = &config.methods[0].name;
     write_figure(
         out_dir,
         "stable_region",
+        &format!("Self-stable gaits: {reference} and each approximation"),
         &Figure::Region(config, records, &palette),
     )?;
-    write_figure(out_dir, "multiplier", &Figure::Multiplier(config, records))?;
+    write_figure(
+        out_dir,
+        "multiplier",
+        &format!("Multiplier of the stable gait: {reference}"),
+        &Figure::Multiplier(config, records),
+    )?;
     Ok(vec![
         (
             "stable_region",
@@ -109,7 +117,12 @@ pub fn render_viability(
     let mut done = Vec::new();
     for m in &result.methods {
         let stem = format!("viability_{}", m.name);
-        write_figure(out_dir, &stem, &Figure::Viability(result, m))?;
+        write_figure(
+            out_dir,
+            &stem,
+            &format!("Viability: {}", m.name),
+            &Figure::Viability(result, m),
+        )?;
         done.push((
             stem,
             format!(
@@ -140,15 +153,7 @@ fn cells<'a>(
 fn gaits_chart<'a, DB: DrawingBackend>(
     area: &'a Root<DB>,
     config: &GaitsConfig,
-) -> Drawn<
-    DB,
-    super::Chart<
-        'a,
-        DB,
-        plotters::coord::types::RangedCoordf64,
-        plotters::coord::types::RangedCoordf64,
-    >,
-> {
+) -> Drawn<DB, super::Chart<'a, DB, RangedCoordf64, RangedCoordf64>> {
     let mut chart = chart(
         area,
         range(&kilo(&config.grid.stiffness)),

@@ -1,0 +1,682 @@
+//! The study's figures (paper Figs. 4–8, and one stride through every map), each written as
+//! PNG and SVG.
+//!
+//! Plotting only: everything here reads a [`Summary`] or a [`StrideExample`] and nothing else.
+//! Each figure is drawn once by a function generic over the plotters backend, so the PNG and
+//! the SVG always show the same thing. Text uses the DejaVu Sans font embedded in the binary,
+//! so rendering needs no system font and gives the same bytes on every machine.
+
+mod angle;
+mod axes;
+mod best;
+pub mod gaits;
+mod simulation;
+mod stride;
+mod style;
+mod summary;
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::register_font;
+
+use super::example::StrideExample;
+use super::stats::{best_method, BinStats, Cell, MethodSummary, Moments, Summary};
+use crate::error::SlipError;
+use crate::io::AtomicFile;
+use angle::{angle_log_scale, draw_angle};
+use best::draw_best;
+use stride::{draw_stride, draw_strides, StridePaths};
+use style::{scaled, titled, Palette, Swatch, FAMILY, SVG_SCALE, TRUTH};
+use summary::draw_summary;
+
+pub use simulation::render_simulation;
+
+/// Image size (px): a figure at paper-column width.
+const SIZE: (u32, u32) = (1000, 700);
+type Root<DB> = DrawingArea<DB, Shift>;
+type Drawn<DB, T = ()> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+type Chart<'a, DB, X, Y> = ChartContext<'a, DB, Cartesian2d<X, Y>>;
+
+/// The methods a figure shows, and how its title names them.
+struct MethodSet<'a> {
+    keys: &'a [String],
+    name: String,
+}
+
+impl MethodSet<'_> {
+    /// The set as the caption's first sentence: "The paper's methods."
+    fn heading(&self) -> String {
+        let mut chars = self.name.chars();
+        let first = chars.next().map(|c| c.to_uppercase().collect::<String>());
+        format!("{}{}.", first.unwrap_or_default(), chars.as_str())
+    }
+}
+
+/// Renders every figure into `out_dir` as `<stem>.png` and `<stem>.svg`, returning the
+/// `(stem, caption)` pairs in order, for the report.
+///
+/// `new_methods` are the study's methods that the paper does not have (the gravity-averaged
+/// map): Figs. 5–8 are drawn over the paper's methods, as in the paper, and again over all
+/// methods (stems ending in `_all`), because a map that wins every cell flattens Figs. 7–8 and
+/// forces Figs. 5–6 onto a logarithmic axis. Without such methods, or without any of the
+/// paper's, each figure is drawn once over all methods. `example = None` skips
+/// `stride_example`. Methods without data in a bin are left out of it, and a summary without
+/// valid conditions still gives every figure (with empty axes). Each file appears complete or
+/// not at all; the same inputs give the same bytes.
+pub fn render_all(
+    summary: &Summary,
+    example: Option<&StrideExample>,
+    new_methods: &[String],
+    out_dir: &Path,
+) -> Result<Vec<(String, String)>, SlipError> {
+    register_dejavu()?;
+    let mut keys = summary.method_order.clone();
+    for curve in example.iter().flat_map(|e| &e.methods) {
+        if !keys.contains(&curve.key) {
+            keys.push(curve.key.clone());
+        }
+    }
+    let palette = Palette(keys);
+    let all = &summary.method_order;
+    let paper: Vec<String> = all
+        .iter()
+        .filter(|k| !new_methods.contains(k))
+        .cloned()
+        .collect();
+    let all_name = if new_methods.iter().any(|k| all.contains(k)) {
+        let new: Vec<&str> = all
+            .iter()
+            .filter(|k| new_methods.contains(k))
+            .map(String::as_str)
+            .collect();
+        format!("all methods, with {}", new.join(", "))
+    } else {
+        "all methods".to_string()
+    };
+    let sets: Vec<(&str, MethodSet)> = if paper.is_empty() || paper.len() == all.len() {
+        let name = if paper.is_empty() {
+            "all methods".to_string()
+        } else {
+            "the paper's methods".to_string()
+        };
+        vec![("", MethodSet { keys: all, name })]
+    } else {
+        vec![
+            (
+                "",
+                MethodSet {
+                    keys: &paper,
+                    name: "the paper's methods".into(),
+                },
+            ),
+            (
+                "_all",
+                MethodSet {
+                    keys: all,
+                    name: all_name.clone(),
+                },
+            ),
+        ]
+    };
+    let mut done = Vec::new();
+    let mut render = |stem: String, caption: String, title: String, figure: Fig| {
+        write_figure(out_dir, &stem, &title, &figure)?;
+        done.push((stem, caption));
+        Ok::<_, SlipError>(())
+    };
+    let everything = MethodSet {
+        keys: all,
+        name: all_name,
+    };
+    render(
+        "fig4_summary".into(),
+        FIG4.into(),
+        format!(
+            "Fig. 4 · {}: PE_ap and PE_lov over all valid conditions",
+            everything.name
+        ),
+        Fig::Summary(summary, &palette, &everything),
+    )?;
+    for metric in [Metric::Ap, Metric::Lov] {
+        for (suffix, set) in &sets {
+            let log = angle_log_scale(summary, set.keys, metric);
+            render(
+                format!("{}{suffix}", metric.angle_stem()),
+                format!("{} {}", set.heading(), metric.angle_caption(log)),
+                format!(
+                    "Fig. {} · {}: mean {} by θ_rel",
+                    metric.angle_fig(),
+                    set.name,
+                    metric.name()
+                ),
+                Fig::Angle(summary, &palette, set, metric, log),
+            )?;
+        }
+    }
+    for metric in [Metric::Ap, Metric::Lov] {
+        for (suffix, set) in &sets {
+            render(
+                format!("{}{suffix}", metric.best_stem()),
+                format!("{} {}", set.heading(), metric.best_caption()),
+                format!(
+                    "Fig. {} · {}: lowest mean {} per cell",
+                    metric.angle_fig() + 2,
+                    set.name,
+                    metric.name()
+                ),
+                Fig::Best(summary, &palette, set, metric),
+            )?;
+        }
+    }
+    if let Some(e) = example {
+        let c = &e.condition;
+        let title = format!(
+            "Stride example · y_a = {} m, ẋ_a = {} m/s, k = {} N/m, θ_rel = {} rad (θ_td = {:.3} rad)",
+            c.apex_height, c.apex_speed, c.stiffness, c.relative_angle, e.touchdown_angle
+        );
+        render(
+            "stride_example".into(),
+            STRIDE.into(),
+            title,
+            Fig::Stride(e, &palette),
+        )?;
+    }
+    Ok(done)
+}
+
+const FIG4: &str = "Errors of each method over all valid conditions: mean (empty marker), \
+    standard deviation (coloured bar, drawn from the axis floor) and maximum (filled marker) of \
+    the apex position error PE_ap (left) and the liftoff velocity error PE_lov (right). The error \
+    axis is logarithmic so that means and maxima orders of magnitude apart are both readable; \
+    its decades are chosen to hold every value with a margin.";
+const STRIDE: &str = "One stride from the example's non-symmetric touchdown: the flight from \
+    the apex (x = 0) to touchdown, the body path in stance (solid; maps that predict only the \
+    liftoff state have none), the leg at touchdown (grey) and at each map's liftoff (thin), the \
+    flight to the next apex (dashed) and the next apex (marker; the true one ringed), for the \
+    exact stance (black) and each method. Equal scales on both axes; when the predicted apexes \
+    are too close to the true one to tell apart, an inset magnifies them (with a scale bar).";
+
+/// Which error a figure shows.
+#[derive(Clone, Copy)]
+enum Metric {
+    Ap,
+    Lov,
+}
+
+impl Metric {
+    fn label(self) -> &'static str {
+        match self {
+            Metric::Ap => "PE_ap (%)",
+            Metric::Lov => "PE_lov (%)",
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Metric::Ap => "PE_ap",
+            Metric::Lov => "PE_lov",
+        }
+    }
+
+    fn long_name(self) -> &'static str {
+        match self {
+            Metric::Ap => "apex position error PE_ap",
+            Metric::Lov => "liftoff velocity error PE_lov",
+        }
+    }
+
+    fn moments(self, m: &MethodSummary) -> &Moments {
+        match self {
+            Metric::Ap => &m.pe_ap,
+            Metric::Lov => &m.pe_lov,
+        }
+    }
+
+    /// Mean and standard deviation in a bin.
+    fn bin(self, s: &BinStats) -> Option<(f64, f64)> {
+        let (mean, std) = match self {
+            Metric::Ap => (s.pe_ap_mean, s.pe_ap_std),
+            Metric::Lov => (s.pe_lov_mean, s.pe_lov_std),
+        };
+        mean.map(|m| (m, std.unwrap_or(0.0)))
+    }
+
+    /// The method of `keys` with the lowest mean in `cell` (the first of equals).
+    fn best(self, cell: &Cell, keys: &[String]) -> Option<String> {
+        match self {
+            Metric::Ap => best_method(&cell.methods, keys, |s| s.pe_ap_mean),
+            Metric::Lov => best_method(&cell.methods, keys, |s| s.pe_lov_mean),
+        }
+    }
+
+    /// The paper's number of the figure against θ_rel (Figs. 7–8 are two more).
+    fn angle_fig(self) -> u32 {
+        match self {
+            Metric::Ap => 5,
+            Metric::Lov => 6,
+        }
+    }
+
+    fn angle_stem(self) -> &'static str {
+        match self {
+            Metric::Ap => "fig5_pe_ap_vs_angle",
+            Metric::Lov => "fig6_pe_lov_vs_angle",
+        }
+    }
+
+    fn angle_caption(self, log: bool) -> String {
+        let axis = if log {
+            "The means span more than two decades, so the error axis is logarithmic. There a \
+             bar whose lower end (mean − std) lies more than half a decade below the mean, or \
+             below zero, would dominate the figure: it is cut half a decade below the mean and \
+             ends in an arrowhead."
+        } else {
+            "Linear error axis; a bar without a lower cap is cut at zero."
+        };
+        format!(
+            "Mean {} against the relative touchdown angle θ_rel, one line per method, with bars \
+             of ± one standard deviation (each method shifted slightly in θ_rel so that the bars \
+             do not overlap). {axis}",
+            self.long_name()
+        )
+    }
+
+    fn best_stem(self) -> &'static str {
+        match self {
+            Metric::Ap => "fig7_best_pe_ap",
+            Metric::Lov => "fig8_best_pe_lov",
+        }
+    }
+
+    fn best_caption(self) -> String {
+        format!(
+            "The method with the lowest mean {} in each cell of the (relative touchdown angle \
+             θ_rel, stiffness k) plane, over all apex heights and speeds of the cell; grey cells \
+             have no valid condition.",
+            self.long_name()
+        )
+    }
+}
+
+/// A figure and what it reads.
+enum Fig<'a> {
+    Summary(&'a Summary, &'a Palette, &'a MethodSet<'a>),
+    Angle(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric, bool),
+    Best(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric),
+    Stride(&'a StrideExample, &'a Palette),
+    /// A simulation's strides, each with its map's curve, and the legend's label.
+    Strides(&'a [StridePaths<'a>], &'a str, f64, &'a Palette),
+}
+
+impl Fig<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &Root<DB>, title: &str) -> Drawn<DB> {
+        root.fill(&WHITE)?;
+        let area = titled(root, title)?;
+        match *self {
+            Fig::Summary(s, p, set) => draw_summary(root, &area, s, p, set.keys),
+            Fig::Angle(s, p, set, metric, log) => {
+                draw_angle(root, &area, s, p, set.keys, metric, log)
+            }
+            Fig::Best(s, p, set, metric) => draw_best(&area, s, p, set.keys, metric),
+            Fig::Stride(e, p) => draw_stride(root, &area, e, p),
+            Fig::Strides(strides, label, leg_length, p) => {
+                let entries = [(Swatch::Line(TRUTH, false), label.to_string())];
+                draw_strides(root, &area, strides, &entries, leg_length, p, false)
+            }
+        }
+    }
+}
+
+/// Something drawn the same way on every backend, under a title.
+trait Draw {
+    fn draw<DB: DrawingBackend>(&self, root: &Root<DB>, title: &str) -> Drawn<DB>;
+}
+
+impl Draw for Fig<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &Root<DB>, title: &str) -> Drawn<DB> {
+        Fig::draw(self, root, title)
+    }
+}
+
+fn register_dejavu() -> Result<(), SlipError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED
+        .get_or_init(|| register_font(FAMILY, FontStyle::Normal, dejavu::sans::regular()).is_ok());
+    if ok {
+        Ok(())
+    } else {
+        Err(SlipError::Io {
+            path: "dejavu::sans::regular".into(),
+            message: "the embedded font could not be parsed".into(),
+        })
+    }
+}
+
+fn io_error(path: &Path, message: impl std::fmt::Display) -> SlipError {
+    SlipError::Io {
+        path: path.display().to_string(),
+        message: message.to_string(),
+    }
+}
+
+/// Writes `<stem>.svg` and `<stem>.png`, each under a temporary name renamed when complete.
+fn write_figure(out_dir: &Path, stem: &str, title: &str, fig: &impl Draw) -> Result<(), SlipError> {
+    write_svg(&out_dir.join(format!("{stem}.svg")), SIZE, title, fig)?;
+    write_png(&out_dir.join(format!("{stem}.png")), SIZE, title, fig)
+}
+
+fn write_svg(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Result<(), SlipError> {
+    let mut svg = String::new();
+    let s = SVG_SCALE as u32;
+    let inner = (size.0 * s, size.1 * s);
+    scaled(SVG_SCALE, || {
+        let root = SVGBackend::with_string(&mut svg, inner).into_drawing_area();
+        fig.draw(&root, title).and_then(|()| root.present())
+    })
+    .map_err(|e| io_error(path, e))?;
+    // Drawn at `inner`, shown at `size`: the viewBox keeps the drawing's coordinates.
+    let drawn = format!(r#"<svg width="{}" height="{}" "#, inner.0, inner.1);
+    let shown = format!(r#"<svg width="{}" height="{}" "#, size.0, size.1);
+    if !svg.starts_with(&drawn) {
+        return Err(io_error(
+            path,
+            "unexpected SVG header from the plotting backend",
+        ));
+    }
+    let svg = svg.replacen(&drawn, &shown, 1);
+    let mut file = AtomicFile::create(path)?;
+    file.write_all(svg.as_bytes())
+        .map_err(|e| io_error(path, e))?;
+    file.commit()
+}
+
+fn write_png(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Result<(), SlipError> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
+    // The encoder picks the format from the extension, so the temporary name ends in `.png`.
+    let partial: PathBuf = dir.join(format!(".{stem}.partial-{}.png", std::process::id()));
+    let drawn = {
+        let root = BitMapBackend::new(&partial, size).into_drawing_area();
+        fig.draw(&root, title).and_then(|()| root.present())
+    };
+    match drawn {
+        Ok(()) => std::fs::rename(&partial, path).map_err(|e| io_error(path, e)),
+        Err(e) => {
+            // The backend saves what it has when dropped; that file is incomplete.
+            let _ = std::fs::remove_file(&partial);
+            Err(io_error(path, e))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeMap;
+
+    use super::*;
+    use crate::experiments::example::ExampleCondition;
+    use crate::experiments::grid::{Axis, Grid};
+    use crate::experiments::stats::Parameters;
+    use crate::experiments::study::{
+        Condition, InvalidReason, MethodResult, NamedMap, Study, Validity,
+    };
+    use crate::model::Outcome;
+    use crate::stance::ExactStance;
+
+    const METHODS: [&str; 3] = ["geyer", "gravity-correction", "schwind-turning-point"];
+
+    const GRID: Grid = Grid {
+        apex_height: Axis::new(1.2, 1.2, 1),
+        apex_speed: Axis::new(2.0, 4.0, 2),
+        stiffness: Axis::new(200.0, 800.0, 5),
+        relative_angle: Axis::new(-0.4, 0.4, 9),
+    };
+
+    fn parameters() -> Parameters {
+        Parameters {
+            mass: 1.0,
+            leg_length: 1.0,
+            gravity: 9.81,
+            validity: Validity::default(),
+        }
+    }
+
+    /// Errors shaped like the paper's: two methods best near symmetry, one flat; the last
+    /// method fails at the largest angle (a bin without its data) and soft legs at large
+    /// angles are invalid (empty cells).
+    fn summary(valid: bool) -> Summary {
+        let conditions: Vec<Condition> = (0..GRID.len())
+            .map(|index| {
+                let g = GRID.index(index);
+                let (k, a) = (
+                    GRID.stiffness.value(g.stiffness),
+                    GRID.relative_angle.value(g.angle),
+                );
+                let invalid = !valid || (g.stiffness == 0 && a.abs() > 0.3);
+                let result = |pe: f64, fails: bool| {
+                    Some(MethodResult {
+                        outcome: if fails {
+                            Outcome::NoSolution
+                        } else {
+                            Outcome::Ok
+                        },
+                        pe_ap: (!fails).then_some(pe),
+                        pe_lov: (!fails).then_some(0.7 * pe),
+                    })
+                };
+                let speed = 1.0 + 0.1 * g.speed as f64;
+                Condition {
+                    index,
+                    apex_height: GRID.apex_height.value(g.height),
+                    apex_speed: GRID.apex_speed.value(g.speed),
+                    stiffness: k,
+                    relative_angle: a,
+                    neutral_angle: Some(0.2),
+                    touchdown_angle: Some(0.2 + a),
+                    truth: None,
+                    invalid: invalid.then_some(InvalidReason::OverCompressed),
+                    methods: vec![
+                        result(speed * (0.4 + 40.0 * a * a + 1e5 / (k * k)), false),
+                        result(speed * (0.3 + 12.0 * a * a), false),
+                        result(speed * (1.1 + 0.5 * a), g.angle == 8),
+                    ],
+                }
+            })
+            .collect();
+        let order: Vec<String> = METHODS.iter().map(|m| m.to_string()).collect();
+        Summary::from_conditions(&GRID, parameters(), &order, &conditions, BTreeMap::new())
+    }
+
+    fn example() -> StrideExample {
+        let named = |key: &str, tolerance| NamedMap {
+            key: key.into(),
+            map: Box::new(ExactStance::new(tolerance).unwrap()),
+        };
+        let study = Study {
+            grid: GRID,
+            mass: 1.0,
+            leg_length: 1.0,
+            gravity: 9.81,
+            validity: Validity::default(),
+            truth: Box::new(ExactStance::default()),
+            methods: vec![named(METHODS[0], 1e-2), named(METHODS[1], 1e-4)],
+        };
+        study
+            .stride_example(&ExampleCondition::default())
+            .unwrap()
+            .expect("the default example has a neutral angle")
+    }
+
+    const STEMS: [&str; 6] = [
+        "fig4_summary",
+        "fig5_pe_ap_vs_angle",
+        "fig6_pe_lov_vs_angle",
+        "fig7_best_pe_ap",
+        "fig8_best_pe_lov",
+        "stride_example",
+    ];
+
+    fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                let name = e.file_name().to_string_lossy().into_owned();
+                (name, std::fs::read(e.path()).unwrap())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn renders_every_figure_as_png_and_svg_identically_twice() {
+        let (summary, example) = (summary(true), example());
+        let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+        let figures = render_all(&summary, Some(&example), &[], a.path()).unwrap();
+        let stems: Vec<&str> = figures.iter().map(|f| f.0.as_str()).collect();
+        assert_eq!(stems, STEMS);
+        assert!(figures.iter().all(|f| !f.1.is_empty()));
+        let first = files(a.path());
+        assert_eq!(first.len(), 2 * STEMS.len(), "no temporary files left");
+        let labels = [
+            ["PE_ap (%)", "PE_lov (%)"].as_slice(),
+            &["θ_rel (rad)", "PE_ap (%)"],
+            &["θ_rel (rad)", "PE_lov (%)"],
+            &["θ_rel (rad)", "k (N/m)"],
+            &["θ_rel (rad)", "k (N/m)"],
+            &["x (m)", "y (m)"],
+        ];
+        for (stem, labels) in STEMS.iter().zip(labels) {
+            let png = &first[&format!("{stem}.png")];
+            assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{stem}.png");
+            let svg = String::from_utf8(first[&format!("{stem}.svg")].clone()).unwrap();
+            assert!(svg.starts_with("<svg"), "{stem}.svg");
+            for label in labels.iter().chain(&["geyer", "gravity-correction"]) {
+                assert!(svg.contains(label), "{stem}.svg lacks {label:?}");
+            }
+        }
+        render_all(&summary, Some(&example), &[], b.path()).unwrap();
+        assert!(first == files(b.path()), "a second rendering differs");
+    }
+
+    #[test]
+    fn an_empty_summary_still_gives_every_figure_but_the_example() {
+        let summary = summary(false);
+        assert_eq!(summary.valid, 0);
+        let dir = tempfile::tempdir().unwrap();
+        let figures = render_all(&summary, None, &[], dir.path()).unwrap();
+        assert_eq!(figures.len(), STEMS.len() - 1);
+        let written = files(dir.path());
+        for stem in &STEMS[..5] {
+            assert!(!written[&format!("{stem}.png")].is_empty());
+            let svg = String::from_utf8(written[&format!("{stem}.svg")].clone()).unwrap();
+            assert!(svg.contains("θ_rel (rad)") || svg.contains("PE_ap (%)"));
+        }
+        assert!(!written.contains_key("stride_example.png"));
+    }
+
+    #[test]
+    fn a_missing_directory_is_an_io_error_naming_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("missing");
+        match render_all(&summary(true), None, &[], &missing) {
+            Err(SlipError::Io { path, .. }) => assert!(path.contains("fig4_summary"), "{path}"),
+            other => panic!("expected an I/O error, got {other:?}"),
+        }
+    }
+
+    /// Text drawn in an SVG (plotters writes each string as the content of a `<text>`).
+    fn svg_text(dir: &Path, stem: &str) -> String {
+        std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap()
+    }
+
+    #[test]
+    fn new_methods_get_figures_of_their_own_beside_the_papers() {
+        let (summary, example) = (summary(true), example());
+        let dir = tempfile::tempdir().unwrap();
+        let new = vec![METHODS[2].to_string()];
+        let figures = render_all(&summary, Some(&example), &new, dir.path()).unwrap();
+        let stems: Vec<&str> = figures.iter().map(|f| f.0.as_str()).collect();
+        assert_eq!(
+            stems,
+            [
+                "fig4_summary",
+                "fig5_pe_ap_vs_angle",
+                "fig5_pe_ap_vs_angle_all",
+                "fig6_pe_lov_vs_angle",
+                "fig6_pe_lov_vs_angle_all",
+                "fig7_best_pe_ap",
+                "fig7_best_pe_ap_all",
+                "fig8_best_pe_lov",
+                "fig8_best_pe_lov_all",
+                "stride_example",
+            ]
+        );
+        for stem in ["fig5_pe_ap_vs_angle", "fig7_best_pe_ap", "fig8_best_pe_lov"] {
+            let paper = svg_text(dir.path(), stem);
+            assert!(
+                paper.contains("the paper&apos;s methods") || paper.contains("the paper's methods"),
+                "{stem}"
+            );
+            assert!(!paper.contains(METHODS[2]), "{stem} shows the new method");
+            let all = svg_text(dir.path(), &format!("{stem}_all"));
+            assert!(
+                all.contains(&format!("all methods, with {}", METHODS[2])),
+                "{stem}_all"
+            );
+        }
+        // Every figure is titled with its error measure; the stride with its condition.
+        for (stem, measure) in [
+            ("fig4_summary", "PE_ap and PE_lov"),
+            ("fig6_pe_lov_vs_angle", "mean PE_lov by θ_rel"),
+            ("fig8_best_pe_lov_all", "lowest mean PE_lov per cell"),
+        ] {
+            assert!(svg_text(dir.path(), stem).contains(measure), "{stem}");
+        }
+        let stride = svg_text(dir.path(), "stride_example");
+        let c = ExampleCondition::default();
+        for part in [
+            format!("y_a = {} m", c.apex_height),
+            format!("ẋ_a = {} m/s", c.apex_speed),
+            format!("k = {} N/m", c.stiffness),
+            format!("θ_rel = {} rad", c.relative_angle),
+        ] {
+            assert!(stride.contains(&part), "stride title lacks {part:?}");
+        }
+    }
+
+    #[test]
+    fn svgs_have_sub_pixel_coordinates_in_a_view_box_of_their_size() {
+        let dir = tempfile::tempdir().unwrap();
+        render_all(&summary(true), Some(&example()), &[], dir.path()).unwrap();
+        let svg = svg_text(dir.path(), "stride_example");
+        let (w, h) = SIZE;
+        let scale = SVG_SCALE as u32;
+        let header = format!(
+            r#"<svg width="{w}" height="{h}" viewBox="0 0 {} {}""#,
+            w * scale,
+            h * scale
+        );
+        assert!(svg.starts_with(&header), "{}", &svg[..120]);
+        // The curves' vertices, in figure pixels: some fall between whole pixels.
+        let vertices: Vec<i64> = svg
+            .split(r#"points=""#)
+            .skip(1)
+            .flat_map(|s| s.split('"').next().unwrap().split([' ', ',']))
+            .filter_map(|v| v.parse().ok())
+            .collect();
+        assert!(vertices.len() > 1000, "{} vertices", vertices.len());
+        let between = vertices
+            .iter()
+            .filter(|v| *v % SVG_SCALE as i64 != 0)
+            .count();
+        assert!(
+            between > vertices.len() / 2,
+            "{between} of {} between pixels",
+            vertices.len()
+        );
+    }
+}
