@@ -32,11 +32,6 @@ pub const CONDITION_COLUMNS: [&str; 16] = [
 /// Per-method column suffixes.
 pub const METHOD_COLUMNS: [&str; 3] = ["outcome", "pe_ap", "pe_lov"];
 
-fn num(v: Option<f64>) -> String {
-    // `{}` is the shortest representation that parses back to the same bits.
-    v.map_or_else(String::new, |v| v.to_string())
-}
-
 fn io_err(e: impl std::fmt::Display) -> SlipError {
     SlipError::Io {
         path: "conditions.csv".into(),
@@ -55,47 +50,89 @@ pub fn conditions_header(methods: &[String]) -> Vec<String> {
     h
 }
 
+/// Appends one row of `conditions.csv` for `c` (with its line end) to `out`. Every cell is a
+/// number, a name or empty, so none needs CSV quoting; numbers are the shortest decimals that
+/// parse back to the same bits.
+pub fn push_condition_row(out: &mut Vec<u8>, c: &Condition) {
+    use crate::io::number::push_opt;
+    let t = c.truth;
+    let next = t.and_then(|t| t.next_apex);
+    let v = t.and_then(|t| t.liftoff_velocity);
+    let _ = write!(out, "{}", c.index);
+    for x in [c.apex_height, c.apex_speed, c.stiffness, c.relative_angle] {
+        out.push(b',');
+        crate::io::number::push_f64(out, x);
+    }
+    for x in [c.neutral_angle, c.touchdown_angle] {
+        out.push(b',');
+        push_opt(out, x);
+    }
+    out.push(b',');
+    out.extend_from_slice(if c.is_valid() { b"true" } else { b"false" });
+    for name in [
+        c.invalid.map_or("", InvalidReason::as_str),
+        t.map_or("", |t| t.outcome.as_str()),
+    ] {
+        out.push(b',');
+        out.extend_from_slice(name.as_bytes());
+    }
+    for x in [
+        next.map(|a| a.x),
+        next.map(|a| a.height),
+        next.map(|a| a.speed),
+        v.map(|v| v.0),
+        v.map(|v| v.1),
+        t.and_then(|t| t.max_compression),
+    ] {
+        out.push(b',');
+        push_opt(out, x);
+    }
+    for r in &c.methods {
+        out.push(b',');
+        out.extend_from_slice(r.map_or("", |r| r.outcome.as_str()).as_bytes());
+        for x in [r.and_then(|r| r.pe_ap), r.and_then(|r| r.pe_lov)] {
+            out.push(b',');
+            push_opt(out, x);
+        }
+    }
+    out.push(b'\n');
+}
+
+/// The header line of `conditions.csv` (CSV bytes with its line end).
+pub fn header_line(methods: &[String]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(conditions_header(methods))
+        .expect("writing to memory cannot fail");
+    w.into_inner().expect("writing to memory cannot fail")
+}
+
+/// The rows of `conditions.csv` for `conditions`, formatted in parallel and concatenated in
+/// their order.
+pub fn condition_rows(conditions: &[Condition]) -> Vec<u8> {
+    use rayon::prelude::*;
+    let pieces: Vec<Vec<u8>> = conditions
+        .par_chunks(64)
+        .map(|part| {
+            let mut bytes = Vec::with_capacity(part.len() * 400);
+            part.iter().for_each(|c| push_condition_row(&mut bytes, c));
+            bytes
+        })
+        .collect();
+    pieces.concat()
+}
+
 /// Writes `conditions` as CSV rows, with the header when `header` is set.
 pub fn write_conditions<W: Write>(
-    out: W,
+    mut out: W,
     methods: &[String],
     conditions: &[Condition],
     header: bool,
 ) -> Result<(), SlipError> {
-    let mut w = csv::Writer::from_writer(out);
     if header {
-        w.write_record(conditions_header(methods)).map_err(io_err)?;
+        out.write_all(&header_line(methods)).map_err(io_err)?;
     }
-    for c in conditions {
-        let t = c.truth;
-        let next = t.and_then(|t| t.next_apex);
-        let v = t.and_then(|t| t.liftoff_velocity);
-        let mut row = vec![
-            c.index.to_string(),
-            c.apex_height.to_string(),
-            c.apex_speed.to_string(),
-            c.stiffness.to_string(),
-            c.relative_angle.to_string(),
-            num(c.neutral_angle),
-            num(c.touchdown_angle),
-            c.is_valid().to_string(),
-            c.invalid.map_or("", InvalidReason::as_str).to_string(),
-            t.map_or("", |t| t.outcome.as_str()).to_string(),
-            num(next.map(|a| a.x)),
-            num(next.map(|a| a.height)),
-            num(next.map(|a| a.speed)),
-            num(v.map(|v| v.0)),
-            num(v.map(|v| v.1)),
-            num(t.and_then(|t| t.max_compression)),
-        ];
-        for r in &c.methods {
-            row.push(r.map_or("", |r| r.outcome.as_str()).to_string());
-            row.push(num(r.and_then(|r| r.pe_ap)));
-            row.push(num(r.and_then(|r| r.pe_lov)));
-        }
-        w.write_record(&row).map_err(io_err)?;
-    }
-    w.flush().map_err(io_err)
+    out.write_all(&condition_rows(conditions)).map_err(io_err)?;
+    out.flush().map_err(io_err)
 }
 
 fn parse_outcome(s: &str) -> Option<Outcome> {

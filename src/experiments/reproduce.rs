@@ -1,15 +1,22 @@
 //! `slipmap reproduce` and `slipmap merge` as library calls.
 //!
 //! The grid is cut into chunks of whole neutral-angle triples (so no neutral search is shared
-//! between chunks). Each finished chunk is written to `OUT/chunks/chunk-NNNNN.csv` at once, so
-//! an interrupted run loses at most the chunks in progress: `--resume` redoes only the missing
-//! ones. A shard (`--shard I/N`) computes a contiguous slice of the chunks and stops there;
-//! [`merge`] assembles shards. A complete run assembles its chunks into the final files and
-//! removes the chunk directory. Because every file is a function of the condition records
-//! alone (the timings in `summary.json` aside), resumed, sharded and uninterrupted runs give
-//! the same bytes.
+//! between chunks). Each finished chunk is written to `OUT/chunks/` at once, as its rows of
+//! `conditions.csv` (`chunk-NNNNN.csv`) and the few numbers the statistics need
+//! (`chunk-NNNNN.stats`), so an interrupted run loses at most the chunk in progress:
+//! `--resume` checks the chunks there and redoes only the missing or incomplete ones. A shard
+//! (`--shard I/N`) computes a contiguous slice of the chunks and stops there; [`merge`]
+//! assembles shards. A complete run assembles its chunks into the final files and removes the
+//! chunk directory.
+//!
+//! Assembly streams: `conditions.csv` is the chunks' rows concatenated as bytes, and the
+//! statistics are two passes over the chunks' `.stats` files in grid order, so memory holds
+//! one chunk whatever the size of the grid. Because every file is a function of the condition
+//! records alone (the timings in `summary.json` aside), resumed, sharded and uninterrupted runs
+//! give the same bytes.
 
 use std::collections::BTreeMap;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -17,12 +24,12 @@ use serde::{Deserialize, Serialize};
 
 use super::config::StudyConfig;
 use super::figures::render_all;
-use super::output::{read_conditions, report_markdown, summary_json, write_conditions};
-use super::stats::{Parameters, Summary};
-use super::study::{Condition, Study};
+use super::output::{condition_rows, header_line, report_markdown, summary_json};
+use super::stats::{method_errors, MethodErrors, Parameters, Summary, SummaryBuilder};
+use super::study::{Condition, InvalidReason, Study};
 use crate::error::SlipError;
-use crate::io::checkpoint::{open_chunk_dir, read_manifest, write_atomic};
-use crate::io::io_error;
+use crate::io::checkpoint::{open_chunk_dir, read_manifest, write_atomic, write_chunk};
+use crate::io::{io_error, AtomicFile};
 
 /// Neutral-angle triples per chunk: 64 × 20 = 1280 conditions on the paper's grid, 20 chunks.
 pub const CHUNK_TRIPLES: usize = 64;
@@ -119,8 +126,147 @@ fn timing_path(dir: &Path, chunk: usize) -> PathBuf {
     dir.join(format!("chunk-{chunk:05}.timing.json"))
 }
 
+fn stats_path(dir: &Path, chunk: usize) -> PathBuf {
+    dir.join(format!("chunk-{chunk:05}.stats"))
+}
+
+/// First bytes of a `.stats` file (the format's version).
+const STATS_MAGIC: &[u8; 8] = b"SLIPST01";
+
+/// A chunk's statistics input: the magic, the first condition index, the number of conditions
+/// and of methods (u64 little-endian each), then per condition one byte, `0` when valid or
+/// `1 + i` for reason `InvalidReason::ALL[i]`, and for a valid one per method a byte of how
+/// many of `PE_ap`, `PE_lov` follow (0: the method failed) and those values (f64 LE).
+fn encode_stats(conditions: &[Condition], methods: usize) -> Vec<u8> {
+    let mut out = Vec::with_capacity(32 + conditions.len() * (1 + 17 * methods));
+    out.extend_from_slice(STATS_MAGIC);
+    let first = conditions.first().map_or(0, |c| c.index);
+    for n in [first, conditions.len(), methods] {
+        out.extend_from_slice(&(n as u64).to_le_bytes());
+    }
+    for c in conditions {
+        let Some(reason) = c.invalid else {
+            out.push(0);
+            for e in method_errors(c) {
+                match e {
+                    None => out.push(0),
+                    Some((ap, lov)) => {
+                        out.push(1 + u8::from(lov.is_some()));
+                        out.extend_from_slice(&ap.to_le_bytes());
+                        lov.inspect(|v| out.extend_from_slice(&v.to_le_bytes()));
+                    }
+                }
+            }
+            continue;
+        };
+        let code = InvalidReason::ALL.iter().position(|&r| r == reason);
+        out.push(1 + code.expect("every reason is in ALL") as u8);
+    }
+    out
+}
+
+/// Calls `each(index, invalid, errors)` for every condition of a `.stats` file, which must hold
+/// exactly the conditions `range` with `methods` methods each.
+fn decode_stats(
+    bytes: &[u8],
+    range: std::ops::Range<usize>,
+    methods: usize,
+    mut each: impl FnMut(usize, Option<InvalidReason>, &[MethodErrors]),
+) -> Result<(), &'static str> {
+    const BAD: &str = "is incomplete or not a statistics file of this study";
+    struct Cursor<'a>(&'a [u8]);
+    impl Cursor<'_> {
+        fn take<const N: usize>(&mut self) -> Result<[u8; N], &'static str> {
+            let (head, tail) = self.0.split_first_chunk::<N>().ok_or(BAD)?;
+            self.0 = tail;
+            Ok(*head)
+        }
+        fn word(&mut self) -> Result<u64, &'static str> {
+            self.take().map(u64::from_le_bytes)
+        }
+        fn value(&mut self) -> Result<f64, &'static str> {
+            self.take().map(f64::from_le_bytes)
+        }
+        fn byte(&mut self) -> Result<u8, &'static str> {
+            self.take::<1>().map(|[b]| b)
+        }
+    }
+    let mut cursor = Cursor(bytes.strip_prefix(STATS_MAGIC).ok_or(BAD)?);
+    let head = [cursor.word()?, cursor.word()?, cursor.word()?];
+    if head != [range.start as u64, range.len() as u64, methods as u64] {
+        return Err(BAD);
+    }
+    let mut errors = Vec::with_capacity(methods);
+    for index in range {
+        let code = cursor.byte()? as usize;
+        if code > 0 {
+            let reason = *InvalidReason::ALL.get(code - 1).ok_or(BAD)?;
+            each(index, Some(reason), &[]);
+            continue;
+        }
+        errors.clear();
+        for _ in 0..methods {
+            errors.push(match cursor.byte()? {
+                0 => None,
+                1 => Some((cursor.value()?, None)),
+                2 => Some((cursor.value()?, Some(cursor.value()?))),
+                _ => return Err(BAD),
+            });
+        }
+        each(index, None, &errors);
+    }
+    if cursor.0.is_empty() {
+        Ok(())
+    } else {
+        Err(BAD)
+    }
+}
+
+fn read(path: &Path) -> Result<Vec<u8>, SlipError> {
+    std::fs::read(path).map_err(|e| io_error(path, e))
+}
+
+/// The rows (after `header`) of chunk `chunk` in `dir`, checked: the `.stats` file holds
+/// exactly this chunk's conditions and the CSV starts with `header` and has one line per
+/// condition. Chunks are written without a sync, so this is what tells a chunk cut short by a
+/// crash of the machine from a finished one.
+fn read_chunk(
+    dir: &Path,
+    study: &Study,
+    chunk: usize,
+    header: &[u8],
+    methods: usize,
+) -> Result<Vec<u8>, SlipError> {
+    let range = chunk_range(study, chunk);
+    let stats = stats_path(dir, chunk);
+    decode_stats(&read(&stats)?, range.clone(), methods, |_, _, _| {})
+        .map_err(|e| io_error(&stats, e))?;
+    let path = chunk_path(dir, chunk);
+    let mut csv = read(&path)?;
+    let lines = csv.iter().filter(|&&b| b == b'\n').count();
+    if !csv.starts_with(header) || lines != range.len() + 1 || csv.last() != Some(&b'\n') {
+        return Err(io_error(
+            &path,
+            "does not hold this chunk of this study, or is incomplete",
+        ));
+    }
+    csv.drain(..header.len());
+    Ok(csv)
+}
+
 fn method_names(config: &StudyConfig) -> Vec<String> {
     config.methods.iter().map(|m| m.name.clone()).collect()
+}
+
+/// The study's parameters as the summary records them.
+fn parameters(config: &StudyConfig) -> Parameters {
+    let p = &config.parameters;
+    Parameters {
+        mass: p.mass,
+        leg_length: p.leg_length,
+        gravity: p.gravity,
+        validity: config.validity,
+    }
 }
 
 /// The summary of finished `conditions` under `config`, with the given phase timings.
@@ -129,15 +275,9 @@ pub fn summarize(
     conditions: &[Condition],
     timing_s: BTreeMap<String, f64>,
 ) -> Summary {
-    let p = &config.parameters;
     Summary::from_conditions(
         &config.grid,
-        Parameters {
-            mass: p.mass,
-            leg_length: p.leg_length,
-            gravity: p.gravity,
-            validity: config.validity,
-        },
+        parameters(config),
         &method_names(config),
         conditions,
         timing_s,
@@ -170,11 +310,12 @@ pub fn reproduce(
         chunk_triples: CHUNK_TRIPLES,
         shard: options.shard,
     };
-    open_chunk_dir(&dir, &manifest, options.resume, "configuration or shard")?;
+    let resumed = open_chunk_dir(&dir, &manifest, options.resume, "configuration or shard")?;
     let names = method_names(config);
+    let header = header_line(&names);
     let mut computed = 0;
     for chunk in owned_chunks(chunk_count(&study), options.shard) {
-        if chunk_path(&dir, chunk).exists() {
+        if resumed && read_chunk(&dir, &study, chunk, &header, names.len()).is_ok() {
             progress(study.work(&chunk_range(&study, chunk)));
             continue;
         }
@@ -185,16 +326,20 @@ pub fn reproduce(
         for (name, t) in names.iter().zip(&timing.methods) {
             times.insert(format!("method_{name}"), *t);
         }
-        let mut csv = Vec::new();
-        write_conditions(&mut csv, &names, &conditions, true)?;
-        // Timing first: a chunk counts as done once its conditions file exists.
-        write_file(
-            timing_path(&dir, chunk),
+        let mut csv = header.clone();
+        csv.extend_from_slice(&condition_rows(&conditions));
+        // The conditions last: a chunk counts as done once they are there (and check out).
+        write_chunk(
+            &timing_path(&dir, chunk),
             serde_json::to_string(&times)
                 .expect("timings serialize")
                 .as_bytes(),
         )?;
-        write_file(chunk_path(&dir, chunk), &csv)?;
+        write_chunk(
+            &stats_path(&dir, chunk),
+            &encode_stats(&conditions, names.len()),
+        )?;
+        write_chunk(&chunk_path(&dir, chunk), &csv)?;
         computed += 1;
         on_chunk(chunk);
     }
@@ -250,7 +395,20 @@ pub fn merge(dirs: &[PathBuf], out_dir: &Path) -> Result<Reproduction, SlipError
     assemble(&config, &chunk_dirs, out_dir)
 }
 
-/// Reads every chunk of the study from `dirs` and writes the final files.
+/// Decodes the `.stats` file of chunk `chunk` in `dir` (see [`decode_stats`]).
+fn for_each_stat(
+    dir: &Path,
+    study: &Study,
+    chunk: usize,
+    methods: usize,
+    each: impl FnMut(usize, Option<InvalidReason>, &[MethodErrors]),
+) -> Result<(), SlipError> {
+    let path = stats_path(dir, chunk);
+    decode_stats(&read(&path)?, chunk_range(study, chunk), methods, each)
+        .map_err(|e| io_error(&path, e))
+}
+
+/// Streams every chunk of the study from `dirs` into the final files.
 fn assemble(
     config: &StudyConfig,
     dirs: &[PathBuf],
@@ -258,8 +416,16 @@ fn assemble(
 ) -> Result<Reproduction, SlipError> {
     let study = config.study()?;
     let names = method_names(config);
-    let mut conditions = Vec::with_capacity(study.grid.len());
+    let header = header_line(&names);
+    let mut builder = SummaryBuilder::new(&config.grid, parameters(config), &names);
+    std::fs::create_dir_all(out_dir).map_err(|e| io_error(out_dir, e))?;
+    let mut csv = AtomicFile::create(out_dir.join("conditions.csv"))?;
+    csv.write_all(&header)
+        .map_err(|e| io_error(csv.destination(), e))?;
+    let clock = Instant::now();
     let mut timing_s = BTreeMap::new();
+    // First pass: the rows into conditions.csv, the sums into the statistics.
+    let mut sources = Vec::with_capacity(chunk_count(&study));
     for chunk in 0..chunk_count(&study) {
         let found = dirs.iter().find(|d| chunk_path(d, chunk).exists());
         let dir = found.ok_or_else(|| {
@@ -268,13 +434,12 @@ fn assemble(
                 "missing: no shard directory holds this chunk",
             )
         })?;
-        let path = chunk_path(dir, chunk);
-        let file = std::fs::File::open(&path).map_err(|e| io_error(&path, e))?;
-        let (methods, mut rows) = read_conditions(std::io::BufReader::new(file))?;
-        if methods != names || rows.iter().map(|c| c.index).ne(chunk_range(&study, chunk)) {
-            return Err(io_error(&path, "does not hold this chunk of this study"));
-        }
-        conditions.append(&mut rows);
+        let rows = read_chunk(dir, &study, chunk, &header, names.len())?;
+        csv.write_all(&rows)
+            .map_err(|e| io_error(csv.destination(), e))?;
+        for_each_stat(dir, &study, chunk, names.len(), |i, invalid, errors| {
+            builder.add(i, invalid, errors.iter().copied())
+        })?;
         let tpath = timing_path(dir, chunk);
         let times: PhaseTimes = std::fs::read_to_string(&tpath)
             .ok()
@@ -283,10 +448,18 @@ fn assemble(
         for (phase, t) in times {
             *timing_s.entry(phase).or_insert(0.0) += t;
         }
+        sources.push(dir);
     }
-    std::fs::create_dir_all(out_dir).map_err(|e| io_error(out_dir, e))?;
-    let clock = Instant::now();
-    let mut summary = summarize(config, &conditions, BTreeMap::new());
+    // Second pass: the squared deviations from the means.
+    builder.end_first_pass();
+    for (chunk, dir) in sources.into_iter().enumerate() {
+        for_each_stat(dir, &study, chunk, names.len(), |i, invalid, errors| {
+            if invalid.is_none() {
+                builder.add_deviations(i, errors.iter().copied());
+            }
+        })?;
+    }
+    let mut summary = builder.finish(BTreeMap::new());
     timing_s.insert("statistics".into(), clock.elapsed().as_secs_f64());
     let clock = Instant::now();
     let example = study.stride_example(&config.example)?;
@@ -295,8 +468,6 @@ fn assemble(
     let computed: f64 = timing_s.values().sum();
     timing_s.insert("total".into(), computed);
     summary.timing_s = timing_s;
-    let mut csv = Vec::new();
-    write_conditions(&mut csv, &names, &conditions, true)?;
     // The report names the command that reruns this study from its own files, whatever
     // argv produced it (a single run, a resumed one or merged shards).
     let command = if *config == StudyConfig::default() {
@@ -308,8 +479,10 @@ fn assemble(
         .iter()
         .flat_map(|(stem, _)| ["png", "svg"].map(|ext| out_dir.join(format!("{stem}.{ext}"))))
         .collect();
+    csv.flush().map_err(|e| io_error(csv.destination(), e))?;
+    files.push(csv.destination().to_path_buf());
+    csv.commit()?;
     files.extend([
-        write_file(out_dir.join("conditions.csv"), &csv)?,
         write_file(
             out_dir.join("summary.json"),
             summary_json(&summary).as_bytes(),

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::grid::Grid;
-use super::study::{Condition, Validity};
+use super::study::{Condition, InvalidReason, Validity};
 
 /// Mean, population standard deviation and maximum of a sample; `None` when it is empty.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -27,17 +27,64 @@ pub struct Moments {
 impl Moments {
     /// Two-pass moments of `values` (in the order given).
     pub fn of(values: &[f64]) -> Self {
-        if values.is_empty() {
+        let mut sample = Sample::default();
+        values.iter().for_each(|&v| sample.add(v));
+        sample.end_first_pass();
+        values.iter().for_each(|&v| sample.add_deviation(v));
+        sample.moments()
+    }
+}
+
+/// A sample seen in two passes over the same values in the same order: first the sum and the
+/// maximum, then the squared deviations from the mean. Sums run in the order the values come,
+/// so a sample streamed from the grid in grid order is the same to the bit however the grid
+/// was cut into chunks, shards or threads.
+#[derive(Debug, Clone, Copy)]
+struct Sample {
+    count: usize,
+    sum: f64,
+    max: Option<f64>,
+    mean: f64,
+    squares: f64,
+}
+
+impl Default for Sample {
+    fn default() -> Self {
+        // −0 is the identity of addition, as in `Iterator::sum`.
+        Sample {
+            count: 0,
+            sum: -0.0,
+            max: None,
+            mean: f64::NAN,
+            squares: -0.0,
+        }
+    }
+}
+
+impl Sample {
+    fn add(&mut self, v: f64) {
+        self.count += 1;
+        self.sum += v;
+        self.max = Some(self.max.map_or(v, |m| m.max(v)));
+    }
+
+    fn end_first_pass(&mut self) {
+        self.mean = self.sum / self.count as f64;
+    }
+
+    fn add_deviation(&mut self, v: f64) {
+        self.squares += (v - self.mean).powi(2);
+    }
+
+    fn moments(&self) -> Moments {
+        if self.count == 0 {
             return Moments::default();
         }
-        let n = values.len() as f64;
-        let mean = values.iter().sum::<f64>() / n;
-        let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
         Moments {
-            count: values.len(),
-            mean: Some(mean),
-            std: Some(var.sqrt()),
-            max: values.iter().copied().reduce(f64::max),
+            count: self.count,
+            mean: Some(self.mean),
+            std: Some((self.squares / self.count as f64).sqrt()),
+            max: self.max,
         }
     }
 }
@@ -135,33 +182,211 @@ pub struct Summary {
     pub timing_s: BTreeMap<String, f64>,
 }
 
-fn bin_stats(conditions: &[&Condition], m: usize) -> BinStats {
-    let (ap, lov, failures) = errors(conditions, m);
-    let (a, l) = (Moments::of(&ap), Moments::of(&lov));
-    BinStats {
-        pe_ap_mean: a.mean,
-        pe_ap_std: a.std,
-        pe_lov_mean: l.mean,
-        pe_lov_std: l.std,
-        failures,
+/// One method's errors in one bin.
+#[derive(Debug, Clone, Copy, Default)]
+struct MethodSample {
+    failures: usize,
+    pe_ap: Sample,
+    pe_lov: Sample,
+}
+
+impl MethodSample {
+    fn bin_stats(&self) -> BinStats {
+        let (a, l) = (self.pe_ap.moments(), self.pe_lov.moments());
+        BinStats {
+            pe_ap_mean: a.mean,
+            pe_ap_std: a.std,
+            pe_lov_mean: l.mean,
+            pe_lov_std: l.std,
+            failures: self.failures,
+        }
     }
 }
 
-/// Method `m`'s `PE_ap` and `PE_lov` over the (valid) conditions, and its failures.
-fn errors(conditions: &[&Condition], m: usize) -> (Vec<f64>, Vec<f64>, usize) {
-    let mut ap = Vec::with_capacity(conditions.len());
-    let mut lov = Vec::with_capacity(conditions.len());
-    let mut failures = 0;
-    for c in conditions {
-        match c.methods.get(m).copied().flatten() {
-            Some(r) if r.pe_ap.is_some() => {
-                ap.extend(r.pe_ap);
-                lov.extend(r.pe_lov);
-            }
-            _ => failures += 1,
+/// The valid conditions of one bin: their number and each method's errors.
+#[derive(Debug, Clone)]
+struct Bin {
+    count: usize,
+    methods: Vec<MethodSample>,
+}
+
+/// What the statistics need of one method on one valid condition: `PE_ap` and `PE_lov` when the
+/// method reached a next apex, `None` when it failed.
+pub type MethodErrors = Option<(f64, Option<f64>)>;
+
+/// The errors of `c`'s methods, in the study's order.
+pub fn method_errors(c: &Condition) -> impl Iterator<Item = MethodErrors> + Clone + '_ {
+    c.methods
+        .iter()
+        .map(|r| r.and_then(|r| r.pe_ap.map(|ap| (ap, r.pe_lov))))
+}
+
+/// Builds a [`Summary`] from conditions streamed twice in grid order (the two passes of the
+/// standard deviation), holding only per-bin sums: memory does not grow with the grid.
+///
+/// Feed every condition to [`SummaryBuilder::add`], call [`SummaryBuilder::end_first_pass`],
+/// feed the valid ones again, in the same order, to [`SummaryBuilder::add_deviations`], then
+/// [`SummaryBuilder::finish`].
+#[derive(Debug, Clone)]
+pub struct SummaryBuilder {
+    grid: Grid,
+    parameters: Parameters,
+    order: Vec<String>,
+    total: usize,
+    invalid_reasons: BTreeMap<String, usize>,
+    /// All valid conditions, then one bin per relative angle, then one per (stiffness,
+    /// relative angle) cell.
+    bins: Vec<Bin>,
+}
+
+impl SummaryBuilder {
+    /// An empty summary of `grid` for the methods `order`.
+    pub fn new(grid: &Grid, parameters: Parameters, order: &[String]) -> Self {
+        let (na, nk) = (grid.relative_angle.count, grid.stiffness.count);
+        let bin = Bin {
+            count: 0,
+            methods: vec![MethodSample::default(); order.len()],
+        };
+        SummaryBuilder {
+            grid: *grid,
+            parameters,
+            order: order.to_vec(),
+            total: 0,
+            invalid_reasons: BTreeMap::new(),
+            bins: vec![bin; 1 + na + nk * na],
         }
     }
-    (ap, lov, failures)
+
+    /// The bins of grid condition `index`.
+    fn bins_of(&self, index: usize) -> [usize; 3] {
+        let i = self.grid.index(index);
+        let na = self.grid.relative_angle.count;
+        [0, 1 + i.angle, 1 + na + i.stiffness * na + i.angle]
+    }
+
+    /// First pass: condition `index` of the grid, `None` if valid or why it is not, and (for a
+    /// valid one) its methods' errors in the study's order.
+    pub fn add(
+        &mut self,
+        index: usize,
+        invalid: Option<InvalidReason>,
+        errors: impl IntoIterator<Item = MethodErrors> + Clone,
+    ) {
+        self.total += 1;
+        if let Some(r) = invalid {
+            *self
+                .invalid_reasons
+                .entry(r.as_str().to_string())
+                .or_insert(0) += 1;
+            return;
+        }
+        for b in self.bins_of(index) {
+            let bin = &mut self.bins[b];
+            bin.count += 1;
+            for (m, e) in bin.methods.iter_mut().zip(errors.clone()) {
+                match e {
+                    Some((ap, lov)) => {
+                        m.pe_ap.add(ap);
+                        if let Some(lov) = lov {
+                            m.pe_lov.add(lov);
+                        }
+                    }
+                    None => m.failures += 1,
+                }
+            }
+        }
+    }
+
+    /// Ends the first pass: the means are known.
+    pub fn end_first_pass(&mut self) {
+        for m in self.bins.iter_mut().flat_map(|b| &mut b.methods) {
+            m.pe_ap.end_first_pass();
+            m.pe_lov.end_first_pass();
+        }
+    }
+
+    /// Second pass: a valid condition's errors again, as given to [`SummaryBuilder::add`].
+    pub fn add_deviations(
+        &mut self,
+        index: usize,
+        errors: impl IntoIterator<Item = MethodErrors> + Clone,
+    ) {
+        for b in self.bins_of(index) {
+            for (m, e) in self.bins[b].methods.iter_mut().zip(errors.clone()) {
+                if let Some((ap, lov)) = e {
+                    m.pe_ap.add_deviation(ap);
+                    if let Some(lov) = lov {
+                        m.pe_lov.add_deviation(lov);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The summary, with the given timings.
+    pub fn finish(self, timing_s: BTreeMap<String, f64>) -> Summary {
+        let grid = self.grid;
+        let order = &self.order;
+        let (na, _) = (grid.relative_angle.count, grid.stiffness.count);
+        let per_method = |bin: &Bin| -> BTreeMap<String, BinStats> {
+            order
+                .iter()
+                .zip(&bin.methods)
+                .map(|(key, m)| (key.clone(), m.bin_stats()))
+                .collect()
+        };
+        let all = &self.bins[0];
+        let methods = order
+            .iter()
+            .zip(&all.methods)
+            .map(|(key, m)| {
+                (
+                    key.clone(),
+                    MethodSummary {
+                        failures: m.failures,
+                        pe_ap: m.pe_ap.moments(),
+                        pe_lov: m.pe_lov.moments(),
+                    },
+                )
+            })
+            .collect();
+        let by_relative_angle = self.bins[1..1 + na]
+            .iter()
+            .enumerate()
+            .map(|(a, bin)| AngleBin {
+                relative_angle: grid.relative_angle.value(a),
+                count: bin.count,
+                methods: per_method(bin),
+            })
+            .collect();
+        let by_stiffness_and_angle = self.bins[1 + na..]
+            .iter()
+            .enumerate()
+            .map(|(cell, bin)| {
+                let methods = per_method(bin);
+                Cell {
+                    stiffness: grid.stiffness.value(cell / na),
+                    relative_angle: grid.relative_angle.value(cell % na),
+                    count: bin.count,
+                    best_pe_ap: best(&methods, order, |s| s.pe_ap_mean),
+                    best_pe_lov: best(&methods, order, |s| s.pe_lov_mean),
+                    methods,
+                }
+            })
+            .collect();
+        Summary {
+            grid,
+            parameters: self.parameters,
+            total: self.total,
+            valid: all.count,
+            invalid_reasons: self.invalid_reasons,
+            method_order: self.order,
+            methods,
+            by_relative_angle,
+            by_stiffness_and_angle,
+            timing_s,
+        }
+    }
 }
 
 fn best(
@@ -188,80 +413,15 @@ impl Summary {
         conditions: &[Condition],
         timing_s: BTreeMap<String, f64>,
     ) -> Self {
-        let valid: Vec<&Condition> = conditions.iter().filter(|c| c.is_valid()).collect();
-        let mut invalid_reasons = BTreeMap::new();
+        let mut builder = SummaryBuilder::new(grid, parameters, order);
         for c in conditions {
-            if let Some(r) = c.invalid {
-                *invalid_reasons.entry(r.as_str().to_string()).or_insert(0) += 1;
-            }
+            builder.add(c.index, c.invalid, method_errors(c));
         }
-        let methods = order
-            .iter()
-            .enumerate()
-            .map(|(m, key)| {
-                let (ap, lov, failures) = errors(&valid, m);
-                (
-                    key.clone(),
-                    MethodSummary {
-                        failures,
-                        pe_ap: Moments::of(&ap),
-                        pe_lov: Moments::of(&lov),
-                    },
-                )
-            })
-            .collect();
-        let per_method = |subset: &[&Condition]| -> BTreeMap<String, BinStats> {
-            order
-                .iter()
-                .enumerate()
-                .map(|(m, key)| (key.clone(), bin_stats(subset, m)))
-                .collect()
-        };
-        // One pass sorts the valid conditions into their bins, each in grid order.
-        let (na, nk) = (grid.relative_angle.count, grid.stiffness.count);
-        let mut by_angle: Vec<Vec<&Condition>> = vec![Vec::new(); na];
-        let mut by_cell: Vec<Vec<&Condition>> = vec![Vec::new(); nk * na];
-        for c in &valid {
-            let i = grid.index(c.index);
-            by_angle[i.angle].push(c);
-            by_cell[i.stiffness * na + i.angle].push(c);
+        builder.end_first_pass();
+        for c in conditions.iter().filter(|c| c.is_valid()) {
+            builder.add_deviations(c.index, method_errors(c));
         }
-        let by_relative_angle = by_angle
-            .iter()
-            .enumerate()
-            .map(|(a, subset)| AngleBin {
-                relative_angle: grid.relative_angle.value(a),
-                count: subset.len(),
-                methods: per_method(subset),
-            })
-            .collect();
-        let by_stiffness_and_angle = by_cell
-            .iter()
-            .enumerate()
-            .map(|(cell, subset)| {
-                let methods = per_method(subset);
-                Cell {
-                    stiffness: grid.stiffness.value(cell / na),
-                    relative_angle: grid.relative_angle.value(cell % na),
-                    count: subset.len(),
-                    best_pe_ap: best(&methods, order, |s| s.pe_ap_mean),
-                    best_pe_lov: best(&methods, order, |s| s.pe_lov_mean),
-                    methods,
-                }
-            })
-            .collect();
-        Summary {
-            grid: *grid,
-            parameters,
-            total: conditions.len(),
-            valid: valid.len(),
-            invalid_reasons,
-            method_order: order.to_vec(),
-            methods,
-            by_relative_angle,
-            by_stiffness_and_angle,
-            timing_s,
-        }
+        builder.finish(timing_s)
     }
 }
 

@@ -46,12 +46,26 @@ impl AtomicFile {
     }
 
     /// Flushes, syncs and renames the file into place.
-    pub fn commit(mut self) -> Result<(), SlipError> {
+    pub fn commit(self) -> Result<(), SlipError> {
+        self.finish(true)
+    }
+
+    /// Flushes and renames the file into place without waiting for the disk: a killed process
+    /// still leaves the whole file or none, but a crash of the machine may leave it
+    /// incomplete. For files that are checked when read back, such as resumable chunks, where a
+    /// sync per file would cost more than the work it saves.
+    pub fn commit_without_sync(self) -> Result<(), SlipError> {
+        self.finish(false)
+    }
+
+    fn finish(mut self, sync: bool) -> Result<(), SlipError> {
         let writer = self.writer.take().expect("present until commit");
         let file = writer
             .into_inner()
             .map_err(|e| io_error(&self.temporary, e.error()))?;
-        file.sync_all().map_err(|e| io_error(&self.temporary, e))?;
+        if sync {
+            file.sync_all().map_err(|e| io_error(&self.temporary, e))?;
+        }
         std::fs::rename(&self.temporary, &self.destination)
             .map_err(|e| io_error(&self.destination, e))
     }

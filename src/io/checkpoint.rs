@@ -20,6 +20,16 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SlipError> {
     f.commit()
 }
 
+/// Writes the chunk file `path` atomically but without a sync
+/// ([`AtomicFile::commit_without_sync`]): cheap enough for thousands of chunks, and a killed
+/// run still leaves whole chunks only. A reader must check a chunk before trusting it, since a
+/// crash of the machine can leave one incomplete.
+pub fn write_chunk(path: &Path, bytes: &[u8]) -> Result<(), SlipError> {
+    let mut f = AtomicFile::create(path)?;
+    f.write_all(bytes).map_err(|e| io_error(path, e))?;
+    f.commit_without_sync()
+}
+
 /// The manifest of the chunk directory `dir`, if it has one.
 pub fn read_manifest<M: DeserializeOwned>(dir: &Path) -> Result<Option<M>, SlipError> {
     let path = dir.join(MANIFEST);
@@ -32,10 +42,21 @@ pub fn read_manifest<M: DeserializeOwned>(dir: &Path) -> Result<Option<M>, SlipE
     }
 }
 
+fn not_ours(dir: &Path, why: &str) -> SlipError {
+    SlipError::Io {
+        path: dir.display().to_string(),
+        message: format!(
+            "exists but is not a chunk directory of this kind of run ({why}); it is left \
+             untouched: move it away or choose another output"
+        ),
+    }
+}
+
 /// Prepares `dir` for a run described by `manifest`. With `resume` and a directory left by a
 /// run with the same manifest, its chunks are kept (returns `true`); with `resume` and another
 /// manifest, it is an error saying that `what` must match; otherwise the directory starts
-/// empty. The manifest is written either way.
+/// empty. The manifest is written either way. A directory at `dir` without a manifest of type
+/// `M` is never removed: that is an error.
 pub fn open_chunk_dir<M>(
     dir: &Path,
     manifest: &M,
@@ -45,8 +66,13 @@ pub fn open_chunk_dir<M>(
 where
     M: Serialize + DeserializeOwned + PartialEq,
 {
-    // An unreadable manifest is treated like a different one.
-    let previous: Option<M> = read_manifest(dir).unwrap_or(None);
+    // Only a directory that holds our manifest is ever removed: anything else at that path
+    // belongs to someone else.
+    let previous: Option<M> = match read_manifest(dir) {
+        Ok(None) if dir.exists() => return Err(not_ours(dir, "it has no manifest.json")),
+        Ok(previous) => previous,
+        Err(_) => return Err(not_ours(dir, "its manifest.json is not one of ours")),
+    };
     let resumed = match previous {
         Some(p) if resume && p == *manifest => true,
         Some(_) if resume => {

@@ -4,6 +4,7 @@
 mod atomic;
 pub mod batch;
 pub mod checkpoint;
+pub(crate) mod number;
 pub mod resumable;
 
 pub(crate) use atomic::io_error;
