@@ -1,15 +1,32 @@
 //! Interrupted and sharded work gives the same files as an uninterrupted run.
+//!
+//! An interruption is a run stopped from inside (a panic in its per-chunk callback, which
+//! leaves on disk exactly what a kill at that moment would), continued by the command line.
 
-use std::path::Path;
-use std::process::Command;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
-fn slipmap(args: &[&str], abort_after: Option<usize>) -> std::process::ExitStatus {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_slipmap"));
-    c.args(args);
-    if let Some(k) = abort_after {
-        c.env("SLIPMAP_TEST_ABORT_AFTER_CHUNKS", k.to_string());
-    }
-    c.output().unwrap().status
+use slipmap::experiments::config::StudyConfig;
+use slipmap::experiments::reproduce::{reproduce as run_study, RunOptions};
+use slipmap::io::resumable::map_file;
+use slipmap::stance::MethodSpec;
+
+fn slipmap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_slipmap"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// Asserts the command failed with exit code 1 and `message` in its error output.
+fn assert_fails_with(output: &Output, message: &str) {
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains(message),
+        "expected {message:?} in: {stderr}"
+    );
 }
 
 fn read(path: &Path) -> Vec<u8> {
@@ -51,16 +68,37 @@ fn files(dir: &Path) -> Vec<String> {
 }
 
 /// `slipmap reproduce --config CONFIG --out OUT --quiet EXTRA…`.
-fn reproduce(
-    config: &Path,
-    out: &Path,
-    extra: &[&str],
-    abort_after: Option<usize>,
-) -> std::process::ExitStatus {
+fn reproduce(config: &Path, out: &Path, extra: &[&str]) -> Output {
     let (config, out) = (config.to_str().unwrap(), out.to_str().unwrap());
     let mut args = vec!["reproduce", "--config", config, "--out", out, "--quiet"];
     args.extend(extra);
-    slipmap(&args, abort_after)
+    slipmap(&args)
+}
+
+/// Runs the study `toml` into `out` and stops it after `chunks` chunks are on disk.
+fn interrupted_study(toml: &str, out: &Path, chunks: usize) {
+    let config = StudyConfig::from_toml(toml).unwrap();
+    let mut done = 0;
+    let stopped = catch_unwind(AssertUnwindSafe(|| {
+        run_study(&config, out, RunOptions::default(), &|_| {}, &mut |_| {
+            done += 1;
+            if done == chunks {
+                panic!("stopped after {chunks} chunks");
+            }
+        })
+    }));
+    assert!(stopped.is_err(), "the run was not interrupted");
+}
+
+/// The chunks' conditions files in `dir`.
+fn chunk_files(dir: &Path) -> Vec<PathBuf> {
+    let mut found: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .collect();
+    found.sort();
+    found
 }
 
 /// The two finished studies are the same, file by file.
@@ -76,12 +114,12 @@ fn assert_same_study(a: &Path, b: &Path) {
 }
 
 /// A temporary directory holding the study file, and the uninterrupted run of it.
-fn study() -> (tempfile::TempDir, std::path::PathBuf, std::path::PathBuf) {
+fn study() -> (tempfile::TempDir, PathBuf, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("study.toml");
     std::fs::write(&config, STUDY).unwrap();
     let full = dir.path().join("full");
-    assert!(reproduce(&config, &full, &[], None).success());
+    assert!(reproduce(&config, &full, &[]).status.success());
     (dir, config, full)
 }
 
@@ -89,66 +127,105 @@ fn study() -> (tempfile::TempDir, std::path::PathBuf, std::path::PathBuf) {
 fn an_interrupted_study_resumes_to_the_same_files() {
     let (dir, config, full) = study();
     let cut = dir.path().join("cut");
-    // Killed (exit without cleanup) after 2 of 4 chunks: no final files, chunks kept.
-    assert_eq!(reproduce(&config, &cut, &[], Some(2)).code(), Some(3));
+    interrupted_study(STUDY, &cut, 2);
     assert!(!cut.join("conditions.csv").exists());
-    let kept = std::fs::read_dir(cut.join("chunks"))
-        .unwrap()
-        .filter(|e| {
-            let name = e.as_ref().unwrap().file_name();
-            name.to_string_lossy().ends_with(".csv")
-        })
-        .count();
-    assert_eq!(kept, 2);
-    assert!(reproduce(&config, &cut, &["--resume"], None).success());
+    assert_eq!(chunk_files(&cut.join("chunks")).len(), 2);
+    assert!(reproduce(&config, &cut, &["--resume"]).status.success());
     assert_same_study(&full, &cut);
     assert!(
         !cut.join("chunks").exists(),
         "chunks are removed once assembled"
     );
-    // Resuming with another configuration is refused.
-    std::fs::write(&config, STUDY.replace("1e-5", "1e-6")).unwrap();
-    assert_eq!(reproduce(&config, &cut, &[], Some(1)).code(), Some(3));
-    std::fs::write(&config, STUDY).unwrap();
-    assert_eq!(
-        reproduce(&config, &cut, &["--resume"], None).code(),
-        Some(1)
+    // Resuming the chunks of another configuration is refused.
+    interrupted_study(&STUDY.replace("1e-5", "1e-6"), &cut, 1);
+    assert_fails_with(
+        &reproduce(&config, &cut, &["--resume"]),
+        "had another configuration or shard",
     );
+}
+
+#[test]
+fn a_damaged_chunk_is_redone_on_resume() {
+    let (dir, config, full) = study();
+    let cut = dir.path().join("cut");
+    interrupted_study(STUDY, &cut, 3);
+    // As a crash of the machine might leave it: the second chunk cut short.
+    let chunks = chunk_files(&cut.join("chunks"));
+    let bytes = read(&chunks[1]);
+    std::fs::write(&chunks[1], &bytes[..bytes.len() / 2]).unwrap();
+    assert!(reproduce(&config, &cut, &["--resume"]).status.success());
+    assert_same_study(&full, &cut);
 }
 
 #[test]
 fn three_shards_merge_to_the_same_files() {
     let (dir, config, full) = study();
-    let shards: Vec<std::path::PathBuf> = (0..3)
+    let shards: Vec<PathBuf> = (0..3)
         .map(|i| dir.path().join(format!("shard-{i}")))
         .collect();
     for (i, s) in shards.iter().enumerate() {
         let shard = format!("{i}/3");
-        assert!(reproduce(&config, s, &["--shard", &shard], None).success());
+        assert!(reproduce(&config, s, &["--shard", &shard]).status.success());
         assert!(
             !s.join("conditions.csv").exists(),
             "a shard writes only its chunks"
         );
     }
     let merged = dir.path().join("merged");
-    let merge = |shards: &[&std::path::PathBuf]| {
+    let merge = |shards: &[&PathBuf]| {
         let mut args = vec!["merge"];
         args.extend(shards.iter().map(|s| s.to_str().unwrap()));
         args.extend(["--out", merged.to_str().unwrap()]);
-        slipmap(&args, None)
+        slipmap(&args)
     };
     // Two of three shards are not the whole grid.
-    assert_eq!(merge(&[&shards[0], &shards[2]]).code(), Some(1));
-    assert!(merge(&shards.iter().collect::<Vec<_>>()).success());
+    assert_fails_with(
+        &merge(&[&shards[0], &shards[2]]),
+        "missing: no shard directory holds this chunk",
+    );
+    assert!(merge(&shards.iter().collect::<Vec<_>>()).status.success());
     assert_same_study(&full, &merged);
 }
 
 #[test]
-fn an_interrupted_map_resumes_to_the_same_file() {
+fn a_directory_that_is_not_ours_is_never_removed() {
     let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("study.toml");
+    std::fs::write(&config, STUDY).unwrap();
+    let out = dir.path().join("out");
+    let precious = out.join("chunks").join("precious.txt");
+    std::fs::create_dir_all(precious.parent().unwrap()).unwrap();
+    std::fs::write(&precious, "mine").unwrap();
+    assert_fails_with(
+        &reproduce(&config, &out, &[]),
+        "is not a chunk directory of this kind of run (it has no manifest.json)",
+    );
+    // A manifest.json of something else is not ours either.
+    std::fs::write(out.join("chunks").join("manifest.json"), "{\"tool\": 1}").unwrap();
+    assert_fails_with(
+        &reproduce(&config, &out, &[]),
+        "its manifest.json is not one of ours",
+    );
+    assert_eq!(read(&precious), b"mine");
+
     let input = dir.path().join("in.csv");
+    std::fs::write(&input, map_input(10)).unwrap();
+    let output = dir.path().join("out.csv");
+    let chunks = dir.path().join("out.csv.chunks");
+    std::fs::create_dir(&chunks).unwrap();
+    std::fs::write(chunks.join("precious.txt"), "mine").unwrap();
+    let (input, output) = (input.to_str().unwrap(), output.to_str().unwrap());
+    assert_fails_with(
+        &slipmap(&["map", "--input", input, "--output", output, "--quiet"]),
+        "is not a chunk directory of this kind of run",
+    );
+    assert_eq!(read(&chunks.join("precious.txt")), b"mine");
+}
+
+/// `rows` varied rows of `map` input.
+fn map_input(rows: usize) -> String {
     let mut text = String::from("apex_height,apex_speed,touchdown_angle,stiffness,id\n");
-    for i in 0..1000 {
+    for i in 0..rows {
         let f = i as f64;
         text += &format!(
             "{},{},{},{},{i}\n",
@@ -158,8 +235,15 @@ fn an_interrupted_map_resumes_to_the_same_file() {
             125.0 + (f * 37.0) % 875.0
         );
     }
-    std::fs::write(&input, text).unwrap();
-    let run = |out: &Path, extra: &[&str], abort: Option<usize>| {
+    text
+}
+
+#[test]
+fn an_interrupted_map_resumes_to_the_same_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("in.csv");
+    std::fs::write(&input, map_input(1000)).unwrap();
+    let run = |out: &Path, extra: &[&str]| {
         let mut args = vec![
             "map",
             "--input",
@@ -171,14 +255,24 @@ fn an_interrupted_map_resumes_to_the_same_file() {
             "--quiet",
         ];
         args.extend(extra);
-        slipmap(&args, abort)
+        slipmap(&args)
     };
     let full = dir.path().join("full.csv");
-    assert!(run(&full, &[], None).success());
+    assert!(run(&full, &[]).status.success());
     let cut = dir.path().join("cut.csv");
-    assert_eq!(run(&cut, &[], Some(4)).code(), Some(3));
+    // The command line's default method, stopped after 4 chunks of 100 rows.
+    let spec = MethodSpec::from_name("exact").unwrap();
+    let map = spec.build().unwrap();
+    let stopped = catch_unwind(AssertUnwindSafe(|| {
+        map_file(&*map, &spec, &input, &cut, 100, false, &mut |rows| {
+            if rows == 400 {
+                panic!("stopped after 4 chunks");
+            }
+        })
+    }));
+    assert!(stopped.is_err(), "the run was not interrupted");
     assert!(!cut.exists(), "no output file until the run is complete");
-    assert!(run(&cut, &["--resume"], None).success());
+    assert!(run(&cut, &["--resume"]).status.success());
     assert_eq!(read(&full), read(&cut));
     assert!(!dir.path().join("cut.csv.chunks").exists());
 }

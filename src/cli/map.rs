@@ -34,9 +34,6 @@ pub struct MapArgs {
     quiet: bool,
 }
 
-/// Test hook: exit abruptly, as if killed, once this many chunks are on disk.
-const ABORT_AFTER: &str = "SLIPMAP_TEST_ABORT_AFTER_CHUNKS";
-
 pub fn run(args: MapArgs) -> Result<()> {
     let spec = args.method.spec()?;
     let map = spec.build()?;
@@ -44,9 +41,6 @@ pub fn run(args: MapArgs) -> Result<()> {
     let to_stdout = args.output.as_os_str() == "-";
     let progress = super::progress::counter(args.quiet, "rows");
     if args.input.as_os_str() != "-" && !to_stdout {
-        let abort_after: Option<usize> =
-            std::env::var(ABORT_AFTER).ok().and_then(|v| v.parse().ok());
-        let mut chunks = 0;
         let summary = resumable::map_file(
             &*map,
             &spec,
@@ -54,13 +48,7 @@ pub fn run(args: MapArgs) -> Result<()> {
             &args.output,
             args.chunk_rows,
             args.resume,
-            &mut |rows| {
-                progress.set_position(rows);
-                chunks += 1;
-                if abort_after == Some(chunks) {
-                    std::process::exit(3);
-                }
-            },
+            &mut |rows| progress.set_position(rows),
         )
         .with_context(|| format!("mapping {}", args.input.display()))?;
         progress.finish_and_clear();

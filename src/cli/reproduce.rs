@@ -49,9 +49,6 @@ pub struct MergeArgs {
     out: PathBuf,
 }
 
-/// Test hook: exit abruptly, as if killed, once this many chunks are on disk.
-const ABORT_AFTER: &str = "SLIPMAP_TEST_ABORT_AFTER_CHUNKS";
-
 pub fn run(args: ReproduceArgs) -> Result<()> {
     let config = match &args.config {
         Some(path) => {
@@ -63,18 +60,11 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
     };
     let study = config.study()?;
     let bar = super::progress::bar(args.quiet, study.work(&(0..study.grid.len())), "reproduce");
-    let abort_after: Option<usize> = std::env::var(ABORT_AFTER).ok().and_then(|v| v.parse().ok());
-    let mut chunks_done = 0;
     let options = RunOptions {
         resume: args.resume,
         shard: args.shard,
     };
-    let done = reproduce(&config, &args.out, options, &|n| bar.inc(n), &mut |_| {
-        chunks_done += 1;
-        if abort_after == Some(chunks_done) {
-            std::process::exit(3);
-        }
-    })?;
+    let done = reproduce(&config, &args.out, options, &|n| bar.inc(n), &mut |_| {})?;
     bar.finish_and_clear();
     report(&done, &args.out);
     Ok(())

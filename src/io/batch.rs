@@ -396,14 +396,11 @@ fn write_row<W: Write>(
         writer.write_field(field)?;
     }
     writer.write_field(result.outcome)?;
-    let mut buf = String::new();
-    for v in &result.values {
+    let mut buf = Vec::with_capacity(32);
+    for &v in &result.values {
         buf.clear();
-        if let Some(v) = v {
-            use std::fmt::Write as _;
-            // Shortest representation that round-trips exactly.
-            let _ = write!(buf, "{v}");
-        }
+        // Shortest representation that round-trips exactly.
+        super::number::push_opt(&mut buf, v);
         writer.write_field(&buf)?;
     }
     writer.write_field(&result.message)?;
