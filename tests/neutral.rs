@@ -1,10 +1,10 @@
 //! The neutral touchdown angle of the exact map: a symmetric stance, so apexes repeat.
 
 use slipmap::apex_map::apex_return_map;
-use slipmap::neutral::{neutral_angle, Neutral};
+use slipmap::neutral::{neutral_angle, neutral_angle_seeded, Neutral};
 use slipmap::simulate::{simulate, Controls};
-use slipmap::stance::ExactStance;
-use slipmap::{ApexState, Outcome, SlipParams};
+use slipmap::stance::{ExactStance, GravityAveraged, StanceMap, StanceResult};
+use slipmap::{ApexState, Outcome, PolarState, SlipError, SlipParams};
 
 const CONDITIONS: [(f64, f64, f64); 6] = [
     (1.1, 1.0, 125.0),
@@ -112,4 +112,69 @@ fn no_neutral_angle_is_reported_with_a_reason() {
         Neutral::None(reason) => assert!(!reason.is_empty()),
         Neutral::Angle(a) => panic!("unexpected neutral angle {a}"),
     }
+}
+
+/// The exact map, counting its stances.
+struct Counted {
+    exact: ExactStance,
+    stances: std::sync::atomic::AtomicUsize,
+}
+
+impl StanceMap for Counted {
+    fn name(&self) -> &str {
+        "counted-exact"
+    }
+
+    fn reference(&self) -> &str {
+        "the exact map"
+    }
+
+    fn liftoff(&self, params: &SlipParams, td: &PolarState) -> Result<StanceResult, SlipError> {
+        self.stances
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        self.exact.liftoff(params, td)
+    }
+}
+
+#[test]
+fn the_seeded_search_finds_the_scans_neutral_angles_on_the_paper_grid() {
+    let grid = slipmap::experiments::grid::Grid::PAPER;
+    let counted = Counted {
+        exact: ExactStance::default(),
+        stances: Default::default(),
+    };
+    let seed = GravityAveraged::default();
+    let (mut scanned, mut seeded, mut worst, mut found) = (0, 0, 0.0f64, 0);
+    for h in 0..grid.apex_height.count {
+        for v in 0..grid.apex_speed.count {
+            for k in 0..grid.stiffness.count {
+                let params = SlipParams::paper(grid.stiffness.value(k)).unwrap();
+                let apex =
+                    ApexState::new(grid.apex_height.value(h), grid.apex_speed.value(v)).unwrap();
+                let before = counted.stances.load(std::sync::atomic::Ordering::Relaxed);
+                let a = neutral_angle(&counted, &params, &apex).unwrap();
+                let middle = counted.stances.load(std::sync::atomic::Ordering::Relaxed);
+                let b = neutral_angle_seeded(&counted, &seed, &params, &apex).unwrap();
+                let after = counted.stances.load(std::sync::atomic::Ordering::Relaxed);
+                scanned += middle - before;
+                seeded += after - middle;
+                match (a.angle(), b.angle()) {
+                    (Some(a), Some(b)) => {
+                        worst = worst.max((a - b).abs());
+                        found += 1;
+                    }
+                    (None, None) => {}
+                    (a, b) => panic!("{h} {v} {k}: scan {a:?}, seeded {b:?}"),
+                }
+            }
+        }
+    }
+    assert!(found > 1000, "{found} neutral angles");
+    assert!(worst < 1e-12, "largest difference {worst:e} rad");
+    // Not a timing: the seed's purpose is fewer exact stances.
+    assert!(
+        seeded * 2 < scanned,
+        "{seeded} exact stances seeded against {scanned} scanning"
+    );
+    eprintln!("{found} angles, worst {worst:e} rad, {seeded} vs {scanned} exact stances");
 }

@@ -64,7 +64,10 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
         resume: args.resume,
         shard: args.shard,
     };
-    let done = reproduce(&config, &args.out, options, &|n| bar.inc(n), &mut |_| {})?;
+    // A hidden bar still reads the clock on every increment: skip it altogether.
+    let shown = |n| bar.inc(n);
+    let progress: &(dyn Fn(u64) + Sync) = if bar.is_hidden() { &|_| {} } else { &shown };
+    let done = reproduce(&config, &args.out, options, progress, &mut |_| {})?;
     bar.finish_and_clear();
     report(&done, &args.out);
     Ok(())

@@ -11,8 +11,8 @@ use super::grid::Grid;
 use crate::apex_map::{apex_return_map, NextApex};
 use crate::error::SlipError;
 use crate::model::{ApexState, Outcome, SlipParams};
-use crate::neutral::neutral_angle;
-use crate::stance::StanceMap;
+use crate::neutral::neutral_angle_seeded;
+use crate::stance::{GravityAveraged, StanceMap};
 
 /// A stance map under a name of the study's choosing (the method's key in every output).
 pub struct NamedMap {
@@ -239,11 +239,14 @@ impl Study {
         let clock = Instant::now();
         let triples = self.triples(&range);
         let first_triple = triples.start;
+        // The closed-form gravity-averaged map's neutral angle is within about 1e-3 rad of the
+        // truth's: a seed that saves most of the truth's evaluations.
+        let seed = GravityAveraged::default();
         let neutral: Vec<Option<f64>> = triples
             .into_par_iter()
             .map(|t| {
                 let (apex, k, _) = self.apex(t * self.grid.relative_angle.count)?;
-                let n = neutral_angle(&*self.truth, &self.params(k)?, &apex)?;
+                let n = neutral_angle_seeded(&*self.truth, &seed, &self.params(k)?, &apex)?;
                 progress(1);
                 Ok(n.angle())
             })
