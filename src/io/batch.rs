@@ -362,15 +362,15 @@ where
         let pieces: Vec<Result<Piece, SlipError>> = records[..filled]
             .par_chunks(ROWS_PER_TASK)
             .map(|task| {
-                let mut w = csv::Writer::from_writer(Vec::with_capacity(task.len() * 160));
+                let mut bytes = Vec::with_capacity(task.len() * 160);
                 let mut outcomes = Vec::with_capacity(task.len());
                 for record in task {
                     let line = record.position().map_or(0, |p| p.line());
                     let result = evaluate(map, &layout.parse(record, line)?);
-                    write_row(&mut w, record, &result).map_err(write_error)?;
+                    push_row(&mut bytes, record, &result);
                     outcomes.push(result.outcome);
                 }
-                Ok((w.into_inner().map_err(write_error)?, outcomes))
+                Ok((bytes, outcomes))
             })
             .collect();
         let mut bytes = Vec::new();
@@ -387,22 +387,71 @@ where
     Ok(summary)
 }
 
-fn write_row<W: Write>(
-    writer: &mut csv::Writer<W>,
-    record: &StringRecord,
-    result: &RowResult,
-) -> Result<(), csv::Error> {
+/// Appends `field` to `out` as the `csv` crate writes it by default: quoted (with quotes
+/// doubled) when it holds a comma, a quote or a line break.
+fn push_field(out: &mut Vec<u8>, field: &[u8]) {
+    if field
+        .iter()
+        .any(|b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
+    {
+        out.push(b'"');
+        for &b in field {
+            if b == b'"' {
+                out.push(b'"');
+            }
+            out.push(b);
+        }
+        out.push(b'"');
+    } else {
+        out.extend_from_slice(field);
+    }
+}
+
+/// Appends one output row: the input record, then the result (numbers and outcome names never
+/// need quoting).
+fn push_row(out: &mut Vec<u8>, record: &StringRecord, result: &RowResult) {
     for field in record {
-        writer.write_field(field)?;
+        push_field(out, field.as_bytes());
+        out.push(b',');
     }
-    writer.write_field(result.outcome)?;
-    let mut buf = Vec::with_capacity(32);
+    out.extend_from_slice(result.outcome.as_bytes());
     for &v in &result.values {
-        buf.clear();
+        out.push(b',');
         // Shortest representation that round-trips exactly.
-        super::number::push_opt(&mut buf, v);
-        writer.write_field(&buf)?;
+        super::number::push_opt(out, v);
     }
-    writer.write_field(&result.message)?;
-    writer.write_record(None::<&[u8]>)
+    out.push(b',');
+    push_field(out, result.message.as_bytes());
+    out.push(b'\n');
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn rows_are_written_as_the_csv_crate_writes_them(
+            fields in proptest::collection::vec("[a-z ,\"\r\n0-9.é]{0,6}", 1..4),
+            message in "[a-z ,\"\n]{0,8}",
+            value in proptest::option::of(-1e3f64..1e3),
+        ) {
+            let record = StringRecord::from(fields.clone());
+            let result = RowResult {
+                outcome: "ok",
+                values: [value, None, Some(1.5), None, None, None, None, value],
+                message: message.clone(),
+            };
+            let mut ours = Vec::new();
+            push_row(&mut ours, &record, &result);
+            let mut w = csv::Writer::from_writer(Vec::new());
+            let mut expected: Vec<String> = fields;
+            expected.push("ok".into());
+            expected.extend(result.values.iter().map(|v| v.map_or(String::new(), |v| v.to_string())));
+            expected.push(message);
+            w.write_record(&expected).unwrap();
+            prop_assert_eq!(String::from_utf8(ours).unwrap(), String::from_utf8(w.into_inner().unwrap()).unwrap());
+        }
+    }
 }

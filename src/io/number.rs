@@ -25,10 +25,22 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
         return;
     }
     let mut buffer = ryu::Buffer::new();
-    let s = buffer.format_finite(v).as_bytes();
-    let (negative, s) = match s.split_first() {
+    let full = buffer.format_finite(v).as_bytes();
+    // The common case, `iii.fff` or `0.000ddd` with a non-zero last digit, is already what `{}`
+    // prints (tie aside, see below).
+    if !full.contains(&b'e') && full.last() != Some(&b'0') {
+        let dot = full
+            .iter()
+            .position(|&b| b == b'.')
+            .expect("ryu writes a point");
+        if fraction_bits(v) > (full.len() - dot) as i32 {
+            out.extend_from_slice(full);
+            return;
+        }
+    }
+    let (negative, s) = match full.split_first() {
         Some((b'-', rest)) => (true, rest),
-        _ => (false, s),
+        _ => (false, full),
     };
     // Ryū writes `d.ddde±x`, `de±x`, `iii.fff` or `0.000ddd`; reduce all of them to significant
     // digits and the position of the decimal point relative to their start.
