@@ -60,17 +60,17 @@ fn symmetry_defect<M: StanceMap + ?Sized>(
     angle: f64,
 ) -> Result<Option<f64>, SlipError> {
     let step = apex_return_map(map, params, apex, angle)?;
-    Ok(step.stance.liftoff.map(|lo| lo.angle + angle))
+    Ok(step.stance.liftoff().map(|lo| lo.angle + angle))
 }
 
 /// The range of touchdown angles searched: touchdown needs `y_a > l0 cos θ`, so below `l0` the
 /// search starts past `acos(y_a/l0)`.
 fn search_range(params: &SlipParams, apex: &ApexState) -> (f64, f64) {
     let l0 = params.leg_length();
-    let first = if apex.height >= l0 {
+    let first = if apex.height() >= l0 {
         0.0
     } else {
-        (apex.height / l0).acos() + 1e-9
+        (apex.height() / l0).acos() + 1e-9
     };
     (first, std::f64::consts::FRAC_PI_2 - SCAN_MARGIN)
 }
@@ -125,7 +125,7 @@ where
     M: StanceMap + ?Sized,
     S: StanceMap + ?Sized,
 {
-    if apex.speed == 0.0 {
+    if apex.speed() == 0.0 {
         return Ok(Neutral::Angle(0.0));
     }
     let (first, last) = search_range(params, apex);
@@ -188,7 +188,7 @@ pub fn neutral_angle<M: StanceMap + ?Sized>(
     params: &SlipParams,
     apex: &ApexState,
 ) -> Result<Neutral, SlipError> {
-    if apex.speed == 0.0 {
+    if apex.speed() == 0.0 {
         return Ok(Neutral::Angle(0.0));
     }
     let (first, last) = search_range(params, apex);
