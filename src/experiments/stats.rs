@@ -368,8 +368,8 @@ impl SummaryBuilder {
                     stiffness: grid.stiffness.value(cell / na),
                     relative_angle: grid.relative_angle.value(cell % na),
                     count: bin.count,
-                    best_pe_ap: best(&methods, order, |s| s.pe_ap_mean),
-                    best_pe_lov: best(&methods, order, |s| s.pe_lov_mean),
+                    best_pe_ap: best_method(&methods, order, |s| s.pe_ap_mean),
+                    best_pe_lov: best_method(&methods, order, |s| s.pe_lov_mean),
                     methods,
                 }
             })
@@ -389,7 +389,8 @@ impl SummaryBuilder {
     }
 }
 
-fn best(
+/// The method of `order` with the lowest `key` in `stats` (the first of equals).
+pub(crate) fn best_method(
     stats: &BTreeMap<String, BinStats>,
     order: &[String],
     key: fn(&BinStats) -> Option<f64>,
