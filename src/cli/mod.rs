@@ -4,6 +4,7 @@ mod map;
 mod neutral;
 mod progress;
 mod reproduce;
+mod serve;
 mod simulate;
 
 use anyhow::{Context, Result};
@@ -45,6 +46,10 @@ enum Command {
     /// The neutral touchdown angle (symmetric stance) of a map.
     #[command(after_help = neutral::EXAMPLE)]
     Neutral(neutral::NeutralArgs),
+    /// Serve the browser explorer on loopback: one stride through the maps, their errors and a
+    /// multi-stride run.
+    #[command(after_help = serve::EXAMPLE)]
+    Serve(serve::ServeArgs),
 }
 
 /// The apex a step starts from.
@@ -161,5 +166,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Merge(args) => reproduce::run_merge(args),
         Command::Neutral(args) => neutral::run(args),
+        Command::Serve(args) => serve::run(args),
     }
 }

@@ -4,10 +4,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::study::Study;
-use crate::apex_map::apex_return_map;
+use crate::apex_map::{apex_return_map, Step};
 use crate::error::SlipError;
 use crate::flight::ballistic;
-use crate::model::{ApexState, CartesianState, Outcome};
+use crate::model::{ApexState, CartesianState, Outcome, SlipParams};
 use crate::neutral::neutral_angle;
 use crate::stance::StanceMap;
 
@@ -55,6 +55,27 @@ pub struct Curve {
     pub flight: Path,
     /// The next apex `(x_a', y_a')`.
     pub next_apex: Option<(f64, f64)>,
+    /// The map's step (liftoff state, next apex speed, stance time …), toe at `toe_x`.
+    pub step: Step,
+}
+
+/// One stride from an apex at a given touchdown angle, through the truth and other maps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StridePaths {
+    /// `θ_td` (rad).
+    pub touchdown_angle: f64,
+    /// Rest leg length (m).
+    pub leg_length: f64,
+    /// Toe position (m).
+    pub toe_x: f64,
+    /// Flight from the apex to touchdown.
+    pub approach: Path,
+    /// Body position at touchdown.
+    pub touchdown: (f64, f64),
+    /// The exact stride.
+    pub truth: Curve,
+    /// Each other map's stride, in the order given.
+    pub methods: Vec<Curve>,
 }
 
 /// The stride of the example, through the truth and every method.
@@ -80,13 +101,14 @@ pub struct StrideExample {
     pub methods: Vec<Curve>,
 }
 
-/// Samples along the stance and each flight.
+/// Points per stance and flight path of the study's example.
 const SAMPLES: usize = 80;
 
-fn flight_path(from: &CartesianState, g: f64, duration: f64) -> Path {
-    (0..=SAMPLES)
+/// `samples + 1` points of the ballistic flight from `from` over `duration`.
+fn flight_path(from: &CartesianState, g: f64, duration: f64, samples: usize) -> Path {
+    (0..=samples)
         .map(|i| {
-            let s = ballistic(from, g, duration * i as f64 / SAMPLES as f64);
+            let s = ballistic(from, g, duration * i as f64 / samples as f64);
             (s.x, s.y)
         })
         .collect()
@@ -95,17 +117,16 @@ fn flight_path(from: &CartesianState, g: f64, duration: f64) -> Path {
 fn curve<M: StanceMap + ?Sized>(
     key: &str,
     map: &M,
-    study: &Study,
+    params: &SlipParams,
     apex: &ApexState,
-    stiffness: f64,
     angle: f64,
+    samples: usize,
 ) -> Result<Curve, SlipError> {
-    let params = crate::SlipParams::new(study.mass, study.leg_length, stiffness, study.gravity)?;
-    let step = apex_return_map(map, &params, apex, angle)?;
+    let step = apex_return_map(map, params, apex, angle)?;
     let toe = step.touchdown.toe_x;
     let world = |c: CartesianState| CartesianState { x: c.x + toe, ..c };
     let stance = map
-        .path(&params, &step.touchdown.state, SAMPLES)?
+        .path(params, &step.touchdown.state, samples)?
         .unwrap_or_default()
         .iter()
         .map(|(_, s)| {
@@ -114,8 +135,9 @@ fn curve<M: StanceMap + ?Sized>(
         })
         .collect();
     let lo = step.stance.liftoff.map(|lo| world(lo.to_cartesian()));
+    let g = params.gravity();
     let flight = match (lo, step.outcome) {
-        (Some(lo), Outcome::Ok) => flight_path(&lo, study.gravity, lo.vy / study.gravity),
+        (Some(lo), Outcome::Ok) => flight_path(&lo, g, lo.vy / g, samples),
         _ => Vec::new(),
     };
     Ok(Curve {
@@ -125,6 +147,50 @@ fn curve<M: StanceMap + ?Sized>(
         liftoff: lo.map(|c| (c.x, c.y)),
         flight,
         next_apex: step.next_apex.map(|a| (a.x, a.height)),
+        step,
+    })
+}
+
+/// The stride from `apex` with the leg at `touchdown_angle`, through `truth` and each of
+/// `methods` (key, map), with about `samples` points per stance and flight path.
+///
+/// Errors on invalid input (as [`apex_return_map`]) and when `samples < 2`.
+pub fn stride_paths(
+    truth: &dyn StanceMap,
+    methods: &[(&str, &dyn StanceMap)],
+    params: &SlipParams,
+    apex: &ApexState,
+    touchdown_angle: f64,
+    samples: usize,
+) -> Result<StridePaths, SlipError> {
+    if samples < 2 {
+        return Err(SlipError::invalid(
+            "samples",
+            samples as f64,
+            "must be at least 2",
+        ));
+    }
+    let td = crate::flight::apex_to_touchdown(params, apex, touchdown_angle)?;
+    let start = CartesianState {
+        x: 0.0,
+        y: apex.height,
+        vx: apex.speed,
+        vy: 0.0,
+    };
+    let truth = curve("exact", truth, params, apex, touchdown_angle, samples)?;
+    let methods = methods
+        .iter()
+        .map(|(key, map)| curve(key, *map, params, apex, touchdown_angle, samples))
+        .collect::<Result<_, _>>()?;
+    let touch = ballistic(&start, params.gravity(), td.fall_time);
+    Ok(StridePaths {
+        touchdown_angle,
+        leg_length: params.leg_length(),
+        toe_x: td.toe_x,
+        approach: flight_path(&start, params.gravity(), td.fall_time, samples),
+        touchdown: (touch.x, touch.y),
+        truth,
+        methods,
     })
 }
 
@@ -135,7 +201,7 @@ impl Study {
         condition: &ExampleCondition,
     ) -> Result<Option<StrideExample>, SlipError> {
         let apex = ApexState::new(condition.apex_height, condition.apex_speed)?;
-        let params = crate::SlipParams::new(
+        let params = SlipParams::new(
             self.mass,
             self.leg_length,
             condition.stiffness,
@@ -144,38 +210,23 @@ impl Study {
         let Some(neutral) = neutral_angle(&*self.truth, &params, &apex)?.angle() else {
             return Ok(None);
         };
-        let angle = neutral + condition.relative_angle;
-        let td = crate::flight::apex_to_touchdown(&params, &apex, angle)?;
-        let start = CartesianState {
-            x: 0.0,
-            y: apex.height,
-            vx: apex.speed,
-            vy: 0.0,
-        };
-        let truth = curve(
-            "exact",
-            &*self.truth,
-            self,
-            &apex,
-            condition.stiffness,
-            angle,
-        )?;
-        let methods = self
+        let methods: Vec<(&str, &dyn StanceMap)> = self
             .methods
             .iter()
-            .map(|m| curve(&m.key, &*m.map, self, &apex, condition.stiffness, angle))
-            .collect::<Result<_, _>>()?;
-        let touch = ballistic(&start, self.gravity, td.fall_time);
+            .map(|m| (m.key.as_str(), &*m.map))
+            .collect();
+        let angle = neutral + condition.relative_angle;
+        let s = stride_paths(&*self.truth, &methods, &params, &apex, angle, SAMPLES)?;
         Ok(Some(StrideExample {
             condition: *condition,
             neutral_angle: neutral,
-            touchdown_angle: angle,
-            leg_length: self.leg_length,
-            toe_x: td.toe_x,
-            approach: flight_path(&start, self.gravity, td.fall_time),
-            touchdown: (touch.x, touch.y),
-            truth,
-            methods,
+            touchdown_angle: s.touchdown_angle,
+            leg_length: s.leg_length,
+            toe_x: s.toe_x,
+            approach: s.approach,
+            touchdown: s.touchdown,
+            truth: s.truth,
+            methods: s.methods,
         }))
     }
 }

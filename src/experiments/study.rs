@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::grid::Grid;
-use crate::apex_map::{apex_return_map, NextApex};
+use crate::apex_map::{apex_return_map, NextApex, Step};
 use crate::error::SlipError;
 use crate::model::{ApexState, Outcome, SlipParams};
 use crate::neutral::neutral_angle;
@@ -125,6 +125,32 @@ pub struct Truth {
     pub liftoff_velocity: Option<(f64, f64)>,
     /// The true maximum relative compression, when it lifts off.
     pub max_compression: Option<f64>,
+}
+
+impl Truth {
+    /// The parts of the exact `step` that the study keeps.
+    pub fn of(step: &Step) -> Self {
+        Truth {
+            outcome: step.outcome,
+            next_apex: step.next_apex,
+            liftoff_velocity: step.liftoff_velocity,
+            max_compression: step.stance.max_compression,
+        }
+    }
+
+    /// `(PE_ap, PE_lov)` (%) of an approximate `step` from the same touchdown against this
+    /// truth (SPEC §4); both `None` unless the truth and the step reach a next apex.
+    pub fn errors(&self, step: &Step) -> (Option<f64>, Option<f64>) {
+        match (self.next_apex, step.next_apex) {
+            (Some(t), Some(a)) => (
+                Some(percentage_error((t.x, t.height), (a.x, a.height))),
+                self.liftoff_velocity
+                    .zip(step.liftoff_velocity)
+                    .map(|(t, a)| percentage_error(t, a)),
+            ),
+            _ => (None, None),
+        }
+    }
 }
 
 /// One method on one condition.
@@ -308,12 +334,7 @@ impl Study {
             }
             Err(e) => return Err(e),
         };
-        c.truth = Some(Truth {
-            outcome: step.outcome,
-            next_apex: step.next_apex,
-            liftoff_velocity: step.liftoff_velocity,
-            max_compression: step.stance.max_compression,
-        });
+        c.truth = Some(Truth::of(&step));
         c.invalid = match (step.outcome, step.next_apex) {
             (Outcome::Ok, Some(next)) => {
                 if next.height < self.validity.min_next_apex * self.leg_length {
@@ -346,16 +367,7 @@ impl Study {
         };
         let apex = ApexState::new(c.apex_height, c.apex_speed)?;
         let step = apex_return_map(map, &self.params(c.stiffness)?, &apex, angle)?;
-        let (pe_ap, pe_lov) = match (truth.next_apex, step.next_apex) {
-            (Some(t), Some(a)) => (
-                Some(percentage_error((t.x, t.height), (a.x, a.height))),
-                truth
-                    .liftoff_velocity
-                    .zip(step.liftoff_velocity)
-                    .map(|(t, a)| percentage_error(t, a)),
-            ),
-            _ => (None, None),
-        };
+        let (pe_ap, pe_lov) = truth.errors(&step);
         Ok(Some(MethodResult {
             outcome: step.outcome,
             pe_ap,

@@ -1,0 +1,554 @@
+//! The explorer's JSON API: one stride with sampled paths, the neutral angle and a multi-stride
+//! run, each for a condition the page sends. Every request is validated (the library's
+//! messages come back as `{"error": …}` with a 4xx status), its work is bounded (samples,
+//! strides, methods) and it runs on the blocking pool under a time limit and a cap on
+//! concurrent computations, so no request can hang the server.
+//!
+//! | route | body | answer |
+//! |---|---|---|
+//! | `GET /api/info` | – | the methods and the limits |
+//! | `POST /api/stride` | `setup`, `touchdown_angle`, `angle_from`, `methods`, `samples` | the stride through the exact map and each method, with `PE_ap`, `PE_lov` |
+//! | `POST /api/neutral` | `setup`, `method` | the map's neutral angle, or why there is none |
+//! | `POST /api/simulate` | `setup`, `touchdown_angle`, `angle_from`, `methods`, `strides` | the strides of each map at that fixed touchdown angle and stiffness |
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use axum::body::Bytes;
+use axum::extract::rejection::BytesRejection;
+use axum::http::StatusCode;
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use axum::{Json, Router};
+use serde::{Deserialize, Serialize};
+use slipmap::apex_map::NextApex;
+use slipmap::experiments::example::{stride_paths, Curve, Path};
+use slipmap::experiments::study::{NamedMap, Truth};
+use slipmap::neutral::{neutral_angle, Neutral};
+use slipmap::simulate::{simulate, Controls};
+use slipmap::stance::{ExactStance, MethodSpec, StanceMap};
+use slipmap::{ApexState, Outcome, SlipError, SlipParams};
+use tokio::sync::Semaphore;
+
+/// Largest request body (bytes); larger ones are answered 413.
+pub const MAX_BODY_BYTES: usize = 16 * 1024;
+/// Most points per stance or flight path of a stride.
+const MAX_SAMPLES: usize = 400;
+/// Points per stance and flight path when the request does not say.
+const DEFAULT_SAMPLES: usize = 80;
+/// Most strides of a multi-stride run.
+const MAX_STRIDES: usize = 50;
+/// Most body positions returned per map of a multi-stride run.
+const MAX_TRAJECTORY_POINTS: usize = 3000;
+/// Samples of a multi-stride run's body path per estimated stride duration.
+const POINTS_PER_STRIDE: f64 = 60.0;
+
+/// What the handlers share: the time limit and the permits for concurrent computations.
+pub struct State {
+    time_limit: Duration,
+    permits: Arc<Semaphore>,
+}
+
+impl State {
+    /// `concurrent` computations at a time, each answered 503 after `time_limit`.
+    pub fn new(time_limit: Duration, concurrent: usize) -> Self {
+        State {
+            time_limit,
+            permits: Arc::new(Semaphore::new(concurrent.max(1))),
+        }
+    }
+
+    /// Runs `work` on the blocking pool within the time limit (waiting for a permit included).
+    /// A computation past the limit is answered 503 and finishes in the background, still
+    /// holding its permit, so abandoned work cannot pile up beyond the cap.
+    async fn compute<T, F>(&self, work: F) -> Result<Json<T>, ApiError>
+    where
+        T: Serialize + Send + 'static,
+        F: FnOnce() -> Result<T, ApiError> + Send + 'static,
+    {
+        let permits = Arc::clone(&self.permits);
+        let run = async move {
+            let permit = permits.acquire_owned().await;
+            tokio::task::spawn_blocking(move || {
+                let _permit = permit;
+                work()
+            })
+            .await
+        };
+        let started = std::time::Instant::now();
+        let answer = tokio::time::timeout(self.time_limit, run).await;
+        // The timer may fire late on a busy machine: a late answer is refused all the same.
+        let answer = answer.ok().filter(|_| started.elapsed() <= self.time_limit);
+        match answer {
+            Some(Ok(result)) => result.map(Json),
+            Some(Err(join)) => Err(ApiError::new(
+                StatusCode::INTERNAL_SERVER_ERROR,
+                format!("the computation failed: {join}"),
+            )),
+            None => Err(ApiError::new(
+                StatusCode::SERVICE_UNAVAILABLE,
+                format!(
+                    "the computation took longer than the server's limit of {} s (or the \
+                     server is busy); try fewer strides or samples",
+                    self.time_limit.as_secs_f64()
+                ),
+            )),
+        }
+    }
+}
+
+/// An answer other than 200: `{"error": message}`.
+#[derive(Debug)]
+pub struct ApiError {
+    status: StatusCode,
+    message: String,
+}
+
+impl ApiError {
+    pub fn new(status: StatusCode, message: impl Into<String>) -> Self {
+        ApiError {
+            status,
+            message: message.into(),
+        }
+    }
+
+    /// A value that breaks a rule of the server's own (a limit), worded like the library's.
+    fn invalid(name: &str, value: impl std::fmt::Display, rule: impl std::fmt::Display) -> Self {
+        Self::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            format!("invalid {name} = {value}: {rule}"),
+        )
+    }
+}
+
+impl From<SlipError> for ApiError {
+    fn from(e: SlipError) -> Self {
+        ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, e.to_string())
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        (
+            self.status,
+            Json(serde_json::json!({ "error": self.message })),
+        )
+            .into_response()
+    }
+}
+
+pub fn routes() -> Router<Arc<State>> {
+    Router::new()
+        .route("/api/info", get(info))
+        .route("/api/stride", post(stride))
+        .route("/api/neutral", post(neutral))
+        .route("/api/simulate", post(run_strides))
+}
+
+/// The body and the apex a request starts from, in SI units.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Setup {
+    apex_height: f64,
+    apex_speed: f64,
+    stiffness: f64,
+    mass: f64,
+    leg_length: f64,
+    gravity: f64,
+}
+
+impl Setup {
+    fn check(&self) -> Result<(SlipParams, ApexState), ApiError> {
+        let params = SlipParams::new(self.mass, self.leg_length, self.stiffness, self.gravity)?;
+        Ok((params, ApexState::new(self.apex_height, self.apex_speed)?))
+    }
+}
+
+/// What `touchdown_angle` is measured from.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+enum AngleFrom {
+    /// From the vertical: `θ_td` itself.
+    #[default]
+    Vertical,
+    /// From the true neutral angle: `θ_rel = θ_td − θ_n`.
+    Neutral,
+}
+
+/// Parses a request body, refusing oversized, malformed and unknown input with 4xx.
+fn parse<T: for<'de> Deserialize<'de>>(body: Result<Bytes, BytesRejection>) -> Result<T, ApiError> {
+    let bytes = body.map_err(|rejection| {
+        let status = rejection.status();
+        if status == StatusCode::PAYLOAD_TOO_LARGE {
+            ApiError::new(
+                status,
+                format!("the request is larger than the server's limit of {MAX_BODY_BYTES} bytes"),
+            )
+        } else {
+            ApiError::new(status, rejection.body_text())
+        }
+    })?;
+    serde_json::from_slice(&bytes)
+        .map_err(|e| ApiError::new(StatusCode::BAD_REQUEST, format!("malformed request: {e}")))
+}
+
+/// The maps named in a request, each once, without `exact` (always drawn).
+fn methods(names: &[String]) -> Result<Vec<NamedMap>, ApiError> {
+    let mut maps: Vec<NamedMap> = Vec::with_capacity(names.len());
+    for name in names {
+        if name == "exact" || maps.iter().any(|m| &m.key == name) {
+            return Err(ApiError::invalid(
+                "methods",
+                format!("{name:?}"),
+                "each approximate map may be named once (the exact map is always included)",
+            ));
+        }
+        maps.push(NamedMap {
+            key: name.clone(),
+            map: MethodSpec::from_name(name)?.build()?,
+        });
+    }
+    Ok(maps)
+}
+
+/// The true neutral angle, and the absolute touchdown angle the request means.
+fn touchdown_angle(
+    params: &SlipParams,
+    apex: &ApexState,
+    angle: f64,
+    from: AngleFrom,
+) -> Result<(NeutralAnswer, f64), ApiError> {
+    let neutral = NeutralAnswer::from(neutral_angle(&ExactStance::default(), params, apex)?);
+    let absolute = match (from, neutral.angle) {
+        (AngleFrom::Vertical, _) => angle,
+        (AngleFrom::Neutral, Some(n)) => n + angle,
+        (AngleFrom::Neutral, None) => {
+            return Err(ApiError::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                format!(
+                    "no true neutral angle for this apex and body ({}); give the touchdown \
+                     angle from the vertical instead",
+                    neutral.reason.unwrap_or_default()
+                ),
+            ))
+        }
+    };
+    Ok((neutral, absolute))
+}
+
+/// A map's outcome in words, for the page.
+fn outcome_words(outcome: Outcome) -> &'static str {
+    match outcome {
+        Outcome::Ok => "lifts off rising and reaches a next apex",
+        Outcome::DescendingLiftoff => "lifts off moving down: no next apex",
+        Outcome::Falls => "falls: the body reaches the ground or the leg never extends again",
+        Outcome::NoStance => "no stance: the leg is not compressing at touchdown",
+        Outcome::NoSolution => "no solution: the map has no real answer here",
+    }
+}
+
+#[derive(Serialize)]
+struct Info {
+    methods: Vec<&'static str>,
+    max_samples: usize,
+    default_samples: usize,
+    max_strides: usize,
+    max_body_bytes: usize,
+    time_limit_s: f64,
+}
+
+async fn info(axum::extract::State(state): axum::extract::State<Arc<State>>) -> Json<Info> {
+    Json(Info {
+        methods: MethodSpec::NAMES
+            .into_iter()
+            .filter(|&n| n != "exact")
+            .collect(),
+        max_samples: MAX_SAMPLES,
+        default_samples: DEFAULT_SAMPLES,
+        max_strides: MAX_STRIDES,
+        max_body_bytes: MAX_BODY_BYTES,
+        time_limit_s: state.time_limit.as_secs_f64(),
+    })
+}
+
+#[derive(Serialize)]
+struct NeutralAnswer {
+    /// `θ_n` (rad), when it exists.
+    angle: Option<f64>,
+    /// Why there is none.
+    reason: Option<String>,
+}
+
+impl From<Neutral> for NeutralAnswer {
+    fn from(n: Neutral) -> Self {
+        match n {
+            Neutral::Angle(a) => NeutralAnswer {
+                angle: Some(a),
+                reason: None,
+            },
+            Neutral::None(reason) => NeutralAnswer {
+                angle: None,
+                reason: Some(reason),
+            },
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StrideRequest {
+    setup: Setup,
+    touchdown_angle: f64,
+    #[serde(default)]
+    angle_from: AngleFrom,
+    #[serde(default)]
+    methods: Vec<String>,
+    #[serde(default)]
+    samples: Option<usize>,
+}
+
+/// One map's stride, positions in the world frame with the apex at `x = 0`.
+#[derive(Serialize)]
+struct MapStride {
+    key: String,
+    outcome: Outcome,
+    outcome_words: &'static str,
+    stance: Path,
+    liftoff: Option<(f64, f64)>,
+    flight: Path,
+    next_apex: Option<NextApex>,
+    liftoff_velocity: Option<(f64, f64)>,
+    stance_time: Option<f64>,
+    max_compression: Option<f64>,
+    /// `(PE_ap, PE_lov)` (%) against the exact map; `None` for the exact map itself.
+    pe_ap: Option<f64>,
+    pe_lov: Option<f64>,
+}
+
+impl MapStride {
+    fn new(c: Curve, truth: Option<&Truth>) -> Self {
+        let (pe_ap, pe_lov) = truth.map_or((None, None), |t| t.errors(&c.step));
+        MapStride {
+            outcome_words: outcome_words(c.outcome),
+            key: c.key,
+            outcome: c.outcome,
+            stance: c.stance,
+            liftoff: c.liftoff,
+            flight: c.flight,
+            next_apex: c.step.next_apex,
+            liftoff_velocity: c.step.liftoff_velocity,
+            stance_time: c.step.stance.stance_time,
+            max_compression: c.step.stance.max_compression,
+            pe_ap,
+            pe_lov,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct StrideAnswer {
+    neutral: NeutralAnswer,
+    /// `θ_td` (rad, from the vertical).
+    touchdown_angle: f64,
+    /// `θ_td − θ_n` (rad), when the neutral angle exists.
+    relative_angle: Option<f64>,
+    leg_length: f64,
+    toe_x: f64,
+    approach: Path,
+    touchdown: (f64, f64),
+    /// The exact map first, then the requested methods in their order.
+    maps: Vec<MapStride>,
+}
+
+fn stride_of(req: StrideRequest) -> Result<StrideAnswer, ApiError> {
+    let samples = req.samples.unwrap_or(DEFAULT_SAMPLES);
+    if samples > MAX_SAMPLES {
+        return Err(ApiError::invalid(
+            "samples",
+            samples,
+            format!("must be at most {MAX_SAMPLES} (the server's limit)"),
+        ));
+    }
+    let (params, apex) = req.setup.check()?;
+    let maps = methods(&req.methods)?;
+    let (neutral, angle) = touchdown_angle(&params, &apex, req.touchdown_angle, req.angle_from)?;
+    let named: Vec<(&str, &dyn StanceMap)> =
+        maps.iter().map(|m| (m.key.as_str(), &*m.map)).collect();
+    let s = stride_paths(
+        &ExactStance::default(),
+        &named,
+        &params,
+        &apex,
+        angle,
+        samples,
+    )?;
+    let truth = Truth::of(&s.truth.step);
+    let mut answers = vec![MapStride::new(s.truth, None)];
+    answers.extend(
+        s.methods
+            .into_iter()
+            .map(|c| MapStride::new(c, Some(&truth))),
+    );
+    Ok(StrideAnswer {
+        relative_angle: neutral.angle.map(|n| angle - n),
+        neutral,
+        touchdown_angle: angle,
+        leg_length: s.leg_length,
+        toe_x: s.toe_x,
+        approach: s.approach,
+        touchdown: s.touchdown,
+        maps: answers,
+    })
+}
+
+async fn stride(
+    axum::extract::State(state): axum::extract::State<Arc<State>>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Json<StrideAnswer>, ApiError> {
+    let req = parse(body)?;
+    state.compute(move || stride_of(req)).await
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NeutralRequest {
+    setup: Setup,
+    #[serde(default = "exact_name")]
+    method: String,
+}
+
+fn exact_name() -> String {
+    "exact".to_string()
+}
+
+async fn neutral(
+    axum::extract::State(state): axum::extract::State<Arc<State>>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Json<NeutralAnswer>, ApiError> {
+    let req: NeutralRequest = parse(body)?;
+    state
+        .compute(move || {
+            let (params, apex) = req.setup.check()?;
+            let map = MethodSpec::from_name(&req.method)?.build()?;
+            Ok(neutral_angle(&*map, &params, &apex)?.into())
+        })
+        .await
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SimulateRequest {
+    setup: Setup,
+    touchdown_angle: f64,
+    #[serde(default)]
+    angle_from: AngleFrom,
+    #[serde(default)]
+    methods: Vec<String>,
+    strides: usize,
+}
+
+/// One map's run: the apex before each stride and after the last one reached.
+#[derive(Serialize)]
+struct Run {
+    key: String,
+    /// `(x, y_a, ẋ_a)` of each apex reached, the starting one first.
+    apexes: Vec<(f64, f64, f64)>,
+    /// Outcome of the last stride run.
+    outcome: Outcome,
+    outcome_words: &'static str,
+    /// Why the run ended before its last stride, when it did.
+    stop_reason: Option<String>,
+    /// Body positions `(x, y)` along the run (flight and stance).
+    path: Path,
+}
+
+#[derive(Serialize)]
+struct SimulateAnswer {
+    touchdown_angle: f64,
+    strides: usize,
+    /// The exact map first, then the requested methods in their order.
+    runs: Vec<Run>,
+}
+
+fn run_of(
+    key: &str,
+    map: &dyn StanceMap,
+    params: &SlipParams,
+    apex: &ApexState,
+    controls: &[Controls],
+) -> Result<Run, ApiError> {
+    // The body path's sampling step from a generous stride duration: two falls from the
+    // highest apex the energy allows and a half spring period.
+    let g = params.gravity();
+    let top = apex.height + apex.speed * apex.speed / (2.0 * g);
+    let stride_time = 2.0 * (2.0 * top / g).sqrt()
+        + std::f64::consts::PI * (params.mass() / params.stiffness()).sqrt();
+    let sim = simulate(
+        map,
+        params,
+        apex,
+        controls,
+        Some(stride_time / POINTS_PER_STRIDE),
+    )?;
+    let mut apexes: Vec<_> = sim
+        .strides
+        .iter()
+        .map(|s| (s.start.x, s.start.apex.height, s.start.apex.speed))
+        .collect();
+    if let Some(last) = sim.final_apex.filter(|_| sim.outcome() == Outcome::Ok) {
+        apexes.push((last.x, last.apex.height, last.apex.speed));
+    }
+    let keep = sim.trajectory.len().div_ceil(MAX_TRAJECTORY_POINTS).max(1);
+    let path = sim
+        .trajectory
+        .iter()
+        .step_by(keep)
+        .map(|p| (p.body.x, p.body.y))
+        .collect();
+    Ok(Run {
+        key: key.to_string(),
+        apexes,
+        outcome: sim.outcome(),
+        outcome_words: outcome_words(sim.outcome()),
+        stop_reason: sim.stop_reason,
+        path,
+    })
+}
+
+fn simulate_of(req: SimulateRequest) -> Result<SimulateAnswer, ApiError> {
+    if !(1..=MAX_STRIDES).contains(&req.strides) {
+        return Err(ApiError::invalid(
+            "strides",
+            req.strides,
+            format!("must be from 1 to {MAX_STRIDES} (the server's limit)"),
+        ));
+    }
+    let (params, apex) = req.setup.check()?;
+    let maps = methods(&req.methods)?;
+    let (_, angle) = touchdown_angle(&params, &apex, req.touchdown_angle, req.angle_from)?;
+    let controls = vec![
+        Controls {
+            touchdown_angle: angle,
+            stiffness: params.stiffness(),
+        };
+        req.strides
+    ];
+    let exact = ExactStance::default();
+    let mut runs = vec![run_of("exact", &exact, &params, &apex, &controls)?];
+    for m in &maps {
+        runs.push(run_of(&m.key, &*m.map, &params, &apex, &controls)?);
+    }
+    Ok(SimulateAnswer {
+        touchdown_angle: angle,
+        strides: req.strides,
+        runs,
+    })
+}
+
+async fn run_strides(
+    axum::extract::State(state): axum::extract::State<Arc<State>>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Json<SimulateAnswer>, ApiError> {
+    let req = parse(body)?;
+    state.compute(move || simulate_of(req)).await
+}

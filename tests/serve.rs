@@ -1,0 +1,309 @@
+//! The explorer's HTTP API (`slipmap serve`), spoken to over loopback: status codes, the
+//! library's validation messages, the server's limits, and answers equal to the library's.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::{SocketAddr, TcpStream};
+use std::process::{Child, Command, Stdio};
+
+use serde_json::{json, Value};
+use slipmap::apex_map::apex_return_map;
+use slipmap::experiments::study::percentage_error;
+use slipmap::neutral::neutral_angle;
+use slipmap::simulate::{simulate, Controls};
+use slipmap::stance::{ExactStance, Geyer};
+use slipmap::{ApexState, Outcome, SlipParams};
+
+/// A `slipmap serve` on a free loopback port, stopped when dropped.
+struct Server {
+    child: Child,
+    address: SocketAddr,
+}
+
+impl Server {
+    fn start(extra: &[&str]) -> Server {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_slipmap"))
+            .args(["serve", "--port", "0"])
+            .args(extra)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("starting slipmap serve");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let url = line
+            .split_whitespace()
+            .find(|w| w.starts_with("http://"))
+            .unwrap_or_else(|| panic!("no address in {line:?}"));
+        let address = url
+            .trim_start_matches("http://")
+            .trim_end_matches('/')
+            .parse()
+            .unwrap();
+        Server { child, address }
+    }
+
+    /// One HTTP/1.1 request on its own connection: `(status, body)`.
+    fn request(&self, method: &str, path: &str, body: &[u8]) -> (u16, String) {
+        let mut stream = TcpStream::connect(self.address).unwrap();
+        write!(
+            stream,
+            "{method} {path} HTTP/1.1\r\nHost: {}\r\nContent-Type: application/json\r\n\
+             Content-Length: {}\r\nConnection: close\r\n\r\n",
+            self.address,
+            body.len()
+        )
+        .unwrap();
+        stream.write_all(body).unwrap();
+        let mut response = Vec::new();
+        stream.read_to_end(&mut response).unwrap();
+        let response = String::from_utf8(response).unwrap();
+        let (head, body) = response.split_once("\r\n\r\n").unwrap();
+        let status = head.split_whitespace().nth(1).unwrap().parse().unwrap();
+        (status, body.to_string())
+    }
+
+    fn post(&self, path: &str, body: &Value) -> (u16, Value) {
+        let (status, text) = self.request("POST", path, body.to_string().as_bytes());
+        let value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+        (status, value)
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn setup() -> Value {
+    json!({"apex_height": 1.2, "apex_speed": 3.0, "stiffness": 500.0,
+           "mass": 1.0, "leg_length": 1.0, "gravity": 9.81})
+}
+
+fn error_of(answer: &Value) -> &str {
+    answer["error"]
+        .as_str()
+        .unwrap_or_else(|| panic!("{answer}"))
+}
+
+#[test]
+fn the_page_is_served_from_the_binary_and_nothing_else_is() {
+    let server = Server::start(&[]);
+    let (status, page) = server.request("GET", "/", b"");
+    assert_eq!(status, 200);
+    assert!(page.contains("slipmap explorer") && page.contains("/app.js"));
+    assert_eq!(server.request("GET", "/app.js", b"").0, 200);
+    assert_eq!(server.request("GET", "/style.css", b"").0, 200);
+    for path in [
+        "/Cargo.toml",
+        "/../Cargo.toml",
+        "/src/main.rs",
+        "/%2e%2e/Cargo.toml",
+    ] {
+        let (status, body) = server.request("GET", path, b"");
+        assert_eq!(status, 404, "{path}: {body}");
+    }
+    let (status, info) = server.request("GET", "/api/info", b"");
+    assert_eq!(status, 200);
+    let info: Value = serde_json::from_str(&info).unwrap();
+    assert!(info["methods"]
+        .as_array()
+        .unwrap()
+        .contains(&json!("gravity-averaged")));
+}
+
+#[test]
+fn a_stride_equals_the_library_step_and_its_errors() {
+    let server = Server::start(&[]);
+    let angle = 0.25;
+    let (status, answer) = server.post(
+        "/api/stride",
+        &json!({"setup": setup(), "touchdown_angle": angle, "angle_from": "vertical",
+                "methods": ["geyer"], "samples": 50}),
+    );
+    assert_eq!(status, 200, "{answer}");
+    let params = SlipParams::paper(500.0).unwrap();
+    let apex = ApexState::new(1.2, 3.0).unwrap();
+    let truth = apex_return_map(&ExactStance::default(), &params, &apex, angle).unwrap();
+    let geyer = apex_return_map(&Geyer::new(), &params, &apex, angle).unwrap();
+    let maps = answer["maps"].as_array().unwrap();
+    assert_eq!(maps.len(), 2);
+    for (map, step) in maps.iter().zip([&truth, &geyer]) {
+        let next = step.next_apex.unwrap();
+        assert_eq!(map["outcome"], "ok");
+        assert_eq!(map["next_apex"]["x"].as_f64(), Some(next.x));
+        assert_eq!(map["next_apex"]["height"].as_f64(), Some(next.height));
+        assert_eq!(map["next_apex"]["speed"].as_f64(), Some(next.speed));
+        // The stance path runs from the touchdown to the liftoff the step reports.
+        let stance = map["stance"].as_array().unwrap();
+        assert!((50..=51).contains(&stance.len()), "{}", stance.len());
+        let point = |p: &Value| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+        let (first, last) = (point(&stance[0]), point(stance.last().unwrap()));
+        let td = point(&answer["touchdown"]);
+        assert!((first.0 - td.0).abs() < 1e-12 && (first.1 - td.1).abs() < 1e-12);
+        let lo = point(&map["liftoff"]);
+        assert!((last.0 - lo.0).abs() < 1e-9 && (last.1 - lo.1).abs() < 1e-9);
+    }
+    let (t, g) = (truth.next_apex.unwrap(), geyer.next_apex.unwrap());
+    let pe_ap = percentage_error((t.x, t.height), (g.x, g.height));
+    let pe_lov = percentage_error(
+        truth.liftoff_velocity.unwrap(),
+        geyer.liftoff_velocity.unwrap(),
+    );
+    assert_eq!(maps[1]["pe_ap"].as_f64(), Some(pe_ap));
+    assert_eq!(maps[1]["pe_lov"].as_f64(), Some(pe_lov));
+    assert!(maps[0]["pe_ap"].is_null());
+    // The leg at touchdown: the body one leg length from the toe.
+    let (toe, td) = (
+        answer["toe_x"].as_f64().unwrap(),
+        &answer["touchdown"].as_array().unwrap(),
+    );
+    let length = (td[0].as_f64().unwrap() - toe).hypot(td[1].as_f64().unwrap());
+    assert!((length - 1.0).abs() < 1e-12, "{length}");
+}
+
+#[test]
+fn angles_from_the_neutral_add_the_library_neutral_angle() {
+    let server = Server::start(&[]);
+    let params = SlipParams::paper(500.0).unwrap();
+    let apex = ApexState::new(1.2, 3.0).unwrap();
+    let neutral = neutral_angle(&ExactStance::default(), &params, &apex)
+        .unwrap()
+        .angle()
+        .unwrap();
+    let (status, answer) = server.post("/api/neutral", &json!({"setup": setup()}));
+    assert_eq!(status, 200, "{answer}");
+    assert_eq!(answer["angle"].as_f64(), Some(neutral));
+    let (status, answer) = server.post(
+        "/api/stride",
+        &json!({"setup": setup(), "touchdown_angle": 0.1, "angle_from": "neutral"}),
+    );
+    assert_eq!(status, 200, "{answer}");
+    assert_eq!(answer["touchdown_angle"].as_f64(), Some(neutral + 0.1));
+    assert_eq!(answer["neutral"]["angle"].as_f64(), Some(neutral));
+}
+
+#[test]
+fn a_run_equals_the_library_simulation() {
+    let server = Server::start(&[]);
+    let (status, answer) = server.post(
+        "/api/simulate",
+        &json!({"setup": setup(), "touchdown_angle": 0.3, "methods": ["schwind"],
+                "strides": 6}),
+    );
+    assert_eq!(status, 200, "{answer}");
+    let params = SlipParams::paper(500.0).unwrap();
+    let apex = ApexState::new(1.2, 3.0).unwrap();
+    let controls = [Controls {
+        touchdown_angle: 0.3,
+        stiffness: 500.0,
+    }; 6];
+    let sim = simulate(&ExactStance::default(), &params, &apex, &controls, None).unwrap();
+    let exact = &answer["runs"][0];
+    assert_eq!(exact["key"], "exact");
+    let mut expected: Vec<_> = sim.strides.iter().map(|s| s.start).collect();
+    expected.extend(sim.final_apex.filter(|_| sim.outcome() == Outcome::Ok));
+    let apexes = exact["apexes"].as_array().unwrap();
+    assert_eq!(apexes.len(), expected.len());
+    assert!(apexes.len() > 2, "{apexes:?}");
+    for (a, e) in apexes.iter().zip(&expected) {
+        assert_eq!(a[0].as_f64(), Some(e.x));
+        assert_eq!(a[1].as_f64(), Some(e.apex.height));
+        assert_eq!(a[2].as_f64(), Some(e.apex.speed));
+    }
+    assert_eq!(exact["outcome"], sim.outcome().as_str());
+    assert_eq!(answer["runs"][1]["key"], "schwind");
+    assert!(exact["path"].as_array().unwrap().len() > 6 * 20);
+}
+
+#[test]
+fn bad_requests_get_4xx_with_the_message_and_the_server_keeps_serving() {
+    let server = Server::start(&[]);
+    let stride = |setup: Value, extra: Value| {
+        let mut body = json!({"setup": setup, "touchdown_angle": 0.2});
+        body.as_object_mut()
+            .unwrap()
+            .extend(extra.as_object().unwrap().clone());
+        server.post("/api/stride", &body)
+    };
+    let mut negative_mass = setup();
+    negative_mass["mass"] = json!(-1.0);
+    let (status, answer) = stride(negative_mass, json!({}));
+    assert_eq!(status, 422);
+    assert!(error_of(&answer).contains("mass = -1"), "{answer}");
+    let (status, answer) = stride(setup(), json!({"touchdown_angle": 2.0}));
+    assert_eq!(status, 422);
+    assert!(
+        error_of(&answer).contains("touchdown_angle = 2"),
+        "{answer}"
+    );
+    let (status, answer) = stride(setup(), json!({"methods": ["rk4"]}));
+    assert_eq!(status, 422);
+    assert!(error_of(&answer).contains("\"rk4\""), "{answer}");
+    let (status, answer) = stride(setup(), json!({"methods": ["geyer", "geyer"]}));
+    assert_eq!(status, 422);
+    assert!(error_of(&answer).contains("once"), "{answer}");
+    let (status, answer) = stride(setup(), json!({"samples": 100000}));
+    assert_eq!(status, 422);
+    assert!(error_of(&answer).contains("samples = 100000"), "{answer}");
+    let (status, answer) = stride(setup(), json!({"samples": 1}));
+    assert_eq!(status, 422);
+    assert!(error_of(&answer).contains("samples = 1"), "{answer}");
+    let (status, answer) = stride(setup(), json!({"angle_from": "horizon"}));
+    assert_eq!(status, 400);
+    assert!(error_of(&answer).contains("horizon"), "{answer}");
+    let (status, answer) = stride(setup(), json!({"stifness": 3}));
+    assert_eq!(status, 400);
+    assert!(error_of(&answer).contains("stifness"), "{answer}");
+    for strides in [0, 51] {
+        let (status, answer) = server.post(
+            "/api/simulate",
+            &json!({"setup": setup(), "touchdown_angle": 0.2, "strides": strides}),
+        );
+        assert_eq!(status, 422);
+        assert!(
+            error_of(&answer).contains(&format!("strides = {strides}")),
+            "{answer}"
+        );
+    }
+    let (status, text) = server.request("POST", "/api/stride", b"{\"setup\": ");
+    assert_eq!(status, 400, "{text}");
+    assert!(text.contains("malformed request"), "{text}");
+    let huge = format!("{{\"pad\": \"{}\"}}", "x".repeat(64 * 1024));
+    let (status, text) = server.request("POST", "/api/stride", huge.as_bytes());
+    assert_eq!(status, 413, "{text}");
+    assert!(text.contains("16384 bytes"), "{text}");
+    assert_eq!(server.request("GET", "/api/stride", b"").0, 405);
+    let (status, answer) = stride(setup(), json!({}));
+    assert_eq!(status, 200, "{answer}");
+}
+
+#[test]
+fn a_computation_past_the_time_limit_is_answered_503() {
+    let server = Server::start(&["--time-limit", "1e-6"]);
+    let (status, answer) = server.post(
+        "/api/simulate",
+        &json!({"setup": setup(), "touchdown_angle": 0.0, "angle_from": "neutral", "strides": 50,
+                "methods": ["geyer", "gravity-corrected", "schwind", "gravity-averaged"]}),
+    );
+    assert_eq!(status, 503, "{answer}");
+    assert!(
+        error_of(&answer).contains("limit of 0.000001 s"),
+        "{answer}"
+    );
+    assert_eq!(server.request("GET", "/api/info", b"").0, 200);
+}
+
+#[test]
+fn the_time_limit_is_checked() {
+    let output = Command::new(env!("CARGO_BIN_EXE_slipmap"))
+        .args(["serve", "--port", "0", "--time-limit", "0"])
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("--time-limit"), "{stderr}");
+}
