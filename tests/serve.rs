@@ -1,9 +1,7 @@
 //! The explorer's HTTP API (`slipmap serve`), spoken to over loopback: status codes, the
 //! library's validation messages, the server's limits, and answers equal to the library's.
 
-use std::io::{BufRead, BufReader, Read, Write};
-use std::net::{SocketAddr, TcpStream};
-use std::process::{Child, Command, Stdio};
+use std::process::Command;
 
 use serde_json::{json, Value};
 use slipmap::apex_map::apex_return_map;
@@ -13,69 +11,18 @@ use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, Geyer};
 use slipmap::{ApexState, Outcome, SlipParams};
 
-/// A `slipmap serve` on a free loopback port, stopped when dropped.
-struct Server {
-    child: Child,
-    address: SocketAddr,
+mod http_client;
+
+use http_client::Server;
+
+fn start(extra: &[&str]) -> Server {
+    Server::start(env!("CARGO_BIN_EXE_slipmap"), extra)
 }
 
-impl Server {
-    fn start(extra: &[&str]) -> Server {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_slipmap"))
-            .args(["serve", "--port", "0"])
-            .args(extra)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("starting slipmap serve");
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut line)
-            .unwrap();
-        let url = line
-            .split_whitespace()
-            .find(|w| w.starts_with("http://"))
-            .unwrap_or_else(|| panic!("no address in {line:?}"));
-        let address = url
-            .trim_start_matches("http://")
-            .trim_end_matches('/')
-            .parse()
-            .unwrap();
-        Server { child, address }
-    }
-
-    /// One HTTP/1.1 request on its own connection: `(status, body)`.
-    fn request(&self, method: &str, path: &str, body: &[u8]) -> (u16, String) {
-        let mut stream = TcpStream::connect(self.address).unwrap();
-        write!(
-            stream,
-            "{method} {path} HTTP/1.1\r\nHost: {}\r\nContent-Type: application/json\r\n\
-             Content-Length: {}\r\nConnection: close\r\n\r\n",
-            self.address,
-            body.len()
-        )
-        .unwrap();
-        stream.write_all(body).unwrap();
-        let mut response = Vec::new();
-        stream.read_to_end(&mut response).unwrap();
-        let response = String::from_utf8(response).unwrap();
-        let (head, body) = response.split_once("\r\n\r\n").unwrap();
-        let status = head.split_whitespace().nth(1).unwrap().parse().unwrap();
-        (status, body.to_string())
-    }
-
-    fn post(&self, path: &str, body: &Value) -> (u16, Value) {
-        let (status, text) = self.request("POST", path, body.to_string().as_bytes());
-        let value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
-        (status, value)
-    }
-}
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
+fn post(server: &Server, path: &str, body: &Value) -> (u16, Value) {
+    let (status, text) = server.request("POST", path, body.to_string().as_bytes());
+    let value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+    (status, value)
 }
 
 fn setup() -> Value {
@@ -91,7 +38,7 @@ fn error_of(answer: &Value) -> &str {
 
 #[test]
 fn the_page_is_served_from_the_binary_and_nothing_else_is() {
-    let server = Server::start(&[]);
+    let server = start(&[]);
     let (status, page) = server.request("GET", "/", b"");
     assert_eq!(status, 200);
     assert!(page.contains("slipmap explorer") && page.contains("/app.js"));
@@ -117,9 +64,10 @@ fn the_page_is_served_from_the_binary_and_nothing_else_is() {
 
 #[test]
 fn a_stride_equals_the_library_step_and_its_errors() {
-    let server = Server::start(&[]);
+    let server = start(&[]);
     let angle = 0.25;
-    let (status, answer) = server.post(
+    let (status, answer) = post(
+        &server,
         "/api/stride",
         &json!({"setup": setup(), "touchdown_angle": angle, "angle_from": "vertical",
                 "methods": ["geyer"], "samples": 50}),
@@ -167,17 +115,18 @@ fn a_stride_equals_the_library_step_and_its_errors() {
 
 #[test]
 fn angles_from_the_neutral_add_the_library_neutral_angle() {
-    let server = Server::start(&[]);
+    let server = start(&[]);
     let params = SlipParams::paper(500.0).unwrap();
     let apex = ApexState::new(1.2, 3.0).unwrap();
     let neutral = neutral_angle(&ExactStance::default(), &params, &apex)
         .unwrap()
         .angle()
         .unwrap();
-    let (status, answer) = server.post("/api/neutral", &json!({"setup": setup()}));
+    let (status, answer) = post(&server, "/api/neutral", &json!({"setup": setup()}));
     assert_eq!(status, 200, "{answer}");
     assert_eq!(answer["angle"].as_f64(), Some(neutral));
-    let (status, answer) = server.post(
+    let (status, answer) = post(
+        &server,
         "/api/stride",
         &json!({"setup": setup(), "touchdown_angle": 0.1, "angle_from": "neutral"}),
     );
@@ -188,8 +137,9 @@ fn angles_from_the_neutral_add_the_library_neutral_angle() {
 
 #[test]
 fn a_run_equals_the_library_simulation() {
-    let server = Server::start(&[]);
-    let (status, answer) = server.post(
+    let server = start(&[]);
+    let (status, answer) = post(
+        &server,
         "/api/simulate",
         &json!({"setup": setup(), "touchdown_angle": 0.3, "methods": ["schwind"],
                 "strides": 6}),
@@ -221,13 +171,13 @@ fn a_run_equals_the_library_simulation() {
 
 #[test]
 fn bad_requests_get_4xx_with_the_message_and_the_server_keeps_serving() {
-    let server = Server::start(&[]);
+    let server = start(&[]);
     let stride = |setup: Value, extra: Value| {
         let mut body = json!({"setup": setup, "touchdown_angle": 0.2});
         body.as_object_mut()
             .unwrap()
             .extend(extra.as_object().unwrap().clone());
-        server.post("/api/stride", &body)
+        post(&server, "/api/stride", &body)
     };
     let mut negative_mass = setup();
     negative_mass["mass"] = json!(-1.0);
@@ -259,7 +209,8 @@ fn bad_requests_get_4xx_with_the_message_and_the_server_keeps_serving() {
     assert_eq!(status, 400);
     assert!(error_of(&answer).contains("stifness"), "{answer}");
     for strides in [0, 51] {
-        let (status, answer) = server.post(
+        let (status, answer) = post(
+            &server,
             "/api/simulate",
             &json!({"setup": setup(), "touchdown_angle": 0.2, "strides": strides}),
         );
@@ -283,8 +234,9 @@ fn bad_requests_get_4xx_with_the_message_and_the_server_keeps_serving() {
 
 #[test]
 fn a_computation_past_the_time_limit_is_answered_503() {
-    let server = Server::start(&["--time-limit", "1e-6"]);
-    let (status, answer) = server.post(
+    let server = start(&["--time-limit", "1e-6"]);
+    let (status, answer) = post(
+        &server,
         "/api/simulate",
         &json!({"setup": setup(), "touchdown_angle": 0.0, "angle_from": "neutral", "strides": 50,
                 "methods": ["geyer", "gravity-corrected", "schwind", "gravity-averaged"]}),

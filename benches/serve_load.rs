@@ -1,0 +1,117 @@
+//! A bounded load test of `slipmap serve` on loopback: requests per second on the one-stride
+//! endpoint (the page's request: four maps, 80 samples per path) over kept-alive connections,
+//! with malformed and oversized requests mixed in, the server's resident memory before and
+//! after, and a check that every answer is the expected one.
+//!
+//! `cargo bench --bench serve_load [-- REQUESTS CONNECTIONS]` (default 4000 requests over 4
+//! connections, in two rounds to show that memory stays flat). Only 127.0.0.1 is contacted.
+
+#[path = "../tests/http_client/mod.rs"]
+mod http_client;
+
+use std::time::Instant;
+
+use http_client::{Connection, Server};
+
+const STRIDE: &str = r#"{"setup": {"apex_height": 1.2, "apex_speed": 4, "stiffness": 500,
+  "mass": 1, "leg_length": 1, "gravity": 9.81}, "touchdown_angle": 0.2, "angle_from": "neutral",
+  "methods": ["geyer", "gravity-corrected", "schwind", "gravity-averaged"], "samples": 80}"#;
+/// Every this many requests a connection sends a malformed one (answered 400, kept alive).
+const MALFORMED_EVERY: usize = 10;
+
+/// Resident memory of a process (kB), from /proc.
+fn rss_kb(pid: u32) -> u64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .and_then(|v| v.split_whitespace().next()?.parse().ok())
+        .unwrap_or(0)
+}
+
+#[derive(Default)]
+struct Tally {
+    ok: usize,
+    malformed_400: usize,
+    oversized_413: usize,
+    wrong: Vec<String>,
+}
+
+/// One round: `requests` spread over `connections` threads, each on its own connection;
+/// each thread also sends one oversized request on a fresh connection.
+fn round(server: &Server, requests: usize, connections: usize, expected: &str) -> (Tally, f64) {
+    let start = Instant::now();
+    let tallies: Vec<Tally> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..connections)
+            .map(|c| {
+                scope.spawn(move || {
+                    let mut tally = Tally::default();
+                    let mut conn = Connection::open(server.address).unwrap();
+                    let share = requests / connections + usize::from(c < requests % connections);
+                    for i in 0..share {
+                        let malformed = i % MALFORMED_EVERY == MALFORMED_EVERY - 1;
+                        let body = if malformed { &STRIDE[..40] } else { STRIDE };
+                        match conn.request("POST", "/api/stride", body.as_bytes()) {
+                            Ok((200, text)) if !malformed && text == expected => tally.ok += 1,
+                            Ok((400, _)) if malformed => tally.malformed_400 += 1,
+                            other => tally.wrong.push(format!("{other:?}")),
+                        }
+                    }
+                    let huge = format!("{{\"pad\": \"{}\"}}", "x".repeat(64 << 10));
+                    match Connection::open(server.address)
+                        .and_then(|mut c| c.request("POST", "/api/stride", huge.as_bytes()))
+                    {
+                        Ok((413, _)) => tally.oversized_413 += 1,
+                        other => tally.wrong.push(format!("oversized: {other:?}")),
+                    }
+                    tally
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    let seconds = start.elapsed().as_secs_f64();
+    let mut all = Tally::default();
+    for t in tallies {
+        all.ok += t.ok;
+        all.malformed_400 += t.malformed_400;
+        all.oversized_413 += t.oversized_413;
+        all.wrong.extend(t.wrong);
+    }
+    (all, seconds)
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; the numbers, when given, come first.
+    let numbers: Vec<usize> = std::env::args().filter_map(|a| a.parse().ok()).collect();
+    let requests = numbers.first().copied().unwrap_or(4000).clamp(1, 100_000);
+    let connections = numbers.get(1).copied().unwrap_or(4).clamp(1, 64);
+    let server = Server::start(env!("CARGO_BIN_EXE_slipmap"), &[]);
+    let (status, expected) = server.request("POST", "/api/stride", STRIDE.as_bytes());
+    assert_eq!(status, 200, "{expected}");
+    let before = rss_kb(server.pid());
+    println!(
+        "slipmap serve on {}: {requests} requests per round to /api/stride over {connections} \
+         connections, one in {MALFORMED_EVERY} malformed, one oversized (64 KiB) per connection",
+        server.address
+    );
+    println!("resident memory after the first request: {before} kB");
+    for r in 1..=2 {
+        let (tally, seconds) = round(&server, requests, connections, &expected);
+        println!(
+            "round {r}: {} ok (identical answers) in {seconds:.2} s = {:.0} strides/s; \
+             {} malformed -> 400, {} oversized -> 413, {} unexpected; resident {} kB",
+            tally.ok,
+            tally.ok as f64 / seconds,
+            tally.malformed_400,
+            tally.oversized_413,
+            tally.wrong.len(),
+            rss_kb(server.pid())
+        );
+        for w in tally.wrong.iter().take(5) {
+            println!("  unexpected: {w}");
+        }
+    }
+    let (status, _) = server.request("GET", "/api/info", b"");
+    println!("after the load: GET /api/info -> {status}");
+}
