@@ -9,7 +9,7 @@ use crate::error::SlipError;
 use crate::flight::ballistic;
 use crate::model::{ApexState, CartesianState, Outcome, SlipParams};
 use crate::neutral::neutral_angle;
-use crate::stance::StanceMap;
+use crate::stance::{stance_path, StanceMap};
 
 /// Points of a path in the world frame `(x, y)` (m), the apex at `x = 0`.
 pub type Path = Vec<(f64, f64)>;
@@ -125,8 +125,7 @@ fn curve<M: StanceMap + ?Sized>(
     let step = apex_return_map(map, params, apex, angle)?;
     let toe = step.touchdown.toe_x;
     let world = |c: CartesianState| CartesianState { x: c.x + toe, ..c };
-    let stance = map
-        .path(params, &step.touchdown.state, samples)?
+    let stance = stance_path(map, params, &step.touchdown.state, samples)?
         .unwrap_or_default()
         .iter()
         .map(|(_, s)| {
@@ -134,7 +133,7 @@ fn curve<M: StanceMap + ?Sized>(
             (c.x, c.y)
         })
         .collect();
-    let lo = step.stance.liftoff.map(|lo| world(lo.to_cartesian()));
+    let lo = step.stance.liftoff().map(|lo| world(lo.to_cartesian()));
     let g = params.gravity();
     let flight = match (lo, step.outcome) {
         (Some(lo), Outcome::Ok) => flight_path(&lo, g, lo.vy / g, samples),
@@ -201,12 +200,11 @@ impl Study {
         condition: &ExampleCondition,
     ) -> Result<Option<StrideExample>, SlipError> {
         let apex = ApexState::new(condition.apex_height, condition.apex_speed)?;
-        let params = SlipParams::new(
-            self.mass,
-            self.leg_length,
-            condition.stiffness,
-            self.gravity,
-        )?;
+        let params = SlipParams::builder(condition.stiffness)
+            .mass(self.mass)
+            .leg_length(self.leg_length)
+            .gravity(self.gravity)
+            .build()?;
         let Some(neutral) = neutral_angle(&*self.truth, &params, &apex)?.angle() else {
             return Ok(None);
         };

@@ -159,7 +159,11 @@ struct Setup {
 
 impl Setup {
     fn check(&self) -> Result<(SlipParams, ApexState), ApiError> {
-        let params = SlipParams::new(self.mass, self.leg_length, self.stiffness, self.gravity)?;
+        let params = SlipParams::builder(self.stiffness)
+            .mass(self.mass)
+            .leg_length(self.leg_length)
+            .gravity(self.gravity)
+            .build()?;
         Ok((params, ApexState::new(self.apex_height, self.apex_speed)?))
     }
 }
@@ -337,8 +341,8 @@ impl MapStride {
             flight: c.flight,
             next_apex: c.step.next_apex,
             liftoff_velocity: c.step.liftoff_velocity,
-            stance_time: c.step.stance.stance_time,
-            max_compression: c.step.stance.max_compression,
+            stance_time: c.step.stance.stance_time(),
+            max_compression: c.step.stance.max_compression(),
             pe_ap,
             pe_lov,
         }
