@@ -13,9 +13,10 @@ use std::time::Instant;
 
 use http_client::{Connection, Server};
 
-const STRIDE: &str = r#"{"setup": {"apex_height": 1.2, "apex_speed": 4, "stiffness": 500,
-  "mass": 1, "leg_length": 1, "gravity": 9.81}, "touchdown_angle": 0.2, "angle_from": "neutral",
-  "methods": ["geyer", "gravity-corrected", "schwind", "gravity-averaged"], "samples": 80}"#;
+const STRIDE: &str = r#"{"condition": {"setup": {"apex_height": 1.2, "apex_speed": 4,
+  "stiffness": 500, "mass": 1, "leg_length": 1, "gravity": 9.81}, "touchdown_angle": 0.2,
+  "angle_from": "neutral", "methods": ["geyer", "gravity-corrected", "schwind",
+  "gravity-averaged"]}, "samples": 80}"#;
 /// Every this many requests a connection sends a malformed one (answered 400, kept alive).
 const MALFORMED_EVERY: usize = 10;
 

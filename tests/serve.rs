@@ -69,8 +69,8 @@ fn a_stride_equals_the_library_step_and_its_errors() {
     let (status, answer) = post(
         &server,
         "/api/stride",
-        &json!({"setup": setup(), "touchdown_angle": angle, "angle_from": "vertical",
-                "methods": ["geyer"], "samples": 50}),
+        &json!({"condition": {"setup": setup(), "touchdown_angle": angle,
+                "angle_from": "vertical", "methods": ["geyer"]}, "samples": 50}),
     );
     assert_eq!(status, 200, "{answer}");
     let params = SlipParams::paper(500.0).unwrap();
@@ -128,7 +128,7 @@ fn angles_from_the_neutral_add_the_library_neutral_angle() {
     let (status, answer) = post(
         &server,
         "/api/stride",
-        &json!({"setup": setup(), "touchdown_angle": 0.1, "angle_from": "neutral"}),
+        &json!({"condition": {"setup": setup(), "touchdown_angle": 0.1, "angle_from": "neutral"}}),
     );
     assert_eq!(status, 200, "{answer}");
     assert_eq!(answer["touchdown_angle"].as_f64(), Some(neutral + 0.1));
@@ -141,7 +141,7 @@ fn a_run_equals_the_library_simulation() {
     let (status, answer) = post(
         &server,
         "/api/simulate",
-        &json!({"setup": setup(), "touchdown_angle": 0.3, "methods": ["schwind"],
+        &json!({"condition": {"setup": setup(), "touchdown_angle": 0.3, "methods": ["schwind"]},
                 "strides": 6}),
     );
     assert_eq!(status, 200, "{answer}");
@@ -172,11 +172,19 @@ fn a_run_equals_the_library_simulation() {
 #[test]
 fn bad_requests_get_4xx_with_the_message_and_the_server_keeps_serving() {
     let server = start(&[]);
+    // A stride request with `extra` fields in its condition (or, for `samples`, beside it).
     let stride = |setup: Value, extra: Value| {
-        let mut body = json!({"setup": setup, "touchdown_angle": 0.2});
-        body.as_object_mut()
-            .unwrap()
-            .extend(extra.as_object().unwrap().clone());
+        let mut condition = json!({"setup": setup, "touchdown_angle": 0.2});
+        let mut body = json!({});
+        for (key, value) in extra.as_object().unwrap() {
+            let into = if key == "samples" {
+                &mut body
+            } else {
+                &mut condition
+            };
+            into[key] = value.clone();
+        }
+        body["condition"] = condition;
         post(&server, "/api/stride", &body)
     };
     let mut negative_mass = setup();
@@ -212,7 +220,7 @@ fn bad_requests_get_4xx_with_the_message_and_the_server_keeps_serving() {
         let (status, answer) = post(
             &server,
             "/api/simulate",
-            &json!({"setup": setup(), "touchdown_angle": 0.2, "strides": strides}),
+            &json!({"condition": {"setup": setup(), "touchdown_angle": 0.2}, "strides": strides}),
         );
         assert_eq!(status, 422);
         assert!(
@@ -238,8 +246,9 @@ fn a_computation_past_the_time_limit_is_answered_503() {
     let (status, answer) = post(
         &server,
         "/api/simulate",
-        &json!({"setup": setup(), "touchdown_angle": 0.0, "angle_from": "neutral", "strides": 50,
-                "methods": ["geyer", "gravity-corrected", "schwind", "gravity-averaged"]}),
+        &json!({"condition": {"setup": setup(), "touchdown_angle": 0.0, "angle_from": "neutral",
+                "methods": ["geyer", "gravity-corrected", "schwind", "gravity-averaged"]},
+                "strides": 50}),
     );
     assert_eq!(status, 503, "{answer}");
     assert!(

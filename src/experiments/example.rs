@@ -85,20 +85,8 @@ pub struct StrideExample {
     pub condition: ExampleCondition,
     /// True neutral angle (rad).
     pub neutral_angle: f64,
-    /// `θ_td` (rad).
-    pub touchdown_angle: f64,
-    /// Rest leg length (m).
-    pub leg_length: f64,
-    /// Toe position (m).
-    pub toe_x: f64,
-    /// Flight from the apex to touchdown.
-    pub approach: Path,
-    /// Body position at touchdown.
-    pub touchdown: (f64, f64),
-    /// The exact stride.
-    pub truth: Curve,
-    /// Each method's stride, in the study's order.
-    pub methods: Vec<Curve>,
+    /// The stride, the methods in the study's order.
+    pub stride: StridePaths,
 }
 
 /// Points per stance and flight path of the study's example.
@@ -214,17 +202,10 @@ impl Study {
             .map(|m| (m.key.as_str(), &*m.map))
             .collect();
         let angle = neutral + condition.relative_angle;
-        let s = stride_paths(&*self.truth, &methods, &params, &apex, angle, SAMPLES)?;
         Ok(Some(StrideExample {
             condition: *condition,
             neutral_angle: neutral,
-            touchdown_angle: s.touchdown_angle,
-            leg_length: s.leg_length,
-            toe_x: s.toe_x,
-            approach: s.approach,
-            touchdown: s.touchdown,
-            truth: s.truth,
-            methods: s.methods,
+            stride: stride_paths(&*self.truth, &methods, &params, &apex, angle, SAMPLES)?,
         }))
     }
 }

@@ -66,7 +66,7 @@ pub fn render_all(
 ) -> Result<Vec<(&'static str, &'static str)>, SlipError> {
     register_dejavu()?;
     let mut keys = summary.method_order.clone();
-    for curve in example.iter().flat_map(|e| &e.methods) {
+    for curve in example.iter().flat_map(|e| &e.stride.methods) {
         if !keys.contains(&curve.key) {
             keys.push(curve.key.clone());
         }
@@ -911,21 +911,28 @@ fn draw_stride<DB: DrawingBackend>(
 ) -> Drawn<DB> {
     let mut entries = vec![(Swatch::Line(TRUTH, false), "exact (truth)".to_string())];
     entries.extend(
-        e.methods
+        e.stride
+            .methods
             .iter()
             .map(|c| (Swatch::Line(palette.look(&c.key), true), c.key.clone())),
     );
     let area = legend(root, &entries)?;
     // Every point drawn, the legs sampled along their length: for the ranges and for placing
     // the inset where it covers nothing.
-    let toe = (e.toe_x, 0.0);
+    let toe = (e.stride.toe_x, 0.0);
     let leg = |(x, y): (f64, f64)| {
         (0..=20).map(move |i| {
             let s = i as f64 / 20.0;
             (toe.0 + s * (x - toe.0), s * y)
         })
     };
-    let mut points: Vec<(f64, f64)> = e.approach.iter().copied().chain(leg(e.touchdown)).collect();
+    let mut points: Vec<(f64, f64)> = e
+        .stride
+        .approach
+        .iter()
+        .copied()
+        .chain(leg(e.stride.touchdown))
+        .collect();
     for c in curves(e) {
         points.extend(c.stance.iter().chain(&c.flight).chain(&c.next_apex));
         points.extend(c.liftoff.into_iter().flat_map(leg));
@@ -942,7 +949,7 @@ fn draw_stride<DB: DrawingBackend>(
     // (A legend of very many methods may leave no room; the figure is then merely empty.)
     let px = w.saturating_sub(3 * MARGIN + Y_LABEL_AREA).max(1) as f64;
     let py = h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1) as f64;
-    let pad = 0.05 * (x1 - x0).max(y1).max(e.leg_length);
+    let pad = 0.05 * (x1 - x0).max(y1).max(e.stride.leg_length);
     let (mut x0, mut x1, y0, mut y1) = (x0 - pad, x1 + pad, -0.6 * pad, y1 + pad);
     let scale = ((x1 - x0) / px).max((y1 - y0) / py);
     let grow = (scale * px - (x1 - x0)) / 2.0;
@@ -981,7 +988,7 @@ fn draw_stride<DB: DrawingBackend>(
 
 /// The truth's curve, then each method's.
 fn curves(e: &StrideExample) -> impl Iterator<Item = &Curve> {
-    std::iter::once(&e.truth).chain(&e.methods)
+    std::iter::once(&e.stride.truth).chain(&e.stride.methods)
 }
 
 /// A window `(x0, y0, x1, y1)` of the x–y plane (m) shown at equal scales in the pixel
@@ -1075,17 +1082,17 @@ fn draw_paths<DB: DrawingBackend>(
     e: &StrideExample,
     palette: &Palette,
 ) -> Drawn<DB> {
-    let toe = (e.toe_x, 0.0);
-    view.line(root, &e.approach, stroke(BLACK, THIN), false)?;
+    let toe = (e.stride.toe_x, 0.0);
+    view.line(root, &e.stride.approach, stroke(BLACK, THIN), false)?;
     view.line(
         root,
-        &[toe, e.touchdown],
+        &[toe, e.stride.touchdown],
         stroke(RGBColor(140, 140, 140), LINE),
         false,
     )?;
     // The truth first and thickest, so that every prediction stays visible on top of it.
     for c in curves(e) {
-        let (look, width) = if std::ptr::eq(c, &e.truth) {
+        let (look, width) = if std::ptr::eq(c, &e.stride.truth) {
             (TRUTH, LINE + 2)
         } else {
             (palette.look(&c.key), LINE)
@@ -1096,19 +1103,19 @@ fn draw_paths<DB: DrawingBackend>(
         }
         view.line(root, &c.flight, stroke(look.color, width), true)?;
     }
-    let apex = (0.0, e.approach.first().map_or(0.0, |p| p.1));
+    let apex = (0.0, e.stride.approach.first().map_or(0.0, |p| p.1));
     for (p, look, filled) in [(apex, TRUTH, false), (toe, TRUTH, true)] {
         if view.contains(p) {
             marker(root, view.pixel(p), look, filled)?;
         }
     }
-    for c in &e.methods {
+    for c in &e.stride.methods {
         if let Some(p) = c.next_apex.filter(|p| view.contains(*p)) {
             marker(root, view.pixel(p), palette.look(&c.key), true)?;
         }
     }
     // The true apex as a ring around the predictions, which may sit right on it.
-    if let Some(p) = e.truth.next_apex.filter(|p| view.contains(*p)) {
+    if let Some(p) = e.stride.truth.next_apex.filter(|p| view.contains(*p)) {
         root.draw(&Circle::new(view.pixel(p), MARKER + 5, stroke(BLACK, THIN)))?;
     }
     Ok(())
@@ -1123,9 +1130,10 @@ const INSET_WHEN_CLOSER: f64 = 60.0;
 /// in `main` (`None` when there are none), placed in the corner above the ground that covers
 /// the fewest points of the stride and not the region it magnifies.
 fn zoom(e: &StrideExample, main: &View, points: &[(f64, f64)]) -> Option<View> {
-    let truth = e.truth.next_apex?;
+    let truth = e.stride.truth.next_apex?;
     let t = main.exact(truth);
     let predicted: Vec<(f64, f64)> = e
+        .stride
         .methods
         .iter()
         .filter_map(|c| c.next_apex)
@@ -1142,7 +1150,7 @@ fn zoom(e: &StrideExample, main: &View, points: &[(f64, f64)]) -> Option<View> {
         (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
     }
     // A margin around the apexes, at least a few centimetres of the leg's scale.
-    let least = 0.03 * e.leg_length;
+    let least = 0.03 * e.stride.leg_length;
     let hx = (0.7 * (x1 - x0)).max(least);
     let hy = (0.7 * (y1 - y0)).max(least);
     let scale = (2.0 * hx / INSET.0 as f64).max(2.0 * hy / INSET.1 as f64);

@@ -7,9 +7,13 @@
 //! | route | body | answer |
 //! |---|---|---|
 //! | `GET /api/info` | – | the methods and the limits |
-//! | `POST /api/stride` | `setup`, `touchdown_angle`, `angle_from`, `methods`, `samples` | the stride through the exact map and each method, with `PE_ap`, `PE_lov` |
-//! | `POST /api/neutral` | `setup`, `method` | the map's neutral angle, or why there is none |
-//! | `POST /api/simulate` | `setup`, `touchdown_angle`, `angle_from`, `methods`, `strides` | the strides of each map at that fixed touchdown angle and stiffness |
+//! | `POST /api/stride` | `condition`, `samples` (80) | the stride through the exact map and each method, with `PE_ap`, `PE_lov` |
+//! | `POST /api/neutral` | `setup`, `method` (`exact`) | the map's neutral angle, or why there is none |
+//! | `POST /api/simulate` | `condition`, `strides` | the strides of each map at that fixed touchdown angle and stiffness |
+//!
+//! A `condition` is `{"setup": {apex_height, apex_speed, stiffness, mass, leg_length,
+//! gravity}, "touchdown_angle": θ, "angle_from": "vertical" | "neutral", "methods": [names]}`
+//! (SI units, rad); the exact map is always computed, first.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -140,10 +144,35 @@ impl IntoResponse for ApiError {
 pub fn routes() -> Router<Arc<State>> {
     Router::new()
         .route("/api/info", get(info))
-        .route("/api/stride", post(stride))
-        .route("/api/neutral", post(neutral))
-        .route("/api/simulate", post(run_strides))
+        .route("/api/stride", post(endpoint(stride_of)))
+        .route("/api/neutral", post(endpoint(neutral_of)))
+        .route("/api/simulate", post(endpoint(simulate_of)))
 }
+
+/// The handler of a computing endpoint: parse the body, then run `work` under the limits.
+fn endpoint<Req, Ans>(
+    work: fn(Req) -> Result<Ans, ApiError>,
+) -> impl Fn(
+    axum::extract::State<Arc<State>>,
+    Result<Bytes, BytesRejection>,
+) -> BoxFuture<Result<Json<Ans>, ApiError>>
+       + Clone
+       + Send
+       + Sync
+       + 'static
+where
+    Req: for<'de> Deserialize<'de> + Send + 'static,
+    Ans: Serialize + Send + 'static,
+{
+    move |axum::extract::State(state), body| {
+        Box::pin(async move {
+            let req = parse(body)?;
+            state.compute(move || work(req)).await
+        })
+    }
+}
+
+type BoxFuture<T> = std::pin::Pin<Box<dyn std::future::Future<Output = T> + Send>>;
 
 /// The body and the apex a request starts from, in SI units.
 #[derive(Debug, Clone, Copy, Deserialize)]
@@ -298,15 +327,48 @@ impl From<Neutral> for NeutralAnswer {
     }
 }
 
+/// What the stride and the run share: the body, the apex, the touchdown angle and the maps.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct StrideRequest {
+struct Condition {
     setup: Setup,
     touchdown_angle: f64,
     #[serde(default)]
     angle_from: AngleFrom,
     #[serde(default)]
     methods: Vec<String>,
+}
+
+/// A [`Condition`] checked: the parameters, the apex, the maps, the true neutral angle and the
+/// absolute touchdown angle.
+struct Checked {
+    params: SlipParams,
+    apex: ApexState,
+    maps: Vec<NamedMap>,
+    neutral: NeutralAnswer,
+    touchdown_angle: f64,
+}
+
+impl Condition {
+    fn check(&self) -> Result<Checked, ApiError> {
+        let (params, apex) = self.setup.check()?;
+        let maps = methods(&self.methods)?;
+        let (neutral, touchdown_angle) =
+            touchdown_angle(&params, &apex, self.touchdown_angle, self.angle_from)?;
+        Ok(Checked {
+            params,
+            apex,
+            maps,
+            neutral,
+            touchdown_angle,
+        })
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StrideRequest {
+    condition: Condition,
     #[serde(default)]
     samples: Option<usize>,
 }
@@ -373,9 +435,13 @@ fn stride_of(req: StrideRequest) -> Result<StrideAnswer, ApiError> {
             format!("must be at most {MAX_SAMPLES} (the server's limit)"),
         ));
     }
-    let (params, apex) = req.setup.check()?;
-    let maps = methods(&req.methods)?;
-    let (neutral, angle) = touchdown_angle(&params, &apex, req.touchdown_angle, req.angle_from)?;
+    let Checked {
+        params,
+        apex,
+        maps,
+        neutral,
+        touchdown_angle: angle,
+    } = req.condition.check()?;
     let named: Vec<(&str, &dyn StanceMap)> =
         maps.iter().map(|m| (m.key.as_str(), &*m.map)).collect();
     let s = stride_paths(
@@ -405,14 +471,6 @@ fn stride_of(req: StrideRequest) -> Result<StrideAnswer, ApiError> {
     })
 }
 
-async fn stride(
-    axum::extract::State(state): axum::extract::State<Arc<State>>,
-    body: Result<Bytes, BytesRejection>,
-) -> Result<Json<StrideAnswer>, ApiError> {
-    let req = parse(body)?;
-    state.compute(move || stride_of(req)).await
-}
-
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct NeutralRequest {
@@ -425,29 +483,16 @@ fn exact_name() -> String {
     "exact".to_string()
 }
 
-async fn neutral(
-    axum::extract::State(state): axum::extract::State<Arc<State>>,
-    body: Result<Bytes, BytesRejection>,
-) -> Result<Json<NeutralAnswer>, ApiError> {
-    let req: NeutralRequest = parse(body)?;
-    state
-        .compute(move || {
-            let (params, apex) = req.setup.check()?;
-            let map = MethodSpec::from_name(&req.method)?.build()?;
-            Ok(neutral_angle(&*map, &params, &apex)?.into())
-        })
-        .await
+fn neutral_of(req: NeutralRequest) -> Result<NeutralAnswer, ApiError> {
+    let (params, apex) = req.setup.check()?;
+    let map = MethodSpec::from_name(&req.method)?.build()?;
+    Ok(neutral_angle(&*map, &params, &apex)?.into())
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SimulateRequest {
-    setup: Setup,
-    touchdown_angle: f64,
-    #[serde(default)]
-    angle_from: AngleFrom,
-    #[serde(default)]
-    methods: Vec<String>,
+    condition: Condition,
     strides: usize,
 }
 
@@ -527,9 +572,13 @@ fn simulate_of(req: SimulateRequest) -> Result<SimulateAnswer, ApiError> {
             format!("must be from 1 to {MAX_STRIDES} (the server's limit)"),
         ));
     }
-    let (params, apex) = req.setup.check()?;
-    let maps = methods(&req.methods)?;
-    let (_, angle) = touchdown_angle(&params, &apex, req.touchdown_angle, req.angle_from)?;
+    let Checked {
+        params,
+        apex,
+        maps,
+        touchdown_angle: angle,
+        ..
+    } = req.condition.check()?;
     let controls = vec![
         Controls {
             touchdown_angle: angle,
@@ -547,12 +596,4 @@ fn simulate_of(req: SimulateRequest) -> Result<SimulateAnswer, ApiError> {
         strides: req.strides,
         runs,
     })
-}
-
-async fn run_strides(
-    axum::extract::State(state): axum::extract::State<Arc<State>>,
-    body: Result<Bytes, BytesRejection>,
-) -> Result<Json<SimulateAnswer>, ApiError> {
-    let req = parse(body)?;
-    state.compute(move || simulate_of(req)).await
 }

@@ -158,7 +158,7 @@ async function update() {
     return;
   }
   const v = s.values;
-  const common = {
+  const condition = {
     setup: {
       apex_height: v.apex_height, apex_speed: v.apex_speed, stiffness: v.stiffness,
       mass: v.mass, leg_length: v.leg_length, gravity: v.gravity,
@@ -173,8 +173,8 @@ async function update() {
   const started = inputAt;
   try {
     const [stride, run] = await Promise.all([
-      post("/api/stride", common, inflight.signal),
-      post("/api/simulate", { ...common, strides: s.strides }, inflight.signal),
+      post("/api/stride", { condition }, inflight.signal),
+      post("/api/simulate", { condition, strides: s.strides }, inflight.signal),
     ]);
     if (mine !== generation) return;
     if (started !== null) window.explorerTiming.answered.push(performance.now() - started);
