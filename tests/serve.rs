@@ -4,8 +4,7 @@
 use std::process::Command;
 
 use serde_json::{json, Value};
-use slipmap::apex_map::apex_return_map;
-use slipmap::experiments::study::percentage_error;
+use slipmap::apex_map::{apex_return_map, percentage_error};
 use slipmap::neutral::neutral_angle;
 use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, Geyer};
@@ -161,8 +160,8 @@ fn a_run_equals_the_library_simulation() {
     assert!(apexes.len() > 2, "{apexes:?}");
     for (a, e) in apexes.iter().zip(&expected) {
         assert_eq!(a[0].as_f64(), Some(e.x));
-        assert_eq!(a[1].as_f64(), Some(e.apex.height));
-        assert_eq!(a[2].as_f64(), Some(e.apex.speed));
+        assert_eq!(a[1].as_f64(), Some(e.apex.height()));
+        assert_eq!(a[2].as_f64(), Some(e.apex.speed()));
     }
     assert_eq!(exact["outcome"], sim.outcome().as_str());
     assert_eq!(answer["runs"][1]["key"], "schwind");

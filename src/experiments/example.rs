@@ -160,8 +160,8 @@ pub fn stride_paths(
     let td = crate::flight::apex_to_touchdown(params, apex, touchdown_angle)?;
     let start = CartesianState {
         x: 0.0,
-        y: apex.height,
-        vx: apex.speed,
+        y: apex.height(),
+        vx: apex.speed(),
         vy: 0.0,
     };
     let truth = curve("exact", truth, params, apex, touchdown_angle, samples)?;

@@ -529,7 +529,7 @@ fn run_of(
     // The body path's sampling step from a generous stride duration: two falls from the
     // highest apex the energy allows and a half spring period.
     let g = params.gravity();
-    let top = apex.height + apex.speed * apex.speed / (2.0 * g);
+    let top = apex.height() + apex.speed() * apex.speed() / (2.0 * g);
     let stride_time = 2.0 * (2.0 * top / g).sqrt()
         + std::f64::consts::PI * (params.mass() / params.stiffness()).sqrt();
     let sim = simulate(
@@ -542,10 +542,10 @@ fn run_of(
     let mut apexes: Vec<_> = sim
         .strides
         .iter()
-        .map(|s| (s.start.x, s.start.apex.height, s.start.apex.speed))
+        .map(|s| (s.start.x, s.start.apex.height(), s.start.apex.speed()))
         .collect();
     if let Some(last) = sim.final_apex.filter(|_| sim.outcome() == Outcome::Ok) {
-        apexes.push((last.x, last.apex.height, last.apex.speed));
+        apexes.push((last.x, last.apex.height(), last.apex.speed()));
     }
     let keep = sim.trajectory.len().div_ceil(MAX_TRAJECTORY_POINTS).max(1);
     let path = sim
