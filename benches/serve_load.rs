@@ -30,6 +30,22 @@ fn rss_kb(pid: u32) -> u64 {
         .unwrap_or(0)
 }
 
+/// CPU time the process has used (s), user and system, from /proc (clock ticks of 1/100 s).
+fn cpu_seconds(pid: u32) -> f64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
+    // Fields after the command name, which is in parentheses and may hold spaces.
+    let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    // utime and stime are fields 14 and 15 of the line: 11 and 12 after the name.
+    let ticks = |i: usize| {
+        fields
+            .get(i)
+            .and_then(|f| f.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
+    (ticks(11) + ticks(12)) / 100.0
+}
+
 #[derive(Default)]
 struct Tally {
     ok: usize,
@@ -98,12 +114,16 @@ fn main() {
     );
     println!("resident memory after the first request: {before} kB");
     for r in 1..=2 {
+        let cpu = cpu_seconds(server.pid());
         let (tally, seconds) = round(&server, requests, connections, &expected);
+        let cpu = cpu_seconds(server.pid()) - cpu;
         println!(
-            "round {r}: {} ok (identical answers) in {seconds:.2} s = {:.0} strides/s; \
-             {} malformed -> 400, {} oversized -> 413, {} unexpected; resident {} kB",
+            "round {r}: {} ok (identical answers) in {seconds:.2} s = {:.0} strides/s, server \
+             CPU {:.2} ms per request; {} malformed -> 400, {} oversized -> 413, {} \
+             unexpected; resident {} kB",
             tally.ok,
             tally.ok as f64 / seconds,
+            1000.0 * cpu / (tally.ok + tally.malformed_400 + tally.oversized_413) as f64,
             tally.malformed_400,
             tally.oversized_413,
             tally.wrong.len(),

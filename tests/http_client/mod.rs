@@ -65,8 +65,10 @@ pub struct Connection {
 
 impl Connection {
     pub fn open(address: SocketAddr) -> std::io::Result<Connection> {
+        let stream = TcpStream::connect(address)?;
+        stream.set_nodelay(true)?;
         Ok(Connection {
-            stream: BufReader::new(TcpStream::connect(address)?),
+            stream: BufReader::new(stream),
         })
     }
 
@@ -77,14 +79,15 @@ impl Connection {
         path: &str,
         body: &[u8],
     ) -> std::io::Result<(u16, String)> {
-        let stream = self.stream.get_mut();
-        write!(
-            stream,
+        // One write for the head and the body.
+        let mut request = format!(
             "{method} {path} HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n\
              Content-Length: {}\r\n\r\n",
             body.len()
-        )?;
-        stream.write_all(body)?;
+        )
+        .into_bytes();
+        request.extend_from_slice(body);
+        self.stream.get_mut().write_all(&request)?;
         let bad = |what: String| std::io::Error::new(std::io::ErrorKind::InvalidData, what);
         let mut line = String::new();
         self.stream.read_line(&mut line)?;

@@ -12,6 +12,7 @@ use anyhow::{Context, Result};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
 use axum::routing::get;
+use axum::serve::ListenerExt;
 use axum::Router;
 use clap::Args;
 
@@ -81,6 +82,10 @@ async fn serve(args: ServeArgs, workers: usize) -> Result<()> {
         Duration::from_secs_f64(args.time_limit),
         workers,
     ));
+    // Answers are small and whole: send them at once rather than wait for the client's ACK.
+    let listener = listener.tap_io(|tcp| {
+        let _ = tcp.set_nodelay(true);
+    });
     axum::serve(listener, router(state))
         .await
         .context("serving")
