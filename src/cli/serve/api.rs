@@ -144,35 +144,24 @@ impl IntoResponse for ApiError {
 pub fn routes() -> Router<Arc<State>> {
     Router::new()
         .route("/api/info", get(info))
-        .route("/api/stride", post(endpoint(stride_of)))
-        .route("/api/neutral", post(endpoint(neutral_of)))
-        .route("/api/simulate", post(endpoint(simulate_of)))
+        .route("/api/stride", post(|s, b| endpoint(s, b, stride_of)))
+        .route("/api/neutral", post(|s, b| endpoint(s, b, neutral_of)))
+        .route("/api/simulate", post(|s, b| endpoint(s, b, simulate_of)))
 }
 
-/// The handler of a computing endpoint: parse the body, then run `work` under the limits.
-fn endpoint<Req, Ans>(
+/// A computing endpoint: parse the body, then run `work` under the limits.
+async fn endpoint<Req, Ans>(
+    axum::extract::State(state): axum::extract::State<Arc<State>>,
+    body: Result<Bytes, BytesRejection>,
     work: fn(Req) -> Result<Ans, ApiError>,
-) -> impl Fn(
-    axum::extract::State<Arc<State>>,
-    Result<Bytes, BytesRejection>,
-) -> BoxFuture<Result<Json<Ans>, ApiError>>
-       + Clone
-       + Send
-       + Sync
-       + 'static
+) -> Result<Json<Ans>, ApiError>
 where
     Req: for<'de> Deserialize<'de> + Send + 'static,
     Ans: Serialize + Send + 'static,
 {
-    move |axum::extract::State(state), body| {
-        Box::pin(async move {
-            let req = parse(body)?;
-            state.compute(move || work(req)).await
-        })
-    }
+    let req = parse(body)?;
+    state.compute(move || work(req)).await
 }
-
-type BoxFuture<T> = std::pin::Pin<Box<dyn std::future::Future<Output = T> + Send>>;
 
 /// The body and the apex a request starts from, in SI units.
 #[derive(Debug, Clone, Copy, Deserialize)]
