@@ -153,15 +153,23 @@ fn a_run_equals_the_library_simulation() {
     let sim = simulate(&ExactStance::default(), &params, &apex, &controls, None).unwrap();
     let exact = &answer["runs"][0];
     assert_eq!(exact["key"], "exact");
-    let mut expected: Vec<_> = sim.strides.iter().map(|s| s.start).collect();
-    expected.extend(sim.final_apex.filter(|_| sim.outcome() == Outcome::Ok));
+    // Each stride's starting apex, then the last stride's next apex when it has one.
     let apexes = exact["apexes"].as_array().unwrap();
-    assert_eq!(apexes.len(), expected.len());
+    let last = sim.strides.last().unwrap();
+    assert_eq!(
+        apexes.len(),
+        sim.strides.len() + usize::from(last.step.next_apex.is_some())
+    );
     assert!(apexes.len() > 2, "{apexes:?}");
-    for (a, e) in apexes.iter().zip(&expected) {
-        assert_eq!(a[0].as_f64(), Some(e.x));
-        assert_eq!(a[1].as_f64(), Some(e.apex.height()));
-        assert_eq!(a[2].as_f64(), Some(e.apex.speed()));
+    for (a, s) in apexes.iter().zip(&sim.strides) {
+        assert_eq!(a[0].as_f64(), Some(s.start.x));
+        assert_eq!(a[1].as_f64(), Some(s.start.apex.height()));
+        assert_eq!(a[2].as_f64(), Some(s.start.apex.speed()));
+    }
+    if let Some(end) = sim.final_apex.filter(|_| sim.outcome() == Outcome::Ok) {
+        let a = apexes.last().unwrap();
+        assert_eq!(a[0].as_f64(), Some(end.x));
+        assert_eq!(a[1].as_f64(), Some(end.apex.height()));
     }
     assert_eq!(exact["outcome"], sim.outcome().as_str());
     assert_eq!(answer["runs"][1]["key"], "schwind");

@@ -489,7 +489,8 @@ struct SimulateRequest {
 #[derive(Serialize)]
 struct Run {
     key: String,
-    /// `(x, y_a, ẋ_a)` of each apex reached, the starting one first.
+    /// `(x, y_a, ẋ_a)` of each apex reached, the starting one first (the last may have
+    /// `ẋ_a < 0`: the body bounced back, and the run ends there).
     apexes: Vec<(f64, f64, f64)>,
     /// Outcome of the last stride run.
     outcome: Outcome,
@@ -533,8 +534,13 @@ fn run_of(
         .iter()
         .map(|s| (s.start.x, s.start.apex.height(), s.start.apex.speed()))
         .collect();
-    if let Some(last) = sim.final_apex.filter(|_| sim.outcome() == Outcome::Ok) {
-        apexes.push((last.x, last.apex.height(), last.apex.speed()));
+    // The last stride's next apex, also when it runs backwards (which ends the run).
+    if let Some((last, next)) = sim
+        .strides
+        .last()
+        .and_then(|s| Some((s, s.step.next_apex?)))
+    {
+        apexes.push((last.start.x + next.x, next.height, next.speed));
     }
     let keep = sim.trajectory.len().div_ceil(MAX_TRAJECTORY_POINTS).max(1);
     let path = sim

@@ -408,7 +408,10 @@ function drawRun(run) {
     const li = document.createElement("li");
     const reached = r.apexes.length - 1;
     const last = r.apexes[r.apexes.length - 1];
-    const end = r.stop_reason ? `stopped: ${r.stop_reason}` : r.outcome === "ok" ? "" : `last stride: ${r.outcome_words}`;
+    const backwards = reached > 0 && last[2] < 0;
+    const end = r.stop_reason ? `stopped: ${r.stop_reason}`
+      : r.outcome !== "ok" ? `last stride: ${r.outcome_words}`
+      : backwards ? "the last apex runs backwards (negative speed): the run ends there" : "";
     li.textContent = `${r.key}: ${reached} of ${run.strides} strides to an apex` +
       (reached > 0 ? `, last apex height ${last[1].toFixed(4)} m, speed ${last[2].toFixed(4)} m/s` : "") +
       (end ? `; ${end}` : "");
