@@ -74,7 +74,7 @@ pub fn render_all(
 ) -> Result<Vec<(String, String)>, SlipError> {
     register_dejavu()?;
     let mut keys = summary.method_order.clone();
-    for curve in example.iter().flat_map(|e| &e.methods) {
+    for curve in example.iter().flat_map(|e| &e.stride.methods) {
         if !keys.contains(&curve.key) {
             keys.push(curve.key.clone());
         }
@@ -175,7 +175,7 @@ pub fn render_all(
         let c = &e.condition;
         let title = format!(
             "Stride example · y_a = {} m, ẋ_a = {} m/s, k = {} N/m, θ_rel = {} rad (θ_td = {:.3} rad)",
-            c.apex_height, c.apex_speed, c.stiffness, c.relative_angle, e.touchdown_angle
+            c.apex_height, c.apex_speed, c.stiffness, c.relative_angle, e.stride.touchdown_angle
         );
         render(
             "stride_example".into(),

@@ -96,6 +96,7 @@ fn pieces(sim: &Simulation, method: &str) -> Vec<Piece> {
                 liftoff,
                 flight,
                 next_apex,
+                step: s.step,
             };
             Piece {
                 toe_x,
