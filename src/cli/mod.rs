@@ -5,6 +5,7 @@ mod map;
 mod neutral;
 mod progress;
 mod reproduce;
+mod serve;
 mod simulate;
 
 use anyhow::{Context, Result};
@@ -52,6 +53,10 @@ enum Command {
     /// Viability kernel and measure on a state-action grid (vibly's definition).
     #[command(after_help = gaits::VIABILITY_EXAMPLE)]
     Viability(gaits::StudyArgs),
+    /// Serve the browser explorer on loopback: one stride through the maps, their errors and a
+    /// multi-stride run.
+    #[command(after_help = serve::EXAMPLE)]
+    Serve(serve::ServeArgs),
 }
 
 /// The apex a step starts from.
@@ -169,5 +174,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Neutral(args) => neutral::run(args),
         Command::Gaits(args) => gaits::run_gaits_command(args),
         Command::Viability(args) => gaits::run_viability_command(args),
+        Command::Serve(args) => serve::run(args),
     }
 }

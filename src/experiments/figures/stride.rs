@@ -25,11 +25,11 @@ pub(super) struct StridePaths<'a> {
 impl<'a> From<&'a StrideExample> for StridePaths<'a> {
     fn from(e: &'a StrideExample) -> Self {
         StridePaths {
-            toe_x: e.toe_x,
-            approach: &e.approach,
-            touchdown: e.touchdown,
-            truth: &e.truth,
-            methods: &e.methods,
+            toe_x: e.stride.toe_x,
+            approach: &e.stride.approach,
+            touchdown: e.stride.touchdown,
+            truth: &e.stride.truth,
+            methods: &e.stride.methods,
         }
     }
 }
@@ -51,7 +51,8 @@ pub(super) fn draw_stride<DB: DrawingBackend>(
 ) -> Drawn<DB> {
     let mut entries = vec![(Swatch::Line(TRUTH, false), "exact (truth)".to_string())];
     entries.extend(
-        e.methods
+        e.stride
+            .methods
             .iter()
             .map(|c| (Swatch::Line(palette.look(&c.key), true), c.key.clone())),
     );
@@ -60,7 +61,7 @@ pub(super) fn draw_stride<DB: DrawingBackend>(
         area,
         &[e.into()],
         &entries,
-        e.leg_length,
+        e.stride.leg_length,
         palette,
         true,
     )
