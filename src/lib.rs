@@ -2,6 +2,7 @@
 #![warn(missing_docs)]
 
 pub mod apex_map;
+pub mod control;
 pub mod error;
 pub mod experiments;
 pub mod flight;
@@ -12,6 +13,7 @@ pub mod neutral;
 pub mod ode;
 pub mod simulate;
 pub mod stance;
+pub mod terrain;
 
 pub use error::SlipError;
 pub use model::{ApexState, CartesianState, Outcome, PolarState, SlipParams};

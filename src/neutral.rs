@@ -64,11 +64,12 @@ pub fn neutral_angle<M: StanceMap + ?Sized>(
         return Ok(Neutral::Angle(0.0));
     }
     let l0 = params.leg_length();
-    // Touchdown needs y_a > l0 cos θ: below l0 the scan starts past acos(y_a/l0).
-    let first = if apex.height >= l0 {
+    // Touchdown needs y_a > l0 cos θ: at or below l0 the scan starts past acos(y_a/l0), and
+    // at least 2e-8 rad from the vertical (the cosine of a smaller angle rounds to 1).
+    let first = if apex.height > l0 {
         0.0
     } else {
-        (apex.height / l0).acos() + 1e-9
+        ((apex.height / l0).acos() + 1e-9).max(2e-8)
     };
     let last = std::f64::consts::FRAC_PI_2 - SCAN_MARGIN;
     let mut previous: Option<(f64, f64)> = None;

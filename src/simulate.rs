@@ -153,7 +153,8 @@ pub fn simulate<M: StanceMap + ?Sized>(
     Ok(sim)
 }
 
-fn sample_stride<M: StanceMap + ?Sized>(
+/// Samples one stride's flight and stance (along the map's path) into `out`.
+pub(crate) fn sample_stride<M: StanceMap + ?Sized>(
     map: &M,
     params: &SlipParams,
     stride: usize,

@@ -5,6 +5,7 @@ mod neutral;
 mod progress;
 mod reproduce;
 mod simulate;
+mod terrain;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
@@ -39,12 +40,16 @@ enum Command {
     /// Reproduce the accuracy study of the paper (Section IV).
     #[command(after_help = reproduce::EXAMPLE)]
     Reproduce(reproduce::ReproduceArgs),
-    /// Combine the shards of `reproduce --shard I/N` into the final files.
+    /// Combine the shards of `reproduce --shard I/N` (or `terrain --shard I/N`) into the
+    /// final files.
     #[command(after_help = reproduce::MERGE_EXAMPLE)]
     Merge(reproduce::MergeArgs),
     /// The neutral touchdown angle (symmetric stance) of a map.
     #[command(after_help = neutral::EXAMPLE)]
     Neutral(neutral::NeutralArgs),
+    /// Closed-loop running over rough terrain: every controller against the exact plant.
+    #[command(after_help = terrain::EXAMPLE)]
+    Terrain(terrain::TerrainArgs),
 }
 
 /// The apex a step starts from.
@@ -161,5 +166,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Merge(args) => reproduce::run_merge(args),
         Command::Neutral(args) => neutral::run(args),
+        Command::Terrain(args) => terrain::run_terrain(args),
     }
 }

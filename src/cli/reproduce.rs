@@ -41,7 +41,7 @@ pub struct ReproduceArgs {
 
 #[derive(Args)]
 pub struct MergeArgs {
-    /// Shard output directories (from `reproduce --shard`).
+    /// Shard output directories (from `reproduce --shard` or `terrain --shard`).
     #[arg(required = true)]
     shards: Vec<PathBuf>,
     /// Output directory.
@@ -81,6 +81,13 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
 }
 
 pub fn run_merge(args: MergeArgs) -> Result<()> {
+    if args
+        .shards
+        .iter()
+        .all(|d| slipmap::experiments::terrain::is_shard(d))
+    {
+        return super::terrain::run_merge(&args.shards, &args.out);
+    }
     let done = merge(&args.shards, &args.out)?;
     report(&done, &args.out);
     Ok(())

@@ -19,6 +19,8 @@ use plotters::prelude::*;
 use plotters::style::register_font;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+pub mod terrain;
+
 use super::example::{Curve, StrideExample};
 use super::grid::Axis;
 use super::stats::{BinStats, Cell, MethodSummary, Moments, Summary};
@@ -215,7 +217,13 @@ enum Fig<'a> {
     Stride(&'a StrideExample, &'a Palette),
 }
 
-impl Fig<'_> {
+/// A figure drawn by one function for every backend, so that the PNG and the SVG show the
+/// same thing.
+trait Draw {
+    fn draw<DB: DrawingBackend>(&self, root: &Root<DB>) -> Drawn<DB>;
+}
+
+impl Draw for Fig<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &Root<DB>) -> Drawn<DB> {
         root.fill(&WHITE)?;
         match *self {
@@ -249,7 +257,7 @@ fn io_error(path: &Path, message: impl std::fmt::Display) -> SlipError {
 }
 
 /// Writes `<stem>.svg` and `<stem>.png`, each under a temporary name renamed when complete.
-fn write_figure(out_dir: &Path, stem: &str, fig: &Fig) -> Result<(), SlipError> {
+fn write_figure(out_dir: &Path, stem: &str, fig: &impl Draw) -> Result<(), SlipError> {
     let svg_path = out_dir.join(format!("{stem}.svg"));
     let mut svg = String::new();
     {

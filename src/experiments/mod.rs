@@ -1,4 +1,5 @@
-//! The paper's accuracy study (Section IV): grid, simulation, statistics and outputs.
+//! The paper's accuracy study (Section IV): grid, simulation, statistics and outputs; and
+//! the closed-loop terrain experiment ([`terrain`]).
 
 pub mod config;
 pub mod example;
@@ -8,3 +9,4 @@ pub mod output;
 pub mod reproduce;
 pub mod stats;
 pub mod study;
+pub mod terrain;

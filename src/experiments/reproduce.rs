@@ -39,6 +39,17 @@ pub struct Shard {
     pub count: usize,
 }
 
+impl Shard {
+    /// The contiguous slice of `total` chunks that `shard` computes (all of them without a
+    /// shard); the slices of `0/N … N−1/N` cover every chunk once.
+    pub fn slice(shard: Option<Shard>, total: usize) -> std::ops::Range<usize> {
+        match shard {
+            None => 0..total,
+            Some(s) => s.index * total / s.count..(s.index + 1) * total / s.count,
+        }
+    }
+}
+
 impl std::str::FromStr for Shard {
     type Err = SlipError;
 
@@ -144,14 +155,6 @@ pub fn summarize(
     )
 }
 
-/// The chunks of `shard` (all of them without a shard).
-fn owned_chunks(total: usize, shard: Option<Shard>) -> std::ops::Range<usize> {
-    match shard {
-        None => 0..total,
-        Some(s) => s.index * total / s.count..(s.index + 1) * total / s.count,
-    }
-}
-
 /// Runs the study of `config` into `out_dir`: its chunks, and then (unless a shard) the final
 /// `conditions.csv`, `summary.json`, figures, `report.md` and `study.toml` (the configuration,
 /// which `slipmap reproduce --config study.toml` reruns). `progress` receives units of
@@ -173,7 +176,7 @@ pub fn reproduce(
     open_chunk_dir(&dir, &manifest, options.resume, "configuration or shard")?;
     let names = method_names(config);
     let mut computed = 0;
-    for chunk in owned_chunks(chunk_count(&study), options.shard) {
+    for chunk in Shard::slice(options.shard, chunk_count(&study)) {
         if chunk_path(&dir, chunk).exists() {
             progress(study.work(&chunk_range(&study, chunk)));
             continue;

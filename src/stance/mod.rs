@@ -148,6 +148,35 @@ pub trait StanceMap: Send + Sync {
     }
 }
 
+/// A boxed map is a map (so a map chosen by name at run time can be a controller's model).
+impl<T: StanceMap + ?Sized> StanceMap for Box<T> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+
+    fn reference(&self) -> &str {
+        (**self).reference()
+    }
+
+    #[inline]
+    fn liftoff(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+    ) -> Result<StanceResult, SlipError> {
+        (**self).liftoff(params, touchdown)
+    }
+
+    fn path(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+        samples: usize,
+    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+        (**self).path(params, touchdown, samples)
+    }
+}
+
 /// Relative tolerance on `r_td = l0` accepted by [`stance`] (touchdown states computed in
 /// Cartesian coordinates carry rounding error).
 const TOUCHDOWN_LENGTH_TOLERANCE: f64 = 1e-12;
