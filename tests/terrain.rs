@@ -83,9 +83,11 @@ fn exact_deadbeat_meets_reachable_targets_on_flat_ground_to_1e_8() {
 
 #[test]
 fn exact_deadbeat_meets_reachable_targets_on_known_steps_to_1e_8() {
-    // Steps up and down under the landing and under the next apex (about 2 m ahead).
+    // Steps up and down under the landing (the toe starts about 0.4 m ahead) and under the
+    // next apex (about 2 m ahead). A step up between would trip the toe near the neutral
+    // angle and leave the targets unreachable (see the unreachable test).
     let grounds = [
-        Terrain::from_steps(0.0, &[(0.8, 0.1)]).unwrap(),
+        Terrain::from_steps(0.0, &[(0.3, 0.05)]).unwrap(),
         Terrain::from_steps(0.0, &[(0.8, -0.15)]).unwrap(),
         Terrain::from_steps(0.0, &[(1.6, 0.12)]).unwrap(),
         Terrain::from_steps(0.0, &[(0.7, -0.1), (1.5, 0.05)]).unwrap(),
@@ -113,20 +115,20 @@ fn exact_deadbeat_meets_reachable_targets_on_known_steps_to_1e_8() {
             }
         }
     }
-    assert!(reached >= 10, "only {reached} of 12 targets were reachable");
+    assert_eq!(reached, 12, "every target here is reachable");
 }
 
 #[test]
 fn an_unreachable_target_gets_the_closest_angle_and_says_so() {
-    // 1.6 m above flat ground from a 1 m apex at 5 m/s would need more than all the
-    // kinetic energy the stance can redirect; the best angle is reported, and no
-    // neighbouring angle comes closer.
+    // 2.5 m above flat ground from a 1 m apex at 5 m/s needs more than all the kinetic
+    // energy (1 + v²/2g = 2.27 m at most); the best angle is reported, and no neighbouring
+    // angle comes closer.
     let flat = Terrain::flat();
     let p = runner();
     let start = apex(0.0, 1.0, 5.0);
     let mut c = Deadbeat::new(
         ExactStance::default(),
-        Target::ApexHeight(1.6),
+        Target::ApexHeight(2.5),
         NEUTRAL,
         DeadbeatOptions::default(),
     )
@@ -154,7 +156,7 @@ fn an_unreachable_target_gets_the_closest_angle_and_says_so() {
             &LegPlacement::Fixed(angle),
         )
         .unwrap();
-        step.next.map_or(f64::INFINITY, |n| (n.height - 1.6).abs())
+        step.next.map_or(f64::INFINITY, |n| (n.height - 2.5).abs())
     };
     assert!((miss_at(best) - predicted_miss.abs()).abs() < 1e-12);
     for d in [-0.01, -1e-3, 1e-3, 0.01] {

@@ -70,6 +70,11 @@ pub struct Trial {
     pub squared_error_sum: f64,
     /// Strides whose command reported the target unreachable.
     pub unreachable: usize,
+    /// Sum of `(y_a' − y*)²` over the reached apexes whose command did not report the target
+    /// unreachable (m²): the model's own error, without the misses the terrain forces.
+    pub reachable_squared_error_sum: f64,
+    /// Those apexes.
+    pub reachable_apexes: usize,
     /// Wall-clock time of all decisions (s).
     pub decision_seconds: f64,
     /// Model evaluations of all decisions.
@@ -82,6 +87,13 @@ impl Trial {
     /// RMS of the apex-height error over the reached apexes (m); `None` before any.
     pub fn rms_error(&self) -> Option<f64> {
         (self.survived > 0).then(|| (self.squared_error_sum / self.survived as f64).sqrt())
+    }
+
+    /// RMS of the apex-height error over the reached apexes whose target was not reported
+    /// unreachable (m); `None` before any.
+    pub fn reachable_rms_error(&self) -> Option<f64> {
+        (self.reachable_apexes > 0)
+            .then(|| (self.reachable_squared_error_sum / self.reachable_apexes as f64).sqrt())
     }
 
     /// Strides decided (those reached plus the one that ended the trial, if any).
@@ -110,6 +122,8 @@ pub fn run_trial<P: StanceMap + ?Sized>(
         outcome: TrialOutcome::Completed,
         squared_error_sum: 0.0,
         unreachable: 0,
+        reachable_squared_error_sum: 0.0,
+        reachable_apexes: 0,
         decision_seconds: 0.0,
         model_evaluations: 0,
         strides: Vec::new(),
@@ -127,9 +141,8 @@ pub fn run_trial<P: StanceMap + ?Sized>(
         let decision_seconds = clock.elapsed().as_secs_f64();
         trial.decision_seconds += decision_seconds;
         trial.model_evaluations += u64::from(command.model_evaluations);
-        if matches!(command.aim, Aim::Unreachable { .. }) {
-            trial.unreachable += 1;
-        }
+        let unreachable = matches!(command.aim, Aim::Unreachable { .. });
+        trial.unreachable += usize::from(unreachable);
         let step = terrain_stride(plant, params, terrain, &apex, &command.leg)?;
         if record {
             trial.strides.push(StrideRecord {
@@ -144,6 +157,10 @@ pub fn run_trial<P: StanceMap + ?Sized>(
                 let error = next.height_above(terrain) - target_height;
                 trial.squared_error_sum += error * error;
                 trial.survived += 1;
+                if !unreachable {
+                    trial.reachable_squared_error_sum += error * error;
+                    trial.reachable_apexes += 1;
+                }
                 apex = next;
             }
             _ => {

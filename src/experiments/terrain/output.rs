@@ -31,6 +31,11 @@ pub struct RunRow {
     pub outcome: String,
     /// RMS apex-height error over the reached apexes (m; empty before any).
     pub rms_apex_error: Option<f64>,
+    /// RMS apex-height error over the reached apexes whose target was not reported
+    /// unreachable (m; empty without any).
+    pub rms_apex_error_reachable: Option<f64>,
+    /// Apexes reached whose target was not reported unreachable.
+    pub reachable_apexes: usize,
     /// Strides whose target the controller reported unreachable.
     pub unreachable_strides: usize,
     /// Model evaluations per decision.
@@ -58,6 +63,8 @@ impl RunRow {
             strides_survived: trial.survived,
             outcome: trial.outcome.as_str().to_string(),
             rms_apex_error: trial.rms_error(),
+            rms_apex_error_reachable: trial.reachable_rms_error(),
+            reachable_apexes: trial.reachable_apexes,
             unreachable_strides: trial.unreachable,
             model_evaluations_per_stride: trial.model_evaluations as f64 / decisions,
             controller_us_per_stride: 1e6 * trial.decision_seconds / decisions,
@@ -68,6 +75,12 @@ impl RunRow {
     fn squared_error_sum(&self) -> f64 {
         self.rms_apex_error
             .map_or(0.0, |e| e * e * self.strides_survived as f64)
+    }
+
+    /// The same over the apexes whose target was not reported unreachable.
+    fn reachable_squared_error_sum(&self) -> f64 {
+        self.rms_apex_error_reachable
+            .map_or(0.0, |e| e * e * self.reachable_apexes as f64)
     }
 }
 
@@ -91,7 +104,7 @@ pub fn write_runs<W: Write>(out: W, rows: &[RunRow]) -> Result<(), SlipError> {
 }
 
 /// The columns of `runs.csv`.
-pub const RUN_COLUMNS: [&str; 11] = [
+pub const RUN_COLUMNS: [&str; 13] = [
     "controller",
     "kind",
     "model",
@@ -100,6 +113,8 @@ pub const RUN_COLUMNS: [&str; 11] = [
     "strides_survived",
     "outcome",
     "rms_apex_error",
+    "rms_apex_error_reachable",
+    "reachable_apexes",
     "unreachable_strides",
     "model_evaluations_per_stride",
     "controller_us_per_stride",
@@ -134,6 +149,9 @@ pub struct PointSummary {
     pub success_rate: f64,
     /// RMS apex-height error over every apex reached in every trial (m).
     pub rms_apex_error: Option<f64>,
+    /// The same over the apexes whose target was not reported unreachable: the model's own
+    /// error (m).
+    pub rms_apex_error_reachable: Option<f64>,
     /// Mean strides survived.
     pub mean_strides_survived: f64,
     /// Fraction of decisions whose target was reported unreachable.
@@ -183,6 +201,17 @@ pub fn summarize(keys: &[String], roughness: &[f64], rows: &[RunRow]) -> Vec<Poi
                     (point.iter().map(|row| row.squared_error_sum()).sum::<f64>() / apexes as f64)
                         .sqrt()
                 }),
+                rms_apex_error_reachable: {
+                    let n: usize = point.iter().map(|row| row.reachable_apexes).sum();
+                    (n > 0).then(|| {
+                        (point
+                            .iter()
+                            .map(|row| row.reachable_squared_error_sum())
+                            .sum::<f64>()
+                            / n as f64)
+                            .sqrt()
+                    })
+                },
                 mean_strides_survived: apexes as f64 / n,
                 unreachable_fraction: point
                     .iter()
@@ -324,6 +353,13 @@ pub fn report_markdown(
             p.rms_apex_error
                 .map_or("–".into(), |e| format!("{:.3}", 1e3 * e))
         }),
+        (
+            "RMS apex-height error where the target was reachable (mm: the model's own error)",
+            |p| {
+                p.rms_apex_error_reachable
+                    .map_or("–".into(), |e| format!("{:.3}", 1e3 * e))
+            },
+        ),
         ("Mean strides survived", |p| {
             format!("{:.1}", p.mean_strides_survived)
         }),
