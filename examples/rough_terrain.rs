@@ -11,7 +11,11 @@ use slipmap::terrain::{RandomTerrain, SplitMix64, TerrainApex};
 use slipmap::{ApexState, SlipError, SlipParams};
 
 fn main() -> Result<(), SlipError> {
-    let params = SlipParams::new(80.0, 1.0, 20_000.0, 9.81)?; // m, l0, k, g
+    let params = SlipParams::builder(20_000.0)
+        .mass(80.0)
+        .leg_length(1.0)
+        .gravity(9.81)
+        .build()?; // m, l0, k, g
     let nominal = Nominal::of(&params, &ApexState::new(1.0, 5.0)?)?;
     // Steps 0.5–1.5 m long with levels within ±7.5 cm (15 % roughness), after 1 m of flat.
     let ground = RandomTerrain {

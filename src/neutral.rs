@@ -49,7 +49,7 @@ fn symmetry_defect<M: StanceMap + ?Sized>(
     angle: f64,
 ) -> Result<Option<f64>, SlipError> {
     let step = apex_return_map(map, params, apex, angle)?;
-    Ok(step.stance.liftoff.map(|lo| lo.angle + angle))
+    Ok(step.stance.liftoff().map(|lo| lo.angle + angle))
 }
 
 /// The neutral touchdown angle of `map` for `apex` and the stiffness in `params`.
@@ -60,16 +60,16 @@ pub fn neutral_angle<M: StanceMap + ?Sized>(
     params: &SlipParams,
     apex: &ApexState,
 ) -> Result<Neutral, SlipError> {
-    if apex.speed == 0.0 {
+    if apex.speed() == 0.0 {
         return Ok(Neutral::Angle(0.0));
     }
     let l0 = params.leg_length();
     // Touchdown needs y_a > l0 cos θ: at or below l0 the scan starts past acos(y_a/l0), and
     // at least 2e-8 rad from the vertical (the cosine of a smaller angle rounds to 1).
-    let first = if apex.height > l0 {
+    let first = if apex.height() > l0 {
         0.0
     } else {
-        ((apex.height / l0).acos() + 1e-9).max(2e-8)
+        ((apex.height() / l0).acos() + 1e-9).max(2e-8)
     };
     let last = std::f64::consts::FRAC_PI_2 - SCAN_MARGIN;
     let mut previous: Option<(f64, f64)> = None;

@@ -27,7 +27,7 @@ fn the_neutral_stance_is_symmetric_and_the_apex_repeats() {
         assert!(theta > 0.0 && theta < std::f64::consts::FRAC_PI_2);
         let step = apex_return_map(&exact, &params, &apex, theta).unwrap();
         assert_eq!(step.outcome, Outcome::Ok);
-        let lo = step.stance.liftoff.unwrap();
+        let lo = step.stance.liftoff().unwrap();
         assert!(
             (lo.angle + theta).abs() < 1e-10,
             "{h} {v} {k}: θ_lo {} θ_n {theta}",
@@ -42,7 +42,7 @@ fn the_neutral_stance_is_symmetric_and_the_apex_repeats() {
             apex_return_map(&exact, &params, &apex, a)
                 .unwrap()
                 .stance
-                .liftoff
+                .liftoff()
                 .unwrap()
                 .angle
                 + a
@@ -98,9 +98,9 @@ fn apex_heights_repeat_stride_after_stride_at_the_neutral_angle() {
     // The neutral orbit is a fixed point of the apex map (unstable or marginally stable), so
     // small errors can grow from stride to stride; eight strides stay within 1e-7.
     for s in &sim.strides {
-        assert!((s.start.apex.height - 1.25).abs() < 1e-7, "{:?}", s.start);
+        assert!((s.start.apex.height() - 1.25).abs() < 1e-7, "{:?}", s.start);
     }
-    assert!((last.apex.height - 1.25).abs() < 1e-7);
+    assert!((last.apex.height() - 1.25).abs() < 1e-7);
 }
 
 #[test]

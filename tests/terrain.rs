@@ -13,7 +13,12 @@ use slipmap::terrain::{terrain_stride, LegPlacement, StrideEnd, Terrain, Terrain
 use slipmap::{ApexState, SlipParams};
 
 fn runner() -> SlipParams {
-    SlipParams::new(80.0, 1.0, 20_000.0, 9.81).unwrap()
+    SlipParams::builder(20_000.0)
+        .mass(80.0)
+        .leg_length(1.0)
+        .gravity(9.81)
+        .build()
+        .unwrap()
 }
 
 fn apex(x: f64, height: f64, speed: f64) -> TerrainApex {
@@ -202,8 +207,8 @@ fn flat_ground_runs_are_the_flat_simulation_bit_for_bit() {
             (a.start.x, a.start.height, a.start.speed, a.start.t),
             (
                 b.start.x,
-                b.start.apex.height,
-                b.start.apex.speed,
+                b.start.apex.height(),
+                b.start.apex.speed(),
                 b.start.t
             )
         );
@@ -212,7 +217,7 @@ fn flat_ground_runs_are_the_flat_simulation_bit_for_bit() {
     let last = trial.strides.last().unwrap().step.next.unwrap();
     assert_eq!(
         (last.x, last.height, last.speed, last.t),
-        (end.x, end.apex.height, end.apex.speed, end.t)
+        (end.x, end.apex.height(), end.apex.speed(), end.t)
     );
 }
 

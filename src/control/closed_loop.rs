@@ -54,7 +54,7 @@ impl TrialOutcome {
         if name == "completed" {
             Some(TrialOutcome::Completed)
         } else {
-            StrideEnd::from_name(name).map(TrialOutcome::Ended)
+            name.parse().ok().map(TrialOutcome::Ended)
         }
     }
 }

@@ -22,7 +22,7 @@
 //!     }
 //! }
 //!
-//! let params = SlipParams::new(80.0, 1.0, 20000.0, 9.81)?;
+//! let params = SlipParams::builder(20000.0).mass(80.0).leg_length(1.0).gravity(9.81).build()?;
 //! let start = TerrainApex { t: 0.0, x: 0.0, height: 1.0, speed: 5.0 };
 //! let trial = run_trial(&ExactStance::default(), &mut SpeedRule, &params, &Terrain::flat(),
 //!                       &start, 5, 1.0, false)?;

@@ -83,7 +83,7 @@ impl Nominal {
             }),
             Neutral::None(why) => Err(SlipError::InvalidOption {
                 name: "start",
-                value: format!("apex {} m at {} m/s", start.height, start.speed),
+                value: format!("apex {} m at {} m/s", start.height(), start.speed()),
                 rule: format!(
                     "needs a neutral touchdown angle for the controllers' defaults: {why}"
                 ),
@@ -113,7 +113,7 @@ impl ControllerSpec {
         match (given, self) {
             (Some(n), _) => n.clone(),
             (None, ControllerSpec::Deadbeat { model, .. }) => {
-                format!("deadbeat-{}", method_name(model))
+                format!("deadbeat-{}", model.name())
             }
             (None, _) => self.kind().to_string(),
         }
@@ -122,7 +122,7 @@ impl ControllerSpec {
     /// The model map's name (`-` for controllers without one).
     pub fn model_name(&self) -> &'static str {
         match self {
-            ControllerSpec::Deadbeat { model, .. } => method_name(model),
+            ControllerSpec::Deadbeat { model, .. } => model.name(),
             _ => "-",
         }
     }
@@ -151,17 +151,6 @@ impl ControllerSpec {
                 *options,
             )?),
         })
-    }
-}
-
-/// The registry name of `spec`.
-fn method_name(spec: &MethodSpec) -> &'static str {
-    match spec {
-        MethodSpec::Exact { .. } => "exact",
-        MethodSpec::Geyer => "geyer",
-        MethodSpec::GravityCorrected => "gravity-corrected",
-        MethodSpec::Schwind(_) => "schwind",
-        MethodSpec::GravityAveraged(_) => "gravity-averaged",
     }
 }
 

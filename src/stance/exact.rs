@@ -28,12 +28,12 @@
 //! the second-order Taylor expansion of the dynamics at touchdown, exact to $O(\tau^2)$.
 
 use crate::error::SlipError;
-use crate::model::{CartesianState, Outcome, PolarState, SlipParams};
+use crate::model::{CartesianState, PolarState, SlipParams};
 use crate::ode::{
     integrate, DenseOutput, Direction, Event, EventFunctions, EventHit, Observer, OdeSystem,
     Options,
 };
-use crate::stance::{StanceMap, StanceResult};
+use crate::stance::{NoLiftoff, StanceMap, StanceResult};
 
 /// Smallest compression (in leg lengths) that a stance is integrated for; shallower dips are
 /// expanded in a Taylor series (see the module documentation).
@@ -199,6 +199,12 @@ impl ExactStance {
         }
         let c = touchdown.to_cartesian();
         let z0 = [c.x / l0, c.y / l0, c.vx / speed_unit, c.vy / speed_unit];
+        // Finite inputs can still overflow here (a huge θ̇ times l0, or a tiny √(g l0)).
+        if !z0.iter().all(|v| v.is_finite()) {
+            return Err(SlipError::Overflow {
+                quantity: "the touchdown state in the exact map's units",
+            });
+        }
         let to_physical = |z: &[f64; 4]| CartesianState {
             x: z[0] * l0,
             y: z[1] * l0,
@@ -280,7 +286,7 @@ impl ExactStance {
                 )
             }
             // The ground (GROUND), or still in stance at t_max.
-            _ => StanceResult::without_liftoff(Outcome::Falls),
+            _ => StanceResult::without_liftoff(NoLiftoff::Falls),
         };
         Ok(ExactRun {
             result,

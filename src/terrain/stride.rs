@@ -80,66 +80,26 @@ pub enum Landing {
     NotPlaced,
 }
 
-/// How a stride over terrain ended.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum StrideEnd {
-    /// The next apex was reached (moving forward, above the ground).
-    Apex,
-    /// The body reached the ground (in stance, or the next apex is not above the ground).
-    Falls,
-    /// The toe met the riser of a step.
-    Trips,
-    /// The leg could not be placed at the commanded angle.
-    LegNotPlaced,
-    /// At touchdown the leg would leave the ground at once.
-    NoStance,
-    /// Lifted off moving down.
-    DescendingLiftoff,
-    /// The next apex moves backwards.
-    Reverses,
-    /// The model map has no solution here (never the exact plant).
-    NoSolution,
-}
-
-impl StrideEnd {
-    /// Every end, in declaration order.
-    pub const ALL: [StrideEnd; 8] = [
-        StrideEnd::Apex,
-        StrideEnd::Falls,
-        StrideEnd::Trips,
-        StrideEnd::LegNotPlaced,
-        StrideEnd::NoStance,
-        StrideEnd::DescendingLiftoff,
-        StrideEnd::Reverses,
-        StrideEnd::NoSolution,
-    ];
-
-    /// The snake_case name used in files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            StrideEnd::Apex => "apex",
-            StrideEnd::Falls => "falls",
-            StrideEnd::Trips => "trips",
-            StrideEnd::LegNotPlaced => "leg_not_placed",
-            StrideEnd::NoStance => "no_stance",
-            StrideEnd::DescendingLiftoff => "descending_liftoff",
-            StrideEnd::Reverses => "reverses",
-            StrideEnd::NoSolution => "no_solution",
-        }
-    }
-
-    /// The name back to the end.
-    pub fn from_name(name: &str) -> Option<Self> {
-        StrideEnd::ALL.into_iter().find(|e| e.as_str() == name)
-    }
-}
-
-impl std::fmt::Display for StrideEnd {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.as_str())
+crate::names::named_enum! {
+    /// How a stride over terrain ended.
+    #[derive(PartialOrd, Ord)]
+    pub enum StrideEnd as "stride_end" {
+        /// The next apex was reached (moving forward, above the ground).
+        Apex = "apex",
+        /// The body reached the ground (in stance, or the next apex is not above the ground).
+        Falls = "falls",
+        /// The toe met the riser of a step.
+        Trips = "trips",
+        /// The leg could not be placed at the commanded angle.
+        LegNotPlaced = "leg_not_placed",
+        /// At touchdown the leg would leave the ground at once.
+        NoStance = "no_stance",
+        /// Lifted off moving down.
+        DescendingLiftoff = "descending_liftoff",
+        /// The next apex moves backwards.
+        Reverses = "reverses",
+        /// The model map has no solution here (never the exact plant).
+        NoSolution = "no_solution",
     }
 }
 
@@ -270,7 +230,7 @@ pub fn terrain_stride<M: StanceMap + ?Sized>(
     };
     let (Some(next), Some(t_stance), Some((_, vy_lo))) = (
         step.next_apex,
-        step.stance.stance_time,
+        step.stance.stance_time(),
         step.liftoff_velocity,
     ) else {
         if out.end == StrideEnd::Apex {
@@ -301,7 +261,12 @@ mod tests {
     use crate::stance::Geyer;
 
     fn params() -> SlipParams {
-        SlipParams::new(80.0, 1.0, 20000.0, 9.81).unwrap()
+        SlipParams::builder(20000.0)
+            .mass(80.0)
+            .leg_length(1.0)
+            .gravity(9.81)
+            .build()
+            .unwrap()
     }
 
     fn apex(height: f64) -> TerrainApex {

@@ -66,7 +66,11 @@ pub struct Body {
 impl Body {
     /// The parameters, validated.
     pub fn params(&self) -> Result<SlipParams, SlipError> {
-        SlipParams::new(self.mass, self.leg_length, self.stiffness, self.gravity)
+        SlipParams::builder(self.stiffness)
+            .mass(self.mass)
+            .leg_length(self.leg_length)
+            .gravity(self.gravity)
+            .build()
     }
 }
 
