@@ -281,7 +281,7 @@ mod tests {
     #[test]
     fn flat_ground_is_the_flat_apex_return_map_bit_for_bit() {
         let p = params();
-        for &(y, th) in &[(1.0, 0.3), (1.05, 0.35), (0.99, 0.25)] {
+        for &(y, th) in &[(1.0, 0.41), (1.05, 0.45), (0.98, 0.38)] {
             let s = terrain_stride(
                 &Geyer,
                 &p,
@@ -322,13 +322,13 @@ mod tests {
     #[test]
     fn toes_trip_on_risers_and_cannot_be_placed_in_the_ground() {
         let p = params();
-        // Toe starts at x = sin 0.3 ≈ 0.296, height 1 − cos 0.3 ≈ 0.045 over flat ground; it
-        // falls below 0.04 long before it moves 0.1 m forward to a 0.04 m step.
-        let t = Terrain::from_steps(0.0, &[(0.4, 0.04)]).unwrap();
+        // The toe starts at x = sin 0.3 ≈ 0.296, 1 − cos 0.3 ≈ 0.045 m above flat ground, and
+        // is 0.036 m up when it reaches x = 0.5 (after 0.041 s at 5 m/s): below a 0.04 m step.
+        let t = Terrain::from_steps(0.0, &[(0.5, 0.04)]).unwrap();
         let s = terrain_stride(&Geyer, &p, &t, &apex(1.0), &LegPlacement::Fixed(0.3)).unwrap();
         assert_eq!(
             (s.end, s.landing),
-            (StrideEnd::Trips, Landing::Trips { edge: 0.4 })
+            (StrideEnd::Trips, Landing::Trips { edge: 0.5 })
         );
         let t = Terrain::from_steps(0.0, &[(0.2, 0.1)]).unwrap();
         let s = terrain_stride(&Geyer, &p, &t, &apex(1.0), &LegPlacement::Fixed(0.3)).unwrap();
