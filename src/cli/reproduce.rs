@@ -28,6 +28,13 @@ pub struct ReproduceArgs {
     /// Output directory.
     #[arg(long, default_value = "results")]
     out: PathBuf,
+    #[command(flatten)]
+    run: ChunkedRunArgs,
+}
+
+/// How a long, chunked computation runs: resumed, sharded, quiet.
+#[derive(Args)]
+pub struct ChunkedRunArgs {
     /// Continue an interrupted run in --out, redoing only its unfinished chunks.
     #[arg(long)]
     resume: bool,
@@ -36,7 +43,17 @@ pub struct ReproduceArgs {
     shard: Option<Shard>,
     /// No progress bar.
     #[arg(long)]
-    quiet: bool,
+    pub quiet: bool,
+}
+
+impl ChunkedRunArgs {
+    /// The library's run options.
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            resume: self.resume,
+            shard: self.shard,
+        }
+    }
 }
 
 #[derive(Args)]
@@ -52,29 +69,51 @@ pub struct MergeArgs {
 /// Test hook: exit abruptly, as if killed, once this many chunks are on disk.
 const ABORT_AFTER: &str = "SLIPMAP_TEST_ABORT_AFTER_CHUNKS";
 
-pub fn run(args: ReproduceArgs) -> Result<()> {
-    let config = match &args.config {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
-            StudyConfig::from_toml(&text).with_context(|| format!("in {}", path.display()))?
-        }
-        None => StudyConfig::default(),
-    };
-    let study = config.study()?;
-    let bar = super::progress::bar(args.quiet, study.work(&(0..study.grid.len())), "reproduce");
+/// Called after each chunk is on disk: exits as if killed when the test hook asks for it.
+pub(super) fn chunk_hook() -> impl FnMut(usize) {
     let abort_after: Option<usize> = std::env::var(ABORT_AFTER).ok().and_then(|v| v.parse().ok());
     let mut chunks_done = 0;
-    let options = RunOptions {
-        resume: args.resume,
-        shard: args.shard,
-    };
-    let done = reproduce(&config, &args.out, options, &|n| bar.inc(n), &mut |_| {
+    move |_| {
         chunks_done += 1;
         if abort_after == Some(chunks_done) {
             std::process::exit(3);
         }
-    })?;
+    }
+}
+
+/// The configuration in the TOML file `path`, or the built-in one without a file.
+pub(super) fn read_config<T>(
+    path: Option<&std::path::Path>,
+    parse: impl Fn(&str) -> Result<T, slipmap::SlipError>,
+    default: impl FnOnce() -> T,
+) -> Result<T> {
+    match path {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            parse(&text).with_context(|| format!("in {}", path.display()))
+        }
+        None => Ok(default()),
+    }
+}
+
+pub fn run(args: ReproduceArgs) -> Result<()> {
+    let config = read_config(
+        args.config.as_deref(),
+        StudyConfig::from_toml,
+        StudyConfig::default,
+    )?;
+    let study = config.study()?;
+    let work = study.work(&(0..study.grid.len()));
+    let bar = super::progress::bar(args.run.quiet, work, "reproduce");
+    let options = args.run.options();
+    let done = reproduce(
+        &config,
+        &args.out,
+        options,
+        &|n| bar.inc(n),
+        &mut chunk_hook(),
+    )?;
     bar.finish_and_clear();
     report(&done, &args.out);
     Ok(())

@@ -1,8 +1,7 @@
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
-use slipmap::experiments::reproduce::{RunOptions, Shard};
 use slipmap::experiments::terrain::config::TerrainConfig;
 use slipmap::experiments::terrain::output::PointSummary;
 use slipmap::experiments::terrain::{merge, run, Experiment, TerrainRun};
@@ -24,43 +23,21 @@ pub struct TerrainArgs {
     /// Output directory.
     #[arg(long, default_value = "terrain")]
     out: PathBuf,
-    /// Continue an interrupted run in --out, redoing only its unfinished points.
-    #[arg(long)]
-    resume: bool,
-    /// Compute only slice I of N (0-based) and leave it for `slipmap merge`.
-    #[arg(long, value_name = "I/N")]
-    shard: Option<Shard>,
-    /// No progress bar.
-    #[arg(long)]
-    quiet: bool,
+    #[command(flatten)]
+    run: super::reproduce::ChunkedRunArgs,
 }
 
-/// Test hook: exit abruptly, as if killed, once this many points are on disk.
-const ABORT_AFTER: &str = "SLIPMAP_TEST_ABORT_AFTER_CHUNKS";
-
 pub fn run_terrain(args: TerrainArgs) -> Result<()> {
-    let config = match &args.config {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading {}", path.display()))?;
-            TerrainConfig::from_toml(&text).with_context(|| format!("in {}", path.display()))?
-        }
-        None => TerrainConfig::default(),
-    };
+    let config = super::reproduce::read_config(
+        args.config.as_deref(),
+        TerrainConfig::from_toml,
+        TerrainConfig::default,
+    )?;
     let work = Experiment::new(&config)?.work();
-    let bar = super::progress::bar(args.quiet, work, "terrain");
-    let abort_after: Option<usize> = std::env::var(ABORT_AFTER).ok().and_then(|v| v.parse().ok());
-    let mut chunks_done = 0;
-    let options = RunOptions {
-        resume: args.resume,
-        shard: args.shard,
-    };
-    let done = run(&config, &args.out, options, &|n| bar.inc(n), &mut |_| {
-        chunks_done += 1;
-        if abort_after == Some(chunks_done) {
-            std::process::exit(3);
-        }
-    })?;
+    let bar = super::progress::bar(args.run.quiet, work, "terrain");
+    let options = args.run.options();
+    let hook = &mut super::reproduce::chunk_hook();
+    let done = run(&config, &args.out, options, &|n| bar.inc(n), hook)?;
     bar.finish_and_clear();
     report(&done, &args.out);
     Ok(())
