@@ -326,8 +326,9 @@ impl TerrainConfig {
         }
     }
 
-    /// The random generator's settings at `roughness`; the generated ground covers the
-    /// farthest a trial can run (each stride at most 20 leg lengths at the start's energy).
+    /// The random generator's settings at `roughness`; the generated ground covers 20 leg
+    /// lengths per stride after the run-up, ten times the built-in runner's stride (its last
+    /// level goes on beyond).
     pub fn random_terrain(&self, roughness: f64) -> Result<RandomTerrain, SlipError> {
         let TerrainSpec::Random {
             step_length,
