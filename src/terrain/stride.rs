@@ -191,7 +191,7 @@ pub fn landing(
 
 /// One stride of `map` over `terrain` from `apex` with the leg placed as `leg`, on the body
 /// `params` (SPEC §5.1). On flat ground it is bit-identical to
-/// [`apex_return_map`](crate::apex_map::apex_return_map) from the apex height `Y`.
+/// [`apex_return_map`] from the apex height `Y`.
 ///
 /// Errors only on invalid input or a numerical failure of the map; physical ends are in
 /// [`TerrainStep::end`].
