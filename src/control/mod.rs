@@ -18,7 +18,7 @@
 //! impl Controller for SpeedRule {
 //!     fn name(&self) -> &str { "speed-rule" }
 //!     fn decide(&mut self, s: &Situation) -> Result<Command, SlipError> {
-//!         Ok(Command::place(LegPlacement::Fixed(0.3 + 0.01 * (s.apex.speed - 5.0))))
+//!         Ok(Command::place(LegPlacement::Fixed(0.411 + 0.05 * (s.apex.speed - 5.0))))
 //!     }
 //! }
 //!
