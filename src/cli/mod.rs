@@ -4,6 +4,7 @@ mod map;
 mod neutral;
 mod progress;
 mod reproduce;
+mod serve;
 mod simulate;
 mod terrain;
 
@@ -50,6 +51,10 @@ enum Command {
     /// Closed-loop running over rough terrain: every controller against the exact plant.
     #[command(after_help = terrain::EXAMPLE)]
     Terrain(terrain::TerrainArgs),
+    /// Serve the browser explorer on loopback: one stride through the maps, their errors and a
+    /// multi-stride run.
+    #[command(after_help = serve::EXAMPLE)]
+    Serve(serve::ServeArgs),
 }
 
 /// The apex a step starts from.
@@ -166,5 +171,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Merge(args) => reproduce::run_merge(args),
         Command::Neutral(args) => neutral::run(args),
         Command::Terrain(args) => terrain::run_terrain(args),
+        Command::Serve(args) => serve::run(args),
     }
 }

@@ -3,7 +3,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Args;
 use slipmap::experiments::config::StudyConfig;
-use slipmap::experiments::output::PAPER_VALID;
+use slipmap::experiments::output::paper_valid;
 use slipmap::experiments::reproduce::{merge, reproduce, Reproduction, RunOptions, Shard};
 use slipmap::experiments::stats::Summary;
 
@@ -107,13 +107,10 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
     let work = study.work(&(0..study.grid.len()));
     let bar = super::progress::bar(args.run.quiet, work, "reproduce");
     let options = args.run.options();
-    let done = reproduce(
-        &config,
-        &args.out,
-        options,
-        &|n| bar.inc(n),
-        &mut chunk_hook(),
-    )?;
+    // A hidden bar still reads the clock on every increment: skip it altogether.
+    let shown = |n| bar.inc(n);
+    let progress: &(dyn Fn(u64) + Sync) = if bar.is_hidden() { &|_| {} } else { &shown };
+    let done = reproduce(&config, &args.out, options, progress, &mut chunk_hook())?;
     bar.finish_and_clear();
     report(&done, &args.out);
     Ok(())
@@ -141,10 +138,13 @@ fn report(done: &Reproduction, out: &std::path::Path) {
 }
 
 fn print_summary(s: &Summary) {
-    println!(
-        "{} of {} conditions valid (paper: {} of {})",
-        s.valid, s.total, PAPER_VALID.0, PAPER_VALID.1
-    );
+    match paper_valid(s) {
+        Some((valid, total)) => println!(
+            "{} of {} conditions valid (paper: {valid} of {total})",
+            s.valid, s.total
+        ),
+        None => println!("{} of {} conditions valid", s.valid, s.total),
+    }
     println!(
         "{:<24} {:>8} {:>11} {:>11} {:>11} {:>11}",
         "method", "failures", "PE_ap mean", "PE_ap max", "PE_lov mean", "PE_lov max"

@@ -32,11 +32,6 @@ pub const CONDITION_COLUMNS: [&str; 16] = [
 /// Per-method column suffixes.
 pub const METHOD_COLUMNS: [&str; 3] = ["outcome", "pe_ap", "pe_lov"];
 
-fn num(v: Option<f64>) -> String {
-    // `{}` is the shortest representation that parses back to the same bits.
-    v.map_or_else(String::new, |v| v.to_string())
-}
-
 fn io_err(e: impl std::fmt::Display) -> SlipError {
     SlipError::Io {
         path: "conditions.csv".into(),
@@ -55,47 +50,89 @@ pub fn conditions_header(methods: &[String]) -> Vec<String> {
     h
 }
 
+/// Appends one row of `conditions.csv` for `c` (with its line end) to `out`. Every cell is a
+/// number, a name or empty, so none needs CSV quoting; numbers are the shortest decimals that
+/// parse back to the same bits.
+pub fn push_condition_row(out: &mut Vec<u8>, c: &Condition) {
+    use crate::io::number::push_opt;
+    let t = c.truth;
+    let next = t.and_then(|t| t.next_apex);
+    let v = t.and_then(|t| t.liftoff_velocity);
+    let _ = write!(out, "{}", c.index);
+    for x in [c.apex_height, c.apex_speed, c.stiffness, c.relative_angle] {
+        out.push(b',');
+        crate::io::number::push_f64(out, x);
+    }
+    for x in [c.neutral_angle, c.touchdown_angle] {
+        out.push(b',');
+        push_opt(out, x);
+    }
+    out.push(b',');
+    out.extend_from_slice(if c.is_valid() { b"true" } else { b"false" });
+    for name in [
+        c.invalid.map_or("", InvalidReason::as_str),
+        t.map_or("", |t| t.outcome.as_str()),
+    ] {
+        out.push(b',');
+        out.extend_from_slice(name.as_bytes());
+    }
+    for x in [
+        next.map(|a| a.x),
+        next.map(|a| a.height),
+        next.map(|a| a.speed),
+        v.map(|v| v.0),
+        v.map(|v| v.1),
+        t.and_then(|t| t.max_compression),
+    ] {
+        out.push(b',');
+        push_opt(out, x);
+    }
+    for r in &c.methods {
+        out.push(b',');
+        out.extend_from_slice(r.map_or("", |r| r.outcome.as_str()).as_bytes());
+        for x in [r.and_then(|r| r.pe_ap), r.and_then(|r| r.pe_lov)] {
+            out.push(b',');
+            push_opt(out, x);
+        }
+    }
+    out.push(b'\n');
+}
+
+/// The header line of `conditions.csv` (CSV bytes with its line end).
+pub fn header_line(methods: &[String]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(conditions_header(methods))
+        .expect("writing to memory cannot fail");
+    w.into_inner().expect("writing to memory cannot fail")
+}
+
+/// The rows of `conditions.csv` for `conditions`, formatted in parallel and concatenated in
+/// their order.
+pub fn condition_rows(conditions: &[Condition]) -> Vec<u8> {
+    use rayon::prelude::*;
+    let pieces: Vec<Vec<u8>> = conditions
+        .par_chunks(64)
+        .map(|part| {
+            let mut bytes = Vec::with_capacity(part.len() * 400);
+            part.iter().for_each(|c| push_condition_row(&mut bytes, c));
+            bytes
+        })
+        .collect();
+    pieces.concat()
+}
+
 /// Writes `conditions` as CSV rows, with the header when `header` is set.
 pub fn write_conditions<W: Write>(
-    out: W,
+    mut out: W,
     methods: &[String],
     conditions: &[Condition],
     header: bool,
 ) -> Result<(), SlipError> {
-    let mut w = csv::Writer::from_writer(out);
     if header {
-        w.write_record(conditions_header(methods)).map_err(io_err)?;
+        out.write_all(&header_line(methods)).map_err(io_err)?;
     }
-    for c in conditions {
-        let t = c.truth;
-        let next = t.and_then(|t| t.next_apex);
-        let v = t.and_then(|t| t.liftoff_velocity);
-        let mut row = vec![
-            c.index.to_string(),
-            c.apex_height.to_string(),
-            c.apex_speed.to_string(),
-            c.stiffness.to_string(),
-            c.relative_angle.to_string(),
-            num(c.neutral_angle),
-            num(c.touchdown_angle),
-            c.is_valid().to_string(),
-            c.invalid.map_or("", InvalidReason::as_str).to_string(),
-            t.map_or("", |t| t.outcome.as_str()).to_string(),
-            num(next.map(|a| a.x)),
-            num(next.map(|a| a.height)),
-            num(next.map(|a| a.speed)),
-            num(v.map(|v| v.0)),
-            num(v.map(|v| v.1)),
-            num(t.and_then(|t| t.max_compression)),
-        ];
-        for r in &c.methods {
-            row.push(r.map_or("", |r| r.outcome.as_str()).to_string());
-            row.push(num(r.and_then(|r| r.pe_ap)));
-            row.push(num(r.and_then(|r| r.pe_lov)));
-        }
-        w.write_record(&row).map_err(io_err)?;
-    }
-    w.flush().map_err(io_err)
+    out.write_all(&condition_rows(conditions)).map_err(io_err)?;
+    out.flush().map_err(io_err)
 }
 
 /// Reads `conditions.csv` back: the method keys and the conditions, bit for bit as written.
@@ -205,8 +242,21 @@ fn pct(v: Option<f64>) -> String {
 /// The paper's count of valid conditions (Sec. IV-A).
 pub const PAPER_VALID: (usize, usize) = (10264, 25500);
 
+/// The paper's count of valid conditions when `summary` is of the paper's study (its grid,
+/// `m`, `l0`, `g` and validity limits), so that the two counts can be compared; `None` for
+/// any other study, whose count the paper does not give.
+pub fn paper_valid(summary: &Summary) -> Option<(usize, usize)> {
+    let p = &summary.parameters;
+    let defaults = super::config::StudyParameters::default();
+    let paper = summary.grid == super::grid::Grid::PAPER
+        && (p.mass, p.leg_length, p.gravity)
+            == (defaults.mass, defaults.leg_length, defaults.gravity)
+        && p.validity == super::study::Validity::default();
+    paper.then_some(PAPER_VALID)
+}
+
 /// `report.md`: the tables, the figures and how the run was made.
-pub fn report_markdown(summary: &Summary, figures: &[(&str, &str)], command: &str) -> String {
+pub fn report_markdown(summary: &Summary, figures: &[(String, String)], command: &str) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
     let _ = writeln!(
@@ -217,16 +267,22 @@ pub fn report_markdown(summary: &Summary, figures: &[(&str, &str)], command: &st
         env!("CARGO_PKG_VERSION")
     );
     let _ = writeln!(s, "## Conditions\n");
-    let _ = writeln!(
+    let _ = write!(
         s,
-        "{} of {} grid conditions are valid ({:.1} %); the paper found {} of {} ({:.1} %).\n",
+        "{} of {} grid conditions are valid ({:.1} %)",
         summary.valid,
         summary.total,
         100.0 * summary.valid as f64 / summary.total.max(1) as f64,
-        PAPER_VALID.0,
-        PAPER_VALID.1,
-        100.0 * PAPER_VALID.0 as f64 / PAPER_VALID.1 as f64
     );
+    match paper_valid(summary) {
+        Some((valid, total)) => {
+            let share = 100.0 * valid as f64 / total as f64;
+            let _ = writeln!(s, "; the paper found {valid} of {total} ({share:.1} %).\n");
+        }
+        None => {
+            let _ = writeln!(s, ".\n");
+        }
+    }
     let _ = writeln!(s, "| left out because | conditions |\n|---|---:|");
     for (reason, n) in &summary.invalid_reasons {
         let _ = writeln!(s, "| {reason} | {n} |");
@@ -302,4 +358,40 @@ pub fn report_markdown(summary: &Summary, figures: &[(&str, &str)], command: &st
     );
     let _ = writeln!(s, "Produced by:\n\n```sh\n{command}\n```");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiments::grid::{Axis, Grid};
+    use crate::experiments::stats::Parameters;
+    use crate::experiments::study::Validity;
+
+    fn summary(grid: Grid, gravity: f64) -> Summary {
+        let parameters = Parameters {
+            mass: 1.0,
+            leg_length: 1.0,
+            gravity,
+            validity: Validity::default(),
+        };
+        Summary::from_conditions(&grid, parameters, &[], &[], Default::default())
+    }
+
+    #[test]
+    fn the_paper_count_is_quoted_only_for_the_paper_study() {
+        let paper = summary(Grid::PAPER, 9.81);
+        assert_eq!(paper_valid(&paper), Some((10264, 25500)));
+        assert!(report_markdown(&paper, &[], "x").contains("the paper found 10264 of 25500"));
+        let mut grid = Grid::PAPER;
+        grid.stiffness = Axis::new(125.0, 1000.0, 3);
+        for other in [summary(grid, 9.81), summary(Grid::PAPER, 1.62)] {
+            assert_eq!(paper_valid(&other), None);
+            let report = report_markdown(&other, &[], "x");
+            assert!(!report.contains("paper found"), "{report}");
+            assert!(
+                report.contains("grid conditions are valid (0.0 %)."),
+                "{report}"
+            );
+        }
+    }
 }

@@ -6,10 +6,9 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::{
-    chart, decades, legend, linear_labels, log_axis, marker, mesh, note, register_dejavu, stroke,
-    write_figure, Draw, Drawn, Look, Palette, Root, Swatch, EMPTY, LINE, THIN, TRUTH, Y_LABEL_AREA,
-};
+use super::axes::{chart, decades, linear_labels, log_axis, mesh, note, Y_LABEL_AREA};
+use super::style::{legend, marker, stroke, Look, Palette, Swatch, EMPTY, LINE, THIN, TRUTH};
+use super::{register_dejavu, write_figure, Drawn, Fig, Root};
 use crate::error::SlipError;
 use crate::experiments::terrain::example::{TerrainExample, DRAWN_STRIDES};
 use crate::experiments::terrain::output::PointSummary;
@@ -26,7 +25,7 @@ const EXAMPLE: &str = "The example trial: the body path (flight thin, stance thi
     the ground of every apex of the trial against the target (dashed, bottom).";
 
 /// The controllers' looks: the exact model in black, the others in the shared palette.
-struct Looks(Palette);
+pub(super) struct Looks(Palette);
 
 impl Looks {
     fn new(summary: &[PointSummary]) -> Self {
@@ -52,19 +51,20 @@ fn is_oracle(key: &str) -> bool {
     key == "deadbeat-exact"
 }
 
-enum TerrainFig<'a> {
+/// A figure of the terrain experiment and what it reads.
+pub(super) enum TerrainFig<'a> {
     Success(&'a [PointSummary], &'a Looks),
     Error(&'a [PointSummary], &'a Looks),
     Example(&'a TerrainExample, &'a Looks),
 }
 
-impl Draw for TerrainFig<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &Root<DB>) -> Drawn<DB> {
-        root.fill(&WHITE)?;
+impl TerrainFig<'_> {
+    /// Draws on `area`, the figure below its title on `root`.
+    pub(super) fn draw<DB: DrawingBackend>(&self, root: &Root<DB>, area: &Root<DB>) -> Drawn<DB> {
         match *self {
-            TerrainFig::Success(s, l) => draw_success(root, s, l),
-            TerrainFig::Error(s, l) => draw_error(root, s, l),
-            TerrainFig::Example(e, l) => draw_example(root, e, l),
+            TerrainFig::Success(s, l) => draw_success(root, area, s, l),
+            TerrainFig::Error(s, l) => draw_error(root, area, s, l),
+            TerrainFig::Example(e, l) => draw_example(root, area, e, l),
         }
     }
 }
@@ -81,23 +81,26 @@ pub fn render_terrain(
     let figures = [
         (
             "terrain_success",
+            "Success rate against roughness",
             SUCCESS,
             TerrainFig::Success(summary, &looks),
         ),
         (
             "terrain_apex_error",
+            "Apex-height error against roughness",
             ERROR,
             TerrainFig::Error(summary, &looks),
         ),
         (
             "terrain_example",
+            "One run over its terrain",
             EXAMPLE,
             TerrainFig::Example(example, &looks),
         ),
     ];
     let mut done = Vec::new();
-    for (stem, caption, figure) in figures {
-        write_figure(out_dir, stem, &figure)?;
+    for (stem, title, caption, figure) in figures {
+        write_figure(out_dir, stem, title, &Fig::Terrain(figure))?;
         done.push((stem, caption));
     }
     Ok(done)
@@ -163,10 +166,11 @@ fn draw_lines<DB: DrawingBackend, Y: Ranged<ValueType = f64>>(
 
 fn draw_success<DB: DrawingBackend>(
     root: &Root<DB>,
+    area: &Root<DB>,
     s: &[PointSummary],
     looks: &Looks,
 ) -> Drawn<DB> {
-    let area = legend(root, &entries(s, looks))?;
+    let area = legend(area, &entries(s, looks))?;
     let x = roughness_range(s);
     let y = -2.0..102.0;
     let mut chart = chart(&area, x.clone(), y.clone(), Y_LABEL_AREA)?;
@@ -186,8 +190,13 @@ fn draw_success<DB: DrawingBackend>(
     )
 }
 
-fn draw_error<DB: DrawingBackend>(root: &Root<DB>, s: &[PointSummary], looks: &Looks) -> Drawn<DB> {
-    let area = legend(root, &entries(s, looks))?;
+fn draw_error<DB: DrawingBackend>(
+    root: &Root<DB>,
+    area: &Root<DB>,
+    s: &[PointSummary],
+    looks: &Looks,
+) -> Drawn<DB> {
+    let area = legend(area, &entries(s, looks))?;
     let x = roughness_range(s);
     let mm = |p: &PointSummary| p.rms_apex_error.map(|e| 1e3 * e);
     let (lo, hi) = decades(s.iter().filter_map(mm)).unwrap_or((0.1, 1.0));
@@ -208,7 +217,8 @@ fn draw_error<DB: DrawingBackend>(root: &Root<DB>, s: &[PointSummary], looks: &L
 }
 
 fn draw_example<DB: DrawingBackend>(
-    root: &Root<DB>,
+    _root: &Root<DB>,
+    area: &Root<DB>,
     e: &TerrainExample,
     looks: &Looks,
 ) -> Drawn<DB> {
@@ -221,7 +231,7 @@ fn draw_example<DB: DrawingBackend>(
         e.apex_heights.len().saturating_sub(1)
     );
     let entries = [(Swatch::Line(look, false), title)];
-    let area = legend(root, &entries)?;
+    let area = legend(area, &entries)?;
     let (top, bottom) = area.split_vertically(area.dim_in_pixel().1 * 3 / 5);
     // Top: the path over the ground, equal scales are impossible over metres of running, so
     // the height axis is stretched; it says so in its label.
