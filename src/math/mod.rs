@@ -5,6 +5,7 @@
 //!   used for the bottom leg length of the Schwind–Koditschek map.
 
 pub mod brent;
+mod float_bits;
 pub mod quartic;
 
 pub use quartic::{quartic_real_roots, RealRoots};

@@ -33,6 +33,8 @@
 //! to about $\epsilon^{1/3} \approx 6 \cdot 10^{-6}$, the limits set by the rounding of the
 //! coefficients themselves.
 
+use super::float_bits::{approx_log2, ldexp, scaled_ratio};
+
 const EPS: f64 = f64::EPSILON;
 
 /// Root magnitudes further apart than this (in powers of two) are computed separately.
@@ -730,55 +732,6 @@ fn resolve_near_real_pair(p: &Poly, center: f64, radius: f64, roots: &mut RealRo
             }
         }
     }
-}
-
-/// `log2 |x|` to within 0.09, from the binary exponent, for finite non-zero `x`.
-fn approx_log2(x: f64) -> f64 {
-    let (mantissa, exponent) = frexp(x);
-    // log2 m ≈ m − 1 on [1, 2).
-    exponent as f64 + mantissa.abs() - 1.0
-}
-
-/// `(m, e)` with `x = m 2^e` and `1 ≤ |m| < 2`, for finite non-zero `x`.
-fn frexp(x: f64) -> (f64, i32) {
-    let bits = x.to_bits();
-    let biased = ((bits >> 52) & 0x7ff) as i32;
-    if biased == 0 {
-        // Subnormal: normalise first.
-        let (m, e) = frexp(x * pow2(64));
-        return (m, e - 64);
-    }
-    let mantissa = f64::from_bits((bits & !(0x7ff << 52)) | (1023 << 52));
-    (mantissa, biased - 1023)
-}
-
-/// `(num / den) 2^e` without intermediate overflow or underflow.
-fn scaled_ratio(num: f64, den: f64, e: i32) -> f64 {
-    if num == 0.0 {
-        return 0.0;
-    }
-    let (mn, en) = frexp(num);
-    let (md, ed) = frexp(den);
-    ldexp(mn / md, en - ed + e)
-}
-
-/// `x 2^n`, exact unless the result over- or underflows.
-fn ldexp(mut x: f64, mut n: i32) -> f64 {
-    const STEP: i32 = 1000;
-    while n > STEP {
-        x *= pow2(STEP);
-        n -= STEP;
-    }
-    while n < -STEP {
-        x *= pow2(-STEP);
-        n += STEP;
-    }
-    x * pow2(n)
-}
-
-/// `2^n` for `−1022 ≤ n ≤ 1023`.
-fn pow2(n: i32) -> f64 {
-    f64::from_bits(((n + 1023) as u64) << 52)
 }
 
 #[cfg(test)]

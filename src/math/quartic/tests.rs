@@ -142,15 +142,6 @@ fn closed_forms_of_the_helpers() {
         other => panic!("{other:?}"),
     }
     assert_eq!(cubic_monic(-3.0, 3.0, -1.0), CubicRoots::Three([1.0; 3]));
-    assert_eq!(frexp(-12.0), (-1.5, 3));
-    assert_eq!(frexp(5e-324), (1.0, -1074));
-    assert_eq!(ldexp(1.0, -1074), 5e-324);
-    assert_eq!(ldexp(1.0, 1500), f64::INFINITY);
-    assert_eq!(ldexp(3.0, 1), 6.0);
-    // (3e300 / 1.5e-300) 2^-2000 overflows if done naively; the exact value is
-    // 2 · (1e300 · 2^-1000) / (1e-300 · 2^1000), with both factors normal.
-    let expected = 2.0 * (1e300 * pow2(-1000)) / (1e-300 * pow2(1000));
-    assert!((scaled_ratio(3e300, 1.5e-300, -2000) / expected - 1.0).abs() < 1e-15);
 }
 
 /// Random coefficients, random degree, coefficient magnitudes spread over many decades: the
