@@ -1,8 +1,10 @@
 //! The approximate stance maps against straight-line transcriptions of SPEC §3 written for
-//! this test (sharing no code with the library), and against the properties that define
-//! them.
+//! this test (sharing no code with the library's maps; the touchdown energy is the model's
+//! `stance_energy`), and against the properties that define them.
 
 use std::f64::consts::{FRAC_PI_2, PI};
+
+mod common;
 
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
@@ -41,12 +43,7 @@ fn condition() -> impl Strategy<Value = (SlipParams, PolarState)> {
         -4.0..1.0f64,
     )
         .prop_map(|(m, l0, g, kappa, angle, radial, swing)| {
-            let params = SlipParams::builder(kappa * m * g / l0)
-                .mass(m)
-                .leg_length(l0)
-                .gravity(g)
-                .build()
-                .unwrap();
+            let params = common::slip_with_dimensionless_stiffness(m, l0, g, kappa);
             let touchdown = PolarState {
                 length: l0,
                 angle,
@@ -241,8 +238,7 @@ fn spec_quartic_bottom(p: &SlipParams, energy: f64, p_td: f64) -> Option<f64> {
 /// SPEC §3.3, line by line.
 fn spec_schwind(p: &SlipParams, td: &PolarState, options: SchwindOptions) -> Option<Expected> {
     let (m, l0, g) = (p.mass(), p.leg_length(), p.gravity());
-    let energy = 0.5 * m * (td.length_rate.powi(2) + l0.powi(2) * td.angle_rate.powi(2))
-        + m * g * l0 * td.angle.cos();
+    let energy = td.stance_energy(p);
     let p_td = m * l0.powi(2) * td.angle_rate;
     let r_b = match options.bottom {
         BottomRule::Quartic => spec_quartic_bottom(p, energy, p_td)?,

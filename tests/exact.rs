@@ -16,12 +16,7 @@ fn condition(rng: &mut Rng) -> (SlipParams, ApexState, f64) {
     let l0 = rng.uniform(0.1, 1.5);
     let g = rng.uniform(1.0, 25.0);
     let kappa = rng.log_uniform(8.0, 120.0);
-    let params = SlipParams::builder(kappa * m * g / l0)
-        .mass(m)
-        .leg_length(l0)
-        .gravity(g)
-        .build()
-        .unwrap();
+    let params = common::slip_with_dimensionless_stiffness(m, l0, g, kappa);
     let apex = ApexState::new(
         l0 * rng.uniform(1.02, 1.7),
         rng.uniform(0.0, 2.6) * (g * l0).sqrt(),

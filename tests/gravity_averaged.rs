@@ -7,6 +7,7 @@
 //! gravity correction.
 
 use slipmap::experiments::config::StudyConfig;
+use slipmap::experiments::stats::Moments;
 
 const STUDY: &str = r#"
 [grid]
@@ -32,13 +33,13 @@ struct Errors {
 
 impl Errors {
     fn mean_ap(&self) -> f64 {
-        self.pe_ap.iter().sum::<f64>() / self.pe_ap.len() as f64
+        Moments::of(&self.pe_ap).mean.unwrap()
     }
     fn max_ap(&self) -> f64 {
-        self.pe_ap.iter().cloned().fold(0.0, f64::max)
+        Moments::of(&self.pe_ap).max.unwrap()
     }
     fn mean_lov(&self) -> f64 {
-        self.pe_lov.iter().sum::<f64>() / self.pe_lov.len() as f64
+        Moments::of(&self.pe_lov).mean.unwrap()
     }
 }
 
@@ -105,7 +106,7 @@ fn more_accurate_than_the_paper_on_an_offset_grid() {
                 .filter(in_bin)
                 .filter_map(|c| c.methods[m].and_then(|r| if lov { r.pe_lov } else { r.pe_ap }))
                 .collect();
-            v.iter().sum::<f64>() / v.len() as f64
+            Moments::of(&v).mean.unwrap_or(f64::NAN) // NaN: no value in this bin
         };
         for lov in [false, true] {
             let (p, a) = (mean(0, lov), mean(1, lov));

@@ -32,3 +32,19 @@ impl Rng {
         self.uniform(lo.ln(), hi.ln()).exp()
     }
 }
+
+/// The SLIP with mass `m`, leg length `l0`, gravity `g` and dimensionless stiffness
+/// `κ = k l0 / (m g)` (the quantity the test ranges are written in).
+pub fn slip_with_dimensionless_stiffness(
+    m: f64,
+    l0: f64,
+    g: f64,
+    kappa: f64,
+) -> slipmap::SlipParams {
+    slipmap::SlipParams::builder(kappa * m * g / l0)
+        .mass(m)
+        .leg_length(l0)
+        .gravity(g)
+        .build()
+        .unwrap()
+}

@@ -11,16 +11,19 @@
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use slipmap::apex_map::apex_return_map;
+use slipmap::experiments::stats::Moments;
 use slipmap::flight::apex_to_touchdown;
 use slipmap::stance::{stance, StanceMap};
 use slipmap::{ApexState, Outcome, PolarState, SlipError, SlipParams};
 
 /// `mod NAME { #[test] fn …() }` running every check of the suite, for each
-/// `NAME => (map expression, asymmetry tolerance)`; the tolerance is the map's declared
-/// accuracy on neutral steps (see [`neutral_running_is_near_symmetric`]).
+/// `NAME => (map expression, asymmetry tolerance, energy bound)`; the tolerance is the map's
+/// declared accuracy on neutral steps (see [`neutral_running_is_near_symmetric`]), the bound
+/// its declared energy error on moderate steps (see
+/// [`liftoff_energy_error_is_visible_and_bounded`]).
 #[macro_export]
 macro_rules! stance_suite {
-    ($($name:ident => ($map:expr, $asymmetry:expr)),* $(,)?) => {$(
+    ($($name:ident => ($map:expr, $asymmetry:expr, $energy:expr)),* $(,)?) => {$(
         mod $name {
             use super::*;
 
@@ -46,7 +49,7 @@ macro_rules! stance_suite {
 
             #[test]
             fn liftoff_energy_error_is_visible_and_bounded() {
-                suite::liftoff_energy_error_is_visible_and_bounded(&$map);
+                suite::liftoff_energy_error_is_visible_and_bounded(&$map, $energy);
             }
         }
     )*};
@@ -232,12 +235,7 @@ pub fn hopping_in_place_is_symmetric(map: &dyn StanceMap) {
     );
     runner(256)
         .run(&conditions, |(m, l0, g, kappa, radial)| {
-            let params = SlipParams::builder(kappa * m * g / l0)
-                .mass(m)
-                .leg_length(l0)
-                .gravity(g)
-                .build()
-                .unwrap();
+            let params = crate::common::slip_with_dimensionless_stiffness(m, l0, g, kappa);
             let r_dot = -radial * (g * l0).sqrt();
             let td = PolarState {
                 length: l0,
@@ -468,22 +466,35 @@ pub fn every_apex_gives_a_finite_step_or_an_input_error(map: &dyn StanceMap) {
         .unwrap();
 }
 
+/// A map's declared bound on `|ΔE/E|` at liftoff: its mean and its worst case over the
+/// moderate steps of [`liftoff_energy_errors`].
+#[derive(Debug, Clone, Copy)]
+pub struct EnergyBound {
+    /// Bound on the mean.
+    pub mean: f64,
+    /// Bound on the worst case.
+    pub worst: f64,
+}
+
 /// The relative energy error at liftoff, `(E_lo − E_td)/E_td`, on the moderate steps of
 /// [`liftoff_energy_errors`] (valid paper conditions, `|θ_rel| ≤ 0.1` rad), printed and
-/// bounded loosely: mean below 5 % and worst below 10 %.
+/// held to the map's own `bound` (set per map from measurement, see `tests/stance_suite.rs`).
 ///
-/// Why these bounds: the true stance conserves energy, so the error is the map's own. Geyer's
-/// map returns `ṙ_lo = −ṙ_td` with a constant `θ̇`, so its error is the potential mismatch
+/// The true stance conserves energy, so the error is the map's own. Geyer's map returns
+/// `ṙ_lo = −ṙ_td` with a constant `θ̇`, so its error is the potential mismatch
 /// `m g l0 (cos θ_lo − cos θ_td)`, zero on a neutral step and first order in the asymmetry:
 /// with `θ_td ≤ 0.45` and `|θ_rel| ≤ 0.1` it is at most about `m g l0 · 0.45 · 0.2`
 /// against `E ≥ m g · 1.1 m`, i.e. some 8 %; the gravity correction changes `θ̇` but not the
-/// order. Schwind's `ṙ_lo` is solved from the energy (error at rounding level) and an exact
-/// integrator's is far below 1e-6. A map breaking these bounds is wrong, not inaccurate.
-pub fn liftoff_energy_error_is_visible_and_bounded(map: &dyn StanceMap) {
+/// order. Schwind's `ṙ_lo`, and the gravity-averaged map's by default, are solved from the
+/// energy (error at rounding level), and the exact map's error is its integrator's.
+pub fn liftoff_energy_error_is_visible_and_bounded(map: &dyn StanceMap, bound: EnergyBound) {
     let errors = liftoff_energy_errors(map);
-    let lifted: Vec<f64> = errors.iter().flatten().copied().collect();
-    let mean = lifted.iter().map(|e| e.abs()).sum::<f64>() / lifted.len() as f64;
-    let worst = lifted.iter().fold(0.0f64, |w, e| w.max(e.abs()));
+    let lifted: Vec<f64> = errors.iter().flatten().map(|e| e.abs()).collect();
+    let moments = Moments::of(&lifted);
+    let (mean, worst) = (
+        moments.mean.unwrap_or(f64::NAN),
+        moments.max.unwrap_or(f64::NAN),
+    );
     println!(
         "{}: liftoff energy error on {} moderate steps ({} lifted off): mean |ΔE/E| = {mean:.3e}, \
          worst = {worst:.3e}",
@@ -497,8 +508,8 @@ pub fn liftoff_energy_error_is_visible_and_bounded(map: &dyn StanceMap) {
         map.name()
     );
     assert!(
-        mean < 0.05 && worst < 0.10,
-        "{}: mean {mean}, worst {worst}",
+        mean <= bound.mean && worst <= bound.worst,
+        "{}: mean {mean:e}, worst {worst:e} above the bound {bound:?}",
         map.name()
     );
 }
