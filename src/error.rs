@@ -5,7 +5,7 @@
 /// Physical outcomes of a step (a fall, a descending liftoff, …) are *not* errors; they are
 /// reported as [`crate::Outcome`]. Errors are reserved for input that breaks a rule and for
 /// numerical failures of the integrator.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 pub enum SlipError {
     /// A numeric input breaks a rule (not finite, not positive, out of range …).
     #[error("invalid {name} = {value}: {rule}")]
@@ -46,12 +46,14 @@ pub enum SlipError {
         message: String,
     },
     /// Reading or writing a file failed.
-    #[error("{path}: {message}")]
+    #[error("{path}: {source}")]
     Io {
         /// The file.
         path: String,
-        /// The operating system's message.
-        message: String,
+        /// The operating system's error (or, where the file's content is at fault, its
+        /// description as [`std::io::ErrorKind::Other`]).
+        #[source]
+        source: std::io::Error,
     },
     /// A result does not fit in a double: the inputs are too large in magnitude.
     #[error("{quantity} overflows (is not finite); the inputs are too large in magnitude")]
@@ -59,31 +61,29 @@ pub enum SlipError {
         /// What overflowed.
         quantity: &'static str,
     },
-    /// The integrator took its maximum number of steps without reaching a terminal event.
-    #[error("integrator stopped after its limit of {max_steps} steps at t = {t}")]
-    StepLimit {
-        /// The limit that was hit.
-        max_steps: usize,
-        /// Time reached.
-        t: f64,
-    },
-    /// The integrator's step size fell below the resolution of `t`.
-    #[error("integrator step size {step} underflowed at t = {t}")]
-    StepSizeUnderflow {
-        /// Time reached.
-        t: f64,
-        /// The step size that was too small.
-        step: f64,
-    },
-    /// The state became non-finite during integration.
-    #[error("integration produced a non-finite state at t = {t}")]
-    NonFinite {
-        /// Time reached.
-        t: f64,
-    },
+    /// The integrator failed: an option breaks a rule, or the integration itself (step limit,
+    /// step-size underflow, non-finite state).
+    #[error(transparent)]
+    Ode(#[from] crate::ode::OdeError),
+    /// A numerical building block failed (a root finder's bracket).
+    #[error(transparent)]
+    Math(#[from] crate::math::MathError),
 }
 
 impl SlipError {
+    /// A file error: the operating system's `source` for `path`.
+    pub(crate) fn io(path: impl std::fmt::Display, source: std::io::Error) -> Self {
+        SlipError::Io {
+            path: path.to_string(),
+            source,
+        }
+    }
+
+    /// A file whose content is at fault: `message` kept as the error's source.
+    pub(crate) fn file(path: impl std::fmt::Display, message: impl std::fmt::Display) -> Self {
+        SlipError::io(path, std::io::Error::other(message.to_string()))
+    }
+
     pub(crate) fn invalid(name: &'static str, value: f64, rule: impl Into<String>) -> Self {
         SlipError::InvalidValue {
             name,
@@ -130,5 +130,33 @@ mod tests {
             e.to_string(),
             "invalid apex_height = NaN: must be a finite number"
         );
+    }
+
+    #[test]
+    fn io_keeps_the_operating_systems_error_as_its_source() {
+        let os = std::fs::File::open("/nonexistent/slipmap").unwrap_err();
+        let message = os.to_string();
+        let e = SlipError::io("/nonexistent/slipmap", os);
+        assert_eq!(e.to_string(), format!("/nonexistent/slipmap: {message}"));
+        let source = std::error::Error::source(&e).unwrap();
+        let source = source.downcast_ref::<std::io::Error>().unwrap();
+        assert_eq!(source.kind(), std::io::ErrorKind::NotFound);
+    }
+
+    #[test]
+    fn subsystem_errors_keep_their_messages() {
+        let ode = crate::ode::Options::with_tolerance(-1.0).unwrap_err();
+        let e = SlipError::from(ode.clone());
+        assert_eq!(e.to_string(), ode.to_string());
+        assert!(matches!(
+            e,
+            SlipError::Ode(crate::ode::OdeError::InvalidValue {
+                name: "tolerance",
+                ..
+            })
+        ));
+        let math = crate::math::brent::brent(|x| x, (1.0, 1.0), (2.0, 2.0), 0.0, 10).unwrap_err();
+        let e = SlipError::from(math);
+        assert!(e.to_string().starts_with("invalid bracket = 2: "), "{e}");
     }
 }

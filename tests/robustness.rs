@@ -7,6 +7,7 @@ use proptest::prelude::*;
 use slipmap::apex_map::apex_return_map;
 use slipmap::io::batch::map_csv;
 use slipmap::neutral::neutral_angle;
+use slipmap::ode::OdeError;
 use slipmap::stance::{GravityAveraged, GravityAveragedOptions, MethodSpec, StanceMap};
 use slipmap::{ApexState, SlipError, SlipParams};
 
@@ -75,9 +76,11 @@ fn assert_finite_step(map: &dyn StanceMap, params: &SlipParams, apex: &ApexState
         }
         Err(
             SlipError::Overflow { .. }
-            | SlipError::StepLimit { .. }
-            | SlipError::StepSizeUnderflow { .. }
-            | SlipError::NonFinite { .. },
+            | SlipError::Ode(
+                OdeError::StepLimit { .. }
+                | OdeError::StepSizeUnderflow { .. }
+                | OdeError::NonFinite { .. },
+            ),
         ) => {}
         Err(e) => panic!("{}: unexpected error {e:?}", map.name()),
     }

@@ -234,18 +234,15 @@ fn register_dejavu() -> Result<(), SlipError> {
     if ok {
         Ok(())
     } else {
-        Err(SlipError::Io {
-            path: "dejavu::sans::regular".into(),
-            message: "the embedded font could not be parsed".into(),
-        })
+        Err(SlipError::file(
+            "dejavu::sans::regular",
+            "the embedded font could not be parsed",
+        ))
     }
 }
 
 fn io_error(path: &Path, message: impl std::fmt::Display) -> SlipError {
-    SlipError::Io {
-        path: path.display().to_string(),
-        message: message.to_string(),
-    }
+    SlipError::file(path.display(), message)
 }
 
 /// Writes `<stem>.svg` and `<stem>.png`, each under a temporary name renamed when complete.

@@ -7,6 +7,7 @@ use super::stats::Summary;
 use super::study::{Condition, InvalidReason, MethodResult, Truth};
 use crate::apex_map::NextApex;
 use crate::error::SlipError;
+use crate::io::IoSource;
 use crate::model::Outcome;
 
 /// The columns of `conditions.csv` before the per-method ones.
@@ -37,11 +38,8 @@ fn num(v: Option<f64>) -> String {
     v.map_or_else(String::new, |v| v.to_string())
 }
 
-fn io_err(e: impl std::fmt::Display) -> SlipError {
-    SlipError::Io {
-        path: "conditions.csv".into(),
-        message: e.to_string(),
-    }
+fn io_err(e: impl IoSource) -> SlipError {
+    SlipError::io("conditions.csv", e.into_io())
 }
 
 /// The header of `conditions.csv` for the given method keys.

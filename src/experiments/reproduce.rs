@@ -227,9 +227,8 @@ pub fn merge(dirs: &[PathBuf], out_dir: &Path) -> Result<Reproduction, SlipError
         .collect();
     let mut config: Option<StudyConfig> = None;
     for d in &chunk_dirs {
-        let m: Manifest = read_manifest(d)?.ok_or_else(|| SlipError::Io {
-            path: d.display().to_string(),
-            message: "no manifest.json: not the output of `reproduce --shard`".into(),
+        let m: Manifest = read_manifest(d)?.ok_or_else(|| {
+            io_error(d, "no manifest.json: not the output of `reproduce --shard`")
         })?;
         if m.chunk_triples != CHUNK_TRIPLES {
             return Err(io_error(d, "written by a version with another chunk size"));

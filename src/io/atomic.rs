@@ -15,11 +15,44 @@ pub struct AtomicFile {
     writer: Option<BufWriter<File>>,
 }
 
-pub(crate) fn io_error(path: &Path, err: impl std::fmt::Display) -> SlipError {
-    SlipError::Io {
-        path: path.display().to_string(),
-        message: err.to_string(),
+/// What a file error keeps as its source: the operating system's error itself, or another
+/// error (a serialiser's) or a description, turned into one of kind `Other`.
+pub(crate) trait IoSource {
+    fn into_io(self) -> std::io::Error;
+}
+
+impl IoSource for std::io::Error {
+    fn into_io(self) -> std::io::Error {
+        self
     }
+}
+
+impl IoSource for &str {
+    fn into_io(self) -> std::io::Error {
+        std::io::Error::other(self.to_string())
+    }
+}
+
+impl IoSource for serde_json::Error {
+    fn into_io(self) -> std::io::Error {
+        self.into()
+    }
+}
+
+impl IoSource for csv::Error {
+    fn into_io(self) -> std::io::Error {
+        self.into()
+    }
+}
+
+impl<W> IoSource for csv::IntoInnerError<W> {
+    fn into_io(self) -> std::io::Error {
+        self.into_error()
+    }
+}
+
+pub(crate) fn io_error(path: &Path, err: impl IoSource) -> SlipError {
+    SlipError::io(path.display(), err.into_io())
 }
 
 impl AtomicFile {
@@ -50,7 +83,7 @@ impl AtomicFile {
         let writer = self.writer.take().expect("present until commit");
         let file = writer
             .into_inner()
-            .map_err(|e| io_error(&self.temporary, e.error()))?;
+            .map_err(|e| io_error(&self.temporary, e.into_error()))?;
         file.sync_all().map_err(|e| io_error(&self.temporary, e))?;
         std::fs::rename(&self.temporary, &self.destination)
             .map_err(|e| io_error(&self.destination, e))

@@ -17,6 +17,7 @@ use rayon::prelude::*;
 
 use crate::apex_map::apex_return_map;
 use crate::error::SlipError;
+use crate::io::IoSource;
 use crate::model::{ApexState, SlipParams};
 use crate::stance::StanceMap;
 
@@ -222,10 +223,7 @@ fn csv_error(err: csv::Error, header: Option<&StringRecord>) -> SlipError {
             column: format!("#{}", len.min(expected_len) + 1),
             message: format!("row has {len} fields but the header has {expected_len}"),
         },
-        csv::ErrorKind::Io(e) => SlipError::Io {
-            path: "input".into(),
-            message: e.to_string(),
-        },
+        csv::ErrorKind::Io(_) => SlipError::io("input", err.into()),
         _ => SlipError::MalformedInput {
             line,
             column: "-".into(),
@@ -266,11 +264,8 @@ struct StreamSink<W, P> {
     rows: u64,
 }
 
-fn write_error(e: impl std::fmt::Display) -> SlipError {
-    SlipError::Io {
-        path: "output".into(),
-        message: e.to_string(),
-    }
+fn write_error(e: impl IoSource) -> SlipError {
+    SlipError::io("output", e.into_io())
 }
 
 impl<W: Write, P: FnMut(u64)> BatchSink for StreamSink<W, P> {

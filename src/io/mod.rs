@@ -6,5 +6,5 @@ pub mod batch;
 pub mod checkpoint;
 pub mod resumable;
 
-pub(crate) use atomic::io_error;
 pub use atomic::AtomicFile;
+pub(crate) use atomic::{io_error, IoSource};

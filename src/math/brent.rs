@@ -3,7 +3,7 @@
 //! secant steps safeguarded by bisection, so it never leaves the bracket and converges at
 //! least as fast as bisection.
 
-use crate::error::SlipError;
+use super::MathError;
 
 /// Finds a root of `f` in `[a, b]` given `fa = f(a)` and `fb = f(b)` of opposite signs (or one
 /// of them zero), to within `tolerance + 4 ε |x|` in `x`.
@@ -17,9 +17,9 @@ pub fn brent<F: FnMut(f64) -> f64>(
     (mut b, mut fb): (f64, f64),
     tolerance: f64,
     max_iterations: usize,
-) -> Result<f64, SlipError> {
+) -> Result<f64, MathError> {
     if !(fa.is_finite() && fb.is_finite() && a.is_finite() && b.is_finite()) {
-        return Err(SlipError::invalid(
+        return Err(bracket_error(
             "bracket",
             if fa.is_finite() { fb } else { fa },
             "root bracket values must be finite",
@@ -32,7 +32,7 @@ pub fn brent<F: FnMut(f64) -> f64>(
         return Ok(b);
     }
     if fa.signum() == fb.signum() {
-        return Err(SlipError::invalid(
+        return Err(bracket_error(
             "bracket",
             fb,
             format!("f(a) = {fa} and f(b) = {fb} must have opposite signs"),
@@ -96,7 +96,7 @@ pub fn brent<F: FnMut(f64) -> f64>(
         b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
         fb = f(b);
         if !fb.is_finite() {
-            return Err(SlipError::invalid(
+            return Err(bracket_error(
                 "root_function",
                 fb,
                 format!("must be finite inside the bracket (at x = {b})"),
@@ -104,6 +104,14 @@ pub fn brent<F: FnMut(f64) -> f64>(
         }
     }
     Ok(b)
+}
+
+fn bracket_error(name: &'static str, value: f64, rule: impl Into<String>) -> MathError {
+    MathError::InvalidBracket {
+        name,
+        value,
+        rule: rule.into(),
+    }
 }
 
 #[cfg(test)]

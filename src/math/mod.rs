@@ -5,7 +5,9 @@
 //!   used for the bottom leg length of the Schwind–Koditschek map.
 
 pub mod brent;
+mod error;
 mod float_bits;
 pub mod quartic;
 
+pub use error::MathError;
 pub use quartic::{quartic_real_roots, RealRoots};

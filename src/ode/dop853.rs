@@ -2,8 +2,8 @@
 //! step built on demand.
 
 use super::tableau::{A, BHH, C, D, E5, STAGES, STAGES_EXTENDED};
+use super::OdeError;
 use super::{OdeSystem, Options};
-use crate::error::SlipError;
 
 /// Step-size controller constants of `dop853.f`: safety factor and the bounds on the ratio
 /// of successive step sizes (`1/6 ≤ h_new/h ≤ 1/0.333`).
@@ -95,10 +95,12 @@ fn axpy_stages<const N: usize>(
 impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
     /// Starts at `(t0, y0)`. The first step size is `options.initial_step` or Hairer's
     /// automatic estimate (`hinit` in `dop853.f`).
-    pub fn new(system: &'a S, t0: f64, y0: [f64; N], options: Options) -> Result<Self, SlipError> {
-        crate::error::finite("t0", t0)?;
+    pub fn new(system: &'a S, t0: f64, y0: [f64; N], options: Options) -> Result<Self, OdeError> {
+        if !t0.is_finite() {
+            return Err(OdeError::invalid("t0", t0, "must be a finite number"));
+        }
         if let Some(bad) = y0.iter().find(|v| !v.is_finite()) {
-            return Err(SlipError::invalid("initial_state", *bad, "must be finite"));
+            return Err(OdeError::invalid("initial_state", *bad, "must be finite"));
         }
         let f = system.derivative(t0, &y0);
         let mut s = Dop853 {
@@ -226,10 +228,10 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
     ///
     /// Errors when the step limit is reached, the step size underflows, or the state stops
     /// being finite.
-    pub fn step(&mut self, t_bound: f64) -> Result<(), SlipError> {
+    pub fn step(&mut self, t_bound: f64) -> Result<(), OdeError> {
         loop {
             if self.steps >= self.options.max_steps {
-                return Err(SlipError::StepLimit {
+                return Err(OdeError::StepLimit {
                     max_steps: self.options.max_steps,
                     t: self.t,
                 });
@@ -241,7 +243,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
                 h = remaining;
             }
             if !(h > 10.0 * f64::EPSILON * self.t.abs().max(f64::MIN_POSITIVE)) {
-                return Err(SlipError::StepSizeUnderflow { t: self.t, step: h });
+                return Err(OdeError::StepSizeUnderflow { t: self.t, step: h });
             }
             self.k[0] = self.f;
             for s in 1..STAGES {
@@ -270,7 +272,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
                 self.extended = false;
                 self.steps += 1;
                 if self.f.iter().chain(self.y.iter()).any(|v| !v.is_finite()) {
-                    return Err(SlipError::NonFinite { t: self.t });
+                    return Err(OdeError::NonFinite { t: self.t });
                 }
                 return Ok(());
             }

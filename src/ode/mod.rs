@@ -34,12 +34,12 @@
 //! allocates nothing per step.
 
 mod dop853;
+mod error;
 mod tableau;
 
-pub use dop853::{DenseOutput, Dop853};
-
-use crate::error::{positive, SlipError};
 use crate::math::brent::brent;
+pub use dop853::{DenseOutput, Dop853};
+pub use error::OdeError;
 
 /// A first-order system `y' = f(t, y)` with `N` components.
 pub trait OdeSystem<const N: usize> {
@@ -66,7 +66,7 @@ pub const MAX_TOLERANCE: f64 = 1e-2;
 impl Options {
     /// Relative and absolute tolerance both `tolerance`, which must lie in
     /// [`MIN_TOLERANCE`, `MAX_TOLERANCE`]; at most 100 000 steps.
-    pub fn with_tolerance(tolerance: f64) -> Result<Self, SlipError> {
+    pub fn with_tolerance(tolerance: f64) -> Result<Self, OdeError> {
         check_tolerance("tolerance", tolerance)?;
         Ok(Options {
             relative_tolerance: tolerance,
@@ -78,7 +78,7 @@ impl Options {
     }
 
     /// The same options with absolute tolerance `tolerance` (same rule as the relative one).
-    pub fn with_absolute_tolerance(self, tolerance: f64) -> Result<Self, SlipError> {
+    pub fn with_absolute_tolerance(self, tolerance: f64) -> Result<Self, OdeError> {
         Ok(Options {
             absolute_tolerance: check_tolerance("absolute_tolerance", tolerance)?,
             ..self
@@ -87,7 +87,7 @@ impl Options {
 
     /// The same options with a first step of `step` (finite, > 0) instead of the automatic
     /// choice.
-    pub fn with_initial_step(self, step: f64) -> Result<Self, SlipError> {
+    pub fn with_initial_step(self, step: f64) -> Result<Self, OdeError> {
         Ok(Options {
             initial_step: Some(positive("initial_step", step)?),
             ..self
@@ -95,9 +95,9 @@ impl Options {
     }
 
     /// The same options with steps of at most `step` (> 0; infinite means no limit).
-    pub fn with_max_step(self, step: f64) -> Result<Self, SlipError> {
+    pub fn with_max_step(self, step: f64) -> Result<Self, OdeError> {
         if !(step > 0.0) {
-            return Err(SlipError::invalid(
+            return Err(OdeError::invalid(
                 "max_step",
                 step,
                 "must be greater than zero",
@@ -110,10 +110,10 @@ impl Options {
     }
 
     /// The same options with at most `steps` (≥ 1) accepted steps before
-    /// [`SlipError::StepLimit`].
-    pub fn with_max_steps(self, steps: usize) -> Result<Self, SlipError> {
+    /// [`OdeError::StepLimit`].
+    pub fn with_max_steps(self, steps: usize) -> Result<Self, OdeError> {
         if steps == 0 {
-            return Err(SlipError::invalid("max_steps", 0.0, "must be at least 1"));
+            return Err(OdeError::invalid("max_steps", 0.0, "must be at least 1"));
         }
         Ok(Options {
             max_steps: steps,
@@ -147,11 +147,23 @@ impl Options {
     }
 }
 
+/// `value` when it is finite and greater than zero (the same rule, in the same words, as the
+/// model's inputs).
+fn positive(name: &'static str, value: f64) -> Result<f64, OdeError> {
+    if !value.is_finite() {
+        Err(OdeError::invalid(name, value, "must be a finite number"))
+    } else if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(OdeError::invalid(name, value, "must be greater than zero"))
+    }
+}
+
 /// `tolerance` when it lies in [`MIN_TOLERANCE`, `MAX_TOLERANCE`].
-fn check_tolerance(name: &'static str, tolerance: f64) -> Result<f64, SlipError> {
+fn check_tolerance(name: &'static str, tolerance: f64) -> Result<f64, OdeError> {
     positive(name, tolerance)?;
     if !(MIN_TOLERANCE..=MAX_TOLERANCE).contains(&tolerance) {
-        return Err(SlipError::invalid(
+        return Err(OdeError::invalid(
             name,
             tolerance,
             format!("must lie in [{MIN_TOLERANCE:e}, {MAX_TOLERANCE:e}]"),
@@ -259,14 +271,14 @@ pub fn integrate<S, E, O, const N: usize, const M: usize>(
     t_end: f64,
     options: Options,
     observer: &mut O,
-) -> Result<Solution<N>, SlipError>
+) -> Result<Solution<N>, OdeError>
 where
     S: OdeSystem<N>,
     E: EventFunctions<N, M>,
     O: Observer<N>,
 {
     if !(t_end > t0) {
-        return Err(SlipError::invalid(
+        return Err(OdeError::invalid(
             "t_end",
             t_end,
             format!("must be after t0 = {t0}"),

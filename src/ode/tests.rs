@@ -250,7 +250,7 @@ fn step_limit_and_bad_input_are_errors() {
     )
     .unwrap_err();
     assert!(
-        matches!(err, SlipError::StepLimit { max_steps: 3, .. }),
+        matches!(err, OdeError::StepLimit { max_steps: 3, .. }),
         "{err}"
     );
     assert!(Options::with_tolerance(0.0).is_err());
