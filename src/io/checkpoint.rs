@@ -43,13 +43,13 @@ pub fn read_manifest<M: DeserializeOwned>(dir: &Path) -> Result<Option<M>, SlipE
 }
 
 fn not_ours(dir: &Path, why: &str) -> SlipError {
-    SlipError::Io {
-        path: dir.display().to_string(),
-        message: format!(
+    SlipError::file(
+        dir.display(),
+        format!(
             "exists but is not a chunk directory of this kind of run ({why}); it is left \
              untouched: move it away or choose another output"
         ),
-    }
+    )
 }
 
 /// Prepares `dir` for a run described by `manifest`. With `resume` and a directory left by a
