@@ -2,6 +2,7 @@
 
 pub mod config;
 pub mod example;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod grid;
 pub mod output;

@@ -16,7 +16,6 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use super::config::StudyConfig;
-use super::figures::render_all;
 use super::output::{read_conditions, report_markdown, summary_json, write_conditions};
 use super::stats::{Parameters, Summary};
 use super::study::{Condition, Study};
@@ -289,8 +288,14 @@ fn assemble(
     let mut summary = summarize(config, &conditions, BTreeMap::new());
     timing_s.insert("statistics".into(), clock.elapsed().as_secs_f64());
     let clock = Instant::now();
-    let example = study.stride_example(&config.example)?;
-    let figures = render_all(&summary, example.as_ref(), out_dir)?;
+    // Without the `figures` feature the study writes its tables and report only.
+    #[cfg(feature = "figures")]
+    let figures = {
+        let example = study.stride_example(&config.example)?;
+        super::figures::render_all(&summary, example.as_ref(), out_dir)?
+    };
+    #[cfg(not(feature = "figures"))]
+    let figures: Vec<(&str, &str)> = Vec::new();
     timing_s.insert("figures".into(), clock.elapsed().as_secs_f64());
     let computed: f64 = timing_s.values().sum();
     timing_s.insert("total".into(), computed);

@@ -1,0 +1,209 @@
+"""Strides in a row and the predicted path of one stance."""
+
+from __future__ import annotations
+
+import enum
+from typing import Optional
+
+import numpy as np
+
+from . import _native
+from ._core import Outcome, documented, method_args
+
+
+class Phase(enum.IntEnum):
+    """The phase of a trajectory sample."""
+
+    FLIGHT = 0
+    STANCE = 1
+
+    def __str__(self) -> str:
+        return self.name.lower()
+
+
+class Trajectory:
+    """A sampled trajectory in world coordinates (the first apex at ``x = 0``): arrays
+    ``stride`` (index), ``phase`` (:class:`Phase` codes), ``t`` (s), body ``x``, ``y`` (m),
+    ``vx``, ``vy`` (m/s) and ``toe_x`` (m, NaN in flight)."""
+
+    __slots__ = ("stride", "phase", "t", "x", "y", "vx", "vy", "toe_x")
+
+    def __init__(self, arrays: dict):
+        for name in self.__slots__:
+            setattr(self, name, arrays["trajectory_" + name])
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def __repr__(self) -> str:
+        return f"Trajectory({len(self)} samples, t = 0 .. {self.t[-1] if len(self) else 0:.4g} s)"
+
+
+class Simulation:
+    """The result of :func:`simulate`.
+
+    Attributes
+    ----------
+    t, x, apex_height, apex_speed : float arrays (s, m, m, m/s)
+        The apexes reached, in world coordinates: the start of every stride and, when
+        ``final_apex`` is true, the apex after the last one.
+    touchdown_angle, stiffness, outcome : arrays, one element per stride taken
+        Its controls (rad, N/m) and its :class:`Outcome` code.
+    ended_with : Outcome
+        The outcome of the last stride (``OK`` when every stride reached its next apex).
+    stop_reason : str or None
+        Why a stride could not start (its apex is below the touchdown height).
+    trajectory : Trajectory or None
+        The sampled flight and stance, when asked for.
+    """
+
+    __slots__ = (
+        "t", "x", "apex_height", "apex_speed", "touchdown_angle", "stiffness", "outcome",
+        "final_apex", "ended_with", "stop_reason", "trajectory",
+    )
+
+    def __init__(self, arrays: dict, trajectory: bool):
+        for name in self.__slots__[:8]:
+            setattr(self, name, arrays[name])
+        self.ended_with = Outcome(int(self.outcome[-1])) if len(self.outcome) else Outcome.OK
+        self.stop_reason = arrays["stop_reason"]
+        self.trajectory = Trajectory(arrays) if trajectory else None
+
+    def __repr__(self) -> str:
+        why = f", stop_reason={self.stop_reason!r}" if self.stop_reason else ""
+        return f"Simulation({len(self.outcome)} strides, ended_with={self.ended_with!s}{why})"
+
+
+def _per_stride(name: str, values, strides: int) -> list:
+    values = np.atleast_1d(np.asarray(values, dtype=np.float64))
+    if values.ndim != 1:
+        raise ValueError(f"{name} must be a number or a 1-D sequence (one value per stride)")
+    if len(values) == 1:
+        return [float(values[0])] * strides
+    if len(values) < strides:
+        raise ValueError(f"{name} lists {len(values)} values but {strides} strides were asked for")
+    return values[:strides].tolist()
+
+
+@documented
+def simulate(
+    apex_height,
+    apex_speed,
+    touchdown_angle,
+    stiffness,
+    *,
+    strides: Optional[int] = None,
+    mass=1.0,
+    leg_length=1.0,
+    gravity=9.81,
+    method="exact",
+    trajectory: bool = False,
+    sample_dt: float = 0.005,
+    **method_options,
+) -> Simulation:
+    """Strides of the apex return map from one apex (``apex_height`` m, ``apex_speed`` m/s),
+    stopping at the first stride whose outcome is not ``OK``.
+
+    ``touchdown_angle`` (rad) and ``stiffness`` (N/m) are one value for every stride or a
+    sequence with one value per stride (then ``strides`` defaults to its length; with a single
+    value ``strides`` is required). With ``trajectory=True`` the body is also sampled every
+    ``sample_dt`` seconds in flight and along the map's predicted stance path (maps without a
+    path contribute only flight). ``mass`` (kg), ``leg_length`` (m), ``gravity`` (m/s^2),
+    ``method`` and its options as in :func:`apex_map`; invalid values raise ``ValueError``.
+    {conventions}
+
+    Examples
+    --------
+    >>> sim = slipmap.simulate(1.2, 3.0, 0.25, 500.0, strides=5)
+    >>> sim.ended_with, len(sim.apex_height)
+    (Outcome.OK, 6)
+    """
+    listed = max(np.size(touchdown_angle), np.size(stiffness))
+    if strides is None:
+        if listed <= 1:
+            raise ValueError("strides is required when a single angle and stiffness are given")
+        strides = listed
+    if isinstance(strides, bool) or not isinstance(strides, (int, np.integer)) or strides < 1:
+        raise ValueError(f"invalid strides = {strides!r}: must be an integer of at least 1")
+    angles = _per_stride("touchdown_angle", touchdown_angle, int(strides))
+    stiffnesses = _per_stride("stiffness", stiffness, int(strides))
+    name, options = method_args(method, method_options)
+    arrays = _native.simulate(
+        name, options, float(apex_height), float(apex_speed), angles, stiffnesses,
+        float(mass), float(leg_length), float(gravity), float(sample_dt) if trajectory else None,
+    )
+    return Simulation(arrays, trajectory)
+
+
+class StancePath:
+    """The stance after one apex, as predicted by a stance map.
+
+    Attributes
+    ----------
+    outcome : Outcome
+    fall_time : float, s
+        From the apex to touchdown.
+    toe_x : float, m
+        The toe's position, the apex at ``x = 0``.
+    t : float array, s
+        Time since touchdown of each sample.
+    leg_length, leg_angle, leg_length_rate, leg_angle_rate : float arrays (m, rad, m/s, rad/s)
+        The polar state about the toe (angle from the vertical, positive with the toe ahead).
+    x, y, vx, vy : float arrays (m, m/s)
+        The same states in Cartesian coordinates, the body relative to the toe.
+    """
+
+    __slots__ = (
+        "outcome", "fall_time", "toe_x", "t", "leg_length", "leg_angle", "leg_length_rate",
+        "leg_angle_rate", "x", "y", "vx", "vy",
+    )
+
+    def __init__(self, arrays: dict):
+        for name in self.__slots__:
+            setattr(self, name, arrays[name])
+        self.outcome = Outcome(self.outcome)
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+    def __repr__(self) -> str:
+        return f"StancePath(outcome={self.outcome!s}, {len(self)} samples)"
+
+
+@documented
+def stance_path(
+    apex_height,
+    apex_speed,
+    touchdown_angle,
+    stiffness,
+    *,
+    samples: int = 100,
+    mass=1.0,
+    leg_length=1.0,
+    gravity=9.81,
+    method="exact",
+    **method_options,
+) -> Optional[StancePath]:
+    """The stance trajectory that follows an apex (``apex_height`` m, ``apex_speed`` m/s) with
+    the leg at ``touchdown_angle`` (rad) and stiffness ``stiffness`` (N/m): about ``samples``
+    states from touchdown to liftoff, as predicted by ``method``.
+
+    Returns ``None`` for maps that predict only the liftoff state (``schwind``), and an
+    empty path when there is no stance (``Outcome.NO_STANCE``). Other arguments as in
+    :func:`apex_map`; invalid values raise ``ValueError``.
+    {conventions}
+
+    Examples
+    --------
+    >>> p = slipmap.stance_path(1.2, 3.0, 0.25, 500.0, samples=50)
+    >>> p.outcome, bool(abs(p.leg_length[0] - 1.0) < 1e-12)
+    (Outcome.OK, True)
+    """
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
+        raise ValueError(f"invalid samples = {samples!r}: must be an integer of at least 2")
+    name, options = method_args(method, method_options)
+    arrays = _native.stance_path(
+        name, options, float(apex_height), float(apex_speed), float(touchdown_angle),
+        float(stiffness), float(mass), float(leg_length), float(gravity), int(samples),
+    )
+    return StancePath(arrays) if arrays["path"] else None

@@ -1,0 +1,120 @@
+//! The native half of the Python package `slipmap`: thin functions over the library that take
+//! flat NumPy arrays, release the GIL and split the rows over rayon's threads.
+//!
+//! The pure-Python half (`slipmap/`) broadcasts the arguments, names the results and writes the
+//! documentation; each area of the library has one Rust module here and one Python module
+//! there (`maps.rs` ↔ `slipmap/_maps.py`, `strides.rs` ↔ `slipmap/_strides.py`).
+
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use rayon::prelude::*;
+use slipmap::io::batch::{FAILED, INVALID_INPUT};
+use slipmap::stance::{MethodSpec, StanceMap};
+use slipmap::Outcome;
+
+mod maps;
+mod strides;
+
+/// A library error as the `ValueError` Python users expect, with the library's message.
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// The stance map `method` with the options of `options_json` (a JSON object whose keys are
+/// the study files' kebab-case option names).
+fn build_map(method: &str, options_json: &str) -> PyResult<Box<dyn StanceMap>> {
+    // The name first, for the library's own message on an unknown method.
+    let spec = MethodSpec::from_name(method).map_err(value_error)?;
+    let options: serde_json::Map<String, serde_json::Value> =
+        serde_json::from_str(options_json).map_err(value_error)?;
+    let spec = if options.is_empty() {
+        spec
+    } else {
+        let mut table = options;
+        table.insert("method".into(), method.into());
+        serde_json::from_value(table.into())
+            .map_err(|e| value_error(format!("options of method {method:?}: {e}")))?
+    };
+    spec.build().map_err(value_error)
+}
+
+/// The outcome names in the order of their codes: the library's outcomes, then the batch
+/// format's `invalid_input` and `error` for rows that raise.
+fn outcome_names() -> impl Iterator<Item = &'static str> {
+    Outcome::ALL
+        .iter()
+        .map(|o| o.as_str())
+        .chain([INVALID_INPUT, FAILED])
+}
+
+/// The code of outcome `name` (one of [`outcome_names`]).
+fn outcome_code(name: &str) -> u8 {
+    outcome_names()
+        .position(|n| n == name)
+        .expect("every outcome has a code") as u8
+}
+
+/// Rows computed per rayon task: enough to amortise scheduling, few enough to balance.
+const ROWS_PER_TASK: usize = 256;
+
+/// The first failing row (flat index) and the library's message.
+type RowError = Option<(usize, String)>;
+
+/// Runs `row(i, values)` for every row `i < rows` in parallel, `tasks_rows` rows per task;
+/// `row` fills the row's `width` values and returns its outcome code and, when the row fails,
+/// the library's message. Returns the codes, the values (row-major) and the first failure.
+fn par_rows(
+    rows: usize,
+    width: usize,
+    task_rows: usize,
+    row: impl Fn(usize, &mut [f64]) -> (u8, Option<String>) + Sync,
+) -> (Vec<u8>, Vec<f64>, RowError) {
+    let mut codes = vec![0u8; rows];
+    let mut values = vec![f64::NAN; rows * width];
+    let first_error = codes
+        .par_chunks_mut(task_rows)
+        .zip(values.par_chunks_mut(task_rows * width))
+        .enumerate()
+        .map(|(task, (codes, values))| {
+            let mut first = None;
+            for (j, (code, out)) in codes.iter_mut().zip(values.chunks_mut(width)).enumerate() {
+                let i = task * task_rows + j;
+                let (c, error) = row(i, out);
+                *code = c;
+                if first.is_none() {
+                    first = error.map(|e| (i, e));
+                }
+            }
+            first
+        })
+        .reduce(|| None, |a, b| a.or(b));
+    (codes, values, first_error)
+}
+
+/// The names and references of the stance maps, and each one's options with their defaults
+/// (a JSON object, kebab-case keys as in study files).
+#[pyfunction]
+fn methods() -> PyResult<Vec<(&'static str, String, String)>> {
+    MethodSpec::NAMES
+        .iter()
+        .map(|&name| {
+            let spec = MethodSpec::from_name(name).map_err(value_error)?;
+            let reference = spec.build().map_err(value_error)?.reference().to_string();
+            let mut table = match serde_json::to_value(&spec).map_err(value_error)? {
+                serde_json::Value::Object(table) => table,
+                other => return Err(value_error(format!("{name}: options are {other}"))),
+            };
+            table.remove("method");
+            Ok((name, reference, serde_json::Value::Object(table).to_string()))
+        })
+        .collect()
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("OUTCOMES", outcome_names().collect::<Vec<_>>())?;
+    m.add_function(wrap_pyfunction!(methods, m)?)?;
+    maps::register(m)?;
+    strides::register(m)?;
+    Ok(())
+}

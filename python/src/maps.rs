@@ -1,0 +1,102 @@
+//! The apex return map and the neutral angle over arrays of conditions.
+
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
+use pyo3::prelude::*;
+use slipmap::io::batch::{evaluate, Inputs};
+use slipmap::neutral::neutral_angle as neutral_search;
+use slipmap::{ApexState, SlipParams};
+
+use crate::{build_map, outcome_code, par_rows, value_error, RowError};
+
+/// The columns of one condition, as flat slices of equal length.
+fn columns<'a, const N: usize>(
+    arrays: &'a [PyReadonlyArray1<'_, f64>; N],
+) -> PyResult<([&'a [f64]; N], usize)> {
+    let mut slices = [&[][..]; N];
+    for (slice, array) in slices.iter_mut().zip(arrays) {
+        *slice = array.as_slice().map_err(value_error)?;
+    }
+    let rows = slices[0].len();
+    if slices.iter().any(|s| s.len() != rows) {
+        return Err(value_error("every column must have the same length"));
+    }
+    Ok((slices, rows))
+}
+
+type ApexMapOutput<'py> = (
+    Bound<'py, PyArray1<u8>>,
+    Bound<'py, PyArray2<f64>>,
+    RowError,
+);
+
+/// One apex return map per row of `apex_height, apex_speed, touchdown_angle, stiffness, mass,
+/// leg_length, gravity` (the batch format's row, evaluated by the same function as `slipmap
+/// map`). Returns the outcome codes, the batch format's eight result columns per row (NaN where
+/// undefined) and the first row that is invalid or failed, with its message.
+#[pyfunction]
+fn apex_map<'py>(
+    py: Python<'py>,
+    method: &str,
+    options: &str,
+    columns7: [PyReadonlyArray1<'py, f64>; 7],
+) -> PyResult<ApexMapOutput<'py>> {
+    let map = build_map(method, options)?;
+    let (cols, rows) = columns(&columns7)?;
+    let (codes, values, first_error) = py.detach(|| {
+        par_rows(rows, 8, crate::ROWS_PER_TASK, |i, out| {
+            let inputs: Inputs = std::array::from_fn(|c| cols[c][i]);
+            let result = evaluate(&*map, &inputs);
+            for (o, v) in out.iter_mut().zip(result.values) {
+                *o = v.unwrap_or(f64::NAN);
+            }
+            let message = (!result.message.is_empty()).then_some(result.message);
+            (outcome_code(result.outcome), message)
+        })
+    });
+    let values = Array2::from_shape_vec((rows, 8), values).expect("rows × 8 values");
+    Ok((
+        codes.into_pyarray(py),
+        values.into_pyarray(py),
+        first_error,
+    ))
+}
+
+/// Neutral-angle searches per task: each is a few dozen stance maps.
+const SEARCHES_PER_TASK: usize = 4;
+
+/// The neutral touchdown angle per row of `apex_height, apex_speed, stiffness, mass,
+/// leg_length, gravity` (NaN where none exists), and the first invalid row with its message.
+#[pyfunction]
+fn neutral_angle<'py>(
+    py: Python<'py>,
+    method: &str,
+    options: &str,
+    columns6: [PyReadonlyArray1<'py, f64>; 6],
+) -> PyResult<(Bound<'py, PyArray1<f64>>, RowError)> {
+    let map = build_map(method, options)?;
+    let (cols, rows) = columns(&columns6)?;
+    let (_, angles, first_error) = py.detach(|| {
+        par_rows(rows, 1, SEARCHES_PER_TASK, |i, out| {
+            let [height, speed, stiffness, mass, leg_length, gravity] = cols.map(|c| c[i]);
+            let search = SlipParams::new(mass, leg_length, stiffness, gravity).and_then(|p| {
+                let apex = ApexState::new(height, speed)?;
+                neutral_search(&*map, &p, &apex)
+            });
+            match search {
+                Ok(neutral) => {
+                    out[0] = neutral.angle().unwrap_or(f64::NAN);
+                    (0, None)
+                }
+                Err(e) => (0, Some(e.to_string())),
+            }
+        })
+    });
+    Ok((angles.into_pyarray(py), first_error))
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(apex_map, m)?)?;
+    m.add_function(wrap_pyfunction!(neutral_angle, m)?)?;
+    Ok(())
+}
