@@ -135,10 +135,10 @@ def apex_map(
     --------
     >>> r = slipmap.apex_map(1.2, 3.0, 0.25, 500.0)
     >>> r.outcome, round(float(r.next_apex_height), 4)
-    (Outcome.OK, 1.1836)
-    >>> r = slipmap.apex_map(1.2, 3.0, np.linspace(0.1, 0.4, 4), 500.0)
-    >>> r.names().tolist()
-    ['descending_liftoff', 'ok', 'ok', 'ok']
+    (Outcome.OK, 1.2882)
+    >>> r = slipmap.apex_map(1.2, 3.0, np.linspace(0.0, 0.3, 4), [[300.0], [500.0]])
+    >>> r.shape, r.names().tolist()
+    ((2, 4), [['descending_liftoff', 'ok', 'ok', 'ok'], ['ok', 'ok', 'ok', 'ok']])
     """
     if invalid not in ("raise", "mark"):
         raise ValueError(f"invalid = {invalid!r}: must be 'raise' or 'mark'")
@@ -183,7 +183,7 @@ def neutral_angle(
     Examples
     --------
     >>> round(float(slipmap.neutral_angle(1.2, 4.0, 500.0)), 6)
-    0.350927
+    0.261658
     """
     shape, columns = as_float_arrays(
         apex_height=apex_height,

@@ -1,0 +1,100 @@
+"""Property tests: any float input gives a result or a ValueError, never another exception,
+and the results keep their invariants."""
+
+import math
+
+import numpy as np
+from hypothesis import given, settings, strategies as st
+
+import slipmap
+from slipmap import Outcome
+
+FIELDS = ("next_apex_x", "next_apex_height", "next_apex_speed", "liftoff_vx", "liftoff_vy",
+          "liftoff_angle", "stance_time", "max_compression")
+METHODS = [m.name for m in slipmap.methods()]
+anything = st.floats(allow_nan=True, allow_infinity=True, allow_subnormal=True)
+# Mostly physical values, with the extremes mixed in.
+plausible = st.one_of(st.floats(-2.0, 10.0), st.floats(1.0, 5e3), anything)
+
+
+def check_invariants(r):
+    outcome = np.atleast_1d(r.outcome)
+    assert set(outcome.tolist()) <= {o.value for o in Outcome}
+    ok = outcome == Outcome.OK
+    for name in FIELDS:
+        values = np.atleast_1d(getattr(r, name))
+        # Defined values are finite: no silent inf.
+        assert not np.isinf(values).any(), name
+    for name in ("next_apex_x", "next_apex_height", "next_apex_speed"):
+        values = np.atleast_1d(getattr(r, name))
+        assert np.isfinite(values[ok]).all() and np.isnan(values[~ok]).all(), name
+    assert (np.atleast_1d(r.next_apex_height)[ok] > 0).all()
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.tuples(*[plausible] * 7), st.sampled_from(METHODS))
+def test_any_floats_give_a_result_or_a_value_error(values, method):
+    height, speed, angle, stiffness, mass, leg_length, gravity = values
+    try:
+        r = slipmap.apex_map(height, speed, angle, stiffness, mass=mass, leg_length=leg_length,
+                             gravity=gravity, method=method)
+    except ValueError as e:
+        assert str(e), "a ValueError says what is wrong"
+        return
+    check_invariants(r)
+    # Raising and marking agree on every valid row.
+    marked = slipmap.apex_map(height, speed, angle, stiffness, mass=mass, leg_length=leg_length,
+                              gravity=gravity, method=method, invalid="mark")
+    assert marked.outcome == r.outcome
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.tuples(*[plausible] * 4), min_size=1, max_size=30), st.sampled_from(METHODS))
+def test_marking_never_raises_and_keeps_the_valid_rows(rows, method):
+    rows = np.array(rows, dtype=np.float64)
+    r = slipmap.apex_map(*rows.T, method=method, invalid="mark")
+    check_invariants(r)
+    for i in range(len(rows)):
+        if r.outcome[i] in (Outcome.INVALID_INPUT, Outcome.ERROR):
+            continue
+        one = slipmap.apex_map(*rows[i], method=method)
+        assert one.outcome == r.outcome[i]
+        for name in FIELDS:
+            a, b = getattr(one, name), getattr(r, name)[i]
+            assert (math.isnan(a) and math.isnan(b)) or a == b
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(1.05, 2.0), st.floats(0.0, 6.0), st.floats(-0.3, 0.6), st.floats(100.0, 3000.0))
+def test_energy_is_conserved_by_the_exact_step(height, speed, angle, stiffness):
+    r = slipmap.apex_map(height, speed, angle, stiffness)
+    if r.outcome is Outcome.OK:
+        before = 9.81 * height + speed**2 / 2
+        after = 9.81 * r.next_apex_height + r.next_apex_speed**2 / 2
+        assert abs(after - before) <= 1e-9 * before
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.integers(0, 3), min_size=0, max_size=3), st.lists(st.integers(0, 3),
+                                                                     min_size=0, max_size=3))
+def test_results_have_the_broadcast_shape(shape_a, shape_b):
+    a = np.full(shape_a, 1.2)
+    b = np.full(shape_b, 0.2)
+    try:
+        expected = np.broadcast_shapes(a.shape, b.shape)
+    except ValueError:
+        return
+    r = slipmap.apex_map(a, 3.0, b, 500.0)
+    assert r.shape == expected
+    assert all(np.shape(getattr(r, n)) == expected for n in FIELDS + ("outcome",))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.tuples(*[plausible] * 3))
+def test_neutral_angle_of_any_floats_is_an_angle_nan_or_a_value_error(values):
+    height, speed, stiffness = values
+    try:
+        angle = slipmap.neutral_angle(height, speed, stiffness)
+    except ValueError:
+        return
+    assert math.isnan(angle) or 0.0 <= angle < math.pi / 2
