@@ -188,8 +188,8 @@ def stance_path(
     the leg at ``touchdown_angle`` (rad) and stiffness ``stiffness`` (N/m): about ``samples``
     states from touchdown to liftoff, as predicted by ``method``.
 
-    Returns ``None`` for maps that predict only the liftoff state (``schwind``), and an
-    empty path when there is no stance (``Outcome.NO_STANCE``). Other arguments as in
+    Returns an empty path when there is no stance (``Outcome.NO_STANCE``), and ``None`` for
+    a map that predicts only the liftoff state (every built-in map predicts a path). Other arguments as in
     :func:`apex_map`; invalid values raise ``ValueError``.
     {conventions}
 

@@ -65,8 +65,12 @@ def test_the_stance_path_runs_from_touchdown_to_the_liftoff_of_the_step():
     np.testing.assert_allclose(np.hypot(path.x, path.y), path.leg_length, atol=1e-12)
     # The samples straddle the bottom, which lies between two of them.
     assert 0.0 <= step.max_compression - (1.0 - path.leg_length.min()) < 1e-4
-    # Maps that predict only the liftoff state have no path; no stance, an empty one.
-    assert slipmap.stance_path(1.2, 3.0, 0.25, 500.0, method="schwind") is None
+    # Every built-in map predicts a path, ending at its own liftoff.
+    for m in slipmap.methods():
+        path = slipmap.stance_path(1.2, 3.0, 0.25, 500.0, method=m.name)
+        step = slipmap.apex_map(1.2, 3.0, 0.25, 500.0, method=m.name)
+        assert path.leg_angle[-1] == pytest.approx(step.liftoff_angle, abs=1e-9), m.name
+    # No stance, an empty path.
     empty = slipmap.stance_path(1.2, 8.0, -0.5, 500.0)
     assert empty.outcome is Outcome.NO_STANCE and len(empty) == 0
     with pytest.raises(ValueError, match="apex_height"):
