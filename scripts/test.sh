@@ -3,3 +3,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo test
+# The Python package, built into target/venv and tested there.
+bash scripts/python-test.sh
