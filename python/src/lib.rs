@@ -105,7 +105,11 @@ fn methods() -> PyResult<Vec<(&'static str, String, String)>> {
                 other => return Err(value_error(format!("{name}: options are {other}"))),
             };
             table.remove("method");
-            Ok((name, reference, serde_json::Value::Object(table).to_string()))
+            Ok((
+                name,
+                reference,
+                serde_json::Value::Object(table).to_string(),
+            ))
         })
         .collect()
 }

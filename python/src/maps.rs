@@ -55,11 +55,7 @@ fn apex_map<'py>(
         })
     });
     let values = Array2::from_shape_vec((rows, 8), values).expect("rows × 8 values");
-    Ok((
-        codes.into_pyarray(py),
-        values.into_pyarray(py),
-        first_error,
-    ))
+    Ok((codes.into_pyarray(py), values.into_pyarray(py), first_error))
 }
 
 /// Neutral-angle searches per task: each is a few dozen stance maps.

@@ -43,7 +43,8 @@ fn simulate<'py>(
         ));
     }
     let first_stiffness = stiffnesses.first().copied().unwrap_or(f64::NAN);
-    let params = SlipParams::new(mass, leg_length, first_stiffness, gravity).map_err(value_error)?;
+    let params =
+        SlipParams::new(mass, leg_length, first_stiffness, gravity).map_err(value_error)?;
     let apex = ApexState::new(apex_height, apex_speed).map_err(value_error)?;
     let controls: Vec<Controls> = touchdown_angles
         .iter()
@@ -65,26 +66,64 @@ fn simulate<'py>(
     let out = PyDict::new(py);
     put(&out, "t", apexes.iter().map(|a| a.t).collect())?;
     put(&out, "x", apexes.iter().map(|a| a.x).collect())?;
-    put(&out, "apex_height", apexes.iter().map(|a| a.apex.height).collect())?;
-    put(&out, "apex_speed", apexes.iter().map(|a| a.apex.speed).collect())?;
+    put(
+        &out,
+        "apex_height",
+        apexes.iter().map(|a| a.apex.height).collect(),
+    )?;
+    put(
+        &out,
+        "apex_speed",
+        apexes.iter().map(|a| a.apex.speed).collect(),
+    )?;
     let strides = &sim.strides;
     let angles = strides.iter().map(|s| s.controls.touchdown_angle).collect();
     put(&out, "touchdown_angle", angles)?;
-    put(&out, "stiffness", strides.iter().map(|s| s.controls.stiffness).collect())?;
-    let codes = strides.iter().map(|s| outcome_code(s.step.outcome.as_str()));
+    put(
+        &out,
+        "stiffness",
+        strides.iter().map(|s| s.controls.stiffness).collect(),
+    )?;
+    let codes = strides
+        .iter()
+        .map(|s| outcome_code(s.step.outcome.as_str()));
     put(&out, "outcome", codes.collect())?;
     out.set_item("final_apex", sim.final_apex.is_some())?;
     out.set_item("stop_reason", sim.stop_reason.clone())?;
     if sample_dt.is_some() {
         let points = &sim.trajectory;
-        put(&out, "trajectory_stride", points.iter().map(|p| p.stride as u64).collect())?;
+        put(
+            &out,
+            "trajectory_stride",
+            points.iter().map(|p| p.stride as u64).collect(),
+        )?;
         let phase = |p: Phase| u8::from(p == Phase::Stance);
-        put(&out, "trajectory_phase", points.iter().map(|p| phase(p.phase)).collect())?;
+        put(
+            &out,
+            "trajectory_phase",
+            points.iter().map(|p| phase(p.phase)).collect(),
+        )?;
         put(&out, "trajectory_t", points.iter().map(|p| p.t).collect())?;
-        put(&out, "trajectory_x", points.iter().map(|p| p.body.x).collect())?;
-        put(&out, "trajectory_y", points.iter().map(|p| p.body.y).collect())?;
-        put(&out, "trajectory_vx", points.iter().map(|p| p.body.vx).collect())?;
-        put(&out, "trajectory_vy", points.iter().map(|p| p.body.vy).collect())?;
+        put(
+            &out,
+            "trajectory_x",
+            points.iter().map(|p| p.body.x).collect(),
+        )?;
+        put(
+            &out,
+            "trajectory_y",
+            points.iter().map(|p| p.body.y).collect(),
+        )?;
+        put(
+            &out,
+            "trajectory_vx",
+            points.iter().map(|p| p.body.vx).collect(),
+        )?;
+        put(
+            &out,
+            "trajectory_vy",
+            points.iter().map(|p| p.body.vy).collect(),
+        )?;
         let toe = points.iter().map(|p| p.toe_x.unwrap_or(f64::NAN));
         put(&out, "trajectory_toe_x", toe.collect())?;
     }
@@ -130,11 +169,23 @@ fn stance_path<'py>(
     out.set_item("path", path.is_some())?;
     let path = path.unwrap_or_default();
     put(&out, "t", path.iter().map(|(t, _)| *t).collect())?;
-    put(&out, "leg_length", path.iter().map(|(_, s)| s.length).collect())?;
-    put(&out, "leg_angle", path.iter().map(|(_, s)| s.angle).collect())?;
+    put(
+        &out,
+        "leg_length",
+        path.iter().map(|(_, s)| s.length).collect(),
+    )?;
+    put(
+        &out,
+        "leg_angle",
+        path.iter().map(|(_, s)| s.angle).collect(),
+    )?;
     let rates = path.iter().map(|(_, s)| s.length_rate);
     put(&out, "leg_length_rate", rates.collect())?;
-    put(&out, "leg_angle_rate", path.iter().map(|(_, s)| s.angle_rate).collect())?;
+    put(
+        &out,
+        "leg_angle_rate",
+        path.iter().map(|(_, s)| s.angle_rate).collect(),
+    )?;
     let body: Vec<_> = path.iter().map(|(_, s)| s.to_cartesian()).collect();
     put(&out, "x", body.iter().map(|c| c.x).collect())?;
     put(&out, "y", body.iter().map(|c| c.y).collect())?;
