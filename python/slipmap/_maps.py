@@ -104,6 +104,7 @@ def apex_map(
     Arguments are scalars or arrays that broadcast together (NumPy rules); any real dtype is
     converted to float64. ``mass`` (kg), ``leg_length`` (the rest length l0, m) and ``gravity``
     (m/s^2) broadcast too.
+
     {conventions}
 
     Parameters
@@ -178,6 +179,7 @@ def neutral_angle(
     With an approximate ``method`` it is the angle at which *that* map predicts a symmetric
     stance. NaN where no neutral angle exists in ``[0, pi/2)``; 0 for ``apex_speed == 0``.
     Units and options as in :func:`apex_map`; invalid values raise ``ValueError``.
+
     {conventions}
 
     Examples

@@ -110,6 +110,7 @@ def simulate(
     ``sample_dt`` seconds in flight and along the map's predicted stance path (maps without a
     path contribute only flight). ``mass`` (kg), ``leg_length`` (m), ``gravity`` (m/s^2),
     ``method`` and its options as in :func:`apex_map`; invalid values raise ``ValueError``.
+
     {conventions}
 
     Examples
@@ -191,6 +192,7 @@ def stance_path(
     Returns an empty path when there is no stance (``Outcome.NO_STANCE``), and ``None`` for
     a map that predicts only the liftoff state (every built-in map predicts a path). Other arguments as in
     :func:`apex_map`; invalid values raise ``ValueError``.
+
     {conventions}
 
     Examples
