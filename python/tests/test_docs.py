@@ -82,3 +82,11 @@ def test_the_stubs_match_the_package():
         assert stub == real, name
     members = [t.targets[0].id for t in classes["Outcome"].body if isinstance(t, ast.Assign)]
     assert members == [o.name for o in slipmap.Outcome], "the stub lists every outcome"
+
+
+def test_every_outcome_is_described():
+    from slipmap._core import _OUTCOME_DOCS
+
+    assert set(_OUTCOME_DOCS) == set(slipmap._native.OUTCOMES)
+    for outcome in slipmap.Outcome:
+        assert f"``{outcome.name}`` = {outcome.value}" in slipmap.Outcome.__doc__
