@@ -189,7 +189,11 @@ pub fn percentage_error(truth: (f64, f64), approx: (f64, f64)) -> f64 {
 impl Study {
     /// The parameters of a grid point with stiffness `k`.
     fn params(&self, stiffness: f64) -> Result<SlipParams, SlipError> {
-        SlipParams::new(self.mass, self.leg_length, stiffness, self.gravity)
+        SlipParams::builder(stiffness)
+            .mass(self.mass)
+            .leg_length(self.leg_length)
+            .gravity(self.gravity)
+            .build()
     }
 
     fn apex(&self, index: usize) -> Result<(ApexState, f64, f64), SlipError> {
@@ -312,7 +316,7 @@ impl Study {
             outcome: step.outcome,
             next_apex: step.next_apex,
             liftoff_velocity: step.liftoff_velocity,
-            max_compression: step.stance.max_compression,
+            max_compression: step.stance.max_compression(),
         });
         c.invalid = match (step.outcome, step.next_apex) {
             (Outcome::Ok, Some(next)) => {
@@ -320,7 +324,7 @@ impl Study {
                     Some(InvalidReason::LowNextApex)
                 } else if step
                     .stance
-                    .max_compression
+                    .max_compression()
                     .is_some_and(|c| c > self.validity.max_compression)
                 {
                     Some(InvalidReason::OverCompressed)
