@@ -6,6 +6,9 @@ import numpy as np
 import numpy.typing as npt
 
 OUTCOMES: list[str]
+PAPER_MASS: float
+PAPER_LEG_LENGTH: float
+PAPER_GRAVITY: float
 
 _RowError = Optional[tuple[int, str]]
 

@@ -93,9 +93,9 @@ def simulate(
     stiffness,
     *,
     strides: Optional[int] = None,
-    mass=1.0,
-    leg_length=1.0,
-    gravity=9.81,
+    mass=_native.PAPER_MASS,
+    leg_length=_native.PAPER_LEG_LENGTH,
+    gravity=_native.PAPER_GRAVITY,
     method="exact",
     trajectory: bool = False,
     sample_dt: float = 0.005,
@@ -179,9 +179,9 @@ def stance_path(
     stiffness,
     *,
     samples: int = 100,
-    mass=1.0,
-    leg_length=1.0,
-    gravity=9.81,
+    mass=_native.PAPER_MASS,
+    leg_length=_native.PAPER_LEG_LENGTH,
+    gravity=_native.PAPER_GRAVITY,
     method="exact",
     **method_options,
 ) -> Optional[StancePath]:
@@ -189,8 +189,9 @@ def stance_path(
     the leg at ``touchdown_angle`` (rad) and stiffness ``stiffness`` (N/m): about ``samples``
     states from touchdown to liftoff, as predicted by ``method``.
 
-    Returns an empty path when there is no stance (``Outcome.NO_STANCE``), and ``None`` for
-    a map that predicts only the liftoff state (every built-in map predicts a path). Other arguments as in
+    The path is empty when the stance does not lift off (``NO_STANCE``, ``FALLS`` ...);
+    ``None`` is returned for a map that predicts only the liftoff state (every built-in map
+    predicts a path). Other arguments as in
     :func:`apex_map`; invalid values raise ``ValueError``.
 
     {conventions}

@@ -117,6 +117,9 @@ fn methods() -> PyResult<Vec<(&'static str, String, String)>> {
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("OUTCOMES", outcome_names().collect::<Vec<_>>())?;
+    m.add("PAPER_MASS", slipmap::SlipParams::PAPER_MASS)?;
+    m.add("PAPER_LEG_LENGTH", slipmap::SlipParams::PAPER_LEG_LENGTH)?;
+    m.add("PAPER_GRAVITY", slipmap::SlipParams::PAPER_GRAVITY)?;
     m.add_function(wrap_pyfunction!(methods, m)?)?;
     maps::register(m)?;
     strides::register(m)?;

@@ -75,7 +75,12 @@ fn neutral_angle<'py>(
     let (_, angles, first_error) = py.detach(|| {
         par_rows(rows, 1, SEARCHES_PER_TASK, |i, out| {
             let [height, speed, stiffness, mass, leg_length, gravity] = cols.map(|c| c[i]);
-            let search = SlipParams::new(mass, leg_length, stiffness, gravity).and_then(|p| {
+            let params = SlipParams::builder(stiffness)
+                .mass(mass)
+                .leg_length(leg_length)
+                .gravity(gravity)
+                .build();
+            let search = params.and_then(|p| {
                 let apex = ApexState::new(height, speed)?;
                 neutral_search(&*map, &p, &apex)
             });

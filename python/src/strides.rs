@@ -5,14 +5,24 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slipmap::flight::apex_to_touchdown;
 use slipmap::simulate::{simulate as run_strides, Controls, Phase};
-use slipmap::stance::stance;
-use slipmap::{ApexState, Outcome, SlipParams};
+use slipmap::stance::{stance, stance_path as predicted_path};
+use slipmap::{ApexState, SlipParams};
 
 use crate::{build_map, outcome_code, value_error};
 
 /// Puts `values` into `dict` under `key` as a NumPy array.
 fn put<T: numpy::Element>(dict: &Bound<'_, PyDict>, key: &str, values: Vec<T>) -> PyResult<()> {
     dict.set_item(key, values.into_pyarray(dict.py()))
+}
+
+/// The body's parameters, checked.
+fn body(stiffness: f64, mass: f64, leg_length: f64, gravity: f64) -> PyResult<SlipParams> {
+    SlipParams::builder(stiffness)
+        .mass(mass)
+        .leg_length(leg_length)
+        .gravity(gravity)
+        .build()
+        .map_err(value_error)
 }
 
 /// Strides of the apex return map from one apex; `touchdown_angles` and `stiffnesses` give
@@ -43,8 +53,7 @@ fn simulate<'py>(
         ));
     }
     let first_stiffness = stiffnesses.first().copied().unwrap_or(f64::NAN);
-    let params =
-        SlipParams::new(mass, leg_length, first_stiffness, gravity).map_err(value_error)?;
+    let params = body(first_stiffness, mass, leg_length, gravity)?;
     let apex = ApexState::new(apex_height, apex_speed).map_err(value_error)?;
     let controls: Vec<Controls> = touchdown_angles
         .iter()
@@ -132,7 +141,8 @@ fn simulate<'py>(
 
 /// The stance that follows one apex: its outcome, the toe's position and, for maps that
 /// predict a path, about `samples` states from touchdown to liftoff (polar about the toe and
-/// Cartesian relative to it). `path` is false when the map predicts only the liftoff state.
+/// Cartesian relative to it; none when the stance does not lift off). `path` is false when
+/// the map predicts only the liftoff state.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 fn stance_path<'py>(
@@ -149,21 +159,21 @@ fn stance_path<'py>(
     samples: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let map = build_map(method, options)?;
-    let params = SlipParams::new(mass, leg_length, stiffness, gravity).map_err(value_error)?;
+    let params = body(stiffness, mass, leg_length, gravity)?;
     let apex = ApexState::new(apex_height, apex_speed).map_err(value_error)?;
     let touchdown = apex_to_touchdown(&params, &apex, touchdown_angle).map_err(value_error)?;
     let (result, path) = py
         .detach(|| {
             let result = stance(&*map, &params, &touchdown.state)?;
-            let path = match result.outcome {
-                Outcome::NoStance => Some(Vec::new()),
-                _ => map.path(&params, &touchdown.state, samples)?,
-            };
+            let path = predicted_path(&*map, &params, &touchdown.state, samples)?;
             Ok::<_, slipmap::SlipError>((result, path))
         })
         .map_err(value_error)?;
+    // A stance that does not lift off has an empty path; a map without paths, none.
+    let lifts_off = result.liftoff().is_some();
+    let path = if lifts_off { path } else { Some(Vec::new()) };
     let out = PyDict::new(py);
-    out.set_item("outcome", outcome_code(result.outcome.as_str()))?;
+    out.set_item("outcome", outcome_code(result.outcome().as_str()))?;
     out.set_item("fall_time", touchdown.fall_time)?;
     out.set_item("toe_x", touchdown.toe_x)?;
     out.set_item("path", path.is_some())?;
