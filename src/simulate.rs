@@ -17,6 +17,21 @@ pub struct Controls {
     pub stiffness: f64,
 }
 
+impl Controls {
+    /// The controls of consecutive strides: the `i`-th touchdown angle with the `i`-th
+    /// stiffness (as many strides as the shorter list has values).
+    pub fn per_stride(touchdown_angles: &[f64], stiffnesses: &[f64]) -> Vec<Controls> {
+        touchdown_angles
+            .iter()
+            .zip(stiffnesses)
+            .map(|(&touchdown_angle, &stiffness)| Controls {
+                touchdown_angle,
+                stiffness,
+            })
+            .collect()
+    }
+}
+
 /// An apex reached in the simulation, in world coordinates.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct WorldApex {

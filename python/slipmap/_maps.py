@@ -18,16 +18,7 @@ from ._core import (
 )
 
 #: The result fields of :func:`apex_map`, in the order of the command line's ``map`` columns.
-FIELDS = (
-    "next_apex_x",
-    "next_apex_height",
-    "next_apex_speed",
-    "liftoff_vx",
-    "liftoff_vy",
-    "liftoff_angle",
-    "stance_time",
-    "max_compression",
-)
+FIELDS = tuple(_native.FIELDS)
 
 class ApexMapResult:
     """The result of :func:`apex_map`: one array per field, all of the broadcast shape of the

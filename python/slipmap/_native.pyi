@@ -6,6 +6,7 @@ import numpy as np
 import numpy.typing as npt
 
 OUTCOMES: list[str]
+FIELDS: list[str]
 PAPER_MASS: float
 PAPER_LEG_LENGTH: float
 PAPER_GRAVITY: float

@@ -8,7 +8,7 @@
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use slipmap::io::batch::{FAILED, INVALID_INPUT};
+use slipmap::io::batch::{FAILED, INVALID_INPUT, OUTPUT_COLUMNS};
 use slipmap::stance::{MethodSpec, StanceMap};
 use slipmap::Outcome;
 
@@ -53,6 +53,9 @@ fn outcome_code(name: &str) -> u8 {
         .position(|n| n == name)
         .expect("every outcome has a code") as u8
 }
+
+/// The batch format's result columns between `outcome` and `message`: apex_map's fields.
+const FIELD_COUNT: usize = OUTPUT_COLUMNS.len() - 2;
 
 /// Rows computed per rayon task: enough to amortise scheduling, few enough to balance.
 const ROWS_PER_TASK: usize = 256;
@@ -117,6 +120,8 @@ fn methods() -> PyResult<Vec<(&'static str, String, String)>> {
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("OUTCOMES", outcome_names().collect::<Vec<_>>())?;
+    // The names of apex_map's result fields: the batch format's columns after `outcome`.
+    m.add("FIELDS", OUTPUT_COLUMNS[1..=FIELD_COUNT].to_vec())?;
     m.add("PAPER_MASS", slipmap::SlipParams::PAPER_MASS)?;
     m.add("PAPER_LEG_LENGTH", slipmap::SlipParams::PAPER_LEG_LENGTH)?;
     m.add("PAPER_GRAVITY", slipmap::SlipParams::PAPER_GRAVITY)?;

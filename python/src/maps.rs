@@ -7,7 +7,7 @@ use slipmap::io::batch::{evaluate, Inputs};
 use slipmap::neutral::neutral_angle as neutral_search;
 use slipmap::{ApexState, SlipParams};
 
-use crate::{build_map, outcome_code, par_rows, value_error, RowError};
+use crate::{build_map, outcome_code, par_rows, value_error, RowError, FIELD_COUNT};
 
 /// The columns of one condition, as flat slices of equal length.
 fn columns<'a, const N: usize>(
@@ -32,7 +32,7 @@ type ApexMapOutput<'py> = (
 
 /// One apex return map per row of `apex_height, apex_speed, touchdown_angle, stiffness, mass,
 /// leg_length, gravity` (the batch format's row, evaluated by the same function as `slipmap
-/// map`). Returns the outcome codes, the batch format's eight result columns per row (NaN where
+/// map`). Returns the outcome codes, the batch format's result columns per row (NaN where
 /// undefined) and the first row that is invalid or failed, with its message.
 #[pyfunction]
 fn apex_map<'py>(
@@ -44,17 +44,18 @@ fn apex_map<'py>(
     let map = build_map(method, options)?;
     let (cols, rows) = columns(&columns7)?;
     let (codes, values, first_error) = py.detach(|| {
-        par_rows(rows, 8, crate::ROWS_PER_TASK, |i, out| {
+        par_rows(rows, FIELD_COUNT, crate::ROWS_PER_TASK, |i, out| {
             let inputs: Inputs = std::array::from_fn(|c| cols[c][i]);
             let result = evaluate(&*map, &inputs);
-            for (o, v) in out.iter_mut().zip(result.values) {
+            let values: [Option<f64>; FIELD_COUNT] = result.values;
+            for (o, v) in out.iter_mut().zip(values) {
                 *o = v.unwrap_or(f64::NAN);
             }
             let message = (!result.message.is_empty()).then_some(result.message);
             (outcome_code(result.outcome), message)
         })
     });
-    let values = Array2::from_shape_vec((rows, 8), values).expect("rows × 8 values");
+    let values = Array2::from_shape_vec((rows, FIELD_COUNT), values).expect("a full table");
     Ok((codes.into_pyarray(py), values.into_pyarray(py), first_error))
 }
 

@@ -55,14 +55,7 @@ fn simulate<'py>(
     let first_stiffness = stiffnesses.first().copied().unwrap_or(f64::NAN);
     let params = body(first_stiffness, mass, leg_length, gravity)?;
     let apex = ApexState::new(apex_height, apex_speed).map_err(value_error)?;
-    let controls: Vec<Controls> = touchdown_angles
-        .iter()
-        .zip(&stiffnesses)
-        .map(|(&touchdown_angle, &stiffness)| Controls {
-            touchdown_angle,
-            stiffness,
-        })
-        .collect();
+    let controls = Controls::per_stride(&touchdown_angles, &stiffnesses);
     let sim = py
         .detach(|| run_strides(&*map, &params, &apex, &controls, sample_dt))
         .map_err(value_error)?;

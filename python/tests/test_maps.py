@@ -6,11 +6,10 @@ import numpy as np
 import pytest
 
 import slipmap
+from slipmap._maps import FIELDS
 from slipmap import Outcome
 from scipy_reference import apex_step
 
-FIELDS = ("next_apex_x", "next_apex_height", "next_apex_speed", "liftoff_vx", "liftoff_vy",
-          "liftoff_angle", "stance_time", "max_compression")
 
 
 def same(a, b):

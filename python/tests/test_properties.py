@@ -7,10 +7,9 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 
 import slipmap
+from slipmap._maps import FIELDS
 from slipmap import Outcome
 
-FIELDS = ("next_apex_x", "next_apex_height", "next_apex_speed", "liftoff_vx", "liftoff_vy",
-          "liftoff_angle", "stance_time", "max_compression")
 METHODS = [m.name for m in slipmap.methods()]
 anything = st.floats(allow_nan=True, allow_infinity=True, allow_subnormal=True)
 # Mostly physical values, with the extremes mixed in.

@@ -10,11 +10,10 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import slipmap
+from slipmap._maps import FIELDS
 
 COLUMNS = ("apex_height", "apex_speed", "touchdown_angle", "stiffness", "mass", "leg_length",
            "gravity")
-FIELDS = ("next_apex_x", "next_apex_height", "next_apex_speed", "liftoff_vx", "liftoff_vy",
-          "liftoff_angle", "stance_time", "max_compression")
 
 
 def shared_set():

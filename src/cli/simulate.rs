@@ -64,14 +64,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     anyhow::ensure!(strides >= 1, "--strides must be at least 1");
     let angles = per_stride("touchdown-angle", &args.touchdown_angle, strides)?;
     let stiffnesses = per_stride("stiffness", &args.stiffness, strides)?;
-    let controls: Vec<Controls> = angles
-        .iter()
-        .zip(&stiffnesses)
-        .map(|(&touchdown_angle, &stiffness)| Controls {
-            touchdown_angle,
-            stiffness,
-        })
-        .collect();
+    let controls = Controls::per_stride(&angles, &stiffnesses);
     let sample_dt = args.trajectory.as_ref().map(|_| args.sample_dt);
     let sim = simulate(&*map, &params, &apex, &controls, sample_dt)?;
     // Write the trajectory first so that a failure leaves neither file behind.
