@@ -12,6 +12,7 @@ import argparse
 import csv
 import os
 import pathlib
+import resource
 import subprocess
 import sys
 import tempfile
@@ -35,13 +36,23 @@ def conditions(n, seed=1):
                             rng.uniform(-0.1, 0.5, n), rng.uniform(125.0, 1000.0, n)])
 
 
+def cpu_seconds():
+    """CPU time of this process and its finished children (all threads, user + system)."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(
+        resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def best_of(repeat, run):
-    times = []
+    """The best wall time and the best CPU time of ``repeat`` runs: on a shared machine the
+    CPU time is the steadier measure of the work done."""
+    wall, cpu = [], []
     for _ in range(repeat):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), cpu_seconds()
         run()
-        times.append(time.perf_counter() - start)
-    return min(times)
+        wall.append(time.perf_counter() - start)
+        cpu.append(cpu_seconds() - start_cpu)
+    return min(wall), min(cpu)
 
 
 def main():
@@ -61,7 +72,7 @@ def main():
         nonlocal result
         result = slipmap.apex_map(**columns)
 
-    python_s = best_of(args.repeat, python_run)
+    python_s, python_cpu = best_of(args.repeat, python_run)
 
     with tempfile.TemporaryDirectory() as tmp:
         source, target = pathlib.Path(tmp, "in.csv"), pathlib.Path(tmp, "out.csv")
@@ -71,7 +82,7 @@ def main():
             w.writerows(rows.tolist())  # repr: the CLI reads back the same doubles
         command = [str(args.cli), "map", "--method", "exact", "--quiet", "--input", str(source),
                    "--output", str(target)]
-        cli_s = best_of(args.repeat, lambda: subprocess.run(command, check=True,
+        cli_s, cli_cpu = best_of(args.repeat, lambda: subprocess.run(command, check=True,
                                                             capture_output=True))
         # The two agree bit for bit (checked on the first rows; the tests check more).
         with open(target, newline="") as f:
@@ -82,19 +93,24 @@ def main():
                 assert (cell == "" and np.isnan(ours)) or float(cell) == ours, i
 
     sample = rows[: args.scipy_rows]
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), cpu_seconds()
     for r in sample:
         apex_step(*r)
     scipy_s = (time.perf_counter() - start) / len(sample) * args.rows
+    scipy_cpu = (cpu_seconds() - start_cpu) / len(sample) * args.rows
 
-    print(f"{args.rows} exact apex maps, {os.cpu_count()} cores, best of {args.repeat}")
-    print(f"slipmap.apex_map   {python_s:8.3f} s   {args.rows / python_s / 1e3:9.1f} k/s")
-    print(f"slipmap map (CLI)  {cli_s:8.3f} s   {args.rows / cli_s / 1e3:9.1f} k/s")
-    print(f"SciPy solve_ivp    {scipy_s:8.1f} s   {args.rows / scipy_s / 1e3:9.3f} k/s "
-          f"(extrapolated from {len(sample)} rows, one core)")
-    print(f"Python / CLI throughput: {cli_s / python_s:.2f}")
-    print(f"Python / SciPy throughput: {scipy_s / python_s:.0f}")
-
+    n = args.rows
+    print(f"{n} exact apex maps, {os.cpu_count()} cores, best of {args.repeat}")
+    print(f"{'':18} {'wall s':>9} {'k/s wall':>10} {'CPU s':>9} {'k/CPU-s':>9}")
+    print(f"{'slipmap.apex_map':18} {python_s:9.3f} {n / python_s / 1e3:10.1f} "
+          f"{python_cpu:9.3f} {n / python_cpu / 1e3:9.1f}")
+    print(f"{'slipmap map (CLI)':18} {cli_s:9.3f} {n / cli_s / 1e3:10.1f} "
+          f"{cli_cpu:9.3f} {n / cli_cpu / 1e3:9.1f}")
+    print(f"{'SciPy solve_ivp':18} {scipy_s:9.1f} {n / scipy_s / 1e3:10.3f} "
+          f"{scipy_cpu:9.1f} {n / scipy_cpu / 1e3:9.3f} (from {len(sample)} rows, one core)")
+    print(f"Python / CLI throughput: {cli_s / python_s:.2f} wall, {cli_cpu / python_cpu:.2f} CPU")
+    print(f"Python / SciPy throughput: {scipy_s / python_s:.0f} wall, "
+          f"{scipy_cpu / python_cpu:.0f} CPU")
 
 if __name__ == "__main__":
     main()
