@@ -50,7 +50,8 @@ class Simulation:
     touchdown_angle, stiffness, outcome : arrays, one element per stride taken
         Its controls (rad, N/m) and its :class:`Outcome` code.
     ended_with : Outcome
-        The outcome of the last stride (``OK`` when every stride reached its next apex).
+        The outcome of the last stride (``OK`` when every stride reached its next apex; with
+        ``final_apex`` false, the last one's next apex runs backwards, where the run ends).
     stop_reason : str or None
         Why a stride could not start (its apex is below the touchdown height).
     trajectory : Trajectory or None
@@ -115,7 +116,7 @@ def simulate(
 
     Examples
     --------
-    >>> sim = slipmap.simulate(1.2, 3.0, 0.25, 500.0, strides=5)
+    >>> sim = slipmap.simulate(1.2, 3.0, 0.2, 500.0, strides=5)
     >>> sim.ended_with, len(sim.apex_height)
     (Outcome.OK, 6)
     """

@@ -71,12 +71,12 @@ fn simulate<'py>(
     put(
         &out,
         "apex_height",
-        apexes.iter().map(|a| a.apex.height).collect(),
+        apexes.iter().map(|a| a.apex.height()).collect(),
     )?;
     put(
         &out,
         "apex_speed",
-        apexes.iter().map(|a| a.apex.speed).collect(),
+        apexes.iter().map(|a| a.apex.speed()).collect(),
     )?;
     let strides = &sim.strides;
     let angles = strides.iter().map(|s| s.controls.touchdown_angle).collect();

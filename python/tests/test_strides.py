@@ -8,11 +8,11 @@ from slipmap import Outcome, Phase
 
 
 def test_strides_chain_single_steps():
-    sim = slipmap.simulate(1.2, 3.0, 0.25, 500.0, strides=4)
+    sim = slipmap.simulate(1.2, 3.0, 0.2, 500.0, strides=4)
     assert sim.ended_with is Outcome.OK and sim.final_apex and sim.stop_reason is None
     assert len(sim.outcome) == 4 and len(sim.apex_height) == 5
     for i in range(4):
-        step = slipmap.apex_map(sim.apex_height[i], sim.apex_speed[i], 0.25, 500.0)
+        step = slipmap.apex_map(sim.apex_height[i], sim.apex_speed[i], 0.2, 500.0)
         assert step.next_apex_height == sim.apex_height[i + 1]
         assert step.next_apex_speed == sim.apex_speed[i + 1]
         assert sim.x[i] + step.next_apex_x == sim.x[i + 1]
@@ -75,3 +75,11 @@ def test_the_stance_path_runs_from_touchdown_to_the_liftoff_of_the_step():
     assert empty.outcome is Outcome.NO_STANCE and len(empty) == 0
     with pytest.raises(ValueError, match="apex_height"):
         slipmap.stance_path(0.5, 3.0, 0.25, 500.0)
+
+
+def test_a_run_ends_at_a_next_apex_that_runs_backwards():
+    sim = slipmap.simulate(1.2, 3.0, 0.25, 500.0, strides=6)
+    assert not sim.final_apex and sim.ended_with is Outcome.OK and sim.stop_reason is None
+    last = slipmap.apex_map(sim.apex_height[-1], sim.apex_speed[-1], 0.25, 500.0)
+    assert last.outcome is Outcome.OK and last.next_apex_speed < 0
+    assert len(sim.apex_height) == len(sim.outcome) < 6
