@@ -292,7 +292,14 @@ fn assemble(
     #[cfg(feature = "figures")]
     let figures = {
         let example = study.stride_example(&config.example)?;
-        super::figures::render_all(&summary, example.as_ref(), out_dir)?
+        // The maps that are not the paper's get figures of their own beside the paper's.
+        let new_methods: Vec<String> = config
+            .methods
+            .iter()
+            .filter(|m| matches!(m.spec, crate::stance::MethodSpec::GravityAveraged(_)))
+            .map(|m| m.name.clone())
+            .collect();
+        super::figures::render_all(&summary, example.as_ref(), &new_methods, out_dir)?
     };
     #[cfg(not(feature = "figures"))]
     let figures: Vec<(&str, &str)> = Vec::new();
