@@ -302,7 +302,7 @@ fn assemble(
         super::figures::render_all(&summary, example.as_ref(), &new_methods, out_dir)?
     };
     #[cfg(not(feature = "figures"))]
-    let figures: Vec<(&str, &str)> = Vec::new();
+    let figures: Vec<(String, String)> = Vec::new();
     timing_s.insert("figures".into(), clock.elapsed().as_secs_f64());
     let computed: f64 = timing_s.values().sum();
     timing_s.insert("total".into(), computed);
