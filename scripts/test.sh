@@ -3,4 +3,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo test
+# The Python package, built into target/venv and tested there.
+bash scripts/python-test.sh
 bash scripts/e2e.sh
