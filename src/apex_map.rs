@@ -16,7 +16,7 @@ pub struct NextApex {
     pub x: f64,
     /// Apex height `y_a'` (m).
     pub height: f64,
-    /// Horizontal speed `ẋ_a'` (m/s); negative when the body bounced backwards.
+    /// Horizontal speed `ẋ_a'` (m/s); negative when the step [`Outcome::Reverses`].
     pub speed: f64,
 }
 
@@ -31,7 +31,8 @@ pub struct Step {
     pub stance: StanceResult,
     /// Cartesian body velocity at liftoff `(ẋ_lo, ẏ_lo)`, when the leg lifts off.
     pub liftoff_velocity: Option<(f64, f64)>,
-    /// The next apex, when the outcome is `Ok`.
+    /// The next apex, when the body lifts off rising (`Ok`, or `Reverses` with a negative
+    /// speed).
     pub next_apex: Option<NextApex>,
 }
 
@@ -52,7 +53,7 @@ pub fn apex_return_map<M: StanceMap + ?Sized>(
     let liftoff = result.liftoff_cartesian;
     let liftoff_velocity = liftoff.map(|c| (c.vx, c.vy));
     let next_apex = match (result.outcome, liftoff) {
-        (Outcome::Ok, Some(c)) => ascent(params, &c).map(|ascent| NextApex {
+        (outcome, Some(c)) if outcome.reaches_apex() => ascent(params, &c).map(|ascent| NextApex {
             // The body at liftoff is −l0 sin θ_lo ahead of the toe.
             x: touchdown.toe_x + c.x + ascent.distance,
             height: ascent.height,

@@ -43,6 +43,13 @@ pub fn check_touchdown_angle(touchdown_angle: f64) -> Result<f64, SlipError> {
     Ok(touchdown_angle)
 }
 
+/// The body height at touchdown, `y_td = l0 cos θ_td`: an apex must be above it to touch
+/// down at `touchdown_angle` (checked as in [`check_touchdown_angle`]).
+#[inline]
+pub fn touchdown_height(params: &SlipParams, touchdown_angle: f64) -> Result<f64, SlipError> {
+    Ok(params.leg_length() * check_touchdown_angle(touchdown_angle)?.cos())
+}
+
 /// Falls from `apex` until the toe, held at `touchdown_angle` from the vertical, touches the
 /// ground at body height `y_td = l0 cos θ_td`.
 ///

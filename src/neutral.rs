@@ -10,6 +10,7 @@
 
 use crate::apex_map::apex_return_map;
 use crate::error::SlipError;
+use crate::flight::touchdown_height;
 use crate::math::brent::brent;
 use crate::model::{ApexState, SlipParams};
 use crate::stance::StanceMap;
@@ -52,6 +53,29 @@ fn symmetry_defect<M: StanceMap + ?Sized>(
     Ok(step.stance.liftoff.map(|lo| lo.angle + angle))
 }
 
+/// The smallest angle in `[0, last]` at which the body touches down from `apex`
+/// (`y_a > l0 cos θ`), or `None` when it touches down at none.
+fn first_touchdown_angle(
+    params: &SlipParams,
+    apex: &ApexState,
+    last: f64,
+) -> Result<Option<f64>, SlipError> {
+    let l0 = params.leg_length();
+    let mut angle = if apex.height > l0 {
+        0.0
+    } else {
+        (apex.height / l0).acos()
+    };
+    // acos rounds, and near the vertical cos θ rounds to 1: step out until the apex is above
+    // the touchdown height, doubling the step from 1e-12 rad.
+    let mut step = 1e-12;
+    while angle <= last && !(apex.height > touchdown_height(params, angle)?) {
+        angle += step;
+        step *= 2.0;
+    }
+    Ok((angle <= last).then_some(angle))
+}
+
 /// The neutral touchdown angle of `map` for `apex` and the stiffness in `params`.
 ///
 /// Errors only on invalid input or a numerical failure of the map.
@@ -63,14 +87,14 @@ pub fn neutral_angle<M: StanceMap + ?Sized>(
     if apex.speed == 0.0 {
         return Ok(Neutral::Angle(0.0));
     }
-    let l0 = params.leg_length();
-    // Touchdown needs y_a > l0 cos θ: below l0 the scan starts past acos(y_a/l0).
-    let first = if apex.height >= l0 {
-        0.0
-    } else {
-        (apex.height / l0).acos() + 1e-9
-    };
     let last = std::f64::consts::FRAC_PI_2 - SCAN_MARGIN;
+    let Some(first) = first_touchdown_angle(params, apex, last)? else {
+        return Ok(Neutral::None(format!(
+            "the apex height {} m is too low to touch down with the leg less than {last} rad \
+             from the vertical",
+            apex.height
+        )));
+    };
     let mut previous: Option<(f64, f64)> = None;
     let mut lifted_off = false;
     let mut k = 0;

@@ -1,10 +1,10 @@
 //! Multi-step simulation: strides of the apex return map from an apex, with a fixed or
-//! per-stride touchdown angle and stiffness, stopping at the first step that does not reach a
-//! next apex.
+//! per-stride touchdown angle and stiffness, stopping at the first stride that is not `ok`
+//! (a fall, a backward bounce, …) with that stride's outcome.
 
 use crate::apex_map::{apex_return_map, Step};
 use crate::error::SlipError;
-use crate::flight::ballistic;
+use crate::flight::{ballistic, touchdown_height};
 use crate::model::{ApexState, CartesianState, Outcome, SlipParams};
 use crate::stance::StanceMap;
 
@@ -13,8 +13,10 @@ use crate::stance::StanceMap;
 pub struct Controls {
     /// Touchdown angle `θ_td` (rad).
     pub touchdown_angle: f64,
-    /// Leg stiffness `k` (N/m).
-    pub stiffness: f64,
+    /// Leg stiffness `k` (N/m) of this stride; `None` keeps the stiffness of the
+    /// [`SlipParams`] given to [`simulate`]. This is the only rule: a stride runs with its own
+    /// stiffness when it names one and with the body's otherwise.
+    pub stiffness: Option<f64>,
 }
 
 /// An apex reached in the simulation, in world coordinates.
@@ -24,19 +26,26 @@ pub struct WorldApex {
     pub t: f64,
     /// Horizontal position, the first apex at `x = 0` (m).
     pub x: f64,
-    /// The apex state.
-    pub apex: ApexState,
+    /// Apex height (m).
+    pub height: f64,
+    /// Horizontal speed (m/s); negative only for the apex after a stride that
+    /// [`Outcome::Reverses`], which ends the simulation.
+    pub speed: f64,
 }
 
-/// One stride: its starting apex, its controls and the step that followed.
+/// One stride: its starting apex, its controls and what happened.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stride {
     /// The apex the stride starts from.
     pub start: WorldApex,
-    /// Its controls.
+    /// Its controls, with the stiffness actually used.
     pub controls: Controls,
-    /// The step.
-    pub step: Step,
+    /// The outcome of the stride.
+    pub outcome: Outcome,
+    /// The step, or `None` when the starting apex is not above the touchdown height
+    /// `l0 cos θ_td`: the leg cannot reach its touchdown angle before the ground, and the
+    /// stride's outcome is [`Outcome::Falls`].
+    pub step: Option<Step>,
 }
 
 /// Flight or stance.
@@ -69,25 +78,30 @@ pub struct TrajectoryPoint {
 pub struct Simulation {
     /// The strides taken; the last one is the first whose outcome is not `Ok`, if any.
     pub strides: Vec<Stride>,
-    /// The apex after the last stride, when that stride was `Ok`.
+    /// The apex after the last stride, when that stride reached one (`Ok`, or `Reverses`
+    /// with a negative speed).
     pub final_apex: Option<WorldApex>,
     /// Sampled trajectory, when asked for.
     pub trajectory: Vec<TrajectoryPoint>,
-    /// Why a later stride could not start (its apex is too low for its touchdown angle).
-    pub stop_reason: Option<String>,
 }
 
 impl Simulation {
-    /// The outcome that ended the simulation (`Ok` when every stride succeeded).
+    /// The outcome that ended the simulation: that of the last stride (`Ok` when every
+    /// stride succeeded, or when there were no strides).
     pub fn outcome(&self) -> Outcome {
-        self.strides.last().map_or(Outcome::Ok, |s| s.step.outcome)
+        self.strides.last().map_or(Outcome::Ok, |s| s.outcome)
     }
 }
 
-/// Runs `controls.len()` strides of `map` from `apex`, stopping at the first stride that is
-/// not `Ok`, or before a stride whose apex is too low for its touchdown angle
-/// ([`Simulation::stop_reason`]). With `sample_dt`, the trajectory is sampled every `sample_dt` seconds in flight
-/// and along the map's predicted stance path (maps without a path contribute only flight).
+/// Runs `controls.len()` strides of `map` from `apex`, stopping after the first stride that
+/// is not `Ok`. Each stride uses its own [`Controls::stiffness`] when it names one, and the
+/// stiffness of `params` otherwise.
+///
+/// A later stride whose starting apex is not above its touchdown height `l0 cos θ_td` is a
+/// fall ([`Stride::step`] is `None`); for the first stride that is invalid input, as in
+/// [`apex_return_map`]. With `sample_dt`, the trajectory is sampled every `sample_dt` seconds
+/// in flight and along the map's predicted stance path (maps without a path contribute only
+/// flight).
 pub fn simulate<M: StanceMap + ?Sized>(
     map: &M,
     params: &SlipParams,
@@ -102,52 +116,58 @@ pub fn simulate<M: StanceMap + ?Sized>(
         strides: Vec::with_capacity(controls.len()),
         final_apex: None,
         trajectory: Vec::new(),
-        stop_reason: None,
     };
+    let mut start = *apex;
     let mut current = WorldApex {
         t: 0.0,
         x: 0.0,
-        apex: *apex,
+        height: apex.height,
+        speed: apex.speed,
     };
     for (index, c) in controls.iter().enumerate() {
-        let p = params.with_stiffness(c.stiffness)?;
-        let step = match apex_return_map(map, &p, &current.apex, c.touchdown_angle) {
-            Ok(step) => step,
-            // A reached apex below the next touchdown height is a physical end, not bad input.
-            Err(
-                e @ SlipError::InvalidValue {
-                    name: "apex_height",
-                    ..
-                },
-            ) if index > 0 => {
-                sim.stop_reason = Some(format!("stride {index}: {e}"));
-                sim.final_apex = Some(current);
-                return Ok(sim);
-            }
-            Err(e) => return Err(e),
+        let p = match c.stiffness {
+            Some(k) => params.with_stiffness(k)?,
+            None => *params,
         };
+        let controls = Controls {
+            touchdown_angle: c.touchdown_angle,
+            stiffness: Some(p.stiffness()),
+        };
+        let too_low = index > 0 && !(start.height > touchdown_height(&p, c.touchdown_angle)?);
+        if too_low {
+            sim.strides.push(Stride {
+                start: current,
+                controls,
+                outcome: Outcome::Falls,
+                step: None,
+            });
+            return Ok(sim);
+        }
+        let step = apex_return_map(map, &p, &start, c.touchdown_angle)?;
         if let Some(dt) = sample_dt {
             sample_stride(map, &p, index, &current, &step, dt, &mut sim.trajectory)?;
         }
         sim.strides.push(Stride {
             start: current,
-            controls: *c,
-            step,
+            controls,
+            outcome: step.outcome,
+            step: Some(step),
         });
-        let (Outcome::Ok, Some(next), Some(t_stance)) =
-            (step.outcome, step.next_apex, step.stance.stance_time)
-        else {
+        let (Some(next), Some(t_stance)) = (step.next_apex, step.stance.stance_time) else {
             return Ok(sim);
         };
         let vy_lo = step.liftoff_velocity.map_or(0.0, |v| v.1);
         current = WorldApex {
             t: current.t + step.touchdown.fall_time + t_stance + vy_lo / p.gravity(),
             x: current.x + next.x,
-            apex: ApexState {
-                height: next.height,
-                speed: next.speed,
-            },
+            height: next.height,
+            speed: next.speed,
         };
+        if step.outcome != Outcome::Ok {
+            sim.final_apex = Some(current);
+            return Ok(sim);
+        }
+        start = ApexState::new(next.height, next.speed)?;
     }
     sim.final_apex = Some(current);
     Ok(sim)
@@ -165,8 +185,8 @@ fn sample_stride<M: StanceMap + ?Sized>(
     let g = params.gravity();
     let apex_state = CartesianState {
         x: start.x,
-        y: start.apex.height,
-        vx: start.apex.speed,
+        y: start.height,
+        vx: start.speed,
         vy: 0.0,
     };
     let flight = |from: &CartesianState, t0: f64, duration: f64, out: &mut Vec<_>| {
@@ -202,10 +222,89 @@ fn sample_stride<M: StanceMap + ?Sized>(
             });
         }
     }
-    if step.outcome == Outcome::Ok {
+    if step.outcome.reaches_apex() {
         let mut lo = liftoff.to_cartesian();
         lo.x += toe_x;
         flight(&lo, start.t + fall + t_stance, lo.vy / g, out);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stance::ExactStance;
+
+    fn run(apex: (f64, f64), angle: f64, stiffness: Option<f64>, strides: usize) -> Simulation {
+        let params = SlipParams::paper(500.0).unwrap();
+        let apex = ApexState::new(apex.0, apex.1).unwrap();
+        let controls = vec![
+            Controls {
+                touchdown_angle: angle,
+                stiffness,
+            };
+            strides
+        ];
+        simulate(&ExactStance::default(), &params, &apex, &controls, None).unwrap()
+    }
+
+    #[test]
+    fn a_fall_ends_the_run_with_that_outcome() {
+        // Fixed controls that lose height every stride: the apex after stride 6 is below the
+        // touchdown height l0 cos 0.2, so the leg cannot reach its angle before the ground.
+        let sim = run((1.2, 3.0), 0.2, None, 10);
+        assert_eq!(sim.outcome(), Outcome::Falls);
+        assert_eq!(sim.strides.len(), 8);
+        assert!(sim.final_apex.is_none());
+        let (last, before) = (sim.strides[7], sim.strides[6]);
+        assert!(last.step.is_none());
+        assert!(last.start.height <= 0.2f64.cos(), "{:?}", last.start);
+        // Its start is the apex the previous stride reached.
+        let next = before.step.unwrap().next_apex.unwrap();
+        assert_eq!(last.start.height, next.height);
+        assert!(sim.strides[..7].iter().all(|s| s.outcome == Outcome::Ok));
+    }
+
+    #[test]
+    fn a_backward_bounce_ends_the_run_with_its_apex() {
+        // Hopping in place with the toe ahead pushes the body backwards.
+        let sim = run((1.2, 0.0), 0.1, None, 3);
+        assert_eq!(sim.outcome(), Outcome::Reverses);
+        assert_eq!(sim.strides.len(), 1);
+        let step = sim.strides[0].step.unwrap();
+        let last = sim.final_apex.unwrap();
+        assert!(last.speed < 0.0 && last.x < 0.0, "{last:?}");
+        assert_eq!(last.speed, step.next_apex.unwrap().speed);
+        assert_eq!(last.speed, step.liftoff_velocity.unwrap().0);
+        // No apex a stride could start from: the model rejects negative apex speeds.
+        assert!(ApexState::new(last.height, last.speed).is_err());
+    }
+
+    #[test]
+    fn a_stride_uses_its_own_stiffness_or_the_bodys() {
+        let params = SlipParams::paper(500.0).unwrap();
+        let apex = ApexState::new(1.2, 3.0).unwrap();
+        let exact = ExactStance::default();
+        let once = |params: &SlipParams, stiffness| {
+            let c = [Controls {
+                touchdown_angle: 0.25,
+                stiffness,
+            }];
+            simulate(&exact, params, &apex, &c, None).unwrap()
+        };
+        let stiffer = params.with_stiffness(800.0).unwrap();
+        let direct = |p: &SlipParams| {
+            let step = apex_return_map(&exact, p, &apex, 0.25).unwrap();
+            step.next_apex.unwrap().height
+        };
+        let body = once(&params, None);
+        assert_eq!(body.strides[0].controls.stiffness, Some(500.0));
+        assert_eq!(body.final_apex.unwrap().height, direct(&params));
+        // A stride's own stiffness wins over the body's, whatever the body's is.
+        let own = once(&params, Some(800.0));
+        assert_eq!(own.strides[0].controls.stiffness, Some(800.0));
+        assert_eq!(own.final_apex.unwrap().height, direct(&stiffer));
+        assert_eq!(once(&stiffer, Some(800.0)), own);
+        assert_ne!(direct(&stiffer), direct(&params));
+    }
 }

@@ -38,7 +38,8 @@ fn map_copies_columns_through_keeps_order_and_applies_defaults() {
                  a,500,0.25,3,1.2,\n\
                  b,500,0,0,1.2,1\n\
                  \"c, quoted\",500,0.25,3,1.2,2\n\
-                 d,-5,0.25,3,1.2,1\n";
+                 d,-5,0.25,3,1.2,1\n\
+                 e,500,0.1,0,1.2,\n";
     let out = slipmap(
         &["map", "--input", "-", "--output", "-", "--quiet"],
         Some(input.as_bytes()),
@@ -61,7 +62,7 @@ fn map_copies_columns_through_keeps_order_and_applies_defaults() {
     assert_eq!(header.last().unwrap(), "message");
     let rows: Vec<csv::StringRecord> = r.records().map(|r| r.unwrap()).collect();
     let labels: Vec<&str> = rows.iter().map(|r| &r[0]).collect();
-    assert_eq!(labels, ["a", "b", "c, quoted", "d"]);
+    assert_eq!(labels, ["a", "b", "c, quoted", "d", "e"]);
     // An empty mass cell takes the default 1 kg: rows a and b agree with the library.
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     assert_eq!(&rows[0][col("outcome")], "ok");
@@ -95,6 +96,11 @@ fn map_copies_columns_through_keeps_order_and_applies_defaults() {
         &rows[3]
     );
     assert_eq!(&rows[3][col("next_apex_x")], "");
+    // Hopping in place with the toe ahead bounces backwards: the next apex is data, with
+    // its negative speed, under its own outcome.
+    assert_eq!(&rows[4][col("outcome")], "reverses");
+    assert!(rows[4][col("next_apex_speed")].parse::<f64>().unwrap() < 0.0);
+    assert!(rows[4][col("next_apex_x")].parse::<f64>().unwrap() < 0.0);
 }
 
 #[test]
@@ -279,4 +285,106 @@ fn simulate_writes_the_apex_sequence() {
         "{}",
         stderr(&o)
     );
+}
+
+/// The apex rows of a simulation, as `(stride, height, outcome)`.
+fn apex_rows(stdout: &[u8]) -> Vec<(String, f64, String)> {
+    let mut r = csv::Reader::from_reader(stdout);
+    r.records()
+        .map(|r| {
+            let r = r.unwrap();
+            (r[0].to_string(), r[3].parse().unwrap(), r[7].to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn simulate_reports_a_fall_as_the_outcome_and_exits_with_status_3() {
+    // Fixed controls that lose height stride after stride: stride 7 starts below the touchdown
+    // height cos 0.2 and falls.
+    let o = slipmap(
+        &[
+            "simulate",
+            "--apex-height",
+            "1.2",
+            "--apex-speed",
+            "3",
+            "--touchdown-angle",
+            "0.2",
+            "--stiffness",
+            "500",
+            "--strides",
+            "10",
+        ],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let rows = apex_rows(&o.stdout);
+    assert_eq!(rows.len(), 8, "strides 0-7, no apex after the fall: {rows:?}");
+    assert!(rows[..7].iter().all(|r| r.2 == "ok"), "{rows:?}");
+    assert_eq!(rows[7].2, "falls");
+    assert!(rows[7].1 <= 0.2f64.cos());
+    let e = stderr(&o);
+    assert!(e.contains("7 of 10 strides ok; stride 7 falls"), "{e}");
+    assert!(!e.contains("invalid") && !e.contains("error"), "{e}");
+}
+
+#[test]
+fn simulate_stops_at_a_backward_bounce_with_its_apex() {
+    let o = slipmap(
+        &[
+            "simulate",
+            "--apex-height",
+            "1.2",
+            "--apex-speed",
+            "0",
+            "--touchdown-angle",
+            "0.1",
+            "--stiffness",
+            "500",
+            "--strides",
+            "4",
+        ],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(rows.len(), 3, "header, the stride, the apex it reached:\n{text}");
+    assert!(rows[1].ends_with(",0.1,500,reverses"), "{text}");
+    let speed: f64 = rows[2].split(',').nth(4).unwrap().parse().unwrap();
+    assert!(speed < 0.0, "{text}");
+    assert!(stderr(&o).contains("0 of 4 strides ok; stride 0 reverses"));
+}
+
+#[test]
+fn neutral_without_a_solution_says_why_on_stderr_and_exits_with_status_3() {
+    let args = |height: &str, speed: &str, k: &str| {
+        slipmap(
+            &[
+                "neutral",
+                "--apex-height",
+                height,
+                "--apex-speed",
+                speed,
+                "--stiffness",
+                k,
+            ],
+            None,
+        )
+    };
+    // A very soft leg at high speed falls at every touchdown angle.
+    let o = args("1.1", "8", "5");
+    assert_eq!(o.status.code(), Some(3));
+    assert!(o.stdout.is_empty(), "{:?}", String::from_utf8_lossy(&o.stdout));
+    assert!(stderr(&o).starts_with("no neutral angle: "), "{}", stderr(&o));
+    // An apex at the leg length touches down only off the vertical; no angle was given, so
+    // none is complained about.
+    let o = args("1.0", "3", "500");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let angle: f64 = String::from_utf8_lossy(&o.stdout).trim().parse().unwrap();
+    assert!(angle > 0.0 && angle < 1.0, "{angle}");
+    let o = args("0.01", "3", "500");
+    assert_eq!(o.status.code(), Some(3));
+    assert!(stderr(&o).contains("too low to touch down"), "{}", stderr(&o));
 }

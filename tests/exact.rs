@@ -58,12 +58,13 @@ fn agrees_with_an_independent_polar_rk4_on_random_conditions() {
             Reference::Liftoff(lo, t, r_min) => {
                 let ours = step.stance.liftoff.expect("lifts off like the reference");
                 let (vx, vy) = lo.velocity();
-                // Outcomes agree away from the ok/descending boundary ẏ_lo = 0.
-                if vy.abs() > 1e-9 * v_scale {
-                    let expected = if vy > 0.0 {
-                        Outcome::Ok
-                    } else {
-                        Outcome::DescendingLiftoff
+                // Outcomes agree away from the boundaries ẏ_lo = 0 (ok/descending) and
+                // ẋ_lo = 0 (ok/reverses).
+                if vy.abs() > 1e-9 * v_scale && vx.abs() > 1e-9 * v_scale {
+                    let expected = match (vy > 0.0, vx < 0.0) {
+                        (false, _) => Outcome::DescendingLiftoff,
+                        (true, true) => Outcome::Reverses,
+                        (true, false) => Outcome::Ok,
                     };
                     assert_eq!(step.outcome, expected);
                 }
@@ -98,6 +99,7 @@ fn agrees_with_an_independent_polar_rk4_on_random_conditions() {
     }
     for o in [
         Outcome::Ok,
+        Outcome::Reverses,
         Outcome::DescendingLiftoff,
         Outcome::Falls,
         Outcome::NoStance,

@@ -90,7 +90,7 @@ fn apex_heights_repeat_stride_after_stride_at_the_neutral_angle() {
         .unwrap();
     let controls = [Controls {
         touchdown_angle: theta,
-        stiffness: 600.0,
+        stiffness: None,
     }; 8];
     let sim = simulate(&exact, &params, &apex, &controls, None).unwrap();
     assert_eq!(sim.strides.len(), 8);
@@ -98,9 +98,9 @@ fn apex_heights_repeat_stride_after_stride_at_the_neutral_angle() {
     // The neutral orbit is a fixed point of the apex map (unstable or marginally stable), so
     // small errors can grow from stride to stride; eight strides stay within 1e-7.
     for s in &sim.strides {
-        assert!((s.start.apex.height - 1.25).abs() < 1e-7, "{:?}", s.start);
+        assert!((s.start.height - 1.25).abs() < 1e-7, "{:?}", s.start);
     }
-    assert!((last.apex.height - 1.25).abs() < 1e-7);
+    assert!((last.height - 1.25).abs() < 1e-7);
 }
 
 #[test]

@@ -1,4 +1,5 @@
-//! Subcommands. Exit codes: 0 success, 1 failure, 2 usage error (clap).
+//! Subcommands. Exit codes: 0 success, 1 failure, 2 usage error (clap), 3 no result (the
+//! command ran, but the physics has no answer: see [`Status::NoResult`]).
 
 mod map;
 mod neutral;
@@ -18,7 +19,10 @@ use slipmap::stance::{BottomRule, MeanPoint, MethodSpec, StanceMap};
     long_about = "Exact and approximate stance maps of the spring-loaded inverted pendulum \
                   (SLIP), and the accuracy study of Arslan, Saranli & Morgul (ICRA 2009).\n\n\
                   Conventions: SI units; leg angle from the vertical, positive with the toe \
-                  ahead of the hip."
+                  ahead of the hip.\n\n\
+                  Exit status: 0 success; 1 error (message on stderr); 2 usage error; 3 no \
+                  result: the command ran but the physics has no answer (`neutral` finds no \
+                  neutral angle, `simulate` ends before its last stride is `ok`)."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -147,7 +151,18 @@ impl MethodArgs {
     }
 }
 
-pub fn run(cli: Cli) -> Result<()> {
+/// How a command that ran to the end finished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// The answer was computed (exit status 0).
+    Success,
+    /// The command ran correctly but the physics has no answer: no neutral angle, or a
+    /// simulation that ended before its last stride was `ok` (exit status 3). Outputs are
+    /// complete and say why.
+    NoResult,
+}
+
+pub fn run(cli: Cli) -> Result<Status> {
     if let Some(threads) = cli.threads {
         anyhow::ensure!(threads >= 1, "--threads must be at least 1, got {threads}");
         rayon::ThreadPoolBuilder::new()
@@ -155,11 +170,12 @@ pub fn run(cli: Cli) -> Result<()> {
             .build_global()
             .context("starting the thread pool")?;
     }
+    let success = |()| Status::Success;
     match cli.command {
-        Command::Map(args) => map::run(args),
+        Command::Map(args) => map::run(args).map(success),
         Command::Simulate(args) => simulate::run(args),
-        Command::Reproduce(args) => reproduce::run(args),
-        Command::Merge(args) => reproduce::run_merge(args),
+        Command::Reproduce(args) => reproduce::run(args).map(success),
+        Command::Merge(args) => reproduce::run_merge(args).map(success),
         Command::Neutral(args) => neutral::run(args),
     }
 }

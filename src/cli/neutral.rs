@@ -6,7 +6,9 @@ pub const EXAMPLE: &str = "Example:
   slipmap neutral --apex-height 1.2 --apex-speed 4 --stiffness 500
   slipmap neutral --apex-height 1.2 --apex-speed 4 --stiffness 500 --method exact
 
-Prints the touchdown angle (rad) whose stance the method predicts symmetric (θ_lo = −θ_td).";
+Prints the touchdown angle (rad) whose stance the method predicts symmetric (θ_lo = −θ_td).
+When there is none, says why on stderr, prints nothing on stdout and exits with status 3, so
+that `TH=$(slipmap neutral …) || …` never captures a message.";
 
 #[derive(Args)]
 pub struct NeutralArgs {
@@ -21,13 +23,18 @@ pub struct NeutralArgs {
     body: super::BodyArgs,
 }
 
-pub fn run(args: NeutralArgs) -> Result<()> {
+pub fn run(args: NeutralArgs) -> Result<super::Status> {
     let map = args.method.build()?;
     let params = args.body.params(args.stiffness)?;
     let apex = args.apex.apex()?;
-    match neutral_angle(&*map, &params, &apex)? {
-        Neutral::Angle(a) => println!("{a}"),
-        Neutral::None(reason) => println!("none: {reason}"),
-    }
-    Ok(())
+    Ok(match neutral_angle(&*map, &params, &apex)? {
+        Neutral::Angle(a) => {
+            println!("{a}");
+            super::Status::Success
+        }
+        Neutral::None(reason) => {
+            eprintln!("no neutral angle: {reason}");
+            super::Status::NoResult
+        }
+    })
 }

@@ -5,6 +5,8 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use slipmap::io::AtomicFile;
 use slipmap::simulate::{simulate, Controls, Simulation};
+use slipmap::flight::touchdown_height;
+use slipmap::Outcome;
 
 pub const EXAMPLE: &str = "Examples:
   slipmap simulate --apex-height 1.2 --apex-speed 3 --touchdown-angle 0.25 --stiffness 500 \\
@@ -13,7 +15,13 @@ pub const EXAMPLE: &str = "Examples:
       --stiffness 500 --output - --trajectory path.csv --sample-dt 0.002
 
 A single --touchdown-angle or --stiffness is used for every stride; a comma-separated list
-gives one value per stride (then --strides defaults to its length).";
+gives one value per stride (then --strides defaults to its length).
+
+The run stops after the first stride that is not `ok`: it falls (also when its apex is too low
+to touch down at its angle), lifts off descending, reverses (bounces backwards: its next apex,
+with a negative speed, is the last row), has no stance or no solution. The outcome is in the
+stride's row and on stderr; both files are still written in full. Exit status: 0 when every
+stride is `ok`, 3 when the run ended early with another outcome, 1 on an error.";
 
 #[derive(Args)]
 pub struct SimulateArgs {
@@ -51,7 +59,7 @@ fn per_stride(name: &str, values: &[f64], strides: usize) -> Result<Vec<f64>> {
     }
 }
 
-pub fn run(args: SimulateArgs) -> Result<()> {
+pub fn run(args: SimulateArgs) -> Result<super::Status> {
     let map = args.method.build()?;
     let params = args.body.params(args.stiffness[0])?;
     let apex = args.apex.apex()?;
@@ -69,7 +77,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         .zip(&stiffnesses)
         .map(|(&touchdown_angle, &stiffness)| Controls {
             touchdown_angle,
-            stiffness,
+            stiffness: Some(stiffness),
         })
         .collect();
     let sample_dt = args.trajectory.as_ref().map(|_| args.sample_dt);
@@ -87,15 +95,34 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     if let Some(t) = trajectory {
         t.commit()?;
     }
-    eprintln!(
-        "{} strides, ended with {}{}",
-        sim.strides.len(),
-        sim.outcome(),
-        sim.stop_reason
-            .as_ref()
-            .map_or_else(String::new, |r| format!("; stopped at {r}"))
-    );
-    Ok(())
+    let ok = sim
+        .strides
+        .iter()
+        .take_while(|s| s.outcome == Outcome::Ok)
+        .count();
+    match sim.strides.last() {
+        Some(last) if last.outcome != Outcome::Ok => {
+            let why = match last.step {
+                None => format!(
+                    " (its apex height {} m is not above the touchdown height {} m at \
+                     touchdown angle {} rad)",
+                    last.start.height,
+                    touchdown_height(&params, last.controls.touchdown_angle)?,
+                    last.controls.touchdown_angle
+                ),
+                Some(_) => String::new(),
+            };
+            eprintln!(
+                "{ok} of {strides} strides ok; stride {ok} {}{why}",
+                last.outcome
+            );
+            Ok(super::Status::NoResult)
+        }
+        _ => {
+            eprintln!("{ok} of {strides} strides ok");
+            Ok(super::Status::Success)
+        }
+    }
 }
 
 fn write_file(
@@ -129,11 +156,11 @@ fn write_apexes(sim: &Simulation, out: &mut impl Write) -> Result<()> {
             i.to_string(),
             s.start.t.to_string(),
             s.start.x.to_string(),
-            s.start.apex.height.to_string(),
-            s.start.apex.speed.to_string(),
+            s.start.height.to_string(),
+            s.start.speed.to_string(),
             s.controls.touchdown_angle.to_string(),
-            s.controls.stiffness.to_string(),
-            s.step.outcome.to_string(),
+            cell(s.controls.stiffness),
+            s.outcome.to_string(),
         ])?;
     }
     if let Some(a) = sim.final_apex {
@@ -141,8 +168,8 @@ fn write_apexes(sim: &Simulation, out: &mut impl Write) -> Result<()> {
             sim.strides.len().to_string(),
             a.t.to_string(),
             a.x.to_string(),
-            a.apex.height.to_string(),
-            a.apex.speed.to_string(),
+            a.height.to_string(),
+            a.speed.to_string(),
             String::new(),
             String::new(),
             String::new(),

@@ -115,7 +115,7 @@ fn curve<M: StanceMap + ?Sized>(
         .collect();
     let lo = step.stance.liftoff.map(|lo| world(lo.to_cartesian()));
     let flight = match (lo, step.outcome) {
-        (Some(lo), Outcome::Ok) => flight_path(&lo, study.gravity, lo.vy / study.gravity),
+        (Some(lo), outcome) if outcome.reaches_apex() => flight_path(&lo, study.gravity, lo.vy / study.gravity),
         _ => Vec::new(),
     };
     Ok(Curve {

@@ -315,7 +315,9 @@ impl Study {
             max_compression: step.stance.max_compression,
         });
         c.invalid = match (step.outcome, step.next_apex) {
-            (Outcome::Ok, Some(next)) => {
+            // A backward bounce is a valid condition: the study compares predictions of one
+            // stance, and its next apex is as well defined as a forward one (SPEC §4).
+            (Outcome::Ok | Outcome::Reverses, Some(next)) => {
                 if next.height < self.validity.min_next_apex * self.leg_length {
                     Some(InvalidReason::LowNextApex)
                 } else if step
@@ -328,7 +330,9 @@ impl Study {
                     None
                 }
             }
-            (Outcome::DescendingLiftoff | Outcome::Ok, _) => Some(InvalidReason::DescendingLiftoff),
+            (Outcome::DescendingLiftoff | Outcome::Ok | Outcome::Reverses, _) => {
+                Some(InvalidReason::DescendingLiftoff)
+            }
             (Outcome::NoStance, _) => Some(InvalidReason::NoStance),
             (Outcome::Falls, _) => Some(InvalidReason::Falls),
             (Outcome::NoSolution, _) => Some(InvalidReason::NoSolution),

@@ -4,8 +4,13 @@
 )]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
-    /// Lifts off with `ẏ > 0`; the next apex exists.
+    /// Lifts off with `ẏ > 0` and `ẋ ≥ 0`; the next apex exists and the body keeps running
+    /// forward.
     Ok,
+    /// Lifts off with `ẏ > 0` but `ẋ < 0`: the body bounces backwards. The next apex exists
+    /// and is reported, but its speed is negative, so it is no apex a next step can start
+    /// from (an [`crate::ApexState`] has `ẋ_a ≥ 0`).
+    Reverses,
     /// Lifts off with `ẏ ≤ 0`: no next apex (the liftoff state is still reported).
     DescendingLiftoff,
     /// The body reaches the ground, or the leg never returns to its rest length.
@@ -18,18 +23,25 @@ pub enum Outcome {
 
 impl Outcome {
     /// All outcomes, in the order of SPEC §1.
-    pub const ALL: [Outcome; 5] = [
+    pub const ALL: [Outcome; 6] = [
         Outcome::Ok,
+        Outcome::Reverses,
         Outcome::DescendingLiftoff,
         Outcome::Falls,
         Outcome::NoStance,
         Outcome::NoSolution,
     ];
 
+    /// True when the step reaches a next apex (`Ok` or `Reverses`).
+    pub fn reaches_apex(self) -> bool {
+        matches!(self, Outcome::Ok | Outcome::Reverses)
+    }
+
     /// The snake_case name used in files and on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
             Outcome::Ok => "ok",
+            Outcome::Reverses => "reverses",
             Outcome::DescendingLiftoff => "descending_liftoff",
             Outcome::Falls => "falls",
             Outcome::NoStance => "no_stance",

@@ -49,7 +49,8 @@ pub use schwind::{BottomRule, MeanPoint, Schwind, SchwindOptions};
 /// What a stance map predicts for one stance.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct StanceResult {
-    /// `Ok` or `DescendingLiftoff` when the leg lifts off; otherwise why it does not.
+    /// `Ok`, `Reverses` or `DescendingLiftoff` when the leg lifts off; otherwise why it does
+    /// not.
     pub outcome: Outcome,
     /// Liftoff state (`r = l0`), present when the leg lifts off.
     pub liftoff: Option<PolarState>,
@@ -63,8 +64,9 @@ pub struct StanceResult {
 }
 
 impl StanceResult {
-    /// A stance that ends in liftoff; the outcome is `Ok` when the body rises (`ẏ > 0`) and
-    /// `DescendingLiftoff` otherwise.
+    /// A stance that ends in liftoff; the outcome is `Ok` when the body rises (`ẏ > 0`)
+    /// moving forward (`ẋ ≥ 0`), `Reverses` when it rises moving backwards and
+    /// `DescendingLiftoff` when it does not rise.
     #[inline]
     pub fn lifted_off(
         liftoff: PolarState,
@@ -88,10 +90,12 @@ impl StanceResult {
         stance_time: Option<f64>,
         max_compression: Option<f64>,
     ) -> Self {
-        let outcome = if body.vy > 0.0 {
-            Outcome::Ok
-        } else {
+        let outcome = if !(body.vy > 0.0) {
             Outcome::DescendingLiftoff
+        } else if body.vx < 0.0 {
+            Outcome::Reverses
+        } else {
+            Outcome::Ok
         };
         StanceResult {
             outcome,

@@ -388,7 +388,7 @@ pub fn every_touchdown_gives_a_finite_prediction_or_an_outcome(map: &dyn StanceM
                 Some(lo) => {
                     prop_assert!(matches!(
                         direct.outcome,
-                        Outcome::Ok | Outcome::DescendingLiftoff
+                        Outcome::Ok | Outcome::Reverses | Outcome::DescendingLiftoff
                     ));
                     prop_assert!(lo.is_finite() && lo.length == params.leg_length(), "{lo:?}");
                     prop_assert!(
@@ -446,7 +446,12 @@ pub fn every_apex_gives_a_finite_step_or_an_input_error(map: &dyn StanceMap) {
             prop_assert!(step
                 .next_apex
                 .is_none_or(|a| a.x.is_finite() && a.height.is_finite() && a.speed.is_finite()));
-            prop_assert_eq!(step.next_apex.is_some(), step.outcome == Outcome::Ok);
+            prop_assert_eq!(step.next_apex.is_some(), step.outcome.reaches_apex());
+            // Reverses exactly when the next apex runs backwards.
+            prop_assert_eq!(
+                step.outcome == Outcome::Reverses,
+                step.next_apex.is_some_and(|a| a.speed < 0.0)
+            );
             Ok(())
         })
         .unwrap();
