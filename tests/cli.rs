@@ -320,7 +320,11 @@ fn simulate_reports_a_fall_as_the_outcome_and_exits_with_status_3() {
     );
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let rows = apex_rows(&o.stdout);
-    assert_eq!(rows.len(), 8, "strides 0-7, no apex after the fall: {rows:?}");
+    assert_eq!(
+        rows.len(),
+        8,
+        "strides 0-7, no apex after the fall: {rows:?}"
+    );
     assert!(rows[..7].iter().all(|r| r.2 == "ok"), "{rows:?}");
     assert_eq!(rows[7].2, "falls");
     assert!(rows[7].1 <= 0.2f64.cos());
@@ -350,7 +354,11 @@ fn simulate_stops_at_a_backward_bounce_with_its_apex() {
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let text = String::from_utf8_lossy(&o.stdout).into_owned();
     let rows: Vec<&str> = text.lines().collect();
-    assert_eq!(rows.len(), 3, "header, the stride, the apex it reached:\n{text}");
+    assert_eq!(
+        rows.len(),
+        3,
+        "header, the stride, the apex it reached:\n{text}"
+    );
     assert!(rows[1].ends_with(",0.1,500,reverses"), "{text}");
     let speed: f64 = rows[2].split(',').nth(4).unwrap().parse().unwrap();
     assert!(speed < 0.0, "{text}");
@@ -376,8 +384,16 @@ fn neutral_without_a_solution_says_why_on_stderr_and_exits_with_status_3() {
     // A very soft leg at high speed falls at every touchdown angle.
     let o = args("1.1", "8", "5");
     assert_eq!(o.status.code(), Some(3));
-    assert!(o.stdout.is_empty(), "{:?}", String::from_utf8_lossy(&o.stdout));
-    assert!(stderr(&o).starts_with("no neutral angle: "), "{}", stderr(&o));
+    assert!(
+        o.stdout.is_empty(),
+        "{:?}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert!(
+        stderr(&o).starts_with("no neutral angle: "),
+        "{}",
+        stderr(&o)
+    );
     // An apex at the leg length touches down only off the vertical; no angle was given, so
     // none is complained about.
     let o = args("1.0", "3", "500");
@@ -386,5 +402,9 @@ fn neutral_without_a_solution_says_why_on_stderr_and_exits_with_status_3() {
     assert!(angle > 0.0 && angle < 1.0, "{angle}");
     let o = args("0.01", "3", "500");
     assert_eq!(o.status.code(), Some(3));
-    assert!(stderr(&o).contains("too low to touch down"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("too low to touch down"),
+        "{}",
+        stderr(&o)
+    );
 }

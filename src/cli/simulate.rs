@@ -3,9 +3,9 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use slipmap::flight::touchdown_height;
 use slipmap::io::AtomicFile;
 use slipmap::simulate::{simulate, Controls, Simulation};
-use slipmap::flight::touchdown_height;
 use slipmap::Outcome;
 
 pub const EXAMPLE: &str = "Examples:

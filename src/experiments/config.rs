@@ -39,17 +39,46 @@ use crate::error::{positive, SlipError};
 use crate::stance::exact::DEFAULT_TOLERANCE;
 use crate::stance::{ExactStance, GravityAveragedOptions, MeanPoint, MethodSpec, SchwindOptions};
 
-/// Physical parameters shared by every condition, and the truth's tolerance.
+/// Deserializes an `f64` that `rule` accepts, so that a study file's bad value is reported
+/// at its own line (the TOML reader adds the value's position to the error).
+fn checked<'de, D: serde::Deserializer<'de>>(
+    deserializer: D,
+    rule: impl FnOnce(f64) -> Result<f64, SlipError>,
+) -> Result<f64, D::Error> {
+    rule(f64::deserialize(deserializer)?).map_err(serde::de::Error::custom)
+}
+
+/// A `deserialize_with` function for [`checked`] with a fixed rule.
+macro_rules! checked_field {
+    ($vis:vis $fn_name:ident, $rule:expr) => {
+        $vis fn $fn_name<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
+            checked(deserializer, $rule)
+        }
+    };
+}
+checked_field!(mass, |v| positive("parameters.mass", v));
+checked_field!(leg_length, |v| positive("parameters.leg_length", v));
+checked_field!(gravity, |v| positive("parameters.gravity", v));
+checked_field!(truth_tolerance, |v| ExactStance::new(v).map(|_| v));
+checked_field!(pub(super) max_compression, |v| positive("validity.max_compression", v));
+checked_field!(pub(super) min_next_apex, |v| crate::error::finite("validity.min_next_apex", v));
+
+/// Physical parameters shared by every condition, and the truth's tolerance. Every key is
+/// optional and defaults to the paper's value.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct StudyParameters {
     /// `m` (kg).
+    #[serde(deserialize_with = "mass")]
     pub mass: f64,
     /// `l0` (m).
+    #[serde(deserialize_with = "leg_length")]
     pub leg_length: f64,
     /// `g` (m/s²).
+    #[serde(deserialize_with = "gravity")]
     pub gravity: f64,
     /// Integration tolerance of the exact stance.
+    #[serde(deserialize_with = "truth_tolerance")]
     pub truth_tolerance: f64,
 }
 
@@ -62,6 +91,36 @@ impl Default for StudyParameters {
             truth_tolerance: DEFAULT_TOLERANCE,
         }
     }
+}
+
+/// A `[[methods]]` table as read from a study file: `name` defaults to the method's name.
+#[derive(Deserialize)]
+struct MethodFile {
+    name: Option<String>,
+    #[serde(flatten)]
+    spec: MethodSpec,
+}
+
+/// A study file: every section optional; the positions of the methods are kept so that a
+/// method whose options break a rule is reported at its own line.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StudyFile {
+    #[serde(default)]
+    grid: Grid,
+    #[serde(default)]
+    parameters: StudyParameters,
+    #[serde(default)]
+    validity: Validity,
+    #[serde(default)]
+    example: ExampleCondition,
+    methods: Option<Vec<toml::Spanned<MethodFile>>>,
+}
+
+/// The 1-based line of byte `offset` in `text`.
+fn line_of(text: &str, offset: usize) -> usize {
+    text.get(..offset)
+        .map_or(1, |t| t.matches('\n').count() + 1)
 }
 
 /// A method of the study under its key.
@@ -130,15 +189,39 @@ pub fn default_methods() -> Vec<MethodConfig> {
 }
 
 impl StudyConfig {
-    /// Parses a TOML study file.
+    /// Parses a TOML study file (the format is in `docs/study-file.md`). Every section and
+    /// every key is optional and defaults to the paper's study; an unknown key or a value
+    /// that breaks a rule is an error naming its line.
     pub fn from_toml(text: &str) -> Result<Self, SlipError> {
-        let config: StudyConfig = toml::from_str(text).map_err(|e| SlipError::Config {
-            line: e.span().map_or(1, |span| {
-                text.get(..span.start)
-                    .map_or(1, |t| t.matches('\n').count() + 1)
-            }),
+        let file: StudyFile = toml::from_str(text).map_err(|e| SlipError::Config {
+            line: e.span().map_or(1, |span| line_of(text, span.start)),
             message: e.message().to_string(),
         })?;
+        let methods = match file.methods {
+            None => default_methods(),
+            Some(methods) => methods
+                .into_iter()
+                .map(|m| {
+                    let line = line_of(text, m.span().start);
+                    let m = m.into_inner();
+                    let map = m.spec.build().map_err(|e| SlipError::Config {
+                        line,
+                        message: e.to_string(),
+                    })?;
+                    Ok(MethodConfig {
+                        name: m.name.unwrap_or_else(|| map.name().to_string()),
+                        spec: m.spec,
+                    })
+                })
+                .collect::<Result<_, SlipError>>()?,
+        };
+        let config = StudyConfig {
+            grid: file.grid,
+            parameters: file.parameters,
+            validity: file.validity,
+            example: file.example,
+            methods,
+        };
         config.check()?;
         Ok(config)
     }
@@ -204,6 +287,7 @@ impl StudyConfig {
 
 #[cfg(test)]
 mod tests {
+    use super::super::grid::Axis;
     use super::*;
 
     #[test]
@@ -235,6 +319,70 @@ mod tests {
             spec: MethodSpec::Exact { tolerance: 1e-13 },
         });
         assert_eq!(StudyConfig::from_toml(&c.to_toml()).unwrap(), c);
+    }
+
+    #[test]
+    fn every_key_is_optional_and_defaults_to_the_paper() {
+        let c = StudyConfig::from_toml(
+            "[parameters]\nmass = 2.0\n[validity]\nmin_next_apex = 0.9\n\
+             [grid]\napex_speed = { min = 1.0, max = 2.0, count = 2 }\n\
+             [example]\napex_speed = 3.0\n[[methods]]\nmethod = \"geyer\"\n",
+        )
+        .unwrap();
+        let d = StudyConfig::default();
+        assert_eq!(
+            c.parameters,
+            StudyParameters {
+                mass: 2.0,
+                ..d.parameters
+            }
+        );
+        assert_eq!(c.validity.min_next_apex, 0.9);
+        assert_eq!(c.validity.max_compression, d.validity.max_compression);
+        assert_eq!(c.grid.apex_speed, Axis::new(1.0, 2.0, 2));
+        assert_eq!(c.grid.stiffness, Grid::PAPER.stiffness);
+        assert_eq!(c.example.apex_speed, 3.0);
+        assert_eq!(c.example.stiffness, d.example.stiffness);
+        // A method's name defaults to the method's own.
+        assert_eq!(c.methods[0].name, "geyer");
+    }
+
+    #[test]
+    fn bad_keys_and_values_are_reported_at_their_own_line() {
+        let cases = [
+            ("[parameters]\nmass = 2.0\nleg_lenght = 1.0\n", 3, "unknown field `leg_lenght`"),
+            ("[parameters]\n\nmass = -1.0\n", 3, "invalid parameters.mass = -1"),
+            ("[parameters]\nmass = \"heavy\"\n", 2, "expected f64"),
+            ("[parameters]\n\n\ntruth_tolerance = 0.5\n", 4, "tolerance = 0.5"),
+            ("[validity]\n\nmax_compression = 0\n", 3, "validity.max_compression = 0"),
+            (
+                "[grid]\napex_speed = { min = 0.0, max = 8.0, count = 3 }\n\
+                 apex_height = { min = 1.5, max = 1.1, count = 3 }\n",
+                3,
+                "invalid grid.apex_height = 1.1: max must not be below min = 1.5",
+            ),
+            ("[grid]\n\napex_height = { min = 1.5, count = 3 }\n", 3, "missing field `max`"),
+            ("[example]\n\nstiffnes = 3\n", 3, "unknown field `stiffnes`"),
+            ("[[methods]]\nmethod = \"geyer\"\n\n[[methods]]\nmethod = \"schwnd\"\n", 4, "schwnd"),
+            (
+                "[[methods]]\nmethod = \"geyer\"\n[[methods]]\nmethod = \"schwind\"\niteration = 3\n",
+                3,
+                "unknown field `iteration`",
+            ),
+            (
+                "[[methods]]\nmethod = \"geyer\"\n[[methods]]\nmethod = \"schwind\"\niterations = 0\n",
+                3,
+                "iterations = 0",
+            ),
+        ];
+        for (text, line, message) in cases {
+            let e = StudyConfig::from_toml(text).unwrap_err().to_string();
+            assert!(
+                e.starts_with(&format!("study configuration, line {line}: "))
+                    && e.contains(message),
+                "{text:?}: {e}"
+            );
+        }
     }
 
     #[test]

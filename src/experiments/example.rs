@@ -14,9 +14,9 @@ use crate::stance::StanceMap;
 /// Points of a path in the world frame `(x, y)` (m), the apex at `x = 0`.
 pub type Path = Vec<(f64, f64)>;
 
-/// Which stride the example shows.
+/// Which stride the example shows (every key optional, defaults below).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct ExampleCondition {
     /// `y_a` (m).
     pub apex_height: f64,
@@ -115,7 +115,9 @@ fn curve<M: StanceMap + ?Sized>(
         .collect();
     let lo = step.stance.liftoff.map(|lo| world(lo.to_cartesian()));
     let flight = match (lo, step.outcome) {
-        (Some(lo), outcome) if outcome.reaches_apex() => flight_path(&lo, study.gravity, lo.vy / study.gravity),
+        (Some(lo), outcome) if outcome.reaches_apex() => {
+            flight_path(&lo, study.gravity, lo.vy / study.gravity)
+        }
         _ => Vec::new(),
     };
     Ok(Curve {

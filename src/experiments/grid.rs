@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{finite, SlipError};
 
 /// `count` evenly spaced values from `min` to `max`, both included (`count = 1` gives `min`).
+/// A study file gives an axis whole: `{ min, max, count }`, all three keys.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Axis {
@@ -15,6 +16,22 @@ pub struct Axis {
     /// Number of values (≥ 1).
     pub count: usize,
 }
+
+/// A `deserialize_with` function that reads an [`Axis`] and checks it under its name, so that
+/// a bad axis in a study file is reported at its own line.
+macro_rules! checked_axis {
+    ($fn_name:ident, $name:literal) => {
+        fn $fn_name<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Axis, D::Error> {
+            let axis = Axis::deserialize(deserializer)?;
+            axis.check($name).map_err(serde::de::Error::custom)?;
+            Ok(axis)
+        }
+    };
+}
+checked_axis!(apex_height_axis, "grid.apex_height");
+checked_axis!(apex_speed_axis, "grid.apex_speed");
+checked_axis!(stiffness_axis, "grid.stiffness");
+checked_axis!(relative_angle_axis, "grid.relative_angle");
 
 impl Axis {
     /// An axis of `count` values from `min` to `max`.
@@ -55,17 +72,22 @@ impl Axis {
     }
 }
 
-/// The four dimensions of the study (SPEC §4).
+/// The four dimensions of the study (SPEC §4). Each axis a study file leaves out is the
+/// paper's ([`Grid::PAPER`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct Grid {
     /// Apex height `y_a` (m).
+    #[serde(deserialize_with = "apex_height_axis")]
     pub apex_height: Axis,
     /// Apex speed `ẋ_a` (m/s).
+    #[serde(deserialize_with = "apex_speed_axis")]
     pub apex_speed: Axis,
     /// Leg stiffness `k` (N/m).
+    #[serde(deserialize_with = "stiffness_axis")]
     pub stiffness: Axis,
     /// Relative touchdown angle `θ_rel = θ_td − θ_n` (rad).
+    #[serde(deserialize_with = "relative_angle_axis")]
     pub relative_angle: Axis,
 }
 
@@ -81,6 +103,12 @@ pub struct GridIndex {
     pub stiffness: usize,
     /// Index into [`Grid::relative_angle`].
     pub angle: usize,
+}
+
+impl Default for Grid {
+    fn default() -> Self {
+        Grid::PAPER
+    }
 }
 
 impl Grid {

@@ -22,13 +22,16 @@ pub struct NamedMap {
     pub map: Box<dyn StanceMap>,
 }
 
-/// Which conditions count (paper Sec. IV-A).
+/// Which conditions count (paper Sec. IV-A). Every key of a study file's `[validity]` is
+/// optional and defaults to the paper's value.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct Validity {
     /// Largest true relative compression `(l0 − r_min)/l0` (paper: 25 %).
+    #[serde(deserialize_with = "super::config::max_compression")]
     pub max_compression: f64,
     /// Smallest true next apex height, in leg lengths (paper: `l0`).
+    #[serde(deserialize_with = "super::config::min_next_apex")]
     pub min_next_apex: f64,
 }
 
@@ -63,6 +66,10 @@ pub struct Study {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum InvalidReason {
+    /// The grid point breaks a rule of the model: an apex height `≤ 0`, an apex speed `< 0`
+    /// or a stiffness `≤ 0` (every axis value is finite, and the body's parameters are
+    /// checked before the run).
+    InvalidInput,
     /// No true neutral angle exists for `(y_a, ẋ_a, k)`.
     NoNeutralAngle,
     /// `θ_n + θ_rel` is not a valid touchdown angle (`|θ_td| ≥ π/2` or below the apex).
@@ -83,7 +90,8 @@ pub enum InvalidReason {
 
 impl InvalidReason {
     /// Every reason.
-    pub const ALL: [InvalidReason; 8] = [
+    pub const ALL: [InvalidReason; 9] = [
+        InvalidReason::InvalidInput,
         InvalidReason::NoNeutralAngle,
         InvalidReason::TouchdownOutOfRange,
         InvalidReason::Falls,
@@ -97,6 +105,7 @@ impl InvalidReason {
     /// The snake_case name used in files.
     pub fn as_str(self) -> &'static str {
         match self {
+            InvalidReason::InvalidInput => "invalid_input",
             InvalidReason::NoNeutralAngle => "no_neutral_angle",
             InvalidReason::TouchdownOutOfRange => "touchdown_out_of_range",
             InvalidReason::Falls => "falls",
@@ -192,17 +201,22 @@ impl Study {
         SlipParams::new(self.mass, self.leg_length, stiffness, self.gravity)
     }
 
-    fn apex(&self, index: usize) -> Result<(ApexState, f64, f64), SlipError> {
+    /// The grid values of point `index`: `(y_a, ẋ_a, k, θ_rel)`.
+    fn values(&self, index: usize) -> (f64, f64, f64, f64) {
         let g = self.grid.index(index);
-        let apex = ApexState::new(
+        (
             self.grid.apex_height.value(g.height),
             self.grid.apex_speed.value(g.speed),
-        )?;
-        Ok((
-            apex,
             self.grid.stiffness.value(g.stiffness),
             self.grid.relative_angle.value(g.angle),
-        ))
+        )
+    }
+
+    /// The apex and parameters of point `index`, or `None` when its values break a rule of
+    /// the model ([`InvalidReason::InvalidInput`]).
+    fn point(&self, index: usize) -> Option<(ApexState, SlipParams)> {
+        let (height, speed, k, _) = self.values(index);
+        Some((ApexState::new(height, speed).ok()?, self.params(k).ok()?))
     }
 
     /// Total units of work for `range` (for progress display): one per neutral search and one
@@ -242,10 +256,12 @@ impl Study {
         let neutral: Vec<Option<f64>> = triples
             .into_par_iter()
             .map(|t| {
-                let (apex, k, _) = self.apex(t * self.grid.relative_angle.count)?;
-                let n = neutral_angle(&*self.truth, &self.params(k)?, &apex)?;
+                let n = match self.point(t * self.grid.relative_angle.count) {
+                    Some((apex, params)) => neutral_angle(&*self.truth, &params, &apex)?.angle(),
+                    None => None,
+                };
                 progress(1);
-                Ok(n.angle())
+                Ok(n)
             })
             .collect::<Result<_, SlipError>>()?;
         timing.neutral = clock.elapsed().as_secs_f64();
@@ -283,12 +299,12 @@ impl Study {
     }
 
     fn truth_of(&self, index: usize, neutral: Option<f64>) -> Result<Condition, SlipError> {
-        let (apex, k, relative_angle) = self.apex(index)?;
+        let (apex_height, apex_speed, stiffness, relative_angle) = self.values(index);
         let mut c = Condition {
             index,
-            apex_height: apex.height,
-            apex_speed: apex.speed,
-            stiffness: k,
+            apex_height,
+            apex_speed,
+            stiffness,
             relative_angle,
             neutral_angle: neutral,
             touchdown_angle: neutral.map(|n| n + relative_angle),
@@ -296,11 +312,15 @@ impl Study {
             invalid: None,
             methods: Vec::with_capacity(self.methods.len()),
         };
+        let Some((apex, params)) = self.point(index) else {
+            c.invalid = Some(InvalidReason::InvalidInput);
+            return Ok(c);
+        };
         let Some(angle) = c.touchdown_angle else {
             c.invalid = Some(InvalidReason::NoNeutralAngle);
             return Ok(c);
         };
-        let step = match apex_return_map(&*self.truth, &self.params(k)?, &apex, angle) {
+        let step = match apex_return_map(&*self.truth, &params, &apex, angle) {
             Ok(step) => step,
             Err(SlipError::InvalidValue { .. }) => {
                 c.invalid = Some(InvalidReason::TouchdownOutOfRange);
@@ -365,5 +385,45 @@ impl Study {
             pe_ap,
             pe_lov,
         }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::config::StudyConfig;
+    use super::*;
+
+    #[test]
+    fn grid_points_that_break_a_rule_are_invalid_with_their_reason() {
+        // Apex heights from l0 itself, a negative speed and a negative stiffness: the run
+        // completes, and only the points that break a rule are invalid_input.
+        let config = StudyConfig::from_toml(
+            "[grid]\napex_height = { min = 1.0, max = 1.2, count = 2 }\n\
+             apex_speed = { min = -1.0, max = 3.0, count = 2 }\n\
+             stiffness = { min = -100.0, max = 500.0, count = 2 }\n\
+             relative_angle = { min = -0.1, max = 0.1, count = 2 }\n\
+             [[methods]]\nmethod = \"geyer\"\n",
+        )
+        .unwrap();
+        let study = config.study().unwrap();
+        let (conditions, _) = study.run(0..study.grid.len(), &|_| {}).unwrap();
+        assert_eq!(conditions.len(), 16);
+        for c in &conditions {
+            let breaks_a_rule = c.apex_speed < 0.0 || c.stiffness <= 0.0;
+            assert_eq!(
+                c.invalid == Some(InvalidReason::InvalidInput),
+                breaks_a_rule,
+                "{c:?}"
+            );
+            if breaks_a_rule {
+                assert!(c.neutral_angle.is_none() && c.truth.is_none(), "{c:?}");
+            }
+        }
+        // An apex at exactly l0 has a neutral angle (the toe touches down off the vertical).
+        let at_l0 = conditions
+            .iter()
+            .find(|c| c.apex_height == 1.0 && c.apex_speed == 3.0 && c.stiffness == 500.0)
+            .unwrap();
+        assert!(at_l0.neutral_angle.is_some_and(|a| a > 0.0), "{at_l0:?}");
     }
 }
