@@ -408,3 +408,85 @@ fn neutral_without_a_solution_says_why_on_stderr_and_exits_with_status_3() {
         stderr(&o)
     );
 }
+
+#[test]
+fn map_on_malformed_invalid_writes_bad_rows_as_invalid_input_and_goes_on() {
+    let input: &[u8] = b"apex_height,apex_speed,touchdown_angle,stiffness,note\n\
+        1.2,3,0.25,500,a\n\
+        1.2,fast,0.25,500,b\n\
+        1.2,3,0.25\n\
+        1.2,,0.25,500,d\n\
+        1.2,3,0.25,500,\xff\n\
+        1.2,3,0.25,500,f,extra\n\
+        1.2,3,0.25,500,g\n";
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("in.csv");
+    std::fs::write(&path, input).unwrap();
+    let out = dir.path().join("out.csv");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "map",
+            "--quiet",
+            "--input",
+            path.to_str().unwrap(),
+            "--output",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        slipmap(&args, None)
+    };
+    // The default stays strict.
+    let o = run(&[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("row has 3 fields"), "{}", stderr(&o));
+    assert!(!out.exists());
+    let o = run(&["--on-malformed", "invalid"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut r = csv::Reader::from_path(&out).unwrap();
+    let header = r.headers().unwrap().clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = r.records().map(|r| r.unwrap()).collect();
+    let expected = [
+        ("ok", ""),
+        (
+            "invalid_input",
+            "line 3, column apex_speed: \"fast\" is not a number",
+        ),
+        (
+            "invalid_input",
+            "line 4, column #4: row has 3 fields but the header has 5",
+        ),
+        (
+            "invalid_input",
+            "line 5, column apex_speed: empty cell in a required column",
+        ),
+        ("invalid_input", "line 6, column note: not valid UTF-8"),
+        (
+            "invalid_input",
+            "line 7, column #6: row has 6 fields but the header has 5",
+        ),
+        ("ok", ""),
+    ];
+    assert_eq!(rows.len(), expected.len());
+    for (row, (outcome, message)) in rows.iter().zip(expected) {
+        assert_eq!(row.len(), header.len(), "{row:?}");
+        assert_eq!(&row[col("outcome")], outcome, "{row:?}");
+        assert_eq!(&row[col("message")], message, "{row:?}");
+    }
+    // Good rows are computed as in strict mode; the bad ones keep their readable cells.
+    assert_eq!(rows[0][col("next_apex_x")], rows[6][col("next_apex_x")]);
+    assert_eq!(&rows[1][col("note")], "b");
+    assert_eq!(&rows[2][col("note")], "");
+    // A bad header still stops the run: there is no row to mark.
+    std::fs::write(&path, "apex_height,apex_speed,touchdown_angle\n1.2,3,0.2\n").unwrap();
+    let o = run(&["--on-malformed", "invalid"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("required column is missing"));
+    let o = run(&["--on-malformed", "skip"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("must be one of fail, invalid"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -5,7 +5,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use proptest::prelude::*;
 use slipmap::apex_map::apex_return_map;
-use slipmap::io::batch::map_csv;
+use slipmap::io::batch::{map_csv, OnMalformed};
 use slipmap::neutral::neutral_angle;
 use slipmap::stance::{GravityAveraged, GravityAveragedOptions, MethodSpec, StanceMap};
 use slipmap::{ApexState, SlipError, SlipParams};
@@ -122,14 +122,19 @@ proptest! {
         ],
     ) {
         let input: Vec<u8> = header.iter().chain(&bytes).copied().collect();
-        let mut out = Vec::new();
-        match map_csv(&*maps()[0], &input[..], &mut out, 8, |_| {}) {
-            Ok(_) => {
-                let text = String::from_utf8(out).unwrap();
-                prop_assert!(!text.contains("NaN"));
+        for on_malformed in [OnMalformed::Fail, OnMalformed::Invalid] {
+            let mut out = Vec::new();
+            match map_csv(&*maps()[0], &input[..], &mut out, 8, on_malformed, |_| {}) {
+                Ok(_) => {
+                    let text = String::from_utf8(out).unwrap();
+                    prop_assert!(!text.contains("NaN"));
+                }
+                Err(SlipError::MalformedInput { line, .. }) => {
+                    // Leniently, only the header can stop the batch.
+                    prop_assert!(on_malformed == OnMalformed::Fail || line <= 1, "line {line}");
+                }
+                Err(e) => prop_assert!(false, "unexpected error {e}"),
             }
-            Err(SlipError::MalformedInput { .. }) => {}
-            Err(e) => prop_assert!(false, "unexpected error {e}"),
         }
     }
 }

@@ -3,7 +3,12 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use slipmap::io::batch::OnMalformed;
 use slipmap::io::{batch, resumable, AtomicFile};
+
+fn parse_on_malformed(name: &str) -> Result<OnMalformed, slipmap::SlipError> {
+    OnMalformed::from_name(name)
+}
 
 pub const EXAMPLE: &str = "Example:
   printf 'apex_height,apex_speed,touchdown_angle,stiffness\\n1.2,3,0.25,500\\n' > in.csv
@@ -11,7 +16,12 @@ pub const EXAMPLE: &str = "Example:
 
 Input columns: apex_height, apex_speed, touchdown_angle (rad), stiffness, and optionally
 mass, leg_length, gravity (defaults 1, 1, 9.81); other columns are copied through.
-'-' means stdin or stdout.";
+'-' means stdin or stdout.
+
+A malformed row (a cell that is not a number, an empty required cell, a ragged row, invalid
+UTF-8) stops the run with its line and column and leaves no output. With
+--on-malformed invalid it is written as outcome invalid_input, its message giving the line,
+column and reason, and the run goes on (the row keeps the header's width).";
 
 #[derive(Args)]
 pub struct MapArgs {
@@ -23,6 +33,10 @@ pub struct MapArgs {
     /// Output CSV ('-' for stdout); written under a temporary name and renamed when complete.
     #[arg(long)]
     output: PathBuf,
+    /// What to do with a malformed row: fail (stop, write nothing) or invalid (write it as
+    /// invalid_input with the line and reason, and go on).
+    #[arg(long, default_value = "fail", value_parser = parse_on_malformed)]
+    on_malformed: OnMalformed,
     /// Rows read, evaluated in parallel and written at a time.
     #[arg(long, default_value_t = batch::DEFAULT_CHUNK_ROWS)]
     chunk_rows: usize,
@@ -53,6 +67,7 @@ pub fn run(args: MapArgs) -> Result<()> {
             &args.input,
             &args.output,
             args.chunk_rows,
+            args.on_malformed,
             args.resume,
             &mut |rows| {
                 progress.set_position(rows);
@@ -81,12 +96,26 @@ pub fn run(args: MapArgs) -> Result<()> {
     let tick = |rows| progress.set_position(rows);
     let summary = if to_stdout {
         let stdout = std::io::BufWriter::new(std::io::stdout().lock());
-        batch::map_csv(&*map, input, stdout, args.chunk_rows, tick)
-            .with_context(|| format!("mapping {}", args.input.display()))?
+        batch::map_csv(
+            &*map,
+            input,
+            stdout,
+            args.chunk_rows,
+            args.on_malformed,
+            tick,
+        )
+        .with_context(|| format!("mapping {}", args.input.display()))?
     } else {
         let mut out = AtomicFile::create(&args.output)?;
-        let summary = batch::map_csv(&*map, input, &mut out, args.chunk_rows, tick)
-            .with_context(|| format!("mapping {}", args.input.display()))?;
+        let summary = batch::map_csv(
+            &*map,
+            input,
+            &mut out,
+            args.chunk_rows,
+            args.on_malformed,
+            tick,
+        )
+        .with_context(|| format!("mapping {}", args.input.display()))?;
         out.flush()?;
         out.commit()?;
         summary

@@ -13,8 +13,33 @@ pub const EXAMPLE: &str = "Examples:
   slipmap reproduce --resume               # continue an interrupted run
   slipmap reproduce --shard 0/3 --out shard-0/   # one third of the grid (then: slipmap merge)
 
-Writes conditions.csv, summary.json, report.md and the figures (PNG and SVG).
-The study file format is documented in slipmap::experiments::config.";
+Writes conditions.csv, summary.json, report.md, study.toml and the figures (PNG and SVG).
+
+Study file (TOML; every section and key optional, defaults shown; docs/study-file.md):
+  [grid]                 # count values from min to max, both included
+  apex_height    = { min = 1.1,   max = 1.5,    count = 5 }   # m
+  apex_speed     = { min = 0.0,   max = 8.0,    count = 17 }  # m/s
+  stiffness      = { min = 125.0, max = 1000.0, count = 15 }  # N/m
+  relative_angle = { min = -0.4,  max = 0.4,    count = 20 }  # rad from neutral
+  [parameters]
+  mass = 1.0
+  leg_length = 1.0
+  gravity = 9.81
+  truth_tolerance = 1e-12
+  [validity]
+  max_compression = 0.25 # of l0
+  min_next_apex = 1.0    # in l0
+  [example]              # the stride of stride_example
+  apex_height = 1.2
+  apex_speed = 4.0
+  stiffness = 500.0
+  relative_angle = 0.2
+  [[methods]]            # one per map; none given: the paper's maps and gravity-averaged
+  name = \"schwind-3\"     # key in every output (default: the method)
+  method = \"schwind\"     # exact, geyer, gravity-corrected, schwind, gravity-averaged
+  iterations = 3         # the method's options, as for --option
+Errors name the line. Grid points that break a rule (apex height <= 0, speed < 0,
+stiffness <= 0) are conditions with invalid_reason = invalid_input.";
 
 pub const MERGE_EXAMPLE: &str = "Example:
   for i in 0 1 2; do slipmap reproduce --shard $i/3 --out shard-$i; done

@@ -47,6 +47,38 @@ pub const INVALID_INPUT: &str = "invalid_input";
 /// Outcome written for a row on which the map failed numerically (the message says how).
 pub const FAILED: &str = "error";
 
+/// What the batch does with a malformed row (an unparsable number, an empty required cell, a
+/// ragged row, invalid UTF-8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OnMalformed {
+    /// Stop with [`SlipError::MalformedInput`] naming line and column (the default).
+    #[default]
+    Fail,
+    /// Write the row as [`INVALID_INPUT`] with the line, column and reason in its message, and
+    /// go on. The row keeps the header's width: missing fields are empty, extra ones dropped,
+    /// invalid UTF-8 replaced by U+FFFD.
+    Invalid,
+}
+
+impl OnMalformed {
+    /// The names accepted by [`OnMalformed::from_name`].
+    pub const NAMES: [&'static str; 2] = ["fail", "invalid"];
+
+    /// Parses `fail` or `invalid`.
+    pub fn from_name(name: &str) -> Result<Self, SlipError> {
+        match name {
+            "fail" => Ok(OnMalformed::Fail),
+            "invalid" => Ok(OnMalformed::Invalid),
+            _ => Err(SlipError::InvalidOption {
+                name: "on_malformed",
+                value: name.to_string(),
+                rule: format!("must be one of {}", Self::NAMES.join(", ")),
+            }),
+        }
+    }
+}
+
 /// Rows per chunk by default: large enough to keep every core busy, small enough for flat
 /// memory.
 pub const DEFAULT_CHUNK_ROWS: usize = 16_384;
@@ -64,6 +96,17 @@ pub struct RowResult {
     pub values: [Option<f64>; 8],
     /// Why the row is invalid or failed; empty otherwise.
     pub message: String,
+}
+
+impl RowResult {
+    /// A row that breaks a rule or is malformed: [`INVALID_INPUT`] with the error as message.
+    fn invalid_input(e: &SlipError) -> Self {
+        RowResult {
+            outcome: INVALID_INPUT,
+            values: [None; 8],
+            message: e.to_string(),
+        }
+    }
 }
 
 /// Evaluates one row with `map`. Never fails: invalid values become [`INVALID_INPUT`].
@@ -93,16 +136,12 @@ pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs) -> RowResult {
                 message: String::new(),
             }
         }
+        // Inputs so large that a result overflows are invalid input too.
+        Err(e @ (SlipError::InvalidValue { .. } | SlipError::Overflow { .. })) => {
+            RowResult::invalid_input(&e)
+        }
         Err(e) => RowResult {
-            // Inputs so large that a result overflows are invalid input too.
-            outcome: if matches!(
-                e,
-                SlipError::InvalidValue { .. } | SlipError::Overflow { .. }
-            ) {
-                INVALID_INPUT
-            } else {
-                FAILED
-            },
+            outcome: FAILED,
             values: [None; 8],
             message: e.to_string(),
         },
@@ -194,26 +233,33 @@ impl Layout {
     }
 }
 
+/// A field of `line` that is not valid UTF-8.
+fn not_utf8(line: u64, field: u64, header: Option<&StringRecord>) -> SlipError {
+    SlipError::MalformedInput {
+        line,
+        column: header
+            .and_then(|h| h.get(field as usize))
+            .map_or_else(|| format!("#{}", field + 1), str::to_string),
+        message: "not valid UTF-8".into(),
+    }
+}
+
+/// A row of `len` fields under a header of `expected_len`.
+fn ragged(line: u64, len: u64, expected_len: u64) -> SlipError {
+    SlipError::MalformedInput {
+        line,
+        column: format!("#{}", len.min(expected_len) + 1),
+        message: format!("row has {len} fields but the header has {expected_len}"),
+    }
+}
+
 fn csv_error(err: csv::Error, header: Option<&StringRecord>) -> SlipError {
     let line = err.position().map_or(0, |p| p.line());
-    let column_name = |field: u64| {
-        header
-            .and_then(|h| h.get(field as usize))
-            .map_or_else(|| format!("#{}", field + 1), str::to_string)
-    };
     match err.kind() {
-        csv::ErrorKind::Utf8 { err: utf8, .. } => SlipError::MalformedInput {
-            line,
-            column: column_name(utf8.field() as u64),
-            message: "not valid UTF-8".into(),
-        },
+        csv::ErrorKind::Utf8 { err: utf8, .. } => not_utf8(line, utf8.field() as u64, header),
         csv::ErrorKind::UnequalLengths {
             expected_len, len, ..
-        } => SlipError::MalformedInput {
-            line,
-            column: format!("#{}", len.min(expected_len) + 1),
-            message: format!("row has {len} fields but the header has {expected_len}"),
-        },
+        } => ragged(line, *len, *expected_len),
         csv::ErrorKind::Io(e) => SlipError::Io {
             path: "input".into(),
             message: e.to_string(),
@@ -224,6 +270,30 @@ fn csv_error(err: csv::Error, header: Option<&StringRecord>) -> SlipError {
             message: err.to_string(),
         },
     }
+}
+
+/// A row read as bytes, made a record of the header's width, with what was wrong with it
+/// ([`OnMalformed::Invalid`]).
+fn lenient_record(
+    raw: &csv::ByteRecord,
+    header: &StringRecord,
+) -> (StringRecord, Option<SlipError>) {
+    let line = raw.position().map_or(0, |p| p.line());
+    let mut flaw = raw
+        .iter()
+        .position(|f| std::str::from_utf8(f).is_err())
+        .map(|field| not_utf8(line, field as u64, Some(header)));
+    let mut fields: Vec<String> = raw
+        .iter()
+        .map(|f| String::from_utf8_lossy(f).into_owned())
+        .collect();
+    if fields.len() != header.len() {
+        flaw = flaw.or(Some(ragged(line, fields.len() as u64, header.len() as u64)));
+        fields.resize(header.len(), String::new());
+    }
+    let mut record = StringRecord::from(fields);
+    record.set_position(raw.position().cloned());
+    (record, flaw)
 }
 
 /// Counts of a finished batch.
@@ -281,14 +351,16 @@ impl<W: Write, P: FnMut(u64)> BatchSink for StreamSink<W, P> {
 /// Streams `input` through `map` into `output`, `chunk_rows` rows at a time, calling
 /// `progress` with the number of rows done after each chunk.
 ///
-/// A malformed input (missing column, unparsable number, ragged row, invalid UTF-8, no header)
-/// stops with [`SlipError::MalformedInput`] naming line and column; rows already written stay
-/// in `output`, so write to an [`super::AtomicFile`] to leave nothing behind.
+/// A malformed header (missing column, no header) stops with [`SlipError::MalformedInput`]
+/// naming line and column; so does a malformed row (unparsable number, ragged row, invalid
+/// UTF-8) unless `on_malformed` is [`OnMalformed::Invalid`]. Rows already written stay in
+/// `output`, so write to an [`super::AtomicFile`] to leave nothing behind.
 pub fn map_csv<M, R, W>(
     map: &M,
     input: R,
     output: W,
     chunk_rows: usize,
+    on_malformed: OnMalformed,
     progress: impl FnMut(u64),
 ) -> Result<BatchSummary, SlipError>
 where
@@ -301,7 +373,7 @@ where
         progress,
         rows: 0,
     };
-    let summary = map_chunks(map, input, chunk_rows, 0, &mut sink)?;
+    let summary = map_chunks(map, input, chunk_rows, 0, on_malformed, &mut sink)?;
     sink.out.flush().map_err(write_error)?;
     Ok(summary)
 }
@@ -317,15 +389,17 @@ pub fn map_chunks<M, R>(
     input: R,
     chunk_rows: usize,
     skip_chunks: usize,
+    on_malformed: OnMalformed,
     sink: &mut dyn BatchSink,
 ) -> Result<BatchSummary, SlipError>
 where
     M: StanceMap + ?Sized,
     R: Read,
 {
+    let lenient = on_malformed == OnMalformed::Invalid;
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
-        .flexible(false)
+        .flexible(lenient)
         .from_reader(input);
     let header = reader.headers().map_err(|e| csv_error(e, None))?.clone();
     if header.is_empty() || header.iter().all(|h| h.trim().is_empty()) {
@@ -343,13 +417,24 @@ where
     let chunk_rows = chunk_rows.max(1);
     let mut summary = BatchSummary::default();
     let mut records = vec![StringRecord::new(); chunk_rows];
+    // What is wrong with each row read leniently.
+    let mut flaws: Vec<Option<SlipError>> = vec![None; chunk_rows];
+    let mut raw = csv::ByteRecord::new();
+    let read_error = |e| csv_error(e, Some(&header));
     for chunk in 0.. {
         let mut filled = 0;
-        while filled < chunk_rows
-            && reader
+        while filled < chunk_rows {
+            if lenient {
+                if !reader.read_byte_record(&mut raw).map_err(read_error)? {
+                    break;
+                }
+                (records[filled], flaws[filled]) = lenient_record(&raw, &header);
+            } else if !reader
                 .read_record(&mut records[filled])
-                .map_err(|e| csv_error(e, Some(&header)))?
-        {
+                .map_err(read_error)?
+            {
+                break;
+            }
             filled += 1;
         }
         if filled == 0 {
@@ -361,12 +446,21 @@ where
         }
         let pieces: Vec<Result<Piece, SlipError>> = records[..filled]
             .par_chunks(ROWS_PER_TASK)
-            .map(|task| {
+            .zip(flaws[..filled].par_chunks(ROWS_PER_TASK))
+            .map(|(task, flaws)| {
                 let mut w = csv::Writer::from_writer(Vec::with_capacity(task.len() * 160));
                 let mut outcomes = Vec::with_capacity(task.len());
-                for record in task {
+                for (record, flaw) in task.iter().zip(flaws) {
                     let line = record.position().map_or(0, |p| p.line());
-                    let result = evaluate(map, &layout.parse(record, line)?);
+                    let inputs = match flaw {
+                        Some(e) => Err(e.clone()),
+                        None => layout.parse(record, line),
+                    };
+                    let result = match inputs {
+                        Ok(inputs) => evaluate(map, &inputs),
+                        Err(e) if lenient => RowResult::invalid_input(&e),
+                        Err(e) => return Err(e),
+                    };
                     write_row(&mut w, record, &result).map_err(write_error)?;
                     outcomes.push(result.outcome);
                 }

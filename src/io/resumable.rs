@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::batch::{map_chunks, BatchSink, BatchSummary};
+use super::batch::{map_chunks, BatchSink, BatchSummary, OnMalformed};
 use super::checkpoint::{open_chunk_dir, write_atomic};
 use super::{io_error, AtomicFile};
 use crate::error::SlipError;
@@ -23,6 +23,7 @@ struct Manifest {
     input_modified_ns: u128,
     method: serde_json::Value,
     chunk_rows: usize,
+    on_malformed: OnMalformed,
 }
 
 fn chunk_path(dir: &Path, index: usize) -> PathBuf {
@@ -57,8 +58,8 @@ impl BatchSink for ChunkFiles<'_> {
 }
 
 /// Maps the CSV file `input` into `output` through `map`, `chunk_rows` rows per chunk.
-/// `method` describes the map (it must match on `resume`); `on_chunk` receives the rows done
-/// after each chunk is on disk.
+/// `method` describes the map (it must match on `resume`, as must `on_malformed`);
+/// `on_chunk` receives the rows done after each chunk is on disk.
 ///
 /// With `resume`, the chunks an interrupted run with the same input, method and chunk size
 /// finished are kept and not recomputed; the final file is identical to an uninterrupted
@@ -69,6 +70,7 @@ pub fn map_file<M: StanceMap + ?Sized>(
     input: &Path,
     output: &Path,
     chunk_rows: usize,
+    on_malformed: OnMalformed,
     resume: bool,
     on_chunk: &mut dyn FnMut(u64),
 ) -> Result<BatchSummary, SlipError> {
@@ -85,9 +87,15 @@ pub fn map_file<M: StanceMap + ?Sized>(
             .map_or(0, |d| d.as_nanos()),
         method: serde_json::to_value(method).map_err(|e| io_error(output, e))?,
         chunk_rows,
+        on_malformed,
     };
     let dir = chunk_dir(output);
-    let resumed = open_chunk_dir(&dir, &manifest, resume, "input, method or chunk size")?;
+    let resumed = open_chunk_dir(
+        &dir,
+        &manifest,
+        resume,
+        "input, method, chunk size or --on-malformed",
+    )?;
     let skip = if resumed {
         (0..).take_while(|&i| chunk_path(&dir, i).exists()).count()
     } else {
@@ -99,7 +107,14 @@ pub fn map_file<M: StanceMap + ?Sized>(
         on_chunk,
         rows: 0,
     };
-    let summary = match map_chunks(map, BufReader::new(file), chunk_rows, skip, &mut sink) {
+    let summary = match map_chunks(
+        map,
+        BufReader::new(file),
+        chunk_rows,
+        skip,
+        on_malformed,
+        &mut sink,
+    ) {
         Ok(s) => s,
         Err(e @ SlipError::MalformedInput { .. }) => {
             // Bad input is not resumable: leave nothing behind.
