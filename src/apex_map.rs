@@ -20,6 +20,20 @@ pub struct NextApex {
     pub speed: f64,
 }
 
+/// Percentage error of `approx` against `truth`, `100 ‖truth − approx‖ / ‖truth‖`: the
+/// measure of the paper's Sec. IV-B, applied to the next apex position ([`apex_error`],
+/// PE_ap) and to the liftoff velocity ([`Step::liftoff_velocity`], PE_lov).
+#[inline]
+pub fn percentage_error(truth: (f64, f64), approx: (f64, f64)) -> f64 {
+    100.0 * (truth.0 - approx.0).hypot(truth.1 - approx.1) / truth.0.hypot(truth.1)
+}
+
+/// PE_ap: the percentage error of the next apex position `(x_a', y_a')`.
+#[inline]
+pub fn apex_error(truth: &NextApex, approx: &NextApex) -> f64 {
+    percentage_error((truth.x, truth.height), (approx.x, approx.height))
+}
+
 /// One step of the apex return map.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Step {
@@ -50,9 +64,9 @@ pub fn apex_return_map<M: StanceMap + ?Sized>(
 ) -> Result<Step, SlipError> {
     let touchdown = apex_to_touchdown(params, apex, touchdown_angle)?;
     let result = stance(map, params, &touchdown.state)?;
-    let liftoff = result.liftoff_cartesian;
+    let liftoff = result.liftoff_cartesian();
     let liftoff_velocity = liftoff.map(|c| (c.vx, c.vy));
-    let next_apex = match (result.outcome, liftoff) {
+    let next_apex = match (result.outcome(), liftoff) {
         (outcome, Some(c)) if outcome.reaches_apex() => ascent(params, &c).map(|ascent| NextApex {
             // The body at liftoff is −l0 sin θ_lo ahead of the toe.
             x: touchdown.toe_x + c.x + ascent.distance,
@@ -68,7 +82,7 @@ pub fn apex_return_map<M: StanceMap + ?Sized>(
         });
     }
     Ok(Step {
-        outcome: result.outcome,
+        outcome: result.outcome(),
         touchdown,
         stance: result,
         liftoff_velocity,

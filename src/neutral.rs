@@ -50,7 +50,7 @@ fn symmetry_defect<M: StanceMap + ?Sized>(
     angle: f64,
 ) -> Result<Option<f64>, SlipError> {
     let step = apex_return_map(map, params, apex, angle)?;
-    Ok(step.stance.liftoff.map(|lo| lo.angle + angle))
+    Ok(step.stance.liftoff().map(|lo| lo.angle + angle))
 }
 
 /// The smallest angle in `[0, last]` at which the body touches down from `apex`
@@ -61,15 +61,16 @@ fn first_touchdown_angle(
     last: f64,
 ) -> Result<Option<f64>, SlipError> {
     let l0 = params.leg_length();
-    let mut angle = if apex.height > l0 {
+    let height = apex.height();
+    let mut angle = if height > l0 {
         0.0
     } else {
-        (apex.height / l0).acos()
+        (height / l0).acos()
     };
     // acos rounds, and near the vertical cos θ rounds to 1: step out until the apex is above
     // the touchdown height, doubling the step from 1e-12 rad.
     let mut step = 1e-12;
-    while angle <= last && !(apex.height > touchdown_height(params, angle)?) {
+    while angle <= last && !(height > touchdown_height(params, angle)?) {
         angle += step;
         step *= 2.0;
     }
@@ -84,7 +85,7 @@ pub fn neutral_angle<M: StanceMap + ?Sized>(
     params: &SlipParams,
     apex: &ApexState,
 ) -> Result<Neutral, SlipError> {
-    if apex.speed == 0.0 {
+    if apex.speed() == 0.0 {
         return Ok(Neutral::Angle(0.0));
     }
     let last = std::f64::consts::FRAC_PI_2 - SCAN_MARGIN;
@@ -92,7 +93,7 @@ pub fn neutral_angle<M: StanceMap + ?Sized>(
         return Ok(Neutral::None(format!(
             "the apex height {} m is too low to touch down with the leg less than {last} rad \
              from the vertical",
-            apex.height
+            apex.height()
         )));
     };
     let mut previous: Option<(f64, f64)> = None;

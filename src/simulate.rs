@@ -6,7 +6,7 @@ use crate::apex_map::{apex_return_map, Step};
 use crate::error::SlipError;
 use crate::flight::{ballistic, touchdown_height};
 use crate::model::{ApexState, CartesianState, Outcome, SlipParams};
-use crate::stance::StanceMap;
+use crate::stance::{stance_path, StanceMap};
 
 /// Controls of one stride.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -121,8 +121,8 @@ pub fn simulate<M: StanceMap + ?Sized>(
     let mut current = WorldApex {
         t: 0.0,
         x: 0.0,
-        height: apex.height,
-        speed: apex.speed,
+        height: apex.height(),
+        speed: apex.speed(),
     };
     for (index, c) in controls.iter().enumerate() {
         let p = match c.stiffness {
@@ -133,7 +133,7 @@ pub fn simulate<M: StanceMap + ?Sized>(
             touchdown_angle: c.touchdown_angle,
             stiffness: Some(p.stiffness()),
         };
-        let too_low = index > 0 && !(start.height > touchdown_height(&p, c.touchdown_angle)?);
+        let too_low = index > 0 && !(start.height() > touchdown_height(&p, c.touchdown_angle)?);
         if too_low {
             sim.strides.push(Stride {
                 start: current,
@@ -153,7 +153,7 @@ pub fn simulate<M: StanceMap + ?Sized>(
             outcome: step.outcome,
             step: Some(step),
         });
-        let (Some(next), Some(t_stance)) = (step.next_apex, step.stance.stance_time) else {
+        let (Some(next), Some(t_stance)) = (step.next_apex, step.stance.stance_time()) else {
             return Ok(sim);
         };
         let vy_lo = step.liftoff_velocity.map_or(0.0, |v| v.1);
@@ -204,12 +204,12 @@ fn sample_stride<M: StanceMap + ?Sized>(
     };
     let fall = step.touchdown.fall_time;
     flight(&apex_state, start.t, fall, out);
-    let (Some(t_stance), Some(liftoff)) = (step.stance.stance_time, step.stance.liftoff) else {
+    let (Some(t_stance), Some(liftoff)) = (step.stance.stance_time(), step.stance.liftoff()) else {
         return Ok(());
     };
     let toe_x = start.x + step.touchdown.toe_x;
     let samples = (t_stance / dt).ceil().max(1.0) as usize + 1;
-    if let Some(path) = map.path(params, &step.touchdown.state, samples)? {
+    if let Some(path) = stance_path(map, params, &step.touchdown.state, samples)? {
         for (t, s) in path {
             let mut body = s.to_cartesian();
             body.x += toe_x;

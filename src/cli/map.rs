@@ -6,10 +6,6 @@ use clap::Args;
 use slipmap::io::batch::OnMalformed;
 use slipmap::io::{batch, resumable, AtomicFile};
 
-fn parse_on_malformed(name: &str) -> Result<OnMalformed, slipmap::SlipError> {
-    OnMalformed::from_name(name)
-}
-
 pub const EXAMPLE: &str = "Example:
   printf 'apex_height,apex_speed,touchdown_angle,stiffness\\n1.2,3,0.25,500\\n' > in.csv
   slipmap map --method exact --input in.csv --output out.csv
@@ -35,7 +31,7 @@ pub struct MapArgs {
     output: PathBuf,
     /// What to do with a malformed row: fail (stop, write nothing) or invalid (write it as
     /// invalid_input with the line and reason, and go on).
-    #[arg(long, default_value = "fail", value_parser = parse_on_malformed)]
+    #[arg(long, default_value = "fail", value_parser = str::parse::<OnMalformed>)]
     on_malformed: OnMalformed,
     /// Rows read, evaluated in parallel and written at a time.
     #[arg(long, default_value_t = batch::DEFAULT_CHUNK_ROWS)]

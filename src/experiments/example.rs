@@ -9,7 +9,7 @@ use crate::error::SlipError;
 use crate::flight::ballistic;
 use crate::model::{ApexState, CartesianState, Outcome};
 use crate::neutral::neutral_angle;
-use crate::stance::StanceMap;
+use crate::stance::{stance_path, StanceMap};
 
 /// Points of a path in the world frame `(x, y)` (m), the apex at `x = 0`.
 pub type Path = Vec<(f64, f64)>;
@@ -100,12 +100,15 @@ fn curve<M: StanceMap + ?Sized>(
     stiffness: f64,
     angle: f64,
 ) -> Result<Curve, SlipError> {
-    let params = crate::SlipParams::new(study.mass, study.leg_length, stiffness, study.gravity)?;
+    let params = crate::SlipParams::builder(stiffness)
+        .mass(study.mass)
+        .leg_length(study.leg_length)
+        .gravity(study.gravity)
+        .build()?;
     let step = apex_return_map(map, &params, apex, angle)?;
     let toe = step.touchdown.toe_x;
     let world = |c: CartesianState| CartesianState { x: c.x + toe, ..c };
-    let stance = map
-        .path(&params, &step.touchdown.state, SAMPLES)?
+    let stance = stance_path(map, &params, &step.touchdown.state, SAMPLES)?
         .unwrap_or_default()
         .iter()
         .map(|(_, s)| {
@@ -113,7 +116,7 @@ fn curve<M: StanceMap + ?Sized>(
             (c.x, c.y)
         })
         .collect();
-    let lo = step.stance.liftoff.map(|lo| world(lo.to_cartesian()));
+    let lo = step.stance.liftoff().map(|lo| world(lo.to_cartesian()));
     let flight = match (lo, step.outcome) {
         (Some(lo), outcome) if outcome.reaches_apex() => {
             flight_path(&lo, study.gravity, lo.vy / study.gravity)
@@ -137,12 +140,11 @@ impl Study {
         condition: &ExampleCondition,
     ) -> Result<Option<StrideExample>, SlipError> {
         let apex = ApexState::new(condition.apex_height, condition.apex_speed)?;
-        let params = crate::SlipParams::new(
-            self.mass,
-            self.leg_length,
-            condition.stiffness,
-            self.gravity,
-        )?;
+        let params = crate::SlipParams::builder(condition.stiffness)
+            .mass(self.mass)
+            .leg_length(self.leg_length)
+            .gravity(self.gravity)
+            .build()?;
         let Some(neutral) = neutral_angle(&*self.truth, &params, &apex)?.angle() else {
             return Ok(None);
         };
@@ -150,8 +152,8 @@ impl Study {
         let td = crate::flight::apex_to_touchdown(&params, &apex, angle)?;
         let start = CartesianState {
             x: 0.0,
-            y: apex.height,
-            vx: apex.speed,
+            y: apex.height(),
+            vx: apex.speed(),
             vy: 0.0,
         };
         let truth = curve(

@@ -25,8 +25,11 @@ pub const REQUIRED_COLUMNS: [&str; 4] =
     ["apex_height", "apex_speed", "touchdown_angle", "stiffness"];
 
 /// Optional input columns and their defaults (the paper's `m`, `l0`, `g`).
-pub const OPTIONAL_COLUMNS: [(&str, f64); 3] =
-    [("mass", 1.0), ("leg_length", 1.0), ("gravity", 9.81)];
+pub const OPTIONAL_COLUMNS: [(&str, f64); 3] = [
+    ("mass", SlipParams::PAPER_MASS),
+    ("leg_length", SlipParams::PAPER_LEG_LENGTH),
+    ("gravity", SlipParams::PAPER_GRAVITY),
+];
 
 /// Columns appended to each row.
 pub const OUTPUT_COLUMNS: [&str; 10] = [
@@ -47,35 +50,18 @@ pub const INVALID_INPUT: &str = "invalid_input";
 /// Outcome written for a row on which the map failed numerically (the message says how).
 pub const FAILED: &str = "error";
 
-/// What the batch does with a malformed row (an unparsable number, an empty required cell, a
-/// ragged row, invalid UTF-8).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum OnMalformed {
-    /// Stop with [`SlipError::MalformedInput`] naming line and column (the default).
-    #[default]
-    Fail,
-    /// Write the row as [`INVALID_INPUT`] with the line, column and reason in its message, and
-    /// go on. The row keeps the header's width: missing fields are empty, extra ones dropped,
-    /// invalid UTF-8 replaced by U+FFFD.
-    Invalid,
-}
-
-impl OnMalformed {
-    /// The names accepted by [`OnMalformed::from_name`].
-    pub const NAMES: [&'static str; 2] = ["fail", "invalid"];
-
-    /// Parses `fail` or `invalid`.
-    pub fn from_name(name: &str) -> Result<Self, SlipError> {
-        match name {
-            "fail" => Ok(OnMalformed::Fail),
-            "invalid" => Ok(OnMalformed::Invalid),
-            _ => Err(SlipError::InvalidOption {
-                name: "on_malformed",
-                value: name.to_string(),
-                rule: format!("must be one of {}", Self::NAMES.join(", ")),
-            }),
-        }
+crate::names::named_enum! {
+    /// What the batch does with a malformed row (an unparsable number, an empty required
+    /// cell, a ragged row, invalid UTF-8).
+    #[derive(Default)]
+    pub enum OnMalformed as "on_malformed" {
+        /// Stop with [`SlipError::MalformedInput`] naming line and column (the default).
+        #[default]
+        Fail = "fail",
+        /// Write the row as [`INVALID_INPUT`] with the line, column and reason in its message,
+        /// and go on. The row keeps the header's width: missing fields are empty, extra ones
+        /// dropped, invalid UTF-8 replaced by U+FFFD.
+        Invalid = "invalid",
     }
 }
 
@@ -112,13 +98,18 @@ impl RowResult {
 /// Evaluates one row with `map`. Never fails: invalid values become [`INVALID_INPUT`].
 pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs) -> RowResult {
     let [height, speed, angle, stiffness, mass, leg_length, gravity] = *inputs;
-    let step = SlipParams::new(mass, leg_length, stiffness, gravity).and_then(|params| {
-        let apex = ApexState::new(height, speed)?;
-        apex_return_map(map, &params, &apex, angle)
-    });
+    let step = SlipParams::builder(stiffness)
+        .mass(mass)
+        .leg_length(leg_length)
+        .gravity(gravity)
+        .build()
+        .and_then(|params| {
+            let apex = ApexState::new(height, speed)?;
+            apex_return_map(map, &params, &apex, angle)
+        });
     match step {
         Ok(step) => {
-            let lo = step.stance.liftoff;
+            let lo = step.stance.liftoff();
             let v = step.liftoff_velocity;
             let next = step.next_apex;
             RowResult {
@@ -130,8 +121,8 @@ pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs) -> RowResult {
                     v.map(|v| v.0),
                     v.map(|v| v.1),
                     lo.map(|lo| lo.angle),
-                    step.stance.stance_time,
-                    step.stance.max_compression,
+                    step.stance.stance_time(),
+                    step.stance.max_compression(),
                 ],
                 message: String::new(),
             }

@@ -66,115 +66,33 @@
 //! - `falls`: $r_b \le 0$ (possible with the `geyer` rule), or the body below the toe
 //!   ($|\theta| \ge \pi/2$) at the bottom or at liftoff.
 
-use std::fmt;
-use std::str::FromStr;
-
 use super::geyer::{approximate_stance_result, GeyerTrajectory};
-use super::{check_touchdown, stance, StanceMap, StanceResult};
+use super::{check_touchdown, NoLiftoff, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::quartic_real_roots;
-use crate::model::{Outcome, PolarState, SlipParams};
+use crate::model::{PolarState, SlipParams};
 
-/// How the bottom leg length $r_b$ is found (SPEC §3.3).
-#[derive(
-    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "kebab-case")]
-pub enum BottomRule {
-    /// The largest real root in $(0, l_0]$ of the energy quartic.
-    #[default]
-    Quartic,
-    /// Geyer's approximate bottom $r_b = l_0 (1 + a - b)$.
-    Geyer,
-}
-
-/// The mean-value point $\xi(r)$ of the iterates (SPEC §3.3).
-#[derive(
-    Debug, Clone, Copy, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "kebab-case")]
-pub enum MeanPoint {
-    /// $\xi = \tfrac34 r_s + \tfrac14 r$ in each half, as printed.
-    #[default]
-    Printed,
-    /// The weight $\tfrac34$ on the bottom in both halves.
-    TurningPoint,
-}
-
-impl BottomRule {
-    /// Every rule, in the order of SPEC §3.3.
-    pub const ALL: [BottomRule; 2] = [BottomRule::Quartic, BottomRule::Geyer];
-
-    /// The name on the command line and in files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            BottomRule::Quartic => "quartic",
-            BottomRule::Geyer => "geyer",
-        }
+crate::names::named_enum! {
+    /// How the bottom leg length $r_b$ is found (SPEC §3.3).
+    #[derive(Default)]
+    pub enum BottomRule as "bottom" {
+        /// The largest real root in $(0, l_0]$ of the energy quartic.
+        #[default]
+        Quartic = "quartic",
+        /// Geyer's approximate bottom $r_b = l_0 (1 + a - b)$.
+        Geyer = "geyer",
     }
 }
 
-impl MeanPoint {
-    /// Every rule, in the order of SPEC §3.3.
-    pub const ALL: [MeanPoint; 2] = [MeanPoint::Printed, MeanPoint::TurningPoint];
-
-    /// The name on the command line and in files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            MeanPoint::Printed => "printed",
-            MeanPoint::TurningPoint => "turning-point",
-        }
-    }
-}
-
-/// Parses `text` as one of `all`, by [`as_str`](BottomRule::as_str) name.
-fn parse_option<T: Copy>(
-    name: &'static str,
-    text: &str,
-    all: &[T],
-    as_str: fn(T) -> &'static str,
-) -> Result<T, SlipError> {
-    all.iter()
-        .copied()
-        .find(|&v| as_str(v) == text)
-        .ok_or_else(|| SlipError::InvalidOption {
-            name,
-            value: text.to_string(),
-            rule: format!(
-                "must be one of {}",
-                all.iter()
-                    .map(|&v| as_str(v))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        })
-}
-
-impl FromStr for BottomRule {
-    type Err = SlipError;
-
-    fn from_str(text: &str) -> Result<Self, SlipError> {
-        parse_option("bottom", text, &BottomRule::ALL, BottomRule::as_str)
-    }
-}
-
-impl FromStr for MeanPoint {
-    type Err = SlipError;
-
-    fn from_str(text: &str) -> Result<Self, SlipError> {
-        parse_option("mean_point", text, &MeanPoint::ALL, MeanPoint::as_str)
-    }
-}
-
-impl fmt::Display for BottomRule {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-impl fmt::Display for MeanPoint {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
+crate::names::named_enum! {
+    /// The mean-value point $\xi(r)$ of the iterates (SPEC §3.3).
+    #[derive(Default)]
+    pub enum MeanPoint as "mean_point" {
+        /// $\xi = \tfrac34 r_s + \tfrac14 r$ in each half, as printed.
+        #[default]
+        Printed = "printed",
+        /// The weight $\tfrac34$ on the bottom in both halves.
+        TurningPoint = "turning-point",
     }
 }
 
@@ -214,7 +132,7 @@ impl Default for SchwindOptions {
 /// assert_eq!(map.name(), "schwind-n4");
 /// let params = SlipParams::paper(500.0)?;
 /// let td = PolarState { length: 1.0, angle: 0.2, length_rate: -1.0, angle_rate: -3.0 };
-/// let liftoff = stance(&map, &params, &td)?.liftoff.unwrap();
+/// let liftoff = stance(&map, &params, &td)?.liftoff().unwrap();
 /// assert!(liftoff.angle < 0.0 && liftoff.length_rate > 0.0);
 /// assert_eq!("geyer".parse::<BottomRule>()?, BottomRule::Geyer);
 /// # Ok::<(), slipmap::SlipError>(())
@@ -300,17 +218,12 @@ impl Schwind {
     /// (`2⌊(samples − 1)/2⌋ + 1` states, at least 3). At the bottom, where the halves meet,
     /// `ṙ = 0`; elsewhere `ṙ = ∓H†/m` at the sample's iterates, and samples where that is
     /// imaginary (near the bottom, when the iterates' energy balance is off) are left out.
-    ///
-    /// Errors on an invalid touchdown state; `None` when the stance does not lift off.
-    pub fn samples(
+    fn samples(
         &self,
         params: &SlipParams,
         touchdown: &PolarState,
         samples: usize,
     ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
-        if stance(self, params, touchdown)?.liftoff.is_none() {
-            return Ok(None);
-        }
         let Ok(prediction) = self.predict(params, touchdown) else {
             return Ok(None);
         };
@@ -374,14 +287,18 @@ impl Schwind {
     }
 
     /// The stance from touchdown to liftoff, or why there is none.
-    fn predict(&self, params: &SlipParams, touchdown: &PolarState) -> Result<Prediction, Outcome> {
+    fn predict(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+    ) -> Result<Prediction, NoLiftoff> {
         let energy = Energy::new(params, touchdown);
         let (m, l0, g) = (energy.m, energy.l0, energy.g);
         let r_b = self
             .bottom(&energy, params, touchdown)
-            .ok_or(Outcome::NoSolution)?;
+            .ok_or(NoLiftoff::NoSolution)?;
         if !(r_b > 0.0) {
-            return Err(Outcome::Falls);
+            return Err(NoLiftoff::Falls);
         }
         let down = Half {
             r_start: l0,
@@ -395,7 +312,7 @@ impl Schwind {
         };
         let bottom = self
             .iterate(&energy, &down, r_b)
-            .ok_or(Outcome::NoSolution)?;
+            .ok_or(NoLiftoff::NoSolution)?;
         let up = Half {
             r_start: r_b,
             theta_start: bottom.angle,
@@ -403,12 +320,14 @@ impl Schwind {
             sign: 1.0,
             weight: 0.25,
         };
-        let lift = self.iterate(&energy, &up, l0).ok_or(Outcome::NoSolution)?;
+        let lift = self
+            .iterate(&energy, &up, l0)
+            .ok_or(NoLiftoff::NoSolution)?;
         let (theta_lo, p_lo) = (lift.angle, lift.momentum);
         let radicand =
             2.0 * (energy.energy - m * g * l0 * theta_lo.cos()) / m - (p_lo / (m * l0)).powi(2);
         if !(radicand >= 0.0) {
-            return Err(Outcome::NoSolution);
+            return Err(NoLiftoff::NoSolution);
         }
         Ok(Prediction {
             energy,
@@ -574,6 +493,8 @@ impl StanceMap for Schwind {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Outcome;
+    use crate::stance::{stance, stance_path};
     use approx::assert_relative_eq;
 
     fn schwind(iterations: usize, bottom: BottomRule, mean_point: MeanPoint) -> Schwind {
@@ -652,7 +573,11 @@ mod tests {
 
     #[test]
     fn hopping_in_place_is_symmetric_for_every_option() {
-        let params = SlipParams::new(2.0, 0.8, 3000.0, 9.81).unwrap();
+        let params = SlipParams::builder(3000.0)
+            .mass(2.0)
+            .leg_length(0.8)
+            .build()
+            .unwrap();
         let td = PolarState {
             length: 0.8,
             angle: 0.0,
@@ -754,7 +679,7 @@ mod tests {
             max_relative = 1e-15
         );
         assert!(samples.windows(2).all(|w| w[0].0 <= w[1].0));
-        let path = map.path(&params, &td, 11).unwrap().unwrap();
+        let path = stance_path(&map, &params, &td, 11).unwrap().unwrap();
         assert_eq!(path.len(), samples.len());
     }
 }
