@@ -490,3 +490,129 @@ fn map_on_malformed_invalid_writes_bad_rows_as_invalid_input_and_goes_on() {
         stderr(&o)
     );
 }
+
+#[test]
+fn option_sets_a_methods_options_on_map_simulate_and_neutral() {
+    use slipmap::stance::{GravityAveraged, GravityAveragedOptions};
+    let two_passes = GravityAveraged::new(GravityAveragedOptions {
+        passes: 2,
+        ..Default::default()
+    })
+    .unwrap();
+    let params = slipmap::SlipParams::paper(500.0).unwrap();
+    let apex = slipmap::ApexState::new(1.2, 4.0).unwrap();
+    let expected = slipmap::neutral::neutral_angle(&two_passes, &params, &apex)
+        .unwrap()
+        .angle()
+        .unwrap();
+    let neutral = |extra: &[&str]| {
+        let mut args = vec![
+            "neutral",
+            "--apex-height",
+            "1.2",
+            "--apex-speed",
+            "4",
+            "--stiffness",
+            "500",
+            "--method",
+            "gravity-averaged",
+        ];
+        args.extend(extra);
+        slipmap(&args, None)
+    };
+    let o = neutral(&["--option", "passes=2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let got: f64 = String::from_utf8_lossy(&o.stdout).trim().parse().unwrap();
+    assert_eq!(got, expected);
+    let default: f64 = String::from_utf8_lossy(&neutral(&[]).stdout)
+        .trim()
+        .parse()
+        .unwrap();
+    assert_ne!(got, default, "the option changes the map");
+    // Keys and values are checked against the method's own options.
+    for (option, message) in [
+        ("pases=2", "gravity-averaged has the options angle-momentum"),
+        ("passes=9", "invalid passes"),
+        ("torque=gauss", "unknown variant `gauss`"),
+        ("passes", "expected KEY=VALUE"),
+    ] {
+        let o = neutral(&["--option", option]);
+        assert_eq!(o.status.code(), Some(1), "{option}");
+        assert!(stderr(&o).contains(message), "{option}: {}", stderr(&o));
+    }
+    // The same option on map and simulate reaches the same map.
+    let step = slipmap::apex_map::apex_return_map(&two_passes, &params, &apex, 0.3).unwrap();
+    let o = slipmap(
+        &[
+            "map",
+            "--input",
+            "-",
+            "--output",
+            "-",
+            "--quiet",
+            "--method",
+            "gravity-averaged",
+            "--option",
+            "passes=2",
+        ],
+        Some(b"apex_height,apex_speed,touchdown_angle,stiffness\n1.2,4,0.3,500\n"),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    let height = step.next_apex.unwrap().height.to_string();
+    assert!(text.contains(&format!(",{height},")), "{text}");
+    let o = slipmap(
+        &[
+            "simulate",
+            "--apex-height",
+            "1.2",
+            "--apex-speed",
+            "4",
+            "--touchdown-angle",
+            "0.3",
+            "--stiffness",
+            "500",
+            "--strides",
+            "1",
+            "--method",
+            "gravity-averaged",
+            "--option",
+            "passes=2",
+        ],
+        None,
+    );
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(text.lines().nth(2).unwrap().contains(&height), "{text}");
+    let o = slipmap(
+        &[
+            "map", "--input", "-", "--output", "-", "--method", "geyer", "--option", "x=1",
+        ],
+        Some(b""),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("geyer has no options"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn the_study_file_in_reproduce_help_is_a_valid_study_file() {
+    let o = slipmap(&["reproduce", "--help"], None);
+    let help = String::from_utf8_lossy(&o.stdout).into_owned();
+    let block: String = help
+        .lines()
+        .skip_while(|l| !l.starts_with("Study file"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .map(|l| format!("{}\n", &l[2..]))
+        .collect();
+    let config = slipmap::experiments::config::StudyConfig::from_toml(&block).unwrap();
+    let default = slipmap::experiments::config::StudyConfig::default();
+    assert_eq!(config.grid, default.grid);
+    assert_eq!(config.parameters, default.parameters);
+    assert_eq!(config.validity, default.validity);
+    assert_eq!(config.example, default.example);
+    assert_eq!(config.methods[0].name, "schwind-3");
+}

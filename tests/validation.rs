@@ -158,7 +158,7 @@ fn command_line_rules() {
         (
             with(&["--strides", "2", "--method", "geyer", "--iterations", "3"]),
             1,
-            "--iterations applies to --method schwind, not geyer",
+            "--iterations is not an option of --method geyer",
         ),
         (
             with(&["--strides", "2", "--method", "schwind", "--iterations", "0"]),

@@ -98,7 +98,7 @@ pub struct MethodArgs {
     /// Stance map.
     #[arg(long, default_value = "exact", value_parser = MethodSpec::NAMES)]
     method: String,
-    /// Integration tolerance (exact).
+    /// Integration tolerance (exact; the same as --option tolerance=…).
     #[arg(long, allow_negative_numbers = true)]
     tolerance: Option<f64>,
     /// Iterations of each half (schwind; default 10).
@@ -110,38 +110,80 @@ pub struct MethodArgs {
     /// Mean-value point rule (schwind): printed or turning-point.
     #[arg(long)]
     mean_point: Option<MeanPoint>,
+    /// An option of the method, as in a study file's [[methods]] table (repeatable), e.g.
+    /// --option passes=2 --option torque=trapezoid for gravity-averaged. Each key must be an
+    /// option of --method; docs/study-file.md lists them.
+    #[arg(long = "option", value_name = "KEY=VALUE")]
+    options: Vec<String>,
+}
+
+/// A command-line value as the JSON value a study file would hold: a number or a boolean when
+/// it reads as one, a string otherwise.
+fn option_value(text: &str) -> serde_json::Value {
+    serde_json::from_str::<serde_json::Value>(text)
+        .ok()
+        .filter(|v| v.is_number() || v.is_boolean())
+        .unwrap_or_else(|| serde_json::Value::String(text.to_string()))
 }
 
 impl MethodArgs {
     /// The method and options the flags name; an option of another method is an error.
     fn spec(&self) -> Result<MethodSpec> {
-        let mut spec = MethodSpec::from_name(&self.method)?;
-        match &mut spec {
-            MethodSpec::Exact { tolerance } => {
-                if let Some(t) = self.tolerance {
-                    *tolerance = t;
-                }
-            }
-            MethodSpec::Schwind(o) => {
-                o.iterations = self.iterations.unwrap_or(o.iterations);
-                o.bottom = self.bottom.unwrap_or(o.bottom);
-                o.mean_point = self.mean_point.unwrap_or(o.mean_point);
-            }
-            MethodSpec::Geyer | MethodSpec::GravityCorrected | MethodSpec::GravityAveraged(_) => {}
-        }
-        let misplaced = [
-            ("--tolerance", self.tolerance.is_some(), "exact"),
-            ("--iterations", self.iterations.is_some(), "schwind"),
-            ("--bottom", self.bottom.is_some(), "schwind"),
-            ("--mean-point", self.mean_point.is_some(), "schwind"),
+        let method = &self.method;
+        let serde_json::Value::Object(mut table) =
+            serde_json::to_value(MethodSpec::from_name(method)?)?
+        else {
+            unreachable!("a method serializes as a table")
+        };
+        let known: Vec<String> = table.keys().filter(|k| *k != "method").cloned().collect();
+        let flags = [
+            (
+                "--tolerance",
+                "tolerance",
+                self.tolerance.map(|t| t.to_string()),
+            ),
+            (
+                "--iterations",
+                "iterations",
+                self.iterations.map(|n| n.to_string()),
+            ),
+            ("--bottom", "bottom", self.bottom.map(|b| b.to_string())),
+            (
+                "--mean-point",
+                "mean-point",
+                self.mean_point.map(|m| m.to_string()),
+            ),
         ];
-        for (flag, given, owner) in misplaced {
+        let mut given = std::collections::BTreeSet::new();
+        for (flag, key, value) in flags {
+            let Some(value) = value else { continue };
             anyhow::ensure!(
-                !given || self.method == owner,
-                "{flag} applies to --method {owner}, not {}",
-                self.method
+                known.iter().any(|k| k == key),
+                "{flag} is not an option of --method {method}"
             );
+            given.insert(key.to_string());
+            table.insert(key.to_string(), option_value(&value));
         }
+        for option in &self.options {
+            let (key, value) = option
+                .split_once('=')
+                .with_context(|| format!("--option {option}: expected KEY=VALUE"))?;
+            let key = key.trim();
+            anyhow::ensure!(
+                known.iter().any(|k| k == key),
+                "--option {option}: {method} has {}",
+                if known.is_empty() {
+                    "no options".to_string()
+                } else {
+                    format!("the options {}", known.join(", "))
+                }
+            );
+            anyhow::ensure!(given.insert(key.to_string()), "option {key} is given twice");
+            table.insert(key.to_string(), option_value(value.trim()));
+        }
+        let spec: MethodSpec = serde_json::from_value(serde_json::Value::Object(table))
+            .with_context(|| format!("the options of --method {method}"))?;
+        spec.build()?;
         Ok(spec)
     }
 
