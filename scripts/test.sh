@@ -2,4 +2,6 @@
 # The test suite: everything CI runs after formatting and lints.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo test
+# With the release profile the tests reuse every dependency `cargo run --release` compiled
+# (the test profile would compile them all again). The suite has no debug assertions to lose.
+cargo test --release
