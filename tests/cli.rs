@@ -287,6 +287,13 @@ fn simulate_writes_the_apex_sequence() {
     );
 }
 
+/// `slipmap simulate` from an apex 1.2 m high with a 500 N/m leg, and `args`.
+fn simulate_from_1_2(args: &[&str]) -> Output {
+    let mut all = vec!["simulate", "--apex-height", "1.2", "--stiffness", "500"];
+    all.extend(args);
+    slipmap(&all, None)
+}
+
 /// The apex rows of a simulation, as `(stride, height, outcome)`.
 fn apex_rows(stdout: &[u8]) -> Vec<(String, f64, String)> {
     let mut r = csv::Reader::from_reader(stdout);
@@ -302,22 +309,14 @@ fn apex_rows(stdout: &[u8]) -> Vec<(String, f64, String)> {
 fn simulate_reports_a_fall_as_the_outcome_and_exits_with_status_3() {
     // Fixed controls that lose height stride after stride: stride 7 starts below the touchdown
     // height cos 0.2 and falls.
-    let o = slipmap(
-        &[
-            "simulate",
-            "--apex-height",
-            "1.2",
-            "--apex-speed",
-            "3",
-            "--touchdown-angle",
-            "0.2",
-            "--stiffness",
-            "500",
-            "--strides",
-            "10",
-        ],
-        None,
-    );
+    let o = simulate_from_1_2(&[
+        "--apex-speed",
+        "3",
+        "--touchdown-angle",
+        "0.2",
+        "--strides",
+        "10",
+    ]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let rows = apex_rows(&o.stdout);
     assert_eq!(
@@ -335,22 +334,14 @@ fn simulate_reports_a_fall_as_the_outcome_and_exits_with_status_3() {
 
 #[test]
 fn simulate_stops_at_a_backward_bounce_with_its_apex() {
-    let o = slipmap(
-        &[
-            "simulate",
-            "--apex-height",
-            "1.2",
-            "--apex-speed",
-            "0",
-            "--touchdown-angle",
-            "0.1",
-            "--stiffness",
-            "500",
-            "--strides",
-            "4",
-        ],
-        None,
-    );
+    let o = simulate_from_1_2(&[
+        "--apex-speed",
+        "0",
+        "--touchdown-angle",
+        "0.1",
+        "--strides",
+        "4",
+    ]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let text = String::from_utf8_lossy(&o.stdout).into_owned();
     let rows: Vec<&str> = text.lines().collect();
@@ -561,26 +552,18 @@ fn option_sets_a_methods_options_on_map_simulate_and_neutral() {
     let text = String::from_utf8_lossy(&o.stdout).into_owned();
     let height = step.next_apex.unwrap().height.to_string();
     assert!(text.contains(&format!(",{height},")), "{text}");
-    let o = slipmap(
-        &[
-            "simulate",
-            "--apex-height",
-            "1.2",
-            "--apex-speed",
-            "4",
-            "--touchdown-angle",
-            "0.3",
-            "--stiffness",
-            "500",
-            "--strides",
-            "1",
-            "--method",
-            "gravity-averaged",
-            "--option",
-            "passes=2",
-        ],
-        None,
-    );
+    let o = simulate_from_1_2(&[
+        "--apex-speed",
+        "4",
+        "--touchdown-angle",
+        "0.3",
+        "--strides",
+        "1",
+        "--method",
+        "gravity-averaged",
+        "--option",
+        "passes=2",
+    ]);
     let text = String::from_utf8_lossy(&o.stdout).into_owned();
     assert!(text.lines().nth(2).unwrap().contains(&height), "{text}");
     let o = slipmap(
