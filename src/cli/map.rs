@@ -62,8 +62,10 @@ pub fn run(args: MapArgs) -> Result<()> {
             &spec,
             &args.input,
             &args.output,
-            args.chunk_rows,
-            args.on_malformed,
+            batch::BatchOptions {
+                chunk_rows: args.chunk_rows,
+                on_malformed: args.on_malformed,
+            },
             args.resume,
             &mut |rows| {
                 progress.set_position(rows);

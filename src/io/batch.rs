@@ -65,6 +65,15 @@ crate::names::named_enum! {
     }
 }
 
+/// How a batch reads its input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BatchOptions {
+    /// Rows read, evaluated in parallel and written at a time ([`DEFAULT_CHUNK_ROWS`]).
+    pub chunk_rows: usize,
+    /// What to do with a malformed row.
+    pub on_malformed: OnMalformed,
+}
+
 /// Rows per chunk by default: large enough to keep every core busy, small enough for flat
 /// memory.
 pub const DEFAULT_CHUNK_ROWS: usize = 16_384;

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::batch::{map_chunks, BatchSink, BatchSummary, OnMalformed};
+use super::batch::{map_chunks, BatchOptions, BatchSink, BatchSummary, OnMalformed};
 use super::checkpoint::{open_chunk_dir, write_atomic};
 use super::{io_error, AtomicFile};
 use crate::error::SlipError;
@@ -57,8 +57,8 @@ impl BatchSink for ChunkFiles<'_> {
     }
 }
 
-/// Maps the CSV file `input` into `output` through `map`, `chunk_rows` rows per chunk.
-/// `method` describes the map (it must match on `resume`, as must `on_malformed`);
+/// Maps the CSV file `input` into `output` through `map`, `options.chunk_rows` rows per
+/// chunk. `method` describes the map (it must match on `resume`, as must `options`);
 /// `on_chunk` receives the rows done after each chunk is on disk.
 ///
 /// With `resume`, the chunks an interrupted run with the same input, method and chunk size
@@ -69,12 +69,15 @@ pub fn map_file<M: StanceMap + ?Sized>(
     method: &impl Serialize,
     input: &Path,
     output: &Path,
-    chunk_rows: usize,
-    on_malformed: OnMalformed,
+    options: BatchOptions,
     resume: bool,
     on_chunk: &mut dyn FnMut(u64),
 ) -> Result<BatchSummary, SlipError> {
     let meta = std::fs::metadata(input).map_err(|e| io_error(input, e))?;
+    let BatchOptions {
+        chunk_rows,
+        on_malformed,
+    } = options;
     let chunk_rows = chunk_rows.max(1);
     let manifest = Manifest {
         version: env!("CARGO_PKG_VERSION").to_string(),
