@@ -8,7 +8,7 @@ use slipmap::apex_map::{apex_return_map, percentage_error};
 use slipmap::neutral::neutral_angle;
 use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, Geyer};
-use slipmap::{ApexState, Outcome, SlipParams};
+use slipmap::{ApexState, SlipParams};
 
 mod http_client;
 
@@ -148,28 +148,28 @@ fn a_run_equals_the_library_simulation() {
     let apex = ApexState::new(1.2, 3.0).unwrap();
     let controls = [Controls {
         touchdown_angle: 0.3,
-        stiffness: 500.0,
+        stiffness: None,
     }; 6];
     let sim = simulate(&ExactStance::default(), &params, &apex, &controls, None).unwrap();
     let exact = &answer["runs"][0];
     assert_eq!(exact["key"], "exact");
     // Each stride's starting apex, then the last stride's next apex when it has one.
     let apexes = exact["apexes"].as_array().unwrap();
-    let last = sim.strides.last().unwrap();
     assert_eq!(
         apexes.len(),
-        sim.strides.len() + usize::from(last.step.next_apex.is_some())
+        sim.strides.len() + usize::from(sim.final_apex.is_some())
     );
     assert!(apexes.len() > 2, "{apexes:?}");
     for (a, s) in apexes.iter().zip(&sim.strides) {
         assert_eq!(a[0].as_f64(), Some(s.start.x));
-        assert_eq!(a[1].as_f64(), Some(s.start.apex.height()));
-        assert_eq!(a[2].as_f64(), Some(s.start.apex.speed()));
+        assert_eq!(a[1].as_f64(), Some(s.start.height));
+        assert_eq!(a[2].as_f64(), Some(s.start.speed));
     }
-    if let Some(end) = sim.final_apex.filter(|_| sim.outcome() == Outcome::Ok) {
+    if let Some(end) = sim.final_apex {
         let a = apexes.last().unwrap();
         assert_eq!(a[0].as_f64(), Some(end.x));
-        assert_eq!(a[1].as_f64(), Some(end.apex.height()));
+        assert_eq!(a[1].as_f64(), Some(end.height));
+        assert_eq!(a[2].as_f64(), Some(end.speed));
     }
     assert_eq!(exact["outcome"], sim.outcome().as_str());
     assert_eq!(answer["runs"][1]["key"], "schwind");

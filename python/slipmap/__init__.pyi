@@ -13,12 +13,13 @@ _FloatArray = Union[np.float64, npt.NDArray[np.float64]]
 
 class Outcome(enum.IntEnum):
     OK = 0
-    DESCENDING_LIFTOFF = 1
-    FALLS = 2
-    NO_STANCE = 3
-    NO_SOLUTION = 4
-    INVALID_INPUT = 5
-    ERROR = 6
+    REVERSES = 1
+    DESCENDING_LIFTOFF = 2
+    FALLS = 3
+    NO_STANCE = 4
+    NO_SOLUTION = 5
+    INVALID_INPUT = 6
+    ERROR = 7
 
 class Phase(enum.IntEnum):
     FLIGHT = 0
@@ -64,7 +65,6 @@ class Simulation:
     outcome: npt.NDArray[np.uint8]
     final_apex: bool
     ended_with: Outcome
-    stop_reason: Optional[str]
     trajectory: Optional[Trajectory]
 
 class StancePath:

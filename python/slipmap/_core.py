@@ -13,7 +13,8 @@ from . import _native
 
 #: What each outcome means (the library's docs, SPEC section 1).
 _OUTCOME_DOCS = {
-    "ok": "lifts off with the body rising; the next apex exists",
+    "ok": "lifts off with the body rising; the next apex exists, running forwards",
+    "reverses": "lifts off rising but bounces backwards: the next apex has a negative speed",
     "descending_liftoff": "lifts off moving down: no next apex (the liftoff state is reported)",
     "falls": "the body reaches the ground, or the leg never returns to its rest length",
     "no_stance": "at touchdown the leg is not compressing (dr/dt >= 0)",

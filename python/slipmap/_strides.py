@@ -50,29 +50,27 @@ class Simulation:
     touchdown_angle, stiffness, outcome : arrays, one element per stride taken
         Its controls (rad, N/m) and its :class:`Outcome` code.
     ended_with : Outcome
-        The outcome of the last stride (``OK`` when every stride reached its next apex; with
-        ``final_apex`` false, the last one's next apex runs backwards, where the run ends).
-    stop_reason : str or None
-        Why a stride could not start (its apex is below the touchdown height).
+        The outcome of the last stride: ``OK`` when every stride reached its next apex;
+        otherwise the run ended at the first stride that did not (``FALLS`` also for a stride
+        whose apex is below its touchdown height; ``REVERSES`` with ``final_apex`` true and a
+        negative last ``apex_speed`` when the body bounced backwards).
     trajectory : Trajectory or None
         The sampled flight and stance, when asked for.
     """
 
     __slots__ = (
         "t", "x", "apex_height", "apex_speed", "touchdown_angle", "stiffness", "outcome",
-        "final_apex", "ended_with", "stop_reason", "trajectory",
+        "final_apex", "ended_with", "trajectory",
     )
 
     def __init__(self, arrays: dict, trajectory: bool):
         for name in self.__slots__[:8]:
             setattr(self, name, arrays[name])
         self.ended_with = Outcome(int(self.outcome[-1])) if len(self.outcome) else Outcome.OK
-        self.stop_reason = arrays["stop_reason"]
         self.trajectory = Trajectory(arrays) if trajectory else None
 
     def __repr__(self) -> str:
-        why = f", stop_reason={self.stop_reason!r}" if self.stop_reason else ""
-        return f"Simulation({len(self.outcome)} strides, ended_with={self.ended_with!s}{why})"
+        return f"Simulation({len(self.outcome)} strides, ended_with={self.ended_with!s})"
 
 
 def _per_stride(name: str, values, strides: int) -> list:

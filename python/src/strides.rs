@@ -28,7 +28,7 @@ fn body(stiffness: f64, mass: f64, leg_length: f64, gravity: f64) -> PyResult<Sl
 /// Strides of the apex return map from one apex; `touchdown_angles` and `stiffnesses` give
 /// one value per stride. Returns a dict of arrays: the apexes reached (`t`, `x`,
 /// `apex_height`, `apex_speed`; the last is the final apex when `final_apex` is true), the
-/// strides' controls and outcome codes, `stop_reason` and, with `sample_dt`, the sampled
+/// strides' controls and outcome codes and, with `sample_dt`, the sampled
 /// trajectory (`trajectory_*`).
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
@@ -71,27 +71,23 @@ fn simulate<'py>(
     put(
         &out,
         "apex_height",
-        apexes.iter().map(|a| a.apex.height()).collect(),
+        apexes.iter().map(|a| a.height).collect(),
     )?;
-    put(
-        &out,
-        "apex_speed",
-        apexes.iter().map(|a| a.apex.speed()).collect(),
-    )?;
+    put(&out, "apex_speed", apexes.iter().map(|a| a.speed).collect())?;
     let strides = &sim.strides;
     let angles = strides.iter().map(|s| s.controls.touchdown_angle).collect();
     put(&out, "touchdown_angle", angles)?;
     put(
         &out,
         "stiffness",
-        strides.iter().map(|s| s.controls.stiffness).collect(),
+        strides
+            .iter()
+            .map(|s| s.controls.stiffness.unwrap_or(params.stiffness()))
+            .collect(),
     )?;
-    let codes = strides
-        .iter()
-        .map(|s| outcome_code(s.step.outcome.as_str()));
+    let codes = strides.iter().map(|s| outcome_code(s.outcome.as_str()));
     put(&out, "outcome", codes.collect())?;
     out.set_item("final_apex", sim.final_apex.is_some())?;
-    out.set_item("stop_reason", sim.stop_reason.clone())?;
     if sample_dt.is_some() {
         let points = &sim.trajectory;
         put(

@@ -9,7 +9,7 @@ from slipmap import Outcome, Phase
 
 def test_strides_chain_single_steps():
     sim = slipmap.simulate(1.2, 3.0, 0.2, 500.0, strides=4)
-    assert sim.ended_with is Outcome.OK and sim.final_apex and sim.stop_reason is None
+    assert sim.ended_with is Outcome.OK and sim.final_apex
     assert len(sim.outcome) == 4 and len(sim.apex_height) == 5
     for i in range(4):
         step = slipmap.apex_map(sim.apex_height[i], sim.apex_speed[i], 0.2, 500.0)
@@ -21,11 +21,10 @@ def test_strides_chain_single_steps():
 
 def test_per_stride_controls_and_the_first_failure_ends_the_run():
     sim = slipmap.simulate(1.2, 3.0, [0.25, 0.2, 0.0, 0.3], [500.0, 600.0, 300.0, 500.0])
-    assert sim.touchdown_angle.tolist() == [0.25, 0.2, 0.0]
-    assert sim.stiffness.tolist() == [500.0, 600.0, 300.0]
-    # The fourth stride cannot start: its apex is below the touchdown height for 0.3 rad.
-    assert sim.ended_with is Outcome.OK and sim.final_apex and len(sim.apex_height) == 4
-    assert sim.stop_reason.startswith("stride 3: invalid apex_height")
+    assert sim.touchdown_angle.tolist() == [0.25, 0.2, 0.0, 0.3]
+    assert sim.stiffness.tolist() == [500.0, 600.0, 300.0, 500.0]
+    # The fourth stride falls: its apex is below the touchdown height for 0.3 rad.
+    assert sim.ended_with is Outcome.FALLS and not sim.final_apex and len(sim.apex_height) == 4
     assert sim.apex_height[3] < np.cos(0.3)
     sim = slipmap.simulate(1.2, 3.0, 0.0, 300.0, strides=3)
     assert sim.ended_with is Outcome.DESCENDING_LIFTOFF and not sim.final_apex
@@ -79,7 +78,8 @@ def test_the_stance_path_runs_from_touchdown_to_the_liftoff_of_the_step():
 
 def test_a_run_ends_at_a_next_apex_that_runs_backwards():
     sim = slipmap.simulate(1.2, 3.0, 0.25, 500.0, strides=6)
-    assert not sim.final_apex and sim.ended_with is Outcome.OK and sim.stop_reason is None
-    last = slipmap.apex_map(sim.apex_height[-1], sim.apex_speed[-1], 0.25, 500.0)
-    assert last.outcome is Outcome.OK and last.next_apex_speed < 0
-    assert len(sim.apex_height) == len(sim.outcome) < 6
+    assert sim.final_apex and sim.ended_with is Outcome.REVERSES and len(sim.outcome) < 6
+    assert sim.apex_speed[-1] < 0 and np.all(sim.apex_speed[:-1] >= 0)
+    last = slipmap.apex_map(sim.apex_height[-2], sim.apex_speed[-2], 0.25, 500.0)
+    assert last.outcome is Outcome.REVERSES and last.next_apex_speed == sim.apex_speed[-1]
+    assert len(sim.apex_height) == len(sim.outcome) + 1

@@ -83,8 +83,9 @@ impl From<NoLiftoff> for Outcome {
 }
 
 impl StanceResult {
-    /// A stance that ends in liftoff; the outcome is `Ok` when the body rises (`ẏ > 0`) and
-    /// `DescendingLiftoff` otherwise.
+    /// A stance that ends in liftoff; the outcome is `Ok` when the body rises (`ẏ > 0`)
+    /// moving forward (`ẋ ≥ 0`), `Reverses` when it rises moving backwards and
+    /// `DescendingLiftoff` when it does not rise.
     #[inline]
     pub fn lifted_off(
         liftoff: PolarState,
@@ -108,10 +109,12 @@ impl StanceResult {
         stance_time: Option<f64>,
         max_compression: Option<f64>,
     ) -> Self {
-        let outcome = if body.vy > 0.0 {
-            Outcome::Ok
-        } else {
+        let outcome = if !(body.vy > 0.0) {
             Outcome::DescendingLiftoff
+        } else if body.vx < 0.0 {
+            Outcome::Reverses
+        } else {
+            Outcome::Ok
         };
         StanceResult {
             outcome,
@@ -134,7 +137,8 @@ impl StanceResult {
         }
     }
 
-    /// `Ok` or `DescendingLiftoff` when the leg lifts off; otherwise why it does not.
+    /// `Ok`, `Reverses` or `DescendingLiftoff` when the leg lifts off; otherwise why it does
+    /// not.
     #[inline]
     pub fn outcome(&self) -> Outcome {
         self.outcome
