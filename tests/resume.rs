@@ -9,6 +9,7 @@ use std::process::{Command, Output};
 
 use slipmap::experiments::config::StudyConfig;
 use slipmap::experiments::reproduce::{reproduce as run_study, RunOptions};
+use slipmap::io::batch::{BatchOptions, OnMalformed};
 use slipmap::io::resumable::map_file;
 use slipmap::stance::MethodSpec;
 
@@ -264,7 +265,11 @@ fn an_interrupted_map_resumes_to_the_same_file() {
     let spec = MethodSpec::from_name("exact").unwrap();
     let map = spec.build().unwrap();
     let stopped = catch_unwind(AssertUnwindSafe(|| {
-        map_file(&*map, &spec, &input, &cut, 100, false, &mut |rows| {
+        let options = BatchOptions {
+            chunk_rows: 100,
+            on_malformed: OnMalformed::Fail,
+        };
+        map_file(&*map, &spec, &input, &cut, options, false, &mut |rows| {
             if rows == 400 {
                 panic!("stopped after 4 chunks");
             }

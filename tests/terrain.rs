@@ -2,11 +2,15 @@
 //! flat ground is the flat-ground simulation bit for bit, and the experiment is deterministic,
 //! resumable and shardable.
 
+use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 use std::process::Command;
 
 use slipmap::control::closed_loop::{run_trial, TrialOutcome};
 use slipmap::control::{Aim, Controller, Deadbeat, DeadbeatOptions, FixedAngle, Situation, Target};
+use slipmap::experiments::reproduce::RunOptions;
+use slipmap::experiments::terrain::config::TerrainConfig;
+use slipmap::experiments::terrain::run as run_experiment;
 use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, Geyer};
 use slipmap::terrain::{terrain_stride, LegPlacement, StrideEnd, Terrain, TerrainApex};
@@ -188,7 +192,7 @@ fn flat_ground_runs_are_the_flat_simulation_bit_for_bit() {
     let controls = vec![
         Controls {
             touchdown_angle: angle,
-            stiffness: p.stiffness()
+            stiffness: Some(p.stiffness())
         };
         strides
     ];
@@ -202,22 +206,17 @@ fn flat_ground_runs_are_the_flat_simulation_bit_for_bit() {
     .unwrap();
     assert_eq!(trial.strides.len(), sim.strides.len());
     for (a, b) in trial.strides.iter().zip(&sim.strides) {
-        assert_eq!(a.step.step.unwrap(), b.step, "the stride's every field");
+        assert_eq!(a.step.step, b.step, "the stride's every field");
         assert_eq!(
             (a.start.x, a.start.height, a.start.speed, a.start.t),
-            (
-                b.start.x,
-                b.start.apex.height(),
-                b.start.apex.speed(),
-                b.start.t
-            )
+            (b.start.x, b.start.height, b.start.speed, b.start.t)
         );
     }
     let end = sim.final_apex.unwrap();
     let last = trial.strides.last().unwrap().step.next.unwrap();
     assert_eq!(
         (last.x, last.height, last.speed, last.t),
-        (end.x, end.apex.height(), end.apex.speed(), end.t)
+        (end.x, end.height, end.speed, end.t)
     );
 }
 
@@ -264,13 +263,11 @@ fn deadbeat_on_an_approximate_map_runs_and_reports_its_misses() {
 // ---------------------------------------------------------------------------------------------
 // The experiment: deterministic, resumable, shardable.
 
-fn slipmap(args: &[&str], abort_after: Option<usize>) -> std::process::Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_slipmap"));
-    c.args(args);
-    if let Some(k) = abort_after {
-        c.env("SLIPMAP_TEST_ABORT_AFTER_CHUNKS", k.to_string());
-    }
-    c.output().unwrap()
+fn slipmap(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_slipmap"))
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 /// Two controllers × two roughness values: four points.
@@ -324,7 +321,7 @@ fn assert_same_run(a: &Path, b: &Path) {
     }
 }
 
-fn run(config: &Path, out: &Path, extra: &[&str], abort: Option<usize>) -> std::process::Output {
+fn run(config: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     let mut args = vec![
         "terrain",
         "--config",
@@ -334,7 +331,7 @@ fn run(config: &Path, out: &Path, extra: &[&str], abort: Option<usize>) -> std::
         "--quiet",
     ];
     args.extend(extra);
-    slipmap(&args, abort)
+    slipmap(&args)
 }
 
 #[test]
@@ -343,7 +340,7 @@ fn the_experiment_is_deterministic_resumable_and_shardable() {
     let config = dir.path().join("terrain.toml");
     std::fs::write(&config, EXPERIMENT).unwrap();
     let full = dir.path().join("full");
-    let out = run(&config, &full, &[], None);
+    let out = run(&config, &full, &[]);
     assert!(
         out.status.success(),
         "{}",
@@ -351,15 +348,26 @@ fn the_experiment_is_deterministic_resumable_and_shardable() {
     );
     // The same again, from the configuration it wrote.
     let again = dir.path().join("again");
-    assert!(run(&full.join("terrain.toml"), &again, &[], None)
+    assert!(run(&full.join("terrain.toml"), &again, &[])
         .status
         .success());
     assert_same_run(&full, &again);
-    // Killed after two of four points, then resumed.
+    // Interrupted after two of four points (a panic in the library's chunk callback stands in
+    // for a kill), then resumed by the command line.
     let cut = dir.path().join("cut");
-    assert_eq!(run(&config, &cut, &[], Some(2)).status.code(), Some(3));
+    let parsed = TerrainConfig::from_toml(EXPERIMENT).unwrap();
+    let mut chunks = 0;
+    let stopped = catch_unwind(AssertUnwindSafe(|| {
+        run_experiment(&parsed, &cut, RunOptions::default(), &|_| {}, &mut |_| {
+            chunks += 1;
+            if chunks == 2 {
+                panic!("stopped after 2 points");
+            }
+        })
+    }));
+    assert!(stopped.is_err(), "the run was not interrupted");
     assert!(!cut.join("runs.csv").exists());
-    assert!(run(&config, &cut, &["--resume"], None).status.success());
+    assert!(run(&config, &cut, &["--resume"]).status.success());
     assert_same_run(&full, &cut);
     assert!(!cut.join("terrain-chunks").exists());
     // Three shards, merged.
@@ -367,7 +375,7 @@ fn the_experiment_is_deterministic_resumable_and_shardable() {
         .map(|i| dir.path().join(format!("shard-{i}")))
         .collect();
     for (i, s) in shards.iter().enumerate() {
-        assert!(run(&config, s, &["--shard", &format!("{i}/3")], None)
+        assert!(run(&config, s, &["--shard", &format!("{i}/3")])
             .status
             .success());
         assert!(!s.join("runs.csv").exists());
@@ -376,7 +384,7 @@ fn the_experiment_is_deterministic_resumable_and_shardable() {
     let mut args = vec!["merge"];
     args.extend(shards.iter().map(|s| s.to_str().unwrap()));
     args.extend(["--out", merged.to_str().unwrap()]);
-    assert!(slipmap(&args, None).status.success());
+    assert!(slipmap(&args).status.success());
     assert_same_run(&full, &merged);
     // runs.csv has one row per trial and point.
     let runs = std::fs::read_to_string(full.join("runs.csv")).unwrap();
@@ -394,7 +402,7 @@ fn bad_experiments_are_refused_with_the_value_and_the_rule() {
         ("[example]\ncontroller = \"nobody\"\nroughness = 0.1\ntrial = 0\n", "nobody"),
     ] {
         std::fs::write(&config, text).unwrap();
-        let out = run(&config, &dir.path().join("out"), &[], None);
+        let out = run(&config, &dir.path().join("out"), &[]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{text}: {err}");
         assert!(err.contains(expected), "{text}: {err}");

@@ -36,8 +36,7 @@ pub fn run_terrain(args: TerrainArgs) -> Result<()> {
     let work = Experiment::new(&config)?.work();
     let bar = super::progress::bar(args.run.quiet, work, "terrain");
     let options = args.run.options();
-    let hook = &mut super::reproduce::chunk_hook();
-    let done = run(&config, &args.out, options, &|n| bar.inc(n), hook)?;
+    let done = run(&config, &args.out, options, &|n| bar.inc(n), &mut |_| {})?;
     bar.finish_and_clear();
     report(&done, &args.out);
     Ok(())

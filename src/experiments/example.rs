@@ -14,9 +14,9 @@ use crate::stance::{stance_path, StanceMap};
 /// Points of a path in the world frame `(x, y)` (m), the apex at `x = 0`.
 pub type Path = Vec<(f64, f64)>;
 
-/// Which stride the example shows.
+/// Which stride the example shows (every key optional, defaults below).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct ExampleCondition {
     /// `y_a` (m).
     pub apex_height: f64,
@@ -124,7 +124,7 @@ fn curve<M: StanceMap + ?Sized>(
     let lo = step.stance.liftoff().map(|lo| world(lo.to_cartesian()));
     let g = params.gravity();
     let flight = match (lo, step.outcome) {
-        (Some(lo), Outcome::Ok) => flight_path(&lo, g, lo.vy / g, samples),
+        (Some(lo), outcome) if outcome.reaches_apex() => flight_path(&lo, g, lo.vy / g, samples),
         _ => Vec::new(),
     };
     Ok(Curve {

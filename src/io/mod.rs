@@ -7,5 +7,5 @@ pub mod checkpoint;
 pub(crate) mod number;
 pub mod resumable;
 
-pub(crate) use atomic::io_error;
 pub use atomic::AtomicFile;
+pub(crate) use atomic::{io_error, IoSource};

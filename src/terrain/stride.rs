@@ -157,6 +157,7 @@ pub fn landing(
                     finite("retraction_touchdown_time", hi)?;
                 }
                 brent(gap, (0.0, gap(0.0)), (hi, gap(hi)), TIME_TOLERANCE, 200)
+                    .map_err(SlipError::from)
             }
         }
     };
@@ -219,6 +220,7 @@ pub fn terrain_stride<M: StanceMap + ?Sized>(
     let mut out = TerrainStep {
         end: match step.outcome {
             Outcome::Ok => StrideEnd::Apex,
+            Outcome::Reverses => StrideEnd::Reverses,
             Outcome::DescendingLiftoff => StrideEnd::DescendingLiftoff,
             Outcome::Falls => StrideEnd::Falls,
             Outcome::NoStance => StrideEnd::NoStance,

@@ -7,7 +7,6 @@ use super::style::Palette;
 use super::{register_dejavu, write_png, write_svg, Fig, SIZE};
 use crate::error::SlipError;
 use crate::experiments::example::{Curve, Path as Points};
-use crate::model::Outcome;
 use crate::simulate::{Phase, Simulation};
 
 /// Pixels per metre are the same on both axes, so a long run gets a wider image, up to this.
@@ -68,9 +67,11 @@ fn pieces(sim: &Simulation, method: &str) -> Vec<Piece> {
     sim.strides
         .iter()
         .enumerate()
-        .map(|(i, s)| {
-            let toe_x = s.start.x + s.step.touchdown.toe_x;
-            let touchdown_t = s.start.t + s.step.touchdown.fall_time;
+        // A stride that falls before touchdown (its apex too low for its angle) draws nothing.
+        .filter_map(|(i, s)| Some((i, s, s.step?)))
+        .map(|(i, s, step)| {
+            let toe_x = s.start.x + step.touchdown.toe_x;
+            let touchdown_t = s.start.t + step.touchdown.fall_time;
             let points = sim.trajectory.iter().filter(|p| p.stride == i);
             let (mut approach, mut stance, mut flight) = (Vec::new(), Vec::new(), Vec::new());
             for p in points {
@@ -81,22 +82,19 @@ fn pieces(sim: &Simulation, method: &str) -> Vec<Piece> {
                     Phase::Flight => flight.push(xy),
                 }
             }
-            let liftoff = s.step.stance.liftoff().map(|lo| {
+            let liftoff = step.stance.liftoff().map(|lo| {
                 let c = lo.to_cartesian();
                 (c.x + toe_x, c.y)
             });
-            let next_apex = match (s.step.outcome, s.step.next_apex) {
-                (Outcome::Ok, Some(a)) => Some((s.start.x + a.x, a.height)),
-                _ => None,
-            };
+            let next_apex = step.next_apex.map(|a| (s.start.x + a.x, a.height));
             let curve = Curve {
                 key: method.to_string(),
-                outcome: s.step.outcome,
+                outcome: s.outcome,
                 stance,
                 liftoff,
                 flight,
                 next_apex,
-                step: s.step,
+                step,
             };
             Piece {
                 toe_x,
@@ -126,9 +124,13 @@ fn title(sim: &Simulation, method: &str) -> String {
         .iter()
         .map(|s| s.controls.touchdown_angle)
         .collect();
-    let stiffness = sim.strides.iter().map(|s| s.controls.stiffness).collect();
-    let start = sim.strides.first().map(|s| s.start.apex);
-    let (height, speed) = start.map_or((f64::NAN, f64::NAN), |a| (a.height(), a.speed()));
+    let stiffness = sim
+        .strides
+        .iter()
+        .filter_map(|s| s.controls.stiffness)
+        .collect();
+    let start = sim.strides.first().map(|s| s.start);
+    let (height, speed) = start.map_or((f64::NAN, f64::NAN), |a| (a.height, a.speed));
     format!(
         "{method} · {} strides from y_a = {height} m, ẋ_a = {speed} m/s; θ_td = {}, k = {}; {}",
         sim.strides.len(),

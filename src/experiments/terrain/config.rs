@@ -359,10 +359,8 @@ impl TerrainConfig {
             }
             TerrainSpec::Profile { file } => {
                 let f = std::fs::File::open(file).map_err(|e| crate::io::io_error(file, e))?;
-                Terrain::from_csv(std::io::BufReader::new(f)).map_err(|e| SlipError::Io {
-                    path: file.display().to_string(),
-                    message: e.to_string(),
-                })
+                Terrain::from_csv(std::io::BufReader::new(f))
+                    .map_err(|e| SlipError::file(file.display(), e))
             }
             TerrainSpec::Random { .. } => Err(SlipError::InvalidOption {
                 name: "terrain.kind",

@@ -4,7 +4,6 @@
 use super::Experiment;
 use crate::control::closed_loop::Trial;
 use crate::error::SlipError;
-use crate::model::ApexState;
 use crate::simulate::{sample_stride, WorldApex};
 use crate::terrain::{Landing, Terrain};
 
@@ -54,7 +53,8 @@ impl TerrainExample {
             let start = WorldApex {
                 t: s.start.t,
                 x: s.start.x,
-                apex: ApexState::new(s.start.height - level, s.start.speed)?,
+                height: s.start.height - level,
+                speed: s.start.speed,
             };
             let mut points = Vec::new();
             sample_stride(

@@ -329,8 +329,8 @@ fn assemble(
             })?;
         let path = chunk_path(dir, chunk);
         let file = std::fs::File::open(&path).map_err(|e| io_error(&path, e))?;
-        let mut chunk_rows =
-            read_runs(std::io::BufReader::new(file)).map_err(|e| io_error(&path, e))?;
+        let mut chunk_rows = read_runs(std::io::BufReader::new(file))
+            .map_err(|e| SlipError::file(path.display(), e))?;
         let (c, r) = experiment.point(chunk);
         let expected =
             (0..config.trials).map(|t| (experiment.keys[c].as_str(), experiment.roughness[r], t));

@@ -85,10 +85,7 @@ impl RunRow {
 }
 
 fn csv_error(e: impl std::fmt::Display) -> SlipError {
-    SlipError::Io {
-        path: "runs.csv".into(),
-        message: e.to_string(),
-    }
+    SlipError::file("runs.csv", e)
 }
 
 /// Writes `rows` with a header.
