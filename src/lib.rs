@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod apex_map;
+pub mod control;
 pub mod error;
 pub mod experiments;
 pub mod flight;
@@ -14,6 +15,7 @@ pub mod neutral;
 pub mod ode;
 pub mod simulate;
 pub mod stance;
+pub mod terrain;
 
 pub use error::SlipError;
 pub use model::{ApexState, CartesianState, Outcome, PolarState, SlipParams};

@@ -16,6 +16,7 @@
 
 use crate::apex_map::apex_return_map;
 use crate::error::SlipError;
+use crate::flight::touchdown_height;
 use crate::math::brent::brent;
 use crate::model::{ApexState, SlipParams};
 use crate::stance::StanceMap;
@@ -63,16 +64,11 @@ fn symmetry_defect<M: StanceMap + ?Sized>(
     Ok(step.stance.liftoff().map(|lo| lo.angle + angle))
 }
 
-/// The range of touchdown angles searched: touchdown needs `y_a > l0 cos θ`, so below `l0` the
-/// search starts past `acos(y_a/l0)`.
-fn search_range(params: &SlipParams, apex: &ApexState) -> (f64, f64) {
-    let l0 = params.leg_length();
-    let first = if apex.height() >= l0 {
-        0.0
-    } else {
-        (apex.height() / l0).acos() + 1e-9
-    };
-    (first, std::f64::consts::FRAC_PI_2 - SCAN_MARGIN)
+/// The range of touchdown angles searched, from the first at which the body touches down;
+/// `None` when it touches down at none.
+fn search_range(params: &SlipParams, apex: &ApexState) -> Result<Option<(f64, f64)>, SlipError> {
+    let last = std::f64::consts::FRAC_PI_2 - SCAN_MARGIN;
+    Ok(first_touchdown_angle(params, apex, last)?.map(|first| (first, last)))
 }
 
 /// Brent's method on the bracket `lo < hi` with `f(lo) < 0 < f(hi)`; `None` inside it means the
@@ -128,7 +124,9 @@ where
     if apex.speed() == 0.0 {
         return Ok(Neutral::Angle(0.0));
     }
-    let (first, last) = search_range(params, apex);
+    let Some((first, last)) = search_range(params, apex)? else {
+        return neutral_angle(map, params, apex);
+    };
     let inside = |x: f64| (first..=last).contains(&x);
     let start = match neutral_angle(seed, params, apex) {
         Ok(Neutral::Angle(s)) if inside(s) => s,
@@ -180,6 +178,30 @@ where
     neutral_angle(map, params, apex)
 }
 
+/// The smallest angle in `[0, last]` at which the body touches down from `apex`
+/// (`y_a > l0 cos θ`), or `None` when it touches down at none.
+fn first_touchdown_angle(
+    params: &SlipParams,
+    apex: &ApexState,
+    last: f64,
+) -> Result<Option<f64>, SlipError> {
+    let l0 = params.leg_length();
+    let height = apex.height();
+    let mut angle = if height > l0 {
+        0.0
+    } else {
+        (height / l0).acos()
+    };
+    // acos rounds, and near the vertical cos θ rounds to 1: step out until the apex is above
+    // the touchdown height, doubling the step from 1e-12 rad.
+    let mut step = 1e-12;
+    while angle <= last && !(height > touchdown_height(params, angle)?) {
+        angle += step;
+        step *= 2.0;
+    }
+    Ok((angle <= last).then_some(angle))
+}
+
 /// The neutral touchdown angle of `map` for `apex` and the stiffness in `params`.
 ///
 /// Errors only on invalid input or a numerical failure of the map.
@@ -191,7 +213,14 @@ pub fn neutral_angle<M: StanceMap + ?Sized>(
     if apex.speed() == 0.0 {
         return Ok(Neutral::Angle(0.0));
     }
-    let (first, last) = search_range(params, apex);
+    let Some((first, last)) = search_range(params, apex)? else {
+        return Ok(Neutral::None(format!(
+            "the apex height {} m is too low to touch down with the leg less than {} rad \
+             from the vertical",
+            apex.height(),
+            std::f64::consts::FRAC_PI_2 - SCAN_MARGIN
+        )));
+    };
     let mut previous: Option<(f64, f64)> = None;
     let mut lifted_off = false;
     let mut k = 0;

@@ -38,7 +38,8 @@ fn map_copies_columns_through_keeps_order_and_applies_defaults() {
                  a,500,0.25,3,1.2,\n\
                  b,500,0,0,1.2,1\n\
                  \"c, quoted\",500,0.25,3,1.2,2\n\
-                 d,-5,0.25,3,1.2,1\n";
+                 d,-5,0.25,3,1.2,1\n\
+                 e,500,0.1,0,1.2,\n";
     let out = slipmap(
         &["map", "--input", "-", "--output", "-", "--quiet"],
         Some(input.as_bytes()),
@@ -61,7 +62,7 @@ fn map_copies_columns_through_keeps_order_and_applies_defaults() {
     assert_eq!(header.last().unwrap(), "message");
     let rows: Vec<csv::StringRecord> = r.records().map(|r| r.unwrap()).collect();
     let labels: Vec<&str> = rows.iter().map(|r| &r[0]).collect();
-    assert_eq!(labels, ["a", "b", "c, quoted", "d"]);
+    assert_eq!(labels, ["a", "b", "c, quoted", "d", "e"]);
     // An empty mass cell takes the default 1 kg: rows a and b agree with the library.
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     assert_eq!(&rows[0][col("outcome")], "ok");
@@ -95,6 +96,11 @@ fn map_copies_columns_through_keeps_order_and_applies_defaults() {
         &rows[3]
     );
     assert_eq!(&rows[3][col("next_apex_x")], "");
+    // Hopping in place with the toe ahead bounces backwards: the next apex is data, with
+    // its negative speed, under its own outcome.
+    assert_eq!(&rows[4][col("outcome")], "reverses");
+    assert!(rows[4][col("next_apex_speed")].parse::<f64>().unwrap() < 0.0);
+    assert!(rows[4][col("next_apex_x")].parse::<f64>().unwrap() < 0.0);
 }
 
 #[test]
@@ -279,4 +285,317 @@ fn simulate_writes_the_apex_sequence() {
         "{}",
         stderr(&o)
     );
+}
+
+/// `slipmap simulate` from an apex 1.2 m high with a 500 N/m leg, and `args`.
+fn simulate_from_1_2(args: &[&str]) -> Output {
+    let mut all = vec!["simulate", "--apex-height", "1.2", "--stiffness", "500"];
+    all.extend(args);
+    slipmap(&all, None)
+}
+
+/// The apex rows of a simulation, as `(stride, height, outcome)`.
+fn apex_rows(stdout: &[u8]) -> Vec<(String, f64, String)> {
+    let mut r = csv::Reader::from_reader(stdout);
+    r.records()
+        .map(|r| {
+            let r = r.unwrap();
+            (r[0].to_string(), r[3].parse().unwrap(), r[7].to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn simulate_reports_a_fall_as_the_outcome_and_exits_with_status_3() {
+    // Fixed controls that lose height stride after stride: stride 7 starts below the touchdown
+    // height cos 0.2 and falls.
+    let o = simulate_from_1_2(&[
+        "--apex-speed",
+        "3",
+        "--touchdown-angle",
+        "0.2",
+        "--strides",
+        "10",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let rows = apex_rows(&o.stdout);
+    assert_eq!(
+        rows.len(),
+        8,
+        "strides 0-7, no apex after the fall: {rows:?}"
+    );
+    assert!(rows[..7].iter().all(|r| r.2 == "ok"), "{rows:?}");
+    assert_eq!(rows[7].2, "falls");
+    assert!(rows[7].1 <= 0.2f64.cos());
+    let e = stderr(&o);
+    assert!(e.contains("7 of 10 strides ok; stride 7 falls"), "{e}");
+    assert!(!e.contains("invalid") && !e.contains("error"), "{e}");
+}
+
+#[test]
+fn simulate_stops_at_a_backward_bounce_with_its_apex() {
+    let o = simulate_from_1_2(&[
+        "--apex-speed",
+        "0",
+        "--touchdown-angle",
+        "0.1",
+        "--strides",
+        "4",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        rows.len(),
+        3,
+        "header, the stride, the apex it reached:\n{text}"
+    );
+    assert!(rows[1].ends_with(",0.1,500,reverses"), "{text}");
+    let speed: f64 = rows[2].split(',').nth(4).unwrap().parse().unwrap();
+    assert!(speed < 0.0, "{text}");
+    assert!(stderr(&o).contains("0 of 4 strides ok; stride 0 reverses"));
+}
+
+#[test]
+fn neutral_without_a_solution_says_why_on_stderr_and_exits_with_status_3() {
+    let args = |height: &str, speed: &str, k: &str| {
+        slipmap(
+            &[
+                "neutral",
+                "--apex-height",
+                height,
+                "--apex-speed",
+                speed,
+                "--stiffness",
+                k,
+            ],
+            None,
+        )
+    };
+    // A very soft leg at high speed falls at every touchdown angle.
+    let o = args("1.1", "8", "5");
+    assert_eq!(o.status.code(), Some(3));
+    assert!(
+        o.stdout.is_empty(),
+        "{:?}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert!(
+        stderr(&o).starts_with("no neutral angle: "),
+        "{}",
+        stderr(&o)
+    );
+    // An apex at the leg length touches down only off the vertical; no angle was given, so
+    // none is complained about.
+    let o = args("1.0", "3", "500");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let angle: f64 = String::from_utf8_lossy(&o.stdout).trim().parse().unwrap();
+    assert!(angle > 0.0 && angle < 1.0, "{angle}");
+    let o = args("0.01", "3", "500");
+    assert_eq!(o.status.code(), Some(3));
+    assert!(
+        stderr(&o).contains("too low to touch down"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn map_on_malformed_invalid_writes_bad_rows_as_invalid_input_and_goes_on() {
+    let input: &[u8] = b"apex_height,apex_speed,touchdown_angle,stiffness,note\n\
+        1.2,3,0.25,500,a\n\
+        1.2,fast,0.25,500,b\n\
+        1.2,3,0.25\n\
+        1.2,,0.25,500,d\n\
+        1.2,3,0.25,500,\xff\n\
+        1.2,3,0.25,500,f,extra\n\
+        1.2,3,0.25,500,g\n";
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("in.csv");
+    std::fs::write(&path, input).unwrap();
+    let out = dir.path().join("out.csv");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "map",
+            "--quiet",
+            "--input",
+            path.to_str().unwrap(),
+            "--output",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        slipmap(&args, None)
+    };
+    // The default stays strict.
+    let o = run(&[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("row has 3 fields"), "{}", stderr(&o));
+    assert!(!out.exists());
+    let o = run(&["--on-malformed", "invalid"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut r = csv::Reader::from_path(&out).unwrap();
+    let header = r.headers().unwrap().clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = r.records().map(|r| r.unwrap()).collect();
+    let expected = [
+        ("ok", ""),
+        (
+            "invalid_input",
+            "line 3, column apex_speed: \"fast\" is not a number",
+        ),
+        (
+            "invalid_input",
+            "line 4, column #4: row has 3 fields but the header has 5",
+        ),
+        (
+            "invalid_input",
+            "line 5, column apex_speed: empty cell in a required column",
+        ),
+        ("invalid_input", "line 6, column note: not valid UTF-8"),
+        (
+            "invalid_input",
+            "line 7, column #6: row has 6 fields but the header has 5",
+        ),
+        ("ok", ""),
+    ];
+    assert_eq!(rows.len(), expected.len());
+    for (row, (outcome, message)) in rows.iter().zip(expected) {
+        assert_eq!(row.len(), header.len(), "{row:?}");
+        assert_eq!(&row[col("outcome")], outcome, "{row:?}");
+        assert_eq!(&row[col("message")], message, "{row:?}");
+    }
+    // Good rows are computed as in strict mode; the bad ones keep their readable cells.
+    assert_eq!(rows[0][col("next_apex_x")], rows[6][col("next_apex_x")]);
+    assert_eq!(&rows[1][col("note")], "b");
+    assert_eq!(&rows[2][col("note")], "");
+    // A bad header still stops the run: there is no row to mark.
+    std::fs::write(&path, "apex_height,apex_speed,touchdown_angle\n1.2,3,0.2\n").unwrap();
+    let o = run(&["--on-malformed", "invalid"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("required column is missing"));
+    let o = run(&["--on-malformed", "skip"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("must be one of fail, invalid"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn option_sets_a_methods_options_on_map_simulate_and_neutral() {
+    use slipmap::stance::{GravityAveraged, GravityAveragedOptions};
+    let two_passes = GravityAveraged::new(GravityAveragedOptions {
+        passes: 2,
+        ..Default::default()
+    })
+    .unwrap();
+    let params = slipmap::SlipParams::paper(500.0).unwrap();
+    let apex = slipmap::ApexState::new(1.2, 4.0).unwrap();
+    let expected = slipmap::neutral::neutral_angle(&two_passes, &params, &apex)
+        .unwrap()
+        .angle()
+        .unwrap();
+    let neutral = |extra: &[&str]| {
+        let mut args = vec![
+            "neutral",
+            "--apex-height",
+            "1.2",
+            "--apex-speed",
+            "4",
+            "--stiffness",
+            "500",
+            "--method",
+            "gravity-averaged",
+        ];
+        args.extend(extra);
+        slipmap(&args, None)
+    };
+    let o = neutral(&["--option", "passes=2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let got: f64 = String::from_utf8_lossy(&o.stdout).trim().parse().unwrap();
+    assert_eq!(got, expected);
+    let default: f64 = String::from_utf8_lossy(&neutral(&[]).stdout)
+        .trim()
+        .parse()
+        .unwrap();
+    assert_ne!(got, default, "the option changes the map");
+    // Keys and values are checked against the method's own options.
+    for (option, message) in [
+        ("pases=2", "gravity-averaged has the options angle-momentum"),
+        ("passes=9", "invalid passes"),
+        ("torque=gauss", "unknown variant `gauss`"),
+        ("passes", "expected KEY=VALUE"),
+    ] {
+        let o = neutral(&["--option", option]);
+        assert_eq!(o.status.code(), Some(1), "{option}");
+        assert!(stderr(&o).contains(message), "{option}: {}", stderr(&o));
+    }
+    // The same option on map and simulate reaches the same map.
+    let step = slipmap::apex_map::apex_return_map(&two_passes, &params, &apex, 0.3).unwrap();
+    let o = slipmap(
+        &[
+            "map",
+            "--input",
+            "-",
+            "--output",
+            "-",
+            "--quiet",
+            "--method",
+            "gravity-averaged",
+            "--option",
+            "passes=2",
+        ],
+        Some(b"apex_height,apex_speed,touchdown_angle,stiffness\n1.2,4,0.3,500\n"),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    let height = step.next_apex.unwrap().height.to_string();
+    assert!(text.contains(&format!(",{height},")), "{text}");
+    let o = simulate_from_1_2(&[
+        "--apex-speed",
+        "4",
+        "--touchdown-angle",
+        "0.3",
+        "--strides",
+        "1",
+        "--method",
+        "gravity-averaged",
+        "--option",
+        "passes=2",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(text.lines().nth(2).unwrap().contains(&height), "{text}");
+    let o = slipmap(
+        &[
+            "map", "--input", "-", "--output", "-", "--method", "geyer", "--option", "x=1",
+        ],
+        Some(b""),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("geyer has no options"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn the_study_file_in_reproduce_help_is_a_valid_study_file() {
+    let o = slipmap(&["reproduce", "--help"], None);
+    let help = String::from_utf8_lossy(&o.stdout).into_owned();
+    let block: String = help
+        .lines()
+        .skip_while(|l| !l.starts_with("Study file"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .map(|l| format!("{}\n", &l[2..]))
+        .collect();
+    let config = slipmap::experiments::config::StudyConfig::from_toml(&block).unwrap();
+    let default = slipmap::experiments::config::StudyConfig::default();
+    assert_eq!(config.grid, default.grid);
+    assert_eq!(config.parameters, default.parameters);
+    assert_eq!(config.validity, default.validity);
+    assert_eq!(config.example, default.example);
+    assert_eq!(config.methods[0].name, "schwind-3");
 }

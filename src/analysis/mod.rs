@@ -79,10 +79,13 @@ impl FailureRule {
     /// The fate of `step`: the one place that decides what counts as a failure.
     pub fn classify(&self, step: &Step) -> Fate {
         match (step.outcome, step.next_apex) {
-            (Outcome::Ok, Some(next)) if next.speed > 0.0 || !self.backwards_is_failure => {
+            // `Reverses` is a next apex with ẋ < 0; vibly also fails ẋ = 0 (an `Ok` step).
+            (Outcome::Ok | Outcome::Reverses, Some(next))
+                if next.speed > 0.0 || !self.backwards_is_failure =>
+            {
                 Fate::Continues(next)
             }
-            (Outcome::Ok, Some(_)) => Fate::Fails(Failure::Backwards),
+            (Outcome::Ok | Outcome::Reverses, Some(_)) => Fate::Fails(Failure::Backwards),
             (outcome, _) => Fate::Fails(Failure::Outcome(outcome)),
         }
     }

@@ -1,4 +1,5 @@
-//! Subcommands. Exit codes: 0 success, 1 failure, 2 usage error (clap).
+//! Subcommands. Exit codes: 0 success, 1 failure, 2 usage error (clap), 3 no result (the
+//! command ran, but the physics has no answer: see [`Status::NoResult`]).
 
 mod gaits;
 mod map;
@@ -7,6 +8,7 @@ mod progress;
 mod reproduce;
 mod serve;
 mod simulate;
+mod terrain;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
@@ -20,7 +22,10 @@ use slipmap::stance::{BottomRule, MeanPoint, MethodSpec, StanceMap};
     long_about = "Exact and approximate stance maps of the spring-loaded inverted pendulum \
                   (SLIP), and the accuracy study of Arslan, Saranli & Morgul (ICRA 2009).\n\n\
                   Conventions: SI units; leg angle from the vertical, positive with the toe \
-                  ahead of the hip."
+                  ahead of the hip.\n\n\
+                  Exit status: 0 success; 1 error (message on stderr); 2 usage error; 3 no \
+                  result: the command ran but the physics has no answer (`neutral` finds no \
+                  neutral angle, `simulate` ends before its last stride is `ok`)."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -41,7 +46,8 @@ enum Command {
     /// Reproduce the accuracy study of the paper (Section IV).
     #[command(after_help = reproduce::EXAMPLE)]
     Reproduce(reproduce::ReproduceArgs),
-    /// Combine the shards of `reproduce --shard I/N` into the final files.
+    /// Combine the shards of `reproduce --shard I/N` (or `terrain --shard I/N`) into the
+    /// final files.
     #[command(after_help = reproduce::MERGE_EXAMPLE)]
     Merge(reproduce::MergeArgs),
     /// The neutral touchdown angle (symmetric stance) of a map.
@@ -53,6 +59,9 @@ enum Command {
     /// Viability kernel and measure on a state-action grid (vibly's definition).
     #[command(after_help = gaits::VIABILITY_EXAMPLE)]
     Viability(gaits::StudyArgs),
+    /// Closed-loop running over rough terrain: every controller against the exact plant.
+    #[command(after_help = terrain::EXAMPLE)]
+    Terrain(terrain::TerrainArgs),
     /// Serve the browser explorer on loopback: one stride through the maps, their errors and a
     /// multi-stride run.
     #[command(after_help = serve::EXAMPLE)]
@@ -106,7 +115,7 @@ pub struct MethodArgs {
     /// Stance map.
     #[arg(long, default_value = "exact", value_parser = MethodSpec::NAMES)]
     method: String,
-    /// Integration tolerance (exact).
+    /// Integration tolerance (exact; the same as --option tolerance=…).
     #[arg(long, allow_negative_numbers = true)]
     tolerance: Option<f64>,
     /// Iterations of each half (schwind; default 10).
@@ -118,38 +127,80 @@ pub struct MethodArgs {
     /// Mean-value point rule (schwind): printed or turning-point.
     #[arg(long)]
     mean_point: Option<MeanPoint>,
+    /// An option of the method, as in a study file's [[methods]] table (repeatable), e.g.
+    /// --option passes=2 --option torque=trapezoid for gravity-averaged. Each key must be an
+    /// option of --method; docs/study-file.md lists them.
+    #[arg(long = "option", value_name = "KEY=VALUE")]
+    options: Vec<String>,
+}
+
+/// A command-line value as the JSON value a study file would hold: a number or a boolean when
+/// it reads as one, a string otherwise.
+fn option_value(text: &str) -> serde_json::Value {
+    serde_json::from_str::<serde_json::Value>(text)
+        .ok()
+        .filter(|v| v.is_number() || v.is_boolean())
+        .unwrap_or_else(|| serde_json::Value::String(text.to_string()))
 }
 
 impl MethodArgs {
     /// The method and options the flags name; an option of another method is an error.
     fn spec(&self) -> Result<MethodSpec> {
-        let mut spec = MethodSpec::from_name(&self.method)?;
-        match &mut spec {
-            MethodSpec::Exact { tolerance } => {
-                if let Some(t) = self.tolerance {
-                    *tolerance = t;
-                }
-            }
-            MethodSpec::Schwind(o) => {
-                o.iterations = self.iterations.unwrap_or(o.iterations);
-                o.bottom = self.bottom.unwrap_or(o.bottom);
-                o.mean_point = self.mean_point.unwrap_or(o.mean_point);
-            }
-            MethodSpec::Geyer | MethodSpec::GravityCorrected | MethodSpec::GravityAveraged(_) => {}
-        }
-        let misplaced = [
-            ("--tolerance", self.tolerance.is_some(), "exact"),
-            ("--iterations", self.iterations.is_some(), "schwind"),
-            ("--bottom", self.bottom.is_some(), "schwind"),
-            ("--mean-point", self.mean_point.is_some(), "schwind"),
+        let method = &self.method;
+        let serde_json::Value::Object(mut table) =
+            serde_json::to_value(MethodSpec::from_name(method)?)?
+        else {
+            unreachable!("a method serializes as a table")
+        };
+        let known: Vec<String> = table.keys().filter(|k| *k != "method").cloned().collect();
+        let flags = [
+            (
+                "--tolerance",
+                "tolerance",
+                self.tolerance.map(|t| t.to_string()),
+            ),
+            (
+                "--iterations",
+                "iterations",
+                self.iterations.map(|n| n.to_string()),
+            ),
+            ("--bottom", "bottom", self.bottom.map(|b| b.to_string())),
+            (
+                "--mean-point",
+                "mean-point",
+                self.mean_point.map(|m| m.to_string()),
+            ),
         ];
-        for (flag, given, owner) in misplaced {
+        let mut given = std::collections::BTreeSet::new();
+        for (flag, key, value) in flags {
+            let Some(value) = value else { continue };
             anyhow::ensure!(
-                !given || self.method == owner,
-                "{flag} applies to --method {owner}, not {}",
-                self.method
+                known.iter().any(|k| k == key),
+                "{flag} is not an option of --method {method}"
             );
+            given.insert(key.to_string());
+            table.insert(key.to_string(), option_value(&value));
         }
+        for option in &self.options {
+            let (key, value) = option
+                .split_once('=')
+                .with_context(|| format!("--option {option}: expected KEY=VALUE"))?;
+            let key = key.trim();
+            anyhow::ensure!(
+                known.iter().any(|k| k == key),
+                "--option {option}: {method} has {}",
+                if known.is_empty() {
+                    "no options".to_string()
+                } else {
+                    format!("the options {}", known.join(", "))
+                }
+            );
+            anyhow::ensure!(given.insert(key.to_string()), "option {key} is given twice");
+            table.insert(key.to_string(), option_value(value.trim()));
+        }
+        let spec: MethodSpec = serde_json::from_value(serde_json::Value::Object(table))
+            .with_context(|| format!("the options of --method {method}"))?;
+        spec.build()?;
         Ok(spec)
     }
 
@@ -158,7 +209,18 @@ impl MethodArgs {
     }
 }
 
-pub fn run(cli: Cli) -> Result<()> {
+/// How a command that ran to the end finished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// The answer was computed (exit status 0).
+    Success,
+    /// The command ran correctly but the physics has no answer: no neutral angle, or a
+    /// simulation that ended before its last stride was `ok` (exit status 3). Outputs are
+    /// complete and say why.
+    NoResult,
+}
+
+pub fn run(cli: Cli) -> Result<Status> {
     if let Some(threads) = cli.threads {
         anyhow::ensure!(threads >= 1, "--threads must be at least 1, got {threads}");
         rayon::ThreadPoolBuilder::new()
@@ -166,14 +228,16 @@ pub fn run(cli: Cli) -> Result<()> {
             .build_global()
             .context("starting the thread pool")?;
     }
+    let success = |()| Status::Success;
     match cli.command {
-        Command::Map(args) => map::run(args),
+        Command::Map(args) => map::run(args).map(success),
         Command::Simulate(args) => simulate::run(args),
-        Command::Reproduce(args) => reproduce::run(args),
-        Command::Merge(args) => reproduce::run_merge(args),
+        Command::Reproduce(args) => reproduce::run(args).map(success),
+        Command::Merge(args) => reproduce::run_merge(args).map(success),
         Command::Neutral(args) => neutral::run(args),
-        Command::Gaits(args) => gaits::run_gaits_command(args),
-        Command::Viability(args) => gaits::run_viability_command(args),
-        Command::Serve(args) => serve::run(args),
+        Command::Gaits(args) => gaits::run_gaits_command(args).map(success),
+        Command::Viability(args) => gaits::run_viability_command(args).map(success),
+        Command::Terrain(args) => terrain::run_terrain(args).map(success),
+        Command::Serve(args) => serve::run(args).map(success),
     }
 }

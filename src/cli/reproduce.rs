@@ -13,8 +13,33 @@ pub const EXAMPLE: &str = "Examples:
   slipmap reproduce --resume               # continue an interrupted run
   slipmap reproduce --shard 0/3 --out shard-0/   # one third of the grid (then: slipmap merge)
 
-Writes conditions.csv, summary.json, report.md and the figures (PNG and SVG).
-The study file format is documented in slipmap::experiments::config.";
+Writes conditions.csv, summary.json, report.md, study.toml and the figures (PNG and SVG).
+
+Study file (TOML; every section and key optional, defaults shown; docs/study-file.md):
+  [grid]                 # count values from min to max, both included
+  apex_height    = { min = 1.1,   max = 1.5,    count = 5 }   # m
+  apex_speed     = { min = 0.0,   max = 8.0,    count = 17 }  # m/s
+  stiffness      = { min = 125.0, max = 1000.0, count = 15 }  # N/m
+  relative_angle = { min = -0.4,  max = 0.4,    count = 20 }  # rad from neutral
+  [parameters]
+  mass = 1.0
+  leg_length = 1.0
+  gravity = 9.81
+  truth_tolerance = 1e-12
+  [validity]
+  max_compression = 0.25 # of l0
+  min_next_apex = 1.0    # in l0
+  [example]              # the stride of stride_example
+  apex_height = 1.2
+  apex_speed = 4.0
+  stiffness = 500.0
+  relative_angle = 0.2
+  [[methods]]            # one per map; none given: the paper's maps and gravity-averaged
+  name = \"schwind-3\"     # key in every output (default: the method)
+  method = \"schwind\"     # exact, geyer, gravity-corrected, schwind, gravity-averaged
+  iterations = 3         # the method's options, as for --option
+Errors name the line. Grid points that break a rule (apex height <= 0, speed < 0,
+stiffness <= 0) are conditions with invalid_reason = invalid_input.";
 
 pub const MERGE_EXAMPLE: &str = "Example:
   for i in 0 1 2; do slipmap reproduce --shard $i/3 --out shard-$i; done
@@ -28,6 +53,13 @@ pub struct ReproduceArgs {
     /// Output directory.
     #[arg(long, default_value = "results")]
     out: PathBuf,
+    #[command(flatten)]
+    run: ChunkedRunArgs,
+}
+
+/// How a long, chunked computation runs: resumed, sharded, quiet.
+#[derive(Args)]
+pub struct ChunkedRunArgs {
     /// Continue an interrupted run in --out, redoing only its unfinished chunks.
     #[arg(long)]
     resume: bool,
@@ -36,12 +68,22 @@ pub struct ReproduceArgs {
     shard: Option<Shard>,
     /// No progress bar.
     #[arg(long)]
-    quiet: bool,
+    pub quiet: bool,
+}
+
+impl ChunkedRunArgs {
+    /// The library's run options.
+    pub fn options(&self) -> RunOptions {
+        RunOptions {
+            resume: self.resume,
+            shard: self.shard,
+        }
+    }
 }
 
 #[derive(Args)]
 pub struct MergeArgs {
-    /// Shard output directories (from `reproduce --shard`).
+    /// Shard output directories (from `reproduce --shard` or `terrain --shard`).
     #[arg(required = true)]
     shards: Vec<PathBuf>,
     /// Output directory.
@@ -49,21 +91,32 @@ pub struct MergeArgs {
     out: PathBuf,
 }
 
-pub fn run(args: ReproduceArgs) -> Result<()> {
-    let config = match &args.config {
+/// The configuration in the TOML file `path`, or the built-in one without a file.
+pub(super) fn read_config<T>(
+    path: Option<&std::path::Path>,
+    parse: impl Fn(&str) -> Result<T, slipmap::SlipError>,
+    default: impl FnOnce() -> T,
+) -> Result<T> {
+    match path {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("reading {}", path.display()))?;
-            StudyConfig::from_toml(&text).with_context(|| format!("in {}", path.display()))?
+            parse(&text).with_context(|| format!("in {}", path.display()))
         }
-        None => StudyConfig::default(),
-    };
+        None => Ok(default()),
+    }
+}
+
+pub fn run(args: ReproduceArgs) -> Result<()> {
+    let config = read_config(
+        args.config.as_deref(),
+        StudyConfig::from_toml,
+        StudyConfig::default,
+    )?;
     let study = config.study()?;
-    let bar = super::progress::bar(args.quiet, study.work(&(0..study.grid.len())), "reproduce");
-    let options = RunOptions {
-        resume: args.resume,
-        shard: args.shard,
-    };
+    let work = study.work(&(0..study.grid.len()));
+    let bar = super::progress::bar(args.run.quiet, work, "reproduce");
+    let options = args.run.options();
     // A hidden bar still reads the clock on every increment: skip it altogether.
     let shown = |n| bar.inc(n);
     let progress: &(dyn Fn(u64) + Sync) = if bar.is_hidden() { &|_| {} } else { &shown };
@@ -74,6 +127,13 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
 }
 
 pub fn run_merge(args: MergeArgs) -> Result<()> {
+    if args
+        .shards
+        .iter()
+        .all(|d| slipmap::experiments::terrain::is_shard(d))
+    {
+        return super::terrain::run_merge(&args.shards, &args.out);
+    }
     let done = merge(&args.shards, &args.out)?;
     report(&done, &args.out);
     Ok(())

@@ -13,7 +13,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use super::config::{check_methods, MethodConfig};
-use super::reproduce::{owned_chunks, RunOptions, Shard, CHUNK_DIR};
+use super::reproduce::{RunOptions, Shard, CHUNK_DIR};
 use crate::error::SlipError;
 use crate::io::checkpoint::{open_chunk_dir, read_manifest, write_atomic};
 use crate::io::io_error;
@@ -61,7 +61,7 @@ where
         shard: options.shard,
     };
     open_chunk_dir(&dir, &manifest, options.resume, "configuration or shard")?;
-    for chunk in owned_chunks(chunks, options.shard) {
+    for chunk in Shard::slice(options.shard, chunks) {
         let path = chunk_path(&dir, chunk);
         if path.exists() {
             skipped(chunk);
@@ -98,7 +98,12 @@ where
         };
         let m: Manifest<C> = read_manifest(&d)?
             .filter(|m: &Manifest<C>| m.study == study)
-            .ok_or_else(|| io_error(&d, format!("not a shard of `slipmap {study} --shard`")))?;
+            .ok_or_else(|| {
+                SlipError::file(
+                    d.display(),
+                    format!("not a shard of `slipmap {study} --shard`"),
+                )
+            })?;
         match &first {
             Some((c, n)) if *c != m.config || *n != m.chunks => {
                 return Err(io_error(&d, "is a shard of a different configuration"))

@@ -1,9 +1,11 @@
-//! Studies: the paper's accuracy study (Section IV: grid, simulation, statistics, outputs), and the
-//! gaits and viability studies of the apex map.
+//! Studies: the paper's accuracy study (Section IV: grid, simulation, statistics, outputs), the
+//! gaits and viability studies of the apex map, and the closed-loop terrain experiment
+//! ([`terrain`]).
 
 mod chunks;
 pub mod config;
 pub mod example;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod gaits;
 pub mod grid;
@@ -11,4 +13,5 @@ pub mod output;
 pub mod reproduce;
 pub mod stats;
 pub mod study;
+pub mod terrain;
 pub mod viability;

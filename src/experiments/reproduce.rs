@@ -23,14 +23,12 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use super::config::StudyConfig;
-use super::figures::render_all;
 use super::output::{condition_rows, header_line, report_markdown, summary_json};
 use super::stats::{method_errors, MethodErrors, Parameters, Summary, SummaryBuilder};
 use super::study::{Condition, InvalidReason, Study};
 use crate::error::SlipError;
 use crate::io::checkpoint::{open_chunk_dir, read_manifest, write_atomic, write_chunk};
 use crate::io::{io_error, AtomicFile};
-use crate::stance::MethodSpec;
 
 /// Neutral-angle triples per chunk: 64 × 20 = 1280 conditions on the paper's grid, 20 chunks.
 pub const CHUNK_TRIPLES: usize = 64;
@@ -45,6 +43,17 @@ pub struct Shard {
     pub index: usize,
     /// Number of shards.
     pub count: usize,
+}
+
+impl Shard {
+    /// The contiguous slice of `total` chunks that `shard` computes (all of them without a
+    /// shard); the slices of `0/N … N−1/N` cover every chunk once.
+    pub fn slice(shard: Option<Shard>, total: usize) -> std::ops::Range<usize> {
+        match shard {
+            None => 0..total,
+            Some(s) => s.index * total / s.count..(s.index + 1) * total / s.count,
+        }
+    }
 }
 
 impl std::str::FromStr for Shard {
@@ -285,14 +294,6 @@ pub fn summarize(
     )
 }
 
-/// The chunks of `shard` (all of them without a shard).
-pub(crate) fn owned_chunks(total: usize, shard: Option<Shard>) -> std::ops::Range<usize> {
-    match shard {
-        None => 0..total,
-        Some(s) => s.index * total / s.count..(s.index + 1) * total / s.count,
-    }
-}
-
 /// Runs the study of `config` into `out_dir`: its chunks, and then (unless a shard) the final
 /// `conditions.csv`, `summary.json`, figures, `report.md` and `study.toml` (the configuration,
 /// which `slipmap reproduce --config study.toml` reruns). `progress` receives units of
@@ -315,7 +316,7 @@ pub fn reproduce(
     let names = method_names(config);
     let header = header_line(&names);
     let mut computed = 0;
-    for chunk in owned_chunks(chunk_count(&study), options.shard) {
+    for chunk in Shard::slice(options.shard, chunk_count(&study)) {
         if resumed && read_chunk(&dir, &study, chunk, &header, names.len()).is_ok() {
             progress(study.work(&chunk_range(&study, chunk)));
             continue;
@@ -373,9 +374,8 @@ pub fn merge(dirs: &[PathBuf], out_dir: &Path) -> Result<Reproduction, SlipError
         .collect();
     let mut config: Option<StudyConfig> = None;
     for d in &chunk_dirs {
-        let m: Manifest = read_manifest(d)?.ok_or_else(|| SlipError::Io {
-            path: d.display().to_string(),
-            message: "no manifest.json: not the output of `reproduce --shard`".into(),
+        let m: Manifest = read_manifest(d)?.ok_or_else(|| {
+            io_error(d, "no manifest.json: not the output of `reproduce --shard`")
         })?;
         if m.chunk_triples != CHUNK_TRIPLES {
             return Err(io_error(d, "written by a version with another chunk size"));
@@ -463,15 +463,21 @@ fn assemble(
     let mut summary = builder.finish(BTreeMap::new());
     timing_s.insert("statistics".into(), clock.elapsed().as_secs_f64());
     let clock = Instant::now();
-    let example = study.stride_example(&config.example)?;
-    // The maps that are not the paper's get figures of their own beside the paper's.
-    let new_methods: Vec<String> = config
-        .methods
-        .iter()
-        .filter(|m| matches!(m.spec, MethodSpec::GravityAveraged(_)))
-        .map(|m| m.name.clone())
-        .collect();
-    let figures = render_all(&summary, example.as_ref(), &new_methods, out_dir)?;
+    // Without the `figures` feature the study writes its tables and report only.
+    #[cfg(feature = "figures")]
+    let figures = {
+        let example = study.stride_example(&config.example)?;
+        // The maps that are not the paper's get figures of their own beside the paper's.
+        let new_methods: Vec<String> = config
+            .methods
+            .iter()
+            .filter(|m| matches!(m.spec, crate::stance::MethodSpec::GravityAveraged(_)))
+            .map(|m| m.name.clone())
+            .collect();
+        super::figures::render_all(&summary, example.as_ref(), &new_methods, out_dir)?
+    };
+    #[cfg(not(feature = "figures"))]
+    let figures: Vec<(String, String)> = Vec::new();
     timing_s.insert("figures".into(), clock.elapsed().as_secs_f64());
     let computed: f64 = timing_s.values().sum();
     timing_s.insert("total".into(), computed);

@@ -75,6 +75,17 @@ impl MethodSpec {
         }
     }
 
+    /// The method's name, one of [`MethodSpec::NAMES`].
+    pub fn name(&self) -> &'static str {
+        match self {
+            MethodSpec::Exact { .. } => "exact",
+            MethodSpec::Geyer => "geyer",
+            MethodSpec::GravityCorrected => "gravity-corrected",
+            MethodSpec::Schwind(_) => "schwind",
+            MethodSpec::GravityAveraged(_) => "gravity-averaged",
+        }
+    }
+
     /// Builds the map, validating the options.
     pub fn build(&self) -> Result<Box<dyn StanceMap>, SlipError> {
         Ok(match self {
@@ -94,8 +105,9 @@ mod tests {
     #[test]
     fn every_name_builds_and_unknown_names_are_refused() {
         for name in MethodSpec::NAMES {
-            let map = MethodSpec::from_name(name).unwrap().build().unwrap();
-            assert_eq!(map.name(), name);
+            let spec = MethodSpec::from_name(name).unwrap();
+            assert_eq!(spec.name(), name);
+            assert_eq!(spec.build().unwrap().name(), name);
         }
         let e = MethodSpec::from_name("rk4").unwrap_err().to_string();
         assert!(

@@ -83,8 +83,9 @@ impl From<NoLiftoff> for Outcome {
 }
 
 impl StanceResult {
-    /// A stance that ends in liftoff; the outcome is `Ok` when the body rises (`ẏ > 0`) and
-    /// `DescendingLiftoff` otherwise.
+    /// A stance that ends in liftoff; the outcome is `Ok` when the body rises (`ẏ > 0`)
+    /// moving forward (`ẋ ≥ 0`), `Reverses` when it rises moving backwards and
+    /// `DescendingLiftoff` when it does not rise.
     #[inline]
     pub fn lifted_off(
         liftoff: PolarState,
@@ -108,10 +109,12 @@ impl StanceResult {
         stance_time: Option<f64>,
         max_compression: Option<f64>,
     ) -> Self {
-        let outcome = if body.vy > 0.0 {
-            Outcome::Ok
-        } else {
+        let outcome = if !(body.vy > 0.0) {
             Outcome::DescendingLiftoff
+        } else if body.vx < 0.0 {
+            Outcome::Reverses
+        } else {
+            Outcome::Ok
         };
         StanceResult {
             outcome,
@@ -134,7 +137,8 @@ impl StanceResult {
         }
     }
 
-    /// `Ok` or `DescendingLiftoff` when the leg lifts off; otherwise why it does not.
+    /// `Ok`, `Reverses` or `DescendingLiftoff` when the leg lifts off; otherwise why it does
+    /// not.
     #[inline]
     pub fn outcome(&self) -> Outcome {
         self.outcome
@@ -201,6 +205,35 @@ pub trait StanceMap: Send + Sync {
         _samples: usize,
     ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
         Ok(None)
+    }
+}
+
+/// A boxed map is a map (so a map chosen by name at run time can be a controller's model).
+impl<T: StanceMap + ?Sized> StanceMap for Box<T> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+
+    fn reference(&self) -> &str {
+        (**self).reference()
+    }
+
+    #[inline]
+    fn liftoff(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+    ) -> Result<StanceResult, SlipError> {
+        (**self).liftoff(params, touchdown)
+    }
+
+    fn path(
+        &self,
+        params: &SlipParams,
+        touchdown: &PolarState,
+        samples: usize,
+    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+        (**self).path(params, touchdown, samples)
     }
 }
 

@@ -262,6 +262,7 @@ fn touchdown_angle(
 fn outcome_words(outcome: Outcome) -> &'static str {
     match outcome {
         Outcome::Ok => "lifts off rising and reaches a next apex",
+        Outcome::Reverses => "bounces backwards: the next apex runs backwards, where a run ends",
         Outcome::DescendingLiftoff => "lifts off moving down: no next apex",
         Outcome::Falls => "falls: the body reaches the ground or the leg never extends again",
         Outcome::NoStance => "no stance: the leg is not compressing at touchdown",
@@ -495,8 +496,6 @@ struct Run {
     /// Outcome of the last stride run.
     outcome: Outcome,
     outcome_words: &'static str,
-    /// Why the run ended before its last stride, when it did.
-    stop_reason: Option<String>,
     /// Body positions `(x, y)` along the run (flight and stance).
     path: Path,
 }
@@ -529,19 +528,14 @@ fn run_of(
         controls,
         Some(stride_time / POINTS_PER_STRIDE),
     )?;
-    let mut apexes: Vec<_> = sim
+    // The strides' apexes and the last one's next apex, also when it runs backwards.
+    let apexes = sim
         .strides
         .iter()
-        .map(|s| (s.start.x, s.start.apex.height(), s.start.apex.speed()))
+        .map(|s| s.start)
+        .chain(sim.final_apex)
+        .map(|a| (a.x, a.height, a.speed))
         .collect();
-    // The last stride's next apex, also when it runs backwards (which ends the run).
-    if let Some((last, next)) = sim
-        .strides
-        .last()
-        .and_then(|s| Some((s, s.step.next_apex?)))
-    {
-        apexes.push((last.start.x + next.x, next.height, next.speed));
-    }
     let keep = sim.trajectory.len().div_ceil(MAX_TRAJECTORY_POINTS).max(1);
     let path = sim
         .trajectory
@@ -554,7 +548,6 @@ fn run_of(
         apexes,
         outcome: sim.outcome(),
         outcome_words: outcome_words(sim.outcome()),
-        stop_reason: sim.stop_reason,
         path,
     })
 }
@@ -577,7 +570,7 @@ fn simulate_of(req: SimulateRequest) -> Result<SimulateAnswer, ApiError> {
     let controls = vec![
         Controls {
             touchdown_angle: angle,
-            stiffness: params.stiffness(),
+            stiffness: None,
         };
         req.strides
     ];

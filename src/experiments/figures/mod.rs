@@ -14,6 +14,7 @@ mod simulation;
 mod stride;
 mod style;
 mod summary;
+pub mod terrain;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -310,6 +311,8 @@ enum Fig<'a> {
     Stride(&'a StrideExample, &'a Palette),
     /// A simulation's strides, each with its map's curve, and the legend's label.
     Strides(&'a [StridePaths<'a>], &'a str, f64, &'a Palette),
+    /// A figure of the terrain experiment.
+    Terrain(terrain::TerrainFig<'a>),
 }
 
 impl Fig<'_> {
@@ -327,6 +330,7 @@ impl Fig<'_> {
                 let entries = [(Swatch::Line(TRUTH, false), label.to_string())];
                 draw_strides(root, &area, strides, &entries, leg_length, p, false)
             }
+            Fig::Terrain(ref t) => t.draw(root, &area),
         }
     }
 }
@@ -349,18 +353,15 @@ fn register_dejavu() -> Result<(), SlipError> {
     if ok {
         Ok(())
     } else {
-        Err(SlipError::Io {
-            path: "dejavu::sans::regular".into(),
-            message: "the embedded font could not be parsed".into(),
-        })
+        Err(SlipError::file(
+            "dejavu::sans::regular",
+            "the embedded font could not be parsed",
+        ))
     }
 }
 
 fn io_error(path: &Path, message: impl std::fmt::Display) -> SlipError {
-    SlipError::Io {
-        path: path.display().to_string(),
-        message: message.to_string(),
-    }
+    SlipError::file(path.display(), message)
 }
 
 /// Writes `<stem>.svg` and `<stem>.png`, each under a temporary name renamed when complete.

@@ -409,9 +409,8 @@ function drawRun(run) {
     const reached = r.apexes.length - 1;
     const last = r.apexes[r.apexes.length - 1];
     const backwards = reached > 0 && last[2] < 0;
-    const end = r.stop_reason ? `stopped: ${r.stop_reason}`
-      : r.outcome !== "ok" ? `last stride: ${r.outcome_words}`
-      : backwards ? "the last apex runs backwards (negative speed): the run ends there" : "";
+    const end = backwards ? "the last apex runs backwards (negative speed): the run ends there"
+      : r.outcome !== "ok" ? `last stride: ${r.outcome_words}` : "";
     li.textContent = `${r.key}: ${reached} of ${run.strides} strides to an apex` +
       (reached > 0 ? `, last apex height ${last[1].toFixed(4)} m, speed ${last[2].toFixed(4)} m/s` : "") +
       (end ? `; ${end}` : "");
