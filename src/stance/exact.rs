@@ -251,6 +251,12 @@ impl ExactStance {
             });
         }
         let t_max = Self::max_stance_time(params) / time_unit;
+        // Finite parameters can overflow here too (a dimensionless stiffness that underflows).
+        if !t_max.is_finite() {
+            return Err(SlipError::Overflow {
+                quantity: "the stance time bound in the exact map's units",
+            });
+        }
         let guards = Guards {
             r0: (z0[0] * z0[0] + z0[1] * z0[1]).sqrt(),
         };
