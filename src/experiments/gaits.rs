@@ -521,7 +521,11 @@ fn write_gaits(
     std::fs::create_dir_all(out_dir).map_err(|e| io_error(out_dir, e))?;
     let names: Vec<String> = config.methods.iter().map(|m| m.name.clone()).collect();
     let accuracy = stability_accuracy(&names, &records);
+    // Without the `figures` feature the study writes its tables and report only.
+    #[cfg(feature = "figures")]
     let figures = super::figures::gaits::render_gaits(config, &records, out_dir)?;
+    #[cfg(not(feature = "figures"))]
+    let figures: Vec<(&str, &str)> = Vec::new();
     let files = write_outputs(
         out_dir,
         figures.iter().map(|(stem, _)| stem),

@@ -335,7 +335,10 @@ fn write_viability(
         methods,
     };
     std::fs::create_dir_all(out_dir).map_err(|e| io_error(out_dir, e))?;
+    #[cfg(feature = "figures")]
     let figures = super::figures::gaits::render_viability(&result, out_dir)?;
+    #[cfg(not(feature = "figures"))]
+    let figures: Vec<(String, String)> = Vec::new();
     let json = serde_json::to_string(&result).map_err(|e| io_error(out_dir, e))?;
     let files = write_outputs(
         out_dir,

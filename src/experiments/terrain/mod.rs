@@ -20,12 +20,12 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use self::config::{TerrainConfig, TerrainSpec};
+#[cfg(feature = "figures")]
 use self::example::TerrainExample;
 use self::output::{
     read_runs, report_markdown, strides_csv, summarize, summary_csv, write_runs, PointSummary,
     RunRow,
 };
-use super::figures::terrain::render_terrain;
 use super::reproduce::{RunOptions, Shard};
 use crate::control::closed_loop::{run_trial, Trial};
 use crate::control::spec::Nominal;
@@ -349,8 +349,13 @@ fn assemble(
     std::fs::create_dir_all(out_dir).map_err(|e| io_error(out_dir, e))?;
     let summary = summarize(&experiment.keys, experiment.roughness(), &rows);
     let (trial, terrain) = experiment.example()?;
-    let example = TerrainExample::new(experiment, &trial, &terrain)?;
-    let figures = render_terrain(&summary, &example, out_dir)?;
+    #[cfg(feature = "figures")]
+    let figures = {
+        let example = TerrainExample::new(experiment, &trial, &terrain)?;
+        super::super::figures::terrain::render_terrain(&summary, &example, out_dir)?
+    };
+    #[cfg(not(feature = "figures"))]
+    let figures: Vec<(&str, &str)> = Vec::new();
     let mut runs = Vec::new();
     write_runs(&mut runs, &rows)?;
     let command = if *config == TerrainConfig::default() {
