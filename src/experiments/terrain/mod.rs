@@ -352,7 +352,7 @@ fn assemble(
     #[cfg(feature = "figures")]
     let figures = {
         let example = TerrainExample::new(experiment, &trial, &terrain)?;
-        super::super::figures::terrain::render_terrain(&summary, &example, out_dir)?
+        crate::experiments::figures::terrain::render_terrain(&summary, &example, out_dir)?
     };
     #[cfg(not(feature = "figures"))]
     let figures: Vec<(&str, &str)> = Vec::new();
