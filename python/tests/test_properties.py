@@ -19,7 +19,8 @@ plausible = st.one_of(st.floats(-2.0, 10.0), st.floats(1.0, 5e3), anything)
 def check_invariants(r):
     outcome = np.atleast_1d(r.outcome)
     assert set(outcome.tolist()) <= {o.value for o in Outcome}
-    ok = outcome == Outcome.OK
+    # A next apex exists exactly when the step reaches one (forwards, or bouncing backwards).
+    ok = np.isin(outcome, [Outcome.OK, Outcome.REVERSES])
     for name in FIELDS:
         values = np.atleast_1d(getattr(r, name))
         # Defined values are finite: no silent inf.
@@ -67,7 +68,7 @@ def test_marking_never_raises_and_keeps_the_valid_rows(rows, method):
 @given(st.floats(1.05, 2.0), st.floats(0.0, 6.0), st.floats(-0.3, 0.6), st.floats(100.0, 3000.0))
 def test_energy_is_conserved_by_the_exact_step(height, speed, angle, stiffness):
     r = slipmap.apex_map(height, speed, angle, stiffness)
-    if r.outcome is Outcome.OK:
+    if r.outcome in (Outcome.OK, Outcome.REVERSES):
         before = 9.81 * height + speed**2 / 2
         after = 9.81 * r.next_apex_height + r.next_apex_speed**2 / 2
         assert abs(after - before) <= 1e-9 * before
