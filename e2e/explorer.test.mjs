@@ -10,7 +10,7 @@ import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
 
 const root = join(dirname(fileURLToPath(import.meta.url)), "..");
-const binary = process.env.SLIPMAP_BIN || join(root, "target", "debug", "slipmap");
+const binary = process.env.SLIPMAP_BIN || join(root, "target", "release", "slipmap");
 const chromiumPath = process.env.CHROMIUM || "/usr/bin/chromium";
 const outDir = join(root, "target", "e2e");
 

@@ -11,6 +11,6 @@ if ! command -v chromium >/dev/null 2>&1; then
 fi
 command -v chromium >/dev/null 2>&1 || { echo "e2e: chromium is not installed" >&2; exit 1; }
 (cd e2e && npm ci --no-audit --no-fund)
-# The binary as `cargo test` builds it for the API tests (fresh after `cargo test`).
-cargo test --no-run --test serve
-SLIPMAP_BIN="$PWD/target/debug/slipmap" node --test e2e/
+# The release binary, which `cargo test --release` in scripts/test.sh has just built.
+cargo build --release --quiet --bin slipmap
+SLIPMAP_BIN="$PWD/target/release/slipmap" node --test e2e/
