@@ -95,7 +95,7 @@ impl SlipError {
 
 /// Checks that `value` is finite, returning it.
 #[inline]
-pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, SlipError> {
+pub fn finite(name: &'static str, value: f64) -> Result<f64, SlipError> {
     if value.is_finite() {
         Ok(value)
     } else {
@@ -105,7 +105,7 @@ pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, SlipError> {
 
 /// Checks that `value` is finite and strictly positive, returning it.
 #[inline]
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, SlipError> {
+pub fn positive(name: &'static str, value: f64) -> Result<f64, SlipError> {
     finite(name, value)?;
     if value > 0.0 {
         Ok(value)

@@ -1,7 +1,8 @@
 # Type stubs of the public API. SI units throughout; leg angles in rad from the vertical,
 # positive when the toe is ahead of the hip.
 import enum
-from typing import Any, Optional, Sequence, Union
+import os
+from typing import Any, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -24,6 +25,21 @@ class Outcome(enum.IntEnum):
 class Phase(enum.IntEnum):
     FLIGHT = 0
     STANCE = 1
+
+class StrideEnd(enum.IntEnum):
+    APEX = 0
+    FALLS = 1
+    TRIPS = 2
+    LEG_NOT_PLACED = 3
+    NO_STANCE = 4
+    DESCENDING_LIFTOFF = 5
+    REVERSES = 6
+    NO_SOLUTION = 7
+
+class Aim(enum.IntEnum):
+    NONE = 0
+    REACHED = 1
+    UNREACHABLE = 2
 
 class Method:
     name: str
@@ -136,3 +152,165 @@ def stance_path(
 ) -> Optional[StancePath]: ...
 def methods() -> list[Method]: ...
 def outcome_names(codes: npt.ArrayLike) -> npt.NDArray[np.object_]: ...
+
+class FixedPoints:
+    shape: tuple[int, ...]
+    count: Union[np.int64, npt.NDArray[np.int64]]
+    cell: npt.NDArray[np.uint64]
+    apex_height: npt.NDArray[np.float64]
+    apex_speed: npt.NDArray[np.float64]
+    residual: npt.NDArray[np.float64]
+    multiplier: npt.NDArray[np.float64]
+    multiplier_error: npt.NDArray[np.float64]
+    stable: npt.NDArray[np.bool_]
+    @property
+    def index(self) -> tuple[npt.NDArray[np.intp], ...]: ...
+    def of(self, *index: int) -> FixedPoints: ...
+    def lowest_stable(self, field: str = "apex_height") -> _FloatArray: ...
+    def __len__(self) -> int: ...
+
+class StabilityGrid:
+    stiffness: npt.NDArray[np.float64]
+    angle_of_attack_deg: npt.NDArray[np.float64]
+    touchdown_angle: npt.NDArray[np.float64]
+    energy: float
+    survived_strides: npt.NDArray[np.int64]
+    gaits: FixedPoints
+    @property
+    def shape(self) -> tuple[int, int]: ...
+    @property
+    def stable(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def stable_apex_height(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def stable_multiplier(self) -> npt.NDArray[np.float64]: ...
+
+class Viability:
+    states: npt.NDArray[np.float64]
+    touchdown_angle: npt.NDArray[np.float64]
+    energy: float
+    failed: npt.NDArray[np.bool_]
+    failure: npt.NDArray[np.str_]
+    next_state: npt.NDArray[np.float64]
+    next_bin: npt.NDArray[np.int64]
+    viable: npt.NDArray[np.bool_]
+    viable_states: npt.NDArray[np.bool_]
+    measure: npt.NDArray[np.float64]
+
+class Terrain:
+    first_level: float
+    step_x: npt.NDArray[np.float64]
+    step_height: npt.NDArray[np.float64]
+    def __init__(self, first_level: float = 0.0, steps: npt.ArrayLike = ()) -> None: ...
+    @classmethod
+    def random(
+        cls,
+        roughness: float,
+        *,
+        seed: int = 1,
+        keys: Sequence[int] = (0, 0),
+        step_length: tuple[float, float] = (0.5, 1.5),
+        run_up: float = 1.0,
+        length: float = 100.0,
+        leg_length: float = 1.0,
+    ) -> Terrain: ...
+    @classmethod
+    def from_csv(cls, path: Union[str, os.PathLike[str]]) -> Terrain: ...
+    def height_at(self, x: _Floats) -> _FloatArray: ...
+
+class Trial:
+    t: npt.NDArray[np.float64]
+    x: npt.NDArray[np.float64]
+    apex_height: npt.NDArray[np.float64]
+    ground_under_apex: npt.NDArray[np.float64]
+    apex_speed: npt.NDArray[np.float64]
+    touchdown_angle: npt.NDArray[np.float64]
+    landing_level: npt.NDArray[np.float64]
+    toe_x: npt.NDArray[np.float64]
+    aim: npt.NDArray[np.uint8]
+    predicted_miss: npt.NDArray[np.float64]
+    model_evaluations: npt.NDArray[np.uint32]
+    end: npt.NDArray[np.uint8]
+    next_apex_height: npt.NDArray[np.float64]
+    apex_height_error: npt.NDArray[np.float64]
+    decision_seconds: npt.NDArray[np.float64]
+    controller: str
+    survived: int
+    outcome: str
+    rms_error: Optional[float]
+    reachable_rms_error: Optional[float]
+    reachable_apexes: int
+    unreachable: int
+    total_model_evaluations: int
+    def ends(self) -> npt.NDArray[np.str_]: ...
+    def __len__(self) -> int: ...
+
+def apex_energy(
+    apex_height: _Floats,
+    apex_speed: _Floats,
+    *,
+    mass: _Floats = 1.0,
+    gravity: _Floats = 9.81,
+) -> _FloatArray: ...
+def fixed_points(
+    touchdown_angle: _Floats,
+    stiffness: _Floats,
+    *,
+    energy: Optional[_Floats] = None,
+    apex_speed: Optional[_Floats] = None,
+    max_height: Optional[_Floats] = None,
+    mass: _Floats = 1.0,
+    leg_length: _Floats = 1.0,
+    gravity: _Floats = 9.81,
+    method: str = "exact",
+    scan_points: int = 64,
+    height_tolerance: float = 1e-13,
+    derivative_step: float = 4e-3,
+    **method_options: Any,
+) -> FixedPoints: ...
+def stability_grid(
+    stiffness: npt.ArrayLike,
+    angle_of_attack_deg: npt.ArrayLike,
+    apex_height: float,
+    apex_speed: float,
+    *,
+    mass: float = 1.0,
+    leg_length: float = 1.0,
+    gravity: float = 9.81,
+    method: str = "exact",
+    survival_limit: int = 24,
+    backwards_is_failure: bool = True,
+    scan_points: int = 64,
+    height_tolerance: float = 1e-13,
+    derivative_step: float = 4e-3,
+    **method_options: Any,
+) -> StabilityGrid: ...
+def viability(
+    states: npt.ArrayLike,
+    touchdown_angle: npt.ArrayLike,
+    energy: float,
+    stiffness: float,
+    *,
+    mass: float = 1.0,
+    leg_length: float = 1.0,
+    gravity: float = 9.81,
+    method: str = "exact",
+    backwards_is_failure: bool = True,
+    **method_options: Any,
+) -> Viability: ...
+def run_trial(
+    apex_height: float,
+    apex_speed: float,
+    stiffness: float,
+    *,
+    controller: Union[str, Mapping[str, Any]] = "fixed-angle",
+    terrain: Optional[Terrain] = None,
+    strides: int = 100,
+    target_height: Optional[float] = None,
+    target_speed: Optional[float] = None,
+    mass: float = 1.0,
+    leg_length: float = 1.0,
+    gravity: float = 9.81,
+    method: str = "exact",
+    **method_options: Any,
+) -> Trial: ...

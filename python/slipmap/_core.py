@@ -120,6 +120,24 @@ def as_float_arrays(**named: Any) -> Tuple[Tuple[int, ...], list]:
     return shape, flat
 
 
+def as_vector(name: str, value: Any) -> np.ndarray:
+    """``value`` as a 1-D float64 array (a number is one element)."""
+    try:
+        array = np.atleast_1d(np.asarray(value, dtype=np.float64))
+    except (TypeError, ValueError) as e:
+        raise type(e)(f"{name} must be a number or a 1-D sequence of numbers: {e}") from None
+    if array.ndim != 1:
+        raise ValueError(f"{name} must be a number or a 1-D sequence, not of shape {array.shape}")
+    return array
+
+
+def as_count(name: str, value: Any, minimum: int) -> int:
+    """``value`` as an integer of at least ``minimum``; ``ValueError`` naming it otherwise."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise ValueError(f"invalid {name} = {value!r}: must be an integer of at least {minimum}")
+    return int(value)
+
+
 def raise_row_error(first_error: Optional[Tuple[int, str]], shape: Sequence[int]) -> None:
     """Raises the library's message for the first failing row as a ``ValueError``, naming the
     row's index when the arguments are arrays."""

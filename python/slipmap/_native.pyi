@@ -10,6 +10,12 @@ FIELDS: list[str]
 PAPER_MASS: float
 PAPER_LEG_LENGTH: float
 PAPER_GRAVITY: float
+FAILURES: list[str]
+STRIDE_ENDS: list[str]
+SCAN_POINTS: int
+HEIGHT_TOLERANCE: float
+DERIVATIVE_STEP: float
+SURVIVAL_LIMIT: int
 
 _RowError = Optional[tuple[int, str]]
 
@@ -43,4 +49,73 @@ def stance_path(
     leg_length: float,
     gravity: float,
     samples: int,
+) -> dict: ...
+def apex_energy(
+    columns4: Sequence[npt.NDArray[np.float64]],
+) -> tuple[npt.NDArray[np.float64], _RowError]: ...
+def fixed_points(
+    method: str,
+    options: str,
+    columns7: Sequence[npt.NDArray[np.float64]],
+    at_speed: bool,
+    scan_points: int,
+    height_tolerance: float,
+    derivative_step: float,
+) -> tuple[dict, _RowError]: ...
+def stability_grid(
+    method: str,
+    options: str,
+    stiffness: Sequence[float],
+    angle_of_attack_deg: Sequence[float],
+    apex_height: float,
+    apex_speed: float,
+    mass: float,
+    leg_length: float,
+    gravity: float,
+    scan_points: int,
+    height_tolerance: float,
+    derivative_step: float,
+    survival_limit: int,
+    backwards_is_failure: bool,
+) -> dict: ...
+def viability(
+    method: str,
+    options: str,
+    states: Sequence[float],
+    actions: Sequence[float],
+    energy: float,
+    stiffness: float,
+    mass: float,
+    leg_length: float,
+    gravity: float,
+    backwards_is_failure: bool,
+) -> dict: ...
+def check_terrain(first_level: float, edges: Sequence[float], levels: Sequence[float]) -> None: ...
+def read_terrain(path: str) -> tuple[float, list[float], list[float]]: ...
+def random_terrain(
+    roughness: float,
+    shortest_step: float,
+    longest_step: float,
+    run_up: float,
+    length: float,
+    leg_length: float,
+    seed: int,
+    keys: Sequence[int],
+) -> tuple[float, list[float], list[float]]: ...
+def run_trial(
+    method: str,
+    options: str,
+    controller: str,
+    apex_height: float,
+    apex_speed: float,
+    stiffness: float,
+    mass: float,
+    leg_length: float,
+    gravity: float,
+    first_level: float,
+    edges: Sequence[float],
+    levels: Sequence[float],
+    strides: int,
+    target: str,
+    target_value: float,
 ) -> dict: ...

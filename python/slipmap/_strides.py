@@ -8,7 +8,7 @@ from typing import Optional
 import numpy as np
 
 from . import _native
-from ._core import Outcome, documented, method_args
+from ._core import Outcome, as_count, documented, method_args
 
 
 class Phase(enum.IntEnum):
@@ -123,10 +123,9 @@ def simulate(
         if listed <= 1:
             raise ValueError("strides is required when a single angle and stiffness are given")
         strides = listed
-    if isinstance(strides, bool) or not isinstance(strides, (int, np.integer)) or strides < 1:
-        raise ValueError(f"invalid strides = {strides!r}: must be an integer of at least 1")
-    angles = _per_stride("touchdown_angle", touchdown_angle, int(strides))
-    stiffnesses = _per_stride("stiffness", stiffness, int(strides))
+    strides = as_count("strides", strides, 1)
+    angles = _per_stride("touchdown_angle", touchdown_angle, strides)
+    stiffnesses = _per_stride("stiffness", stiffness, strides)
     name, options = method_args(method, method_options)
     arrays = _native.simulate(
         name, options, float(apex_height), float(apex_speed), angles, stiffnesses,
@@ -201,11 +200,10 @@ def stance_path(
     >>> p.outcome, bool(abs(p.leg_length[0] - 1.0) < 1e-12)
     (Outcome.OK, True)
     """
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
-        raise ValueError(f"invalid samples = {samples!r}: must be an integer of at least 2")
+    samples = as_count("samples", samples, 2)
     name, options = method_args(method, method_options)
     arrays = _native.stance_path(
         name, options, float(apex_height), float(apex_speed), float(touchdown_angle),
-        float(stiffness), float(mass), float(leg_length), float(gravity), int(samples),
+        float(stiffness), float(mass), float(leg_length), float(gravity), samples,
     )
     return StancePath(arrays) if arrays["path"] else None

@@ -5,19 +5,47 @@
 //! documentation; each area of the library has one Rust module here and one Python module
 //! there (`maps.rs` ↔ `slipmap/_maps.py`, `strides.rs` ↔ `slipmap/_strides.py`).
 
+use numpy::IntoPyArray;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use rayon::prelude::*;
 use slipmap::io::batch::{FAILED, INVALID_INPUT, OUTPUT_COLUMNS};
 use slipmap::stance::{MethodSpec, StanceMap};
-use slipmap::Outcome;
+use slipmap::{Outcome, SlipParams};
 
+mod gaits;
 mod maps;
 mod strides;
+mod terrain;
 
 /// A library error as the `ValueError` Python users expect, with the library's message.
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
+}
+
+/// The body's parameters.
+fn slip_params(
+    stiffness: f64,
+    mass: f64,
+    leg_length: f64,
+    gravity: f64,
+) -> Result<SlipParams, slipmap::SlipError> {
+    SlipParams::builder(stiffness)
+        .mass(mass)
+        .leg_length(leg_length)
+        .gravity(gravity)
+        .build()
+}
+
+/// The body's parameters, checked: a `ValueError` with the library's message.
+fn body(stiffness: f64, mass: f64, leg_length: f64, gravity: f64) -> PyResult<SlipParams> {
+    slip_params(stiffness, mass, leg_length, gravity).map_err(value_error)
+}
+
+/// Puts `values` into `dict` under `key` as a NumPy array.
+fn put<T: numpy::Element>(dict: &Bound<'_, PyDict>, key: &str, values: Vec<T>) -> PyResult<()> {
+    dict.set_item(key, values.into_pyarray(dict.py()))
 }
 
 /// The stance map `method` with the options of `options_json` (a JSON object whose keys are
@@ -128,5 +156,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(methods, m)?)?;
     maps::register(m)?;
     strides::register(m)?;
+    gaits::register(m)?;
+    terrain::register(m)?;
     Ok(())
 }

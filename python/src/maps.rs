@@ -5,12 +5,12 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use slipmap::io::batch::{evaluate, Inputs};
 use slipmap::neutral::neutral_angle as neutral_search;
-use slipmap::{ApexState, SlipParams};
+use slipmap::ApexState;
 
-use crate::{build_map, outcome_code, par_rows, value_error, RowError, FIELD_COUNT};
+use crate::{build_map, outcome_code, par_rows, slip_params, value_error, RowError, FIELD_COUNT};
 
 /// The columns of one condition, as flat slices of equal length.
-fn columns<'a, const N: usize>(
+pub(crate) fn columns<'a, const N: usize>(
     arrays: &'a [PyReadonlyArray1<'_, f64>; N],
 ) -> PyResult<([&'a [f64]; N], usize)> {
     let mut slices = [&[][..]; N];
@@ -76,12 +76,7 @@ fn neutral_angle<'py>(
     let (_, angles, first_error) = py.detach(|| {
         par_rows(rows, 1, SEARCHES_PER_TASK, |i, out| {
             let [height, speed, stiffness, mass, leg_length, gravity] = cols.map(|c| c[i]);
-            let params = SlipParams::builder(stiffness)
-                .mass(mass)
-                .leg_length(leg_length)
-                .gravity(gravity)
-                .build();
-            let search = params.and_then(|p| {
+            let search = slip_params(stiffness, mass, leg_length, gravity).and_then(|p| {
                 let apex = ApexState::new(height, speed)?;
                 neutral_search(&*map, &p, &apex)
             });

@@ -1,29 +1,13 @@
 //! Strides in a row (`simulate`) and the predicted path of one stance (`stance_path`).
 
-use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slipmap::flight::apex_to_touchdown;
 use slipmap::simulate::{simulate as run_strides, Controls, Phase};
 use slipmap::stance::{stance, stance_path as predicted_path};
-use slipmap::{ApexState, SlipParams};
+use slipmap::ApexState;
 
-use crate::{build_map, outcome_code, value_error};
-
-/// Puts `values` into `dict` under `key` as a NumPy array.
-fn put<T: numpy::Element>(dict: &Bound<'_, PyDict>, key: &str, values: Vec<T>) -> PyResult<()> {
-    dict.set_item(key, values.into_pyarray(dict.py()))
-}
-
-/// The body's parameters, checked.
-fn body(stiffness: f64, mass: f64, leg_length: f64, gravity: f64) -> PyResult<SlipParams> {
-    SlipParams::builder(stiffness)
-        .mass(mass)
-        .leg_length(leg_length)
-        .gravity(gravity)
-        .build()
-        .map_err(value_error)
-}
+use crate::{body, build_map, outcome_code, put, value_error};
 
 /// Strides of the apex return map from one apex; `touchdown_angles` and `stiffnesses` give
 /// one value per stride. Returns a dict of arrays: the apexes reached (`t`, `x`,
