@@ -13,8 +13,10 @@ import sys
 import numpy as np
 
 import slipmap
+import slipmap._gaits
 import slipmap._maps
 import slipmap._strides
+import slipmap._terrain
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 PACKAGE = pathlib.Path(slipmap.__file__).parent
@@ -51,19 +53,26 @@ def test_the_readmes_python_blocks_run_as_written():
         run([sys.executable, "-c", code])
 
 
-def test_the_example_script_runs():
+def test_the_example_scripts_run():
     out = run([sys.executable, str(ROOT / "examples/python_quickstart.py")])
     assert "brackets" in out and "failed: False" in out
+    out = run([sys.executable, str(ROOT / "examples/python_gaits_terrain.py")])
+    # Seyfarth's band at 20 kN/m (README, Gaits), the kernel, and three controllers' trials.
+    assert "k =   20 kN/m: stable for alpha0 in 66.5-68.5 deg" in out
+    assert "viable states" in out and out.count(", RMS error ") == 3
 
 
 def test_the_docstrings_examples_hold():
-    for module in (slipmap._maps, slipmap._strides):
+    for module in (slipmap._maps, slipmap._strides, slipmap._gaits, slipmap._terrain):
         result = doctest.testmod(module, extraglobs={"np": np, "slipmap": slipmap})
         assert result.attempted > 0 and result.failed == 0, module.__name__
 
 
 def test_every_public_function_states_units_and_the_angle_convention():
-    for name in ("apex_map", "neutral_angle", "simulate", "stance_path"):
+    functions = [name for name in slipmap.__all__ if callable(getattr(slipmap, name))
+                 and not isinstance(getattr(slipmap, name), type)]
+    assert len(functions) >= 10
+    for name in set(functions) - {"methods", "outcome_names"}:
         doc = " ".join(getattr(slipmap, name).__doc__.split())
         assert "SI units" in doc and "positive when the toe is ahead of the hip" in doc, name
     assert "positive with the foot ahead" in " ".join(slipmap.vibly.p_map.__doc__.split())

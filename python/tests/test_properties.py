@@ -98,3 +98,78 @@ def test_neutral_angle_of_any_floats_is_an_angle_nan_or_a_value_error(values):
     except ValueError:
         return
     assert math.isnan(angle) or 0.0 <= angle < math.pi / 2
+
+
+# Gaits, viability and terrain: any floats give a result or a ValueError. Small searches keep
+# each example fast; the invariants hold for any search.
+@settings(max_examples=60, deadline=None)
+@given(st.tuples(*[plausible] * 6), st.booleans(), st.sampled_from(METHODS))
+def test_fixed_points_of_any_floats_are_gaits_or_a_value_error(values, at_speed, method):
+    angle, stiffness, level, mass, leg_length, gravity = values
+    level_args = dict(apex_speed=level, max_height=2.0 * leg_length) if at_speed else dict(
+        energy=level)
+    try:
+        g = slipmap.fixed_points(angle, stiffness, mass=mass, leg_length=leg_length,
+                                 gravity=gravity, method=method, scan_points=8, **level_args)
+    except ValueError as e:
+        assert str(e)
+        return
+    assert int(g.count) == len(g)
+    assert np.all(g.apex_height > leg_length * np.cos(angle))
+    assert np.all(np.isfinite(g.apex_height)) and np.all(g.apex_speed > 0)
+    assert np.array_equal(g.stable, np.abs(g.multiplier) < 1)
+    assert np.array_equal(np.isnan(g.multiplier), np.isnan(g.multiplier_error))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.tuples(*[plausible] * 6), st.integers(1, 4))
+def test_stability_grids_of_any_floats_are_grids_or_a_value_error(values, limit):
+    stiffness, angle_of_attack, height, speed, mass, gravity = values
+    try:
+        grid = slipmap.stability_grid([stiffness], [angle_of_attack, 70.0], height, speed,
+                                      mass=mass, gravity=gravity, survival_limit=limit,
+                                      scan_points=8)
+    except ValueError as e:
+        assert str(e)
+        return
+    assert grid.shape == (1, 2)
+    assert np.all((0 <= grid.survived_strides) & (grid.survived_strides <= limit))
+    assert np.array_equal(grid.stable, np.isfinite(grid.stable_multiplier))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.tuples(*[plausible] * 5), st.lists(plausible, min_size=1, max_size=3))
+def test_viability_of_any_floats_is_a_kernel_or_a_value_error(values, actions):
+    energy, stiffness, mass, leg_length, gravity = values
+    states = [0.2, 0.5, 0.9]
+    try:
+        v = slipmap.viability(states, actions, energy, stiffness, mass=mass,
+                              leg_length=leg_length, gravity=gravity)
+    except ValueError as e:
+        assert str(e)
+        return
+    assert v.failed.shape == (3, len(actions))
+    assert np.array_equal(np.isnan(v.next_state), v.failed)
+    assert np.all(v.viable <= ~v.failed)
+    assert np.array_equal(v.viable_states, v.viable.any(axis=1))
+    assert np.all((0 <= v.measure) & (v.measure <= 1))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.tuples(*[plausible] * 6), st.lists(st.tuples(plausible, plausible), max_size=3),
+       st.sampled_from(["fixed-angle", "retraction", "deadbeat-geyer"]))
+def test_trials_of_any_floats_are_data_or_a_value_error(values, steps, controller):
+    height, speed, stiffness, mass, gravity, target = values
+    try:
+        terrain = slipmap.Terrain(0.0, steps)
+        trial = slipmap.run_trial(height, speed, stiffness, mass=mass, gravity=gravity,
+                                  terrain=terrain, controller=controller, strides=3,
+                                  target_height=target)
+    except ValueError as e:
+        assert str(e)
+        return
+    assert trial.survived <= len(trial) <= 3
+    assert trial.outcome in ("completed",) + tuple(str(e) for e in slipmap.StrideEnd)
+    reached = trial.end == slipmap.StrideEnd.APEX
+    assert np.all(np.isfinite(trial.next_apex_height[reached]))
+    assert np.all(np.isnan(trial.next_apex_height[~reached]))
