@@ -4,7 +4,7 @@ and the results keep their invariants."""
 import math
 
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 import slipmap
 from slipmap._maps import FIELDS
@@ -100,10 +100,21 @@ def test_neutral_angle_of_any_floats_is_an_angle_nan_or_a_value_error(values):
     assert math.isnan(angle) or 0.0 <= angle < math.pi / 2
 
 
-# Gaits, viability and terrain: any floats give a result or a ValueError. Small searches keep
-# each example fast; the invariants hold for any search.
+# Gaits, viability and terrain: any floats give a result or a ValueError. Each value is mostly
+# physical for its role (so that the invariants are exercised) with any float mixed in; small
+# searches keep each example fast, and the invariants hold for any search.
+def mostly(lo, hi):
+    return st.one_of(st.floats(lo, hi), st.floats(lo, hi), st.floats(lo, hi), anything)
+
+
+angle, stiffness_ = mostly(-0.3, 0.8), mostly(100.0, 5e4)
+mass_, leg, gravity_ = mostly(1.0, 100.0), mostly(0.5, 2.0), mostly(1.0, 20.0)
 @settings(max_examples=60, deadline=None)
-@given(st.tuples(*[plausible] * 6), st.booleans(), st.sampled_from(METHODS))
+@given(st.tuples(angle, stiffness_, mostly(10.0, 3000.0), mass_, leg, gravity_), st.booleans(),
+       st.sampled_from(METHODS))
+# Seyfarth's runner at 0.4 rad: two gaits at its energy (one self-stable), one at its speed.
+@example((0.4, 20000.0, 1784.8, 80.0, 1.0, 9.81), False, "exact")
+@example((0.4, 20000.0, 5.0, 80.0, 1.0, 9.81), True, "geyer")
 def test_fixed_points_of_any_floats_are_gaits_or_a_value_error(values, at_speed, method):
     angle, stiffness, level, mass, leg_length, gravity = values
     level_args = dict(apex_speed=level, max_height=2.0 * leg_length) if at_speed else dict(
@@ -122,7 +133,9 @@ def test_fixed_points_of_any_floats_are_gaits_or_a_value_error(values, at_speed,
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.tuples(*[plausible] * 6), st.integers(1, 4))
+@given(st.tuples(stiffness_, mostly(40.0, 89.0), mostly(0.8, 1.5), mostly(0.0, 8.0), mass_,
+                 gravity_), st.integers(1, 4))
+@example((20000.0, 68.0, 1.0, 5.0, 80.0, 9.81), 4)
 def test_stability_grids_of_any_floats_are_grids_or_a_value_error(values, limit):
     stiffness, angle_of_attack, height, speed, mass, gravity = values
     try:
@@ -138,7 +151,9 @@ def test_stability_grids_of_any_floats_are_grids_or_a_value_error(values, limit)
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.tuples(*[plausible] * 5), st.lists(plausible, min_size=1, max_size=3))
+@given(st.tuples(mostly(10.0, 3000.0), stiffness_, mass_, leg, gravity_),
+       st.lists(angle, min_size=1, max_size=3))
+@example((1877.08, 8200.0, 80.0, 1.0, 9.81), [0.0, 0.35, 0.6])  # vibly's demo energy
 def test_viability_of_any_floats_is_a_kernel_or_a_value_error(values, actions):
     energy, stiffness, mass, leg_length, gravity = values
     states = [0.2, 0.5, 0.9]
@@ -156,8 +171,11 @@ def test_viability_of_any_floats_is_a_kernel_or_a_value_error(values, actions):
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.tuples(*[plausible] * 6), st.lists(st.tuples(plausible, plausible), max_size=3),
+@given(st.tuples(mostly(0.8, 1.5), mostly(0.0, 8.0), stiffness_, mass_, gravity_,
+                 mostly(0.8, 1.5)),
+       st.lists(st.tuples(mostly(0.5, 10.0), mostly(-0.1, 0.1)), max_size=3),
        st.sampled_from(["fixed-angle", "retraction", "deadbeat-geyer"]))
+@example((1.0, 5.0, 20000.0, 80.0, 9.81, 1.0), [(2.0, 0.05), (4.0, 0.0)], "deadbeat-geyer")
 def test_trials_of_any_floats_are_data_or_a_value_error(values, steps, controller):
     height, speed, stiffness, mass, gravity, target = values
     try:
