@@ -3,7 +3,7 @@
 
 mod atomic;
 pub mod batch;
-pub mod checkpoint;
+pub(crate) mod checkpoint;
 pub(crate) mod number;
 pub mod resumable;
 

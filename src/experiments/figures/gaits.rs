@@ -73,7 +73,7 @@ impl Draw for Figure<'_> {
 
 /// Renders `stable_region` and `multiplier` into `out_dir` (PNG and SVG), returning the
 /// `(stem, caption)` pairs.
-pub fn render_gaits(
+pub(crate) fn render_gaits(
     config: &GaitsConfig,
     records: &[GaitRecord],
     out_dir: &Path,
@@ -109,7 +109,7 @@ pub fn render_gaits(
 }
 
 /// Renders one `viability_<method>` figure per method into `out_dir`.
-pub fn render_viability(
+pub(crate) fn render_viability(
     result: &ViabilityResult,
     out_dir: &Path,
 ) -> Result<Vec<(String, String)>, SlipError> {

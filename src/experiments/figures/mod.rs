@@ -9,12 +9,12 @@
 mod angle;
 mod axes;
 mod best;
-pub mod gaits;
+pub(crate) mod gaits;
 mod simulation;
 mod stride;
 mod style;
 mod summary;
-pub mod terrain;
+pub(crate) mod terrain;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -68,7 +68,7 @@ impl MethodSet<'_> {
 /// `stride_example`. Methods without data in a bin are left out of it, and a summary without
 /// valid conditions still gives every figure (with empty axes). Each file appears complete or
 /// not at all; the same inputs give the same bytes.
-pub fn render_all(
+pub(crate) fn render_all(
     summary: &Summary,
     example: Option<&StrideExample>,
     new_methods: &[String],

@@ -71,7 +71,7 @@ impl TerrainFig<'_> {
 
 /// Renders the three figures into `out_dir` as PNG and SVG, returning `(stem, caption)` in
 /// order. Each file appears complete or not at all; the same inputs give the same bytes.
-pub fn render_terrain(
+pub(crate) fn render_terrain(
     summary: &[PointSummary],
     example: &TerrainExample,
     out_dir: &Path,

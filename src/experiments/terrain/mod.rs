@@ -6,7 +6,7 @@
 //! `(seed, r, t)`, the same for every controller. Each point is one chunk, written to
 //! `OUT/terrain-chunks/` as soon as it is done, so that `--resume` redoes only the missing
 //! points and `--shard I/N` computes a contiguous slice of them for [`merge`], with the
-//! machinery of `reproduce` ([`crate::io::checkpoint`], [`Shard`]). Every output is a function
+//! machinery of `reproduce` (its checkpointed chunks and [`Shard`]). Every output is a function
 //! of the configuration alone, except the wall-clock column `controller_us_per_stride` of
 //! `runs.csv` and `summary.csv`.
 
