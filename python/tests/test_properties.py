@@ -191,3 +191,20 @@ def test_trials_of_any_floats_are_data_or_a_value_error(values, steps, controlle
     reached = trial.end == slipmap.StrideEnd.APEX
     assert np.all(np.isfinite(trial.next_apex_height[reached]))
     assert np.all(np.isnan(trial.next_apex_height[~reached]))
+
+
+@settings(max_examples=80, deadline=None)
+@given(mostly(0.0, 0.5), mostly(0.1, 1.0), mostly(1.0, 2.0), mostly(0.0, 2.0),
+       mostly(1.0, 50.0), leg)
+def test_random_terrain_of_any_floats_is_ground_or_a_value_error(roughness, shortest, longest,
+                                                                 run_up, length, leg_length):
+    try:
+        t = slipmap.Terrain.random(roughness, step_length=(shortest, longest), run_up=run_up,
+                                   length=length, leg_length=leg_length)
+    except ValueError as e:
+        assert str(e)
+        return
+    assert np.all(np.diff(t.step_x) > 0) and np.all(np.isfinite(t.step_height))
+    assert np.all(np.abs(t.step_height) <= 0.5 * roughness * leg_length)
+    if len(t.step_x):
+        assert t.step_x[0] == run_up and t.step_x[-1] < length
