@@ -3,7 +3,8 @@
 //!
 //! The pure-Python half (`slipmap/`) broadcasts the arguments, names the results and writes the
 //! documentation; each area of the library has one Rust module here and one Python module
-//! there (`maps.rs` ↔ `slipmap/_maps.py`, `strides.rs` ↔ `slipmap/_strides.py`).
+//! there (`maps.rs` ↔ `slipmap/_maps.py`, `strides.rs` ↔ `slipmap/_strides.py`, `gaits.rs` ↔
+//! `slipmap/_gaits.py`, `terrain.rs` ↔ `slipmap/_terrain.py`).
 
 use numpy::IntoPyArray;
 use pyo3::exceptions::PyValueError;
