@@ -4,7 +4,12 @@
 use std::process::Command;
 
 use serde_json::{json, Value};
+use slipmap::analysis::{
+    angle_of_attack_deg, kernel, touchdown_angle, EnergyLevel, FailureRule, FixedPointOptions,
+    StabilityGrid, ViabilityGrid,
+};
 use slipmap::apex_map::{apex_return_map, percentage_error};
+use slipmap::experiments::grid::Axis;
 use slipmap::neutral::neutral_angle;
 use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, Geyer};
@@ -274,4 +279,214 @@ fn the_time_limit_is_checked() {
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("--time-limit"), "{stderr}");
+}
+
+/// Seyfarth et al.'s runner (80 kg, 20 kN/m, 1 m) at the apex (1 m, 5 m/s).
+fn runner() -> Value {
+    json!({"apex_height": 1.0, "apex_speed": 5.0, "stiffness": 20_000.0,
+           "mass": 80.0, "leg_length": 1.0, "gravity": 9.81})
+}
+
+#[test]
+fn a_stable_region_equals_the_library_grid() {
+    let server = start(&[]);
+    // Angles of attack 85° and 68°: no stable gait, and the library's own stable example.
+    let angles = [touchdown_angle(85.0), touchdown_angle(68.0)];
+    let (status, answer) = post(
+        &server,
+        "/api/stable-region",
+        &json!({"setup": runner(), "stiffness": {"min": 15_000.0, "max": 20_000.0, "count": 2},
+                "touchdown_angle": {"min": angles[0], "max": angles[1], "count": 2},
+                "survival_limit": 24}),
+    );
+    assert_eq!(status, 200, "{answer}");
+    let params = SlipParams::builder(20_000.0)
+        .mass(80.0)
+        .leg_length(1.0)
+        .gravity(9.81)
+        .build()
+        .unwrap();
+    let start = ApexState::new(1.0, 5.0).unwrap();
+    let grid = StabilityGrid {
+        params,
+        start,
+        stiffness: vec![15_000.0, 20_000.0],
+        angle_of_attack_deg: angles.iter().map(|&a| angle_of_attack_deg(a)).collect(),
+        options: FixedPointOptions::default(),
+        survival_limit: 24,
+        rule: FailureRule::default(),
+    };
+    let cells = grid.cells(&ExactStance::default(), 0..4, &|_| {}).unwrap();
+    assert_eq!(answer["method"], "exact");
+    assert_eq!(answer["survival_limit"], 24);
+    assert_eq!(answer["energy"].as_f64(), Some(80.0 * 9.81 + 40.0 * 25.0));
+    for (j, &angle) in angles.iter().enumerate() {
+        let column = answer["touchdown_angle"][j].as_f64().unwrap();
+        assert_eq!(column, cells[j].touchdown_angle);
+        assert!((column - angle).abs() < 1e-15, "{column} vs {angle}");
+    }
+    for (index, cell) in cells.iter().enumerate() {
+        let got = &answer["cells"][index / 2][index % 2];
+        assert_eq!(got["gaits"], cell.fixed_points.len(), "{got}");
+        assert_eq!(got["survived_strides"], cell.survived_strides, "{got}");
+        match cell.stable() {
+            Some(g) => {
+                assert_eq!(got["stable"]["apex_height"].as_f64(), Some(g.apex.height()));
+                assert_eq!(got["stable"]["apex_speed"].as_f64(), Some(g.apex.speed()));
+                let multiplier = got["stable"]["multiplier"].as_f64().unwrap();
+                assert_eq!(Some(multiplier), g.multiplier.map(|m| m.value));
+                assert!(multiplier.abs() < 1.0);
+            }
+            None => assert!(got["stable"].is_null(), "{got}"),
+        }
+    }
+    // The library's reference: at 20 kN/m and 68° a self-stable gait that survives all 24
+    // strides; at 85° none, and the runner fails sooner.
+    assert!(!answer["cells"][1][1]["stable"].is_null());
+    assert_eq!(answer["cells"][1][1]["survived_strides"], 24);
+    assert!(answer["cells"][1][0]["stable"].is_null());
+    assert_eq!(
+        answer["stable_cells"].as_u64().unwrap() as usize,
+        cells.iter().filter(|c| c.stable().is_some()).count()
+    );
+}
+
+#[test]
+fn a_viability_grid_equals_the_library_kernel() {
+    let server = start(&[]);
+    let (status, answer) = post(
+        &server,
+        "/api/viability",
+        &json!({"setup": runner(), "method": "geyer",
+                "state": {"min": 0.1, "max": 0.99, "count": 12},
+                "touchdown_angle": {"min": -0.1, "max": 0.9, "count": 15}}),
+    );
+    assert_eq!(status, 200, "{answer}");
+    let params = SlipParams::builder(20_000.0)
+        .mass(80.0)
+        .leg_length(1.0)
+        .gravity(9.81)
+        .build()
+        .unwrap();
+    let level = EnergyLevel::of_apex(params, &ApexState::new(1.0, 5.0).unwrap()).unwrap();
+    let grid = ViabilityGrid {
+        level,
+        states: Axis::new(0.1, 0.99, 12).values(),
+        actions: Axis::new(-0.1, 0.9, 15).values(),
+        rule: FailureRule::default(),
+    };
+    let rows = grid.rows(&Geyer::new(), 0..12, &|_| {}).unwrap();
+    let k = kernel(&grid.states, &rows);
+    assert_eq!(answer["method"], "geyer");
+    assert_eq!(answer["energy"].as_f64(), Some(level.energy()));
+    assert_eq!(answer["viable_states"], json!(k.viable_states));
+    assert_eq!(answer["measure"], json!(k.measure));
+    for (i, row) in rows.iter().enumerate() {
+        let apex = level.apex(grid.states[i] * level.max_height()).unwrap();
+        assert_eq!(answer["apex_height"][i].as_f64(), Some(apex.height()));
+        assert_eq!(answer["apex_speed"][i].as_f64(), Some(apex.speed()));
+        for (j, t) in row.iter().enumerate() {
+            let got = &answer["cells"][i][j];
+            assert_eq!(got["viable"], k.viable[i][j], "{got}");
+            assert_eq!(got["failure"], json!(t.failure), "{got}");
+        }
+    }
+    // The grid is not trivial: some apexes are viable and some pairs fail.
+    assert!(k.viable_states.iter().any(|&v| v), "{answer}");
+    assert!(rows.iter().flatten().any(|t| t.failure.is_some()));
+}
+
+#[test]
+fn bad_grids_get_4xx_with_the_message_and_the_server_keeps_serving() {
+    let server = start(&[]);
+    let axis = |min: f64, max: f64, count: usize| json!({"min": min, "max": max, "count": count});
+    let region = |extra: Value| {
+        let mut body = json!({"setup": setup(), "stiffness": axis(200.0, 2000.0, 4),
+                              "touchdown_angle": axis(0.1, 0.5, 5)});
+        for (key, value) in extra.as_object().unwrap() {
+            body[key] = value.clone();
+        }
+        post(&server, "/api/stable-region", &body)
+    };
+    let viability = |extra: Value| {
+        let mut body = json!({"setup": setup(), "state": axis(0.2, 0.9, 4),
+                              "touchdown_angle": axis(0.1, 0.5, 5)});
+        for (key, value) in extra.as_object().unwrap() {
+            body[key] = value.clone();
+        }
+        post(&server, "/api/viability", &body)
+    };
+    let refused = |(status, answer): (u16, Value), code: u16, part: &str| {
+        assert_eq!(status, code, "{answer}");
+        assert!(error_of(&answer).contains(part), "{part}: {answer}");
+    };
+    refused(
+        region(json!({"stiffness": axis(200.0, 2000.0, 201)})),
+        422,
+        "invalid stiffness = 201 values: an axis holds at most 200 values",
+    );
+    refused(
+        region(json!({"stiffness": axis(200.0, 2000.0, 60),
+                      "touchdown_angle": axis(0.1, 0.5, 60)})),
+        422,
+        "invalid grid = 60 × 60 cells: must hold at most 2500 cells",
+    );
+    refused(
+        viability(json!({"state": axis(0.1, 0.9, 200), "touchdown_angle": axis(0.1, 0.5, 201)})),
+        422,
+        "touchdown_angle = 201 values",
+    );
+    refused(
+        region(json!({"stiffness": axis(2000.0, 200.0, 3)})),
+        422,
+        "max must not be below min = 2000",
+    );
+    refused(
+        region(json!({"stiffness": axis(-5.0, 200.0, 3)})),
+        422,
+        "stiffness = -5",
+    );
+    refused(
+        region(json!({"touchdown_angle": axis(0.1, 2.0, 3)})),
+        422,
+        "touchdown_angle = 2",
+    );
+    refused(
+        region(json!({"survival_limit": 0})),
+        422,
+        "survival_limit = 0: must be from 1 to 100",
+    );
+    refused(region(json!({"method": "rk4"})), 422, "\"rk4\"");
+    refused(
+        viability(json!({"state": axis(0.5, 1.5, 3)})),
+        422,
+        "state = 1.5: must be in (0, 1]",
+    );
+    refused(
+        viability(json!({"state": axis(0.5, 0.5, 0)})),
+        422,
+        "count must be at least 1",
+    );
+    refused(viability(json!({"states": 3})), 400, "states");
+    refused(
+        viability(json!({"state": {"min": 0.1, "max": 0.9}})),
+        400,
+        "count",
+    );
+    let (status, answer) = region(json!({}));
+    assert_eq!(status, 200, "{answer}");
+    let (status, answer) = viability(json!({}));
+    assert_eq!(status, 200, "{answer}");
+}
+
+#[test]
+fn a_grid_past_the_time_limit_is_answered_503() {
+    let server = start(&["--time-limit", "0.05"]);
+    let body = json!({"setup": setup(), "stiffness": {"min": 200.0, "max": 2000.0, "count": 50},
+                      "touchdown_angle": {"min": 0.0, "max": 0.7, "count": 50}});
+    let (status, answer) = post(&server, "/api/stable-region", &body);
+    assert_eq!(status, 503, "{answer}");
+    assert!(error_of(&answer).contains("limit of 0.05 s"), "{answer}");
+    let (status, answer) = post(&server, "/api/neutral", &json!({"setup": setup()}));
+    assert_eq!(status, 200, "{answer}");
 }

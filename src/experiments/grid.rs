@@ -55,7 +55,8 @@ impl Axis {
         (0..self.count).map(|i| self.value(i)).collect()
     }
 
-    pub(crate) fn check(&self, name: &'static str) -> Result<(), SlipError> {
+    /// Checks the axis under `name`: finite ends, `max ≥ min`, at least one value.
+    pub fn check(&self, name: &'static str) -> Result<(), SlipError> {
         finite(name, self.min)?;
         finite(name, self.max)?;
         if self.count == 0 {

@@ -10,13 +10,18 @@
 //! | `POST /api/stride` | `condition`, `samples` (80) | the stride through the exact map and each method, with `PE_ap`, `PE_lov` |
 //! | `POST /api/neutral` | `setup`, `method` (`exact`) | the map's neutral angle, or why there is none |
 //! | `POST /api/simulate` | `condition`, `strides` | the strides of each map at that fixed touchdown angle and stiffness |
+//! | `POST /api/stable-region` | `setup`, `method`, `stiffness`, `touchdown_angle` (axes), `survival_limit` | per (k, θ_td) at the setup's energy: the periodic gaits, the self-stable one and the strides survived from the setup's apex ([`region`]) |
+//! | `POST /api/viability` | `setup`, `method`, `state`, `touchdown_angle` (axes) | per (s, θ_td) at the setup's energy and stiffness: the step's fate and the viability kernel ([`region`]) |
 //!
 //! A `condition` is `{"setup": {apex_height, apex_speed, stiffness, mass, leg_length,
 //! gravity}, "touchdown_angle": θ, "angle_from": "vertical" | "neutral", "methods": [names]}`
-//! (SI units, rad); the exact map is always computed, first.
+//! (SI units, rad); the exact map is always computed, first. An axis is `{min, max, count}`
+//! (evenly spaced, both ends included).
+
+mod region;
 
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
@@ -64,40 +69,70 @@ impl State {
 
     /// Runs `work` on the blocking pool within the time limit (waiting for a permit included).
     /// A computation past the limit is answered 503 and finishes in the background, still
-    /// holding its permit, so abandoned work cannot pile up beyond the cap.
+    /// holding its permit, so abandoned work cannot pile up beyond the cap; work that is long
+    /// by nature (the grids) checks its [`Deadline`] and stops early.
     async fn compute<T, F>(&self, work: F) -> Result<Json<T>, ApiError>
     where
         T: Serialize + Send + 'static,
-        F: FnOnce() -> Result<T, ApiError> + Send + 'static,
+        F: FnOnce(Deadline) -> Result<T, ApiError> + Send + 'static,
     {
+        let deadline = Deadline {
+            started: Instant::now(),
+            limit: self.time_limit,
+        };
         let permits = Arc::clone(&self.permits);
         let run = async move {
             let permit = permits.acquire_owned().await;
             tokio::task::spawn_blocking(move || {
                 let _permit = permit;
-                work()
+                work(deadline)
             })
             .await
         };
-        let started = std::time::Instant::now();
         let answer = tokio::time::timeout(self.time_limit, run).await;
         // The timer may fire late on a busy machine: a late answer is refused all the same.
-        let answer = answer.ok().filter(|_| started.elapsed() <= self.time_limit);
+        let answer = answer.ok().filter(|_| !deadline.passed());
         match answer {
             Some(Ok(result)) => result.map(Json),
             Some(Err(join)) => Err(ApiError::new(
                 StatusCode::INTERNAL_SERVER_ERROR,
                 format!("the computation failed: {join}"),
             )),
-            None => Err(ApiError::new(
-                StatusCode::SERVICE_UNAVAILABLE,
-                format!(
-                    "the computation took longer than the server's limit of {} s (or the \
-                     server is busy); try fewer strides or samples",
-                    self.time_limit.as_secs_f64()
-                ),
-            )),
+            None => Err(deadline.exceeded()),
         }
+    }
+}
+
+/// When a request's computation must be done: its start and the server's time limit.
+#[derive(Debug, Clone, Copy)]
+struct Deadline {
+    started: Instant,
+    limit: Duration,
+}
+
+impl Deadline {
+    fn passed(&self) -> bool {
+        self.started.elapsed() > self.limit
+    }
+
+    /// `Err(503)` once the time is up.
+    fn check(&self) -> Result<(), ApiError> {
+        if self.passed() {
+            Err(self.exceeded())
+        } else {
+            Ok(())
+        }
+    }
+
+    fn exceeded(&self) -> ApiError {
+        ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            format!(
+                "the computation took longer than the server's limit of {} s (or the server is \
+                 busy); try fewer strides, samples or grid cells",
+                self.limit.as_secs_f64()
+            ),
+        )
     }
 }
 
@@ -147,20 +182,28 @@ pub fn routes() -> Router<Arc<State>> {
         .route("/api/stride", post(|s, b| endpoint(s, b, stride_of)))
         .route("/api/neutral", post(|s, b| endpoint(s, b, neutral_of)))
         .route("/api/simulate", post(|s, b| endpoint(s, b, simulate_of)))
+        .route(
+            "/api/stable-region",
+            post(|s, b| endpoint(s, b, region::stable_region_of)),
+        )
+        .route(
+            "/api/viability",
+            post(|s, b| endpoint(s, b, region::viability_of)),
+        )
 }
 
 /// A computing endpoint: parse the body, then run `work` under the limits.
 async fn endpoint<Req, Ans>(
     axum::extract::State(state): axum::extract::State<Arc<State>>,
     body: Result<Bytes, BytesRejection>,
-    work: fn(Req) -> Result<Ans, ApiError>,
+    work: fn(Req, Deadline) -> Result<Ans, ApiError>,
 ) -> Result<Json<Ans>, ApiError>
 where
     Req: for<'de> Deserialize<'de> + Send + 'static,
     Ans: Serialize + Send + 'static,
 {
     let req = parse(body)?;
-    state.compute(move || work(req)).await
+    state.compute(move |deadline| work(req, deadline)).await
 }
 
 /// The body and the apex a request starts from, in SI units.
@@ -278,6 +321,10 @@ struct Info {
     max_strides: usize,
     max_body_bytes: usize,
     time_limit_s: f64,
+    max_axis_count: usize,
+    max_stable_region_cells: usize,
+    max_viability_cells: usize,
+    max_survival_limit: usize,
 }
 
 async fn info(axum::extract::State(state): axum::extract::State<Arc<State>>) -> Json<Info> {
@@ -291,6 +338,10 @@ async fn info(axum::extract::State(state): axum::extract::State<Arc<State>>) -> 
         max_strides: MAX_STRIDES,
         max_body_bytes: MAX_BODY_BYTES,
         time_limit_s: state.time_limit.as_secs_f64(),
+        max_axis_count: region::MAX_AXIS_COUNT,
+        max_stable_region_cells: region::MAX_STABLE_REGION_CELLS,
+        max_viability_cells: region::MAX_VIABILITY_CELLS,
+        max_survival_limit: region::MAX_SURVIVAL_LIMIT,
     })
 }
 
@@ -416,7 +467,7 @@ struct StrideAnswer {
     maps: Vec<MapStride>,
 }
 
-fn stride_of(req: StrideRequest) -> Result<StrideAnswer, ApiError> {
+fn stride_of(req: StrideRequest, _: Deadline) -> Result<StrideAnswer, ApiError> {
     let samples = req.samples.unwrap_or(DEFAULT_SAMPLES);
     if samples > MAX_SAMPLES {
         return Err(ApiError::invalid(
@@ -473,7 +524,7 @@ fn exact_name() -> String {
     "exact".to_string()
 }
 
-fn neutral_of(req: NeutralRequest) -> Result<NeutralAnswer, ApiError> {
+fn neutral_of(req: NeutralRequest, _: Deadline) -> Result<NeutralAnswer, ApiError> {
     let (params, apex) = req.setup.check()?;
     let map = MethodSpec::from_name(&req.method)?.build()?;
     Ok(neutral_angle(&*map, &params, &apex)?.into())
@@ -552,7 +603,7 @@ fn run_of(
     })
 }
 
-fn simulate_of(req: SimulateRequest) -> Result<SimulateAnswer, ApiError> {
+fn simulate_of(req: SimulateRequest, _: Deadline) -> Result<SimulateAnswer, ApiError> {
     if !(1..=MAX_STRIDES).contains(&req.strides) {
         return Err(ApiError::invalid(
             "strides",

@@ -24,7 +24,13 @@ const state = {
   angle_from: "neutral",
   methods: ["geyer", "gravity-corrected", "schwind", "gravity-averaged"],
   strides: "10",
+  // The stable-region / viability picture: its settings, and whether it is shown.
+  region: {
+    kind: "stable-region", method: "exact", shown: false, gait: false,
+    k: ["200", "2000", "19"], s: ["0.1", "0.995", "60"], angle: ["0", "0.6", "41"], survival: "24",
+  },
 };
+const REGION_AXES = ["k", "s", "angle"];
 // Slider-move-to-redraw times (ms), read by the browser test.
 // `answered`: the same moves until both answers arrived (debounce and server included).
 window.explorerTiming = { samples: [], answered: [], renders: 0 };
@@ -49,6 +55,18 @@ function readHash() {
   }
   if (params.has("methods")) state.methods = params.get("methods").split(",").filter((m) => m);
   if (params.has("strides")) state.strides = params.get("strides");
+  const r = state.region;
+  if (params.get("region") === "stable-region" || params.get("region") === "viability") {
+    r.kind = params.get("region");
+    r.shown = true;
+  }
+  if (params.has("region_method")) r.method = params.get("region_method");
+  for (const axis of REGION_AXES) {
+    const parts = (params.get(`region_${axis}`) || "").split(",");
+    if (parts.length === 3) r[axis] = parts;
+  }
+  if (params.has("region_survival")) r.survival = params.get("region_survival");
+  r.gait = params.get("region_gait") === "1";
 }
 
 function writeHash() {
@@ -56,6 +74,12 @@ function writeHash() {
   params.set("angle_from", state.angle_from);
   params.set("methods", state.methods.join(","));
   params.set("strides", state.strides);
+  const r = state.region;
+  if (r.shown) params.set("region", r.kind);
+  params.set("region_method", r.method);
+  for (const axis of REGION_AXES) params.set(`region_${axis}`, r[axis].join(","));
+  params.set("region_survival", r.survival);
+  if (r.gait) params.set("region_gait", "1");
   history.replaceState(null, "", "#" + params.toString());
 }
 
@@ -107,6 +131,14 @@ function buildControls(info) {
     state.strides = $("strides").value;
     changed();
   });
+  buildRegionControls(info);
+}
+
+// Sets a field of the condition as if typed: its number, its slider and the state.
+function setField(id, value) {
+  state.values[id] = String(value);
+  $(id).value = String(value);
+  $(`${id}-slider`).value = String(value);
 }
 
 function changed(id, value) {
@@ -149,6 +181,8 @@ async function post(path, body, signal) {
 }
 
 let inflight = null;
+// The last stride drawn: the region picture marks its condition.
+let lastStride = null;
 
 async function update() {
   writeHash();
@@ -182,6 +216,8 @@ async function update() {
     drawStride(stride);
     fillTable(stride);
     drawRun(run);
+    lastStride = stride;
+    drawRegionMarker();
     requestAnimationFrame(() => {
       if (started !== null) window.explorerTiming.samples.push(performance.now() - started);
       window.explorerTiming.renders += 1;
@@ -418,6 +454,348 @@ function drawRun(run) {
     list.appendChild(li);
   }
 }
+
+// ---- The stable-region / viability picture ---------------------------------------------------
+
+const REGION_BOX = { x: 62, y: 10, w: 718, h: 318 };
+const REGION_COLORS = {
+  stable: "#1a7f37", survives: "#2b6cb0", viable: "#1a7f37", leaves: "#f6ad55", fails: "#e2e2e2",
+};
+const REGION_HELP = {
+  "stable-region": "At the energy E of the apex above (held fixed, as in Seyfarth et al. 2002) each cell is a leg " +
+    "stiffness k (N/m) and a touchdown angle θ_td (rad from the vertical; the angle of attack is α0 = 90° − θ_td). " +
+    "Green: a self-stable periodic gait exists (|λ| < 1). Blue, darker the longer: strides survived from the apex " +
+    "above without control, up to the limit. A click loads the cell's k and θ_td (from the vertical) into the stride view.",
+  viability: "At the energy E and the stiffness above, each row is an apex of normalised height s = m g y_a / E " +
+    "(its speed follows from E), each column a touchdown angle θ_td (rad from the vertical). Green: the step keeps the " +
+    "runner in the viability kernel (Heim & Spröwitz 2019); orange: it reaches a next apex outside the kernel; grey: it " +
+    "fails (falls, runs backwards or starts with the toe in the ground). A click loads that apex and θ_td into the stride view.",
+};
+// The last picture: its kind, the server's answer, the condition clicked.
+let region = null;
+
+function buildRegionControls(info) {
+  const r = state.region;
+  const method = $("region-method");
+  for (const name of info.methods) {
+    const option = document.createElement("option");
+    option.value = option.textContent = name;
+    method.appendChild(option);
+  }
+  if (![...method.options].some((o) => o.value === r.method)) r.method = "exact";
+  method.value = r.method;
+  method.addEventListener("change", () => { r.method = method.value; writeHash(); });
+  $("region-kind").value = r.kind;
+  $("region-kind").addEventListener("change", () => {
+    r.kind = $("region-kind").value;
+    showRegionKind();
+    writeHash();
+  });
+  for (const axis of REGION_AXES) {
+    ["min", "max", "count"].forEach((end, i) => {
+      const input = $(`region-${axis}-${end}`);
+      input.value = r[axis][i];
+      input.addEventListener("input", () => { r[axis][i] = input.value; writeHash(); });
+    });
+  }
+  $("region-angle-count").max = info.max_axis_count;
+  $("region-survival").value = r.survival;
+  $("region-survival").max = info.max_survival_limit;
+  $("region-survival").addEventListener("input", () => { r.survival = $("region-survival").value; writeHash(); });
+  $("region-gait").checked = r.gait;
+  $("region-gait").addEventListener("change", () => { r.gait = $("region-gait").checked; writeHash(); });
+  $("region-compute").addEventListener("click", computeRegion);
+  const canvas = $("region");
+  canvas.addEventListener("click", (e) => {
+    const cell = regionCellAt(e);
+    if (cell) loadRegionCell(cell.i, cell.j);
+  });
+  canvas.addEventListener("mousemove", (e) => {
+    const cell = regionCellAt(e);
+    $("region-hover").textContent = cell ? describeRegionCell(cell.i, cell.j) : "";
+  });
+  showRegionKind();
+  if (r.shown) computeRegion();
+}
+
+function showRegionKind() {
+  const kind = state.region.kind;
+  for (const node of document.querySelectorAll("#region-controls [data-kind]")) {
+    node.hidden = node.dataset.kind !== kind;
+  }
+  $("region-help").textContent = REGION_HELP[kind];
+}
+
+// An axis of the request from its three fields, or a message naming the one that is wrong.
+function regionAxis(axis, label) {
+  const [min, max, count] = state.region[axis].map((t) => String(t).trim());
+  for (const [name, text] of [["from", min], ["to", max]]) {
+    if (text === "" || !Number.isFinite(Number(text))) return { error: `${label} ${name}: "${text}" is not a number` };
+  }
+  if (!/^\d+$/.test(count)) return { error: `${label} count: "${count}" is not a whole number` };
+  return { axis: { min: Number(min), max: Number(max), count: Number(count) } };
+}
+
+function regionDone(message) {
+  const status = $("region-status");
+  status.textContent = message;
+  document.body.dataset.regionRenders = String(Number(document.body.dataset.regionRenders || "0") + 1);
+}
+
+async function computeRegion() {
+  const r = state.region;
+  const s = setup();
+  const angle = regionAxis("angle", "touchdown angle");
+  const other = r.kind === "stable-region" ? regionAxis("k", "stiffness") : regionAxis("s", "s");
+  const problem = s.error || angle.error || other.error ||
+    (r.kind === "stable-region" && !/^\d+$/.test(String(r.survival).trim()) && `strides counted: "${r.survival}" is not a whole number`);
+  $("region-status").classList.toggle("error", Boolean(problem));
+  if (problem) return regionDone(problem);
+  const v = s.values;
+  const body = {
+    setup: {
+      apex_height: v.apex_height, apex_speed: v.apex_speed, stiffness: v.stiffness,
+      mass: v.mass, leg_length: v.leg_length, gravity: v.gravity,
+    },
+    method: r.method,
+    touchdown_angle: angle.axis,
+  };
+  if (r.kind === "stable-region") {
+    body.stiffness = other.axis;
+    body.survival_limit = Number(r.survival);
+  } else {
+    body.state = other.axis;
+  }
+  $("region-status").textContent = "computing…";
+  const started = performance.now();
+  try {
+    const answer = await post(`/api/${r.kind}`, body);
+    region = { kind: r.kind, answer, setup: body.setup, selected: null, ms: performance.now() - started };
+    r.shown = true;
+    writeHash();
+    drawRegion();
+    drawRegionMarker();
+    $("region-status").classList.remove("error");
+    const a = answer;
+    const count = a.cells.length * a.touchdown_angle.length;
+    const summary = r.kind === "stable-region"
+      ? `${a.stable_cells} of ${count} cells hold a self-stable gait`
+      : `${a.viable_states.filter((x) => x).length} of ${a.state.length} apex heights are viable`;
+    regionDone(`${a.method} map at E = ${a.energy.toPrecision(6)} J: ${summary} (${region.ms.toFixed(0)} ms)`);
+  } catch (e) {
+    $("region-status").classList.add("error");
+    regionDone(e.message);
+  }
+}
+
+// The rows (y values) of the picture, their label and the cell's colour.
+function regionLayout() {
+  const a = region.answer;
+  if (region.kind === "stable-region") {
+    return {
+      rows: a.stiffness, yLabel: "stiffness k (N/m)",
+      color: (c) => c.stable ? REGION_COLORS.stable
+        : c.survived_strides === 0 ? "#ffffff"
+        : shade(REGION_COLORS.survives, 0.15 + 0.75 * c.survived_strides / a.survival_limit),
+    };
+  }
+  return {
+    rows: a.state, yLabel: "s = m g y_a / E",
+    color: (c) => c.viable ? REGION_COLORS.viable : c.failure ? REGION_COLORS.fails : REGION_COLORS.leaves,
+  };
+}
+
+// `hex` mixed with white: `amount` 0 is white, 1 the colour itself.
+function shade(hex, amount) {
+  const n = parseInt(hex.slice(1), 16);
+  const mix = (c) => Math.round(255 - (255 - c) * amount);
+  return `rgb(${mix(n >> 16)}, ${mix((n >> 8) & 255)}, ${mix(n & 255)})`;
+}
+
+// Pixel of a grid value along an axis whose `values` are evenly spaced cell centres.
+function axisPx(values, value, start, length) {
+  const n = values.length;
+  const cell = length / n;
+  if (n === 1) return start + length / 2;
+  return start + ((value - values[0]) / (values[n - 1] - values[0]) * (n - 1) + 0.5) * cell;
+}
+
+function regionContext(canvas) {
+  const ratio = window.devicePixelRatio || 1;
+  if (canvas.width !== 800 * ratio) {
+    canvas.width = 800 * ratio;
+    canvas.height = 380 * ratio;
+  }
+  const ctx = canvas.getContext("2d");
+  ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
+  ctx.clearRect(0, 0, 800, 380);
+  return ctx;
+}
+
+function drawRegion() {
+  const canvas = $("region");
+  const ctx = regionContext(canvas);
+  const a = region.answer;
+  const { rows, yLabel, color } = regionLayout();
+  const cols = a.touchdown_angle;
+  const box = REGION_BOX;
+  const cw = box.w / cols.length;
+  const ch = box.h / rows.length;
+  a.cells.forEach((row, i) => row.forEach((c, j) => {
+    ctx.fillStyle = color(c);
+    // Cells overlap by a pixel fraction so that no seams show between them.
+    ctx.fillRect(box.x + j * cw, box.y + box.h - (i + 1) * ch, cw + 0.5, ch + 0.5);
+  }));
+  ctx.strokeStyle = "#999";
+  ctx.strokeRect(box.x, box.y, box.w, box.h);
+  ctx.fillStyle = "#444";
+  ctx.strokeStyle = "#888";
+  ctx.font = "11px system-ui, sans-serif";
+  ctx.textAlign = "center";
+  for (const t of ticks(cols[0], cols[cols.length - 1], 8)) {
+    const x = axisPx(cols, t, box.x, box.w);
+    ctx.beginPath(); ctx.moveTo(x, box.y + box.h); ctx.lineTo(x, box.y + box.h + 4); ctx.stroke();
+    ctx.fillText(String(+t.toPrecision(6)), x, box.y + box.h + 16);
+  }
+  ctx.fillText("touchdown angle θ_td (rad from the vertical; α0 = 90° − θ_td)", box.x + box.w / 2, box.y + box.h + 34);
+  ctx.textAlign = "right";
+  for (const t of ticks(rows[0], rows[rows.length - 1], 6)) {
+    const y = box.y + box.h - axisPx(rows, t, 0, box.h);
+    ctx.beginPath(); ctx.moveTo(box.x - 4, y); ctx.lineTo(box.x, y); ctx.stroke();
+    ctx.fillText(String(+t.toPrecision(6)), box.x - 6, y + 4);
+  }
+  ctx.save();
+  ctx.translate(12, box.y + box.h / 2);
+  ctx.rotate(-Math.PI / 2);
+  ctx.textAlign = "center";
+  ctx.fillText(yLabel, 0, 0);
+  ctx.restore();
+  canvas.dataset.kind = region.kind;
+  const legend = $("region-legend");
+  legend.replaceChildren();
+  const entries = region.kind === "stable-region"
+    ? [[REGION_COLORS.stable, "self-stable gait"],
+      [REGION_COLORS.survives, `survives all ${a.survival_limit} strides`],
+      [shade(REGION_COLORS.survives, 0.3), "survives fewer"], ["#ffffff", "fails at the first stride"]]
+    : [[REGION_COLORS.viable, "viable"], [REGION_COLORS.leaves, "next apex outside the kernel"],
+      [REGION_COLORS.fails, "fails"]];
+  for (const [c, text] of entries) {
+    const span = document.createElement("span");
+    const i = document.createElement("i");
+    i.className = "swatch";
+    i.style.background = c;
+    i.style.height = "10px";
+    i.style.border = "1px solid #bbb";
+    span.append(i, text);
+    legend.appendChild(span);
+  }
+}
+
+// The page's current condition (a cross) and the clicked cell (a frame) on the picture.
+function drawRegionMarker() {
+  const ctx = regionContext($("region-marker"));
+  if (!region) return;
+  const a = region.answer;
+  const { rows } = regionLayout();
+  const cols = a.touchdown_angle;
+  const box = REGION_BOX;
+  const cw = box.w / cols.length;
+  const ch = box.h / rows.length;
+  if (region.selected) {
+    const { i, j } = region.selected;
+    ctx.strokeStyle = "#000";
+    ctx.lineWidth = 2;
+    ctx.strokeRect(box.x + j * cw, box.y + box.h - (i + 1) * ch, cw, ch);
+  }
+  const s = setup();
+  if (!lastStride || s.error) return;
+  const v = s.values;
+  const energy = v.mass * v.gravity * v.apex_height + 0.5 * v.mass * v.apex_speed * v.apex_speed;
+  const y = region.kind === "stable-region" ? v.stiffness
+    : v.gravity * v.apex_height / (v.gravity * v.apex_height + 0.5 * v.apex_speed * v.apex_speed);
+  const px = axisPx(cols, lastStride.touchdown_angle, box.x, box.w);
+  const py = box.y + box.h - axisPx(rows, y, 0, box.h);
+  if (px >= box.x && px <= box.x + box.w && py >= box.y && py <= box.y + box.h) {
+    ctx.strokeStyle = "#d00";
+    ctx.lineWidth = 1.5;
+    ctx.beginPath();
+    ctx.moveTo(px - 7, py); ctx.lineTo(px + 7, py); ctx.moveTo(px, py - 7); ctx.lineTo(px, py + 7);
+    ctx.stroke();
+  }
+  const stale = Math.abs(energy - a.energy) > 1e-9 * a.energy ||
+    (region.kind === "viability" && v.stiffness !== region.setup.stiffness) ||
+    ["mass", "leg_length", "gravity"].some((f) => v[f] !== region.setup[f]);
+  $("region-stale").hidden = !stale;
+  $("region-stale").textContent = stale
+    ? `The condition above has changed since (E = ${energy.toPrecision(6)} J now): compute again for its picture.` : "";
+}
+
+// The cell under a mouse event, if any.
+function regionCellAt(e) {
+  if (!region) return null;
+  const canvas = $("region");
+  const rect = canvas.getBoundingClientRect();
+  const x = (e.clientX - rect.left) * 800 / rect.width;
+  const y = (e.clientY - rect.top) * 380 / rect.height;
+  const a = region.answer;
+  const box = REGION_BOX;
+  const j = Math.floor((x - box.x) / (box.w / a.touchdown_angle.length));
+  const i = Math.floor((box.y + box.h - y) / (box.h / a.cells.length));
+  if (i < 0 || j < 0 || i >= a.cells.length || j >= a.touchdown_angle.length) return null;
+  return { i, j };
+}
+
+function describeRegionCell(i, j) {
+  const a = region.answer;
+  const c = a.cells[i][j];
+  const angle = `θ_td = ${a.touchdown_angle[j].toFixed(4)} rad`;
+  if (region.kind === "stable-region") {
+    const gait = c.stable
+      ? `self-stable gait at apex ${c.stable.apex_height.toFixed(4)} m, ${c.stable.apex_speed.toFixed(4)} m/s, λ = ${c.stable.multiplier.toFixed(3)}`
+      : `${c.gaits} periodic gait${c.gaits === 1 ? "" : "s"}, none self-stable`;
+    return `k = ${+a.stiffness[i].toPrecision(6)} N/m, ${angle} (α0 = ${a.angle_of_attack_deg[j].toFixed(2)}°): ${gait}; ` +
+      `survives ${c.survived_strides} of ${a.survival_limit} strides`;
+  }
+  // A failure is "backwards", "toe_in_ground" or {"outcome": why}.
+  const why = (f) => (typeof f === "string" ? f : Object.values(f)[0]).replaceAll("_", " ");
+  const fate = c.viable ? "viable" : c.failure ? `fails (${why(c.failure)})` : "next apex outside the kernel";
+  return `s = ${a.state[i].toFixed(4)} (apex ${a.apex_height[i].toFixed(4)} m, ${a.apex_speed[i].toFixed(4)} m/s), ${angle}: ${fate}`;
+}
+
+// Loads the condition of cell (i, j) into the stride view (the angle from the vertical).
+function loadRegionCell(i, j) {
+  const a = region.answer;
+  if (region.kind === "stable-region") {
+    setField("stiffness", a.stiffness[i]);
+    const gait = a.cells[i][j].stable;
+    if (state.region.gait && gait) {
+      setField("apex_height", gait.apex_height);
+      setField("apex_speed", gait.apex_speed);
+    }
+  } else {
+    setField("apex_height", a.apex_height[i]);
+    setField("apex_speed", a.apex_speed[i]);
+  }
+  setField("touchdown_angle", a.touchdown_angle[j]);
+  state.angle_from = "vertical";
+  $("angle_from").value = "vertical";
+  region.selected = { i, j };
+  drawRegionMarker();
+  changed();
+}
+
+// For the browser test: the client coordinates of cell (i, j)'s centre, and the last answer.
+window.explorerRegion = {
+  answer: () => region && region.answer,
+  cellCenter(i, j) {
+    const rect = $("region").getBoundingClientRect();
+    const a = region.answer;
+    const box = REGION_BOX;
+    const x = box.x + (j + 0.5) * box.w / a.touchdown_angle.length;
+    const y = box.y + box.h - (i + 0.5) * box.h / a.cells.length;
+    return [rect.left + x * rect.width / 800, rect.top + y * rect.height / 380];
+  },
+};
 
 async function start() {
   readHash();
