@@ -784,7 +784,8 @@ function loadRegionCell(i, j) {
   changed();
 }
 
-// For the browser test: the client coordinates of cell (i, j)'s centre, and the last answer.
+// For the browser test: the last answer, and the centre of cell (i, j) in CSS pixels from the
+// picture's top left corner.
 window.explorerRegion = {
   answer: () => region && region.answer,
   cellCenter(i, j) {
@@ -793,7 +794,7 @@ window.explorerRegion = {
     const box = REGION_BOX;
     const x = box.x + (j + 0.5) * box.w / a.touchdown_angle.length;
     const y = box.y + box.h - (i + 0.5) * box.h / a.cells.length;
-    return [rect.left + x * rect.width / 800, rect.top + y * rect.height / 380];
+    return [x * rect.width / 800, y * rect.height / 380];
   },
 };
 
