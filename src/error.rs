@@ -114,6 +114,17 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, SlipError>
     }
 }
 
+/// Checks that `value` is finite and not negative, returning it.
+#[inline]
+pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, SlipError> {
+    finite(name, value)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(SlipError::invalid(name, value, "must not be negative"))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -18,7 +18,7 @@ pub mod stance;
 pub mod terrain;
 
 pub use error::SlipError;
-pub use model::{ApexState, CartesianState, Outcome, PolarState, SlipParams};
+pub use model::{ApexState, CartesianState, LiftoffRule, Outcome, PolarState, SlipParams};
 
 /// The README's example, compiled and run as a doctest.
 #[doc = include_str!("../README.md")]

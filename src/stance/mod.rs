@@ -185,6 +185,13 @@ pub trait StanceMap: Send + Sync {
         "no reference given"
     }
 
+    /// True when the map models leg damping and the energy input of [`SlipParams`]; a map
+    /// that does not (the default) is refused by [`stance`] for parameters that are not
+    /// [lossless](SlipParams::is_lossless), rather than silently ignoring the losses.
+    fn models_losses(&self) -> bool {
+        false
+    }
+
     /// Predicts the liftoff state from the touchdown state.
     fn liftoff(
         &self,
@@ -218,6 +225,10 @@ impl<T: StanceMap + ?Sized> StanceMap for Box<T> {
         (**self).reference()
     }
 
+    fn models_losses(&self) -> bool {
+        (**self).models_losses()
+    }
+
     #[inline]
     fn liftoff(
         &self,
@@ -243,15 +254,17 @@ const TOUCHDOWN_LENGTH_TOLERANCE: f64 = 1e-12;
 
 /// Runs `map` on a validated touchdown state.
 ///
-/// Errors on invalid input (non-finite values, `r_td ≠ l0`, `|θ_td| ≥ π/2`). Returns
-/// [`Outcome::NoStance`] when `ṙ_td ≥ 0`, and [`Outcome::NoSolution`] when the map's
-/// prediction is not finite.
+/// Errors on invalid input (non-finite values, `r_td ≠ l0`, `|θ_td| ≥ π/2`) and on leg
+/// damping or an energy input given to a map that does not model them
+/// ([`StanceMap::models_losses`]). Returns [`Outcome::NoStance`] when `ṙ_td ≥ 0`, and
+/// [`Outcome::NoSolution`] when the map's prediction is not finite.
 #[inline]
 pub fn stance<M: StanceMap + ?Sized>(
     map: &M,
     params: &SlipParams,
     touchdown: &PolarState,
 ) -> Result<StanceResult, SlipError> {
+    check_models_losses(map, params)?;
     check_touchdown(params, touchdown)?;
     if touchdown.length_rate >= 0.0 {
         return Ok(StanceResult::without_liftoff(NoLiftoff::NoStance));
@@ -286,6 +299,43 @@ pub fn stance_path<M: StanceMap + ?Sized>(
     map.path(params, touchdown, samples)
 }
 
+/// Refuses damping or an energy input for a map that would ignore them.
+#[inline]
+fn check_models_losses<M: StanceMap + ?Sized>(
+    map: &M,
+    params: &SlipParams,
+) -> Result<(), SlipError> {
+    if params.is_lossless() || map.models_losses() {
+        return Ok(());
+    }
+    let (name, value, what) = if params.damping() != 0.0 {
+        ("damping", params.damping(), "leg damping")
+    } else {
+        ("energy_input", params.energy_input(), "an energy input")
+    };
+    let others = match loss_modelling_methods().join(", ") {
+        list if list.is_empty() => "no method does".to_string(),
+        list => format!("use one that does ({list})"),
+    };
+    Err(SlipError::invalid(
+        name,
+        value,
+        format!("method {} does not model {what}; {others}", map.name()),
+    ))
+}
+
+/// The named methods ([`MethodSpec::NAMES`]) whose maps model losses.
+fn loss_modelling_methods() -> Vec<&'static str> {
+    MethodSpec::NAMES
+        .into_iter()
+        .filter(|name| {
+            MethodSpec::from_name(name)
+                .and_then(|spec| spec.build())
+                .is_ok_and(|map| map.models_losses())
+        })
+        .collect()
+}
+
 #[inline]
 fn check_touchdown(params: &SlipParams, td: &PolarState) -> Result<(), SlipError> {
     use crate::error::finite;
@@ -302,4 +352,62 @@ fn check_touchdown(params: &SlipParams, td: &PolarState) -> Result<(), SlipError
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn maps_that_do_not_model_losses_refuse_damping_and_energy_input_by_name() {
+        let lossless = SlipParams::paper(2000.0).unwrap();
+        let td = crate::flight::apex_to_touchdown(
+            &lossless,
+            &crate::ApexState::new(1.1, 4.0).unwrap(),
+            0.3,
+        )
+        .unwrap()
+        .state;
+        let damped = SlipParams::builder(2000.0).damping(12.0).build().unwrap();
+        let actuated = SlipParams::builder(2000.0)
+            .energy_input(-0.5)
+            .build()
+            .unwrap();
+        let ratio = SlipParams::builder(2000.0)
+            .damping_ratio(0.1)
+            .energy_input(1.0)
+            .build()
+            .unwrap();
+        for name in MethodSpec::NAMES {
+            let map = MethodSpec::from_name(name).unwrap().build().unwrap();
+            assert!(stance(&map, &lossless, &td).is_ok(), "{name}");
+            if map.models_losses() {
+                for params in [damped, actuated, ratio] {
+                    assert!(stance(&map, &params, &td).is_ok(), "{name}");
+                }
+                continue;
+            }
+            let e = stance(&map, &damped, &td).unwrap_err().to_string();
+            assert!(
+                e.starts_with(&format!(
+                    "invalid damping = 12: method {name} does not model leg damping; "
+                )),
+                "{e}"
+            );
+            let e = stance(&map, &actuated, &td).unwrap_err().to_string();
+            assert!(
+                e.starts_with(&format!(
+                    "invalid energy_input = -0.5: method {name} does not model an energy input"
+                )),
+                "{e}"
+            );
+            // Damping is named first when both are given.
+            let e = stance(&map, &ratio, &td).unwrap_err().to_string();
+            assert!(e.starts_with("invalid damping = "), "{e}");
+            // The apex map and the path go through the same check.
+            let apex = crate::ApexState::new(1.1, 4.0).unwrap();
+            assert!(crate::apex_map::apex_return_map(&map, &damped, &apex, 0.3).is_err());
+            assert!(stance_path(&map, &actuated, &td, 10).is_err());
+        }
+    }
 }
