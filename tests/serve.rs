@@ -13,7 +13,7 @@ use slipmap::experiments::grid::Axis;
 use slipmap::neutral::neutral_angle;
 use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, Geyer};
-use slipmap::{ApexState, SlipParams};
+use slipmap::{ApexState, LiftoffRule, SlipParams};
 
 mod http_client;
 
@@ -489,4 +489,100 @@ fn a_grid_past_the_time_limit_is_answered_503() {
     assert!(error_of(&answer).contains("limit of 0.05 s"), "{answer}");
     let (status, answer) = post(&server, "/api/neutral", &json!({"setup": setup()}));
     assert_eq!(status, 200, "{answer}");
+}
+
+#[test]
+fn the_leg_losses_reach_the_maps_and_a_map_that_refuses_them_says_why_in_its_row() {
+    let server = start(&[]);
+    let mut lossy = setup();
+    lossy["damping_ratio"] = json!(0.05);
+    lossy["energy_input"] = json!(0.2);
+    lossy["liftoff"] = json!("zero-force");
+    let params = SlipParams::builder(500.0)
+        .damping_ratio(0.05)
+        .energy_input(0.2)
+        .liftoff(LiftoffRule::ZeroForce)
+        .build()
+        .unwrap();
+    let apex = ApexState::new(1.2, 3.0).unwrap();
+    let angle = 0.25;
+    let methods = ["geyer", "schwind"];
+    let body = json!({"condition": {"setup": lossy, "touchdown_angle": angle,
+                      "angle_from": "vertical", "methods": methods}});
+    let (status, answer) = post(&server, "/api/stride", &body);
+    let (run_status, run) = post(
+        &server,
+        "/api/simulate",
+        &json!({"condition": body["condition"], "strides": 3}),
+    );
+    // The server answers what the library does with these parameters, map by map.
+    match apex_return_map(&ExactStance::default(), &params, &apex, angle) {
+        Err(e) => {
+            assert_eq!((status, run_status), (422, 422), "{answer}");
+            assert_eq!(error_of(&answer), e.to_string());
+            assert_eq!(error_of(&run), e.to_string());
+        }
+        Ok(step) => {
+            assert_eq!((status, run_status), (200, 200), "{answer} {run}");
+            let next = step.next_apex.unwrap();
+            assert_eq!(answer["maps"][0]["next_apex"]["x"].as_f64(), Some(next.x));
+            for (i, name) in methods.iter().enumerate() {
+                let map = slipmap::stance::MethodSpec::from_name(name)
+                    .unwrap()
+                    .build()
+                    .unwrap();
+                let (row, stride) = (&answer["maps"][i + 1], &run["runs"][i + 1]);
+                assert_eq!(row["key"], *name);
+                match apex_return_map(&*map, &params, &apex, angle) {
+                    Err(e) => {
+                        assert_eq!(row["refused"].as_str(), Some(e.to_string().as_str()));
+                        assert!(row["next_apex"].is_null() && row["outcome"].is_null());
+                        assert_eq!(stride["refused"], row["refused"]);
+                    }
+                    Ok(s) => {
+                        assert!(row["refused"].is_null(), "{row}");
+                        assert_eq!(row["next_apex"]["x"].as_f64(), s.next_apex.map(|a| a.x));
+                    }
+                }
+            }
+        }
+    }
+    // Damping is given one way, and by the library's rules.
+    let mut both = setup();
+    both["damping"] = json!(1.0);
+    both["damping_ratio"] = json!(0.1);
+    let (status, answer) = post(&server, "/api/neutral", &json!({"setup": both}));
+    assert_eq!(status, 422);
+    assert!(
+        error_of(&answer).contains("invalid damping_ratio = 0.1: give the leg damping as"),
+        "{answer}"
+    );
+    let mut negative = setup();
+    negative["damping_ratio"] = json!(-0.1);
+    let (status, answer) = post(&server, "/api/neutral", &json!({"setup": negative}));
+    assert_eq!(status, 422);
+    assert_eq!(
+        error_of(&answer),
+        "invalid damping_ratio = -0.1: must not be negative"
+    );
+    let mut rule = setup();
+    rule["liftoff"] = json!("never");
+    let (status, answer) = post(&server, "/api/neutral", &json!({"setup": rule}));
+    assert_eq!(status, 400);
+    assert!(error_of(&answer).contains("never"), "{answer}");
+    // Zero losses are the lossless SLIP: every map draws its stride.
+    let mut zero = setup();
+    zero["damping_ratio"] = json!(0.0);
+    zero["energy_input"] = json!(0.0);
+    let (status, answer) = post(
+        &server,
+        "/api/stride",
+        &json!({"condition": {"setup": zero, "touchdown_angle": angle, "methods": methods}}),
+    );
+    assert_eq!(status, 200, "{answer}");
+    assert!(answer["maps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|m| m["refused"].is_null() && m["outcome"] == "ok"));
 }

@@ -14,8 +14,11 @@
 //! | `POST /api/viability` | `setup`, `method`, `state`, `touchdown_angle` (axes) | per (s, θ_td) at the setup's energy and stiffness: the step's fate and the viability kernel ([`region`]) |
 //!
 //! A `condition` is `{"setup": {apex_height, apex_speed, stiffness, mass, leg_length,
-//! gravity}, "touchdown_angle": θ, "angle_from": "vertical" | "neutral", "methods": [names]}`
-//! (SI units, rad); the exact map is always computed, first. An axis is `{min, max, count}`
+//! gravity, damping | damping_ratio, energy_input, liftoff}, "touchdown_angle": θ,
+//! "angle_from": "vertical" | "neutral", "methods": [names]}` (SI units, rad; the leg's
+//! losses and actuation are optional, lossless by default); the exact map is always computed,
+//! first. An approximate map that refuses the condition (one that does not model damping, say)
+//! answers with its message in `refused` instead of a stride. An axis is `{min, max, count}`
 //! (evenly spaced, both ends included).
 
 mod region;
@@ -30,13 +33,13 @@ use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use axum::{Json, Router};
 use serde::{Deserialize, Serialize};
-use slipmap::apex_map::NextApex;
+use slipmap::apex_map::{apex_return_map, NextApex};
 use slipmap::experiments::example::{stride_paths, Curve, Path};
 use slipmap::experiments::study::{NamedMap, Truth};
 use slipmap::neutral::{neutral_angle, Neutral};
 use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, MethodSpec, StanceMap};
-use slipmap::{ApexState, Outcome, SlipError, SlipParams};
+use slipmap::{ApexState, LiftoffRule, Outcome, SlipError, SlipParams};
 use tokio::sync::Semaphore;
 
 /// Largest request body (bytes); larger ones are answered 413.
@@ -216,16 +219,39 @@ struct Setup {
     mass: f64,
     leg_length: f64,
     gravity: f64,
+    /// Leg damping `c` (N·s/m); or `damping_ratio` `ζ`, not both (default none).
+    #[serde(default)]
+    damping: Option<f64>,
+    #[serde(default)]
+    damping_ratio: Option<f64>,
+    /// Energy the leg adds per stance (J, default 0).
+    #[serde(default)]
+    energy_input: f64,
+    #[serde(default)]
+    liftoff: LiftoffRule,
 }
 
 impl Setup {
     fn check(&self) -> Result<(SlipParams, ApexState), ApiError> {
-        let params = SlipParams::builder(self.stiffness)
+        let builder = SlipParams::builder(self.stiffness)
             .mass(self.mass)
             .leg_length(self.leg_length)
             .gravity(self.gravity)
-            .build()?;
-        Ok((params, ApexState::new(self.apex_height, self.apex_speed)?))
+            .energy_input(self.energy_input)
+            .liftoff(self.liftoff);
+        let builder = match (self.damping, self.damping_ratio) {
+            (Some(_), Some(zeta)) => {
+                return Err(ApiError::invalid(
+                    "damping_ratio",
+                    zeta,
+                    "give the leg damping as damping or as damping_ratio, not both",
+                ))
+            }
+            (Some(c), None) => builder.damping(c),
+            (None, Some(zeta)) => builder.damping_ratio(zeta),
+            (None, None) => builder,
+        };
+        Ok((builder.build()?, ApexState::new(self.apex_height, self.apex_speed)?))
     }
 }
 
@@ -414,12 +440,14 @@ struct StrideRequest {
     samples: Option<usize>,
 }
 
-/// One map's stride, positions in the world frame with the apex at `x = 0`.
+/// One map's stride, positions in the world frame with the apex at `x = 0`; or, for a map that
+/// refuses the condition, its message in `refused` and nothing else.
 #[derive(Serialize)]
 struct MapStride {
     key: String,
-    outcome: Outcome,
-    outcome_words: &'static str,
+    refused: Option<String>,
+    outcome: Option<Outcome>,
+    outcome_words: Option<&'static str>,
     stance: Path,
     liftoff: Option<(f64, f64)>,
     flight: Path,
@@ -436,9 +464,10 @@ impl MapStride {
     fn new(c: Curve, truth: Option<&Truth>) -> Self {
         let (pe_ap, pe_lov) = truth.map_or((None, None), |t| t.errors(&c.step));
         MapStride {
-            outcome_words: outcome_words(c.outcome),
+            outcome_words: Some(outcome_words(c.outcome)),
             key: c.key,
-            outcome: c.outcome,
+            refused: None,
+            outcome: Some(c.outcome),
             stance: c.stance,
             liftoff: c.liftoff,
             flight: c.flight,
@@ -450,6 +479,37 @@ impl MapStride {
             pe_lov,
         }
     }
+
+    fn refused(key: &str, message: String) -> Self {
+        MapStride {
+            key: key.to_string(),
+            refused: Some(message),
+            outcome: None,
+            outcome_words: None,
+            stance: Vec::new(),
+            liftoff: None,
+            flight: Vec::new(),
+            next_apex: None,
+            liftoff_velocity: None,
+            stance_time: None,
+            max_compression: None,
+            pe_ap: None,
+            pe_lov: None,
+        }
+    }
+}
+
+/// The library's message when `map` refuses the condition (a map that does not model the
+/// leg's losses, say), from one step of it.
+fn refusal(
+    map: &dyn StanceMap,
+    params: &SlipParams,
+    apex: &ApexState,
+    angle: f64,
+) -> Option<String> {
+    apex_return_map(map, params, apex, angle)
+        .err()
+        .map(|e| e.to_string())
 }
 
 #[derive(Serialize)]
@@ -483,8 +543,16 @@ fn stride_of(req: StrideRequest, _: Deadline) -> Result<StrideAnswer, ApiError> 
         neutral,
         touchdown_angle: angle,
     } = req.condition.check()?;
-    let named: Vec<(&str, &dyn StanceMap)> =
-        maps.iter().map(|m| (m.key.as_str(), &*m.map)).collect();
+    let refusals: Vec<Option<String>> = maps
+        .iter()
+        .map(|m| refusal(&*m.map, &params, &apex, angle))
+        .collect();
+    let named: Vec<(&str, &dyn StanceMap)> = maps
+        .iter()
+        .zip(&refusals)
+        .filter(|(_, r)| r.is_none())
+        .map(|(m, _)| (m.key.as_str(), &*m.map))
+        .collect();
     let s = stride_paths(
         &ExactStance::default(),
         &named,
@@ -495,11 +563,16 @@ fn stride_of(req: StrideRequest, _: Deadline) -> Result<StrideAnswer, ApiError> 
     )?;
     let truth = Truth::of(&s.truth.step);
     let mut answers = vec![MapStride::new(s.truth, None)];
-    answers.extend(
-        s.methods
-            .into_iter()
-            .map(|c| MapStride::new(c, Some(&truth))),
-    );
+    let mut curves = s.methods.into_iter();
+    for (m, refused) in maps.iter().zip(refusals) {
+        answers.push(match refused {
+            Some(message) => MapStride::refused(&m.key, message),
+            None => MapStride::new(
+                curves.next().expect("a curve per map that does not refuse"),
+                Some(&truth),
+            ),
+        });
+    }
     Ok(StrideAnswer {
         relative_angle: neutral.angle.map(|n| angle - n),
         neutral,
@@ -537,16 +610,18 @@ struct SimulateRequest {
     strides: usize,
 }
 
-/// One map's run: the apex before each stride and after the last one reached.
+/// One map's run: the apex before each stride and after the last one reached; or, for a map
+/// that refuses the condition, its message in `refused` and no strides.
 #[derive(Serialize)]
 struct Run {
     key: String,
+    refused: Option<String>,
     /// `(x, y_a, ẋ_a)` of each apex reached, the starting one first (the last may have
     /// `ẋ_a < 0`: the body bounced back, and the run ends there).
     apexes: Vec<(f64, f64, f64)>,
     /// Outcome of the last stride run.
-    outcome: Outcome,
-    outcome_words: &'static str,
+    outcome: Option<Outcome>,
+    outcome_words: Option<&'static str>,
     /// Body positions `(x, y)` along the run (flight and stance).
     path: Path,
 }
@@ -596,9 +671,10 @@ fn run_of(
         .collect();
     Ok(Run {
         key: key.to_string(),
+        refused: None,
         apexes,
-        outcome: sim.outcome(),
-        outcome_words: outcome_words(sim.outcome()),
+        outcome: Some(sim.outcome()),
+        outcome_words: Some(outcome_words(sim.outcome())),
         path,
     })
 }
@@ -628,7 +704,17 @@ fn simulate_of(req: SimulateRequest, _: Deadline) -> Result<SimulateAnswer, ApiE
     let exact = ExactStance::default();
     let mut runs = vec![run_of("exact", &exact, &params, &apex, &controls)?];
     for m in &maps {
-        runs.push(run_of(&m.key, &*m.map, &params, &apex, &controls)?);
+        runs.push(match refusal(&*m.map, &params, &apex, angle) {
+            Some(message) => Run {
+                key: m.key.clone(),
+                refused: Some(message),
+                apexes: Vec::new(),
+                outcome: None,
+                outcome_words: None,
+                path: Vec::new(),
+            },
+            None => run_of(&m.key, &*m.map, &params, &apex, &controls)?,
+        });
     }
     Ok(SimulateAnswer {
         touchdown_angle: angle,

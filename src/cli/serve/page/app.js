@@ -11,7 +11,10 @@ const FIELDS = [
   ["mass", "mass", "kg", 0.1, 100, 0.1, 1],
   ["leg_length", "leg length", "m", 0.2, 3, 0.01, 1],
   ["gravity", "gravity", "m/s²", 0.5, 30, 0.01, 9.81],
+  ["damping_ratio", "damping ratio ζ", "–", 0, 1, 0.01, 0],
+  ["energy_input", "energy input ΔE", "J", -5, 5, 0.01, 0],
 ];
+const LIFTOFF_RULES = ["rest-length", "zero-force"];
 const COLORS = {
   exact: "#000000", geyer: "#1f77b4", "gravity-corrected": "#ff7f0e",
   schwind: "#2ca02c", "gravity-averaged": "#d62728",
@@ -22,6 +25,7 @@ const SVG_NS = "http://www.w3.org/2000/svg";
 const state = {
   values: Object.fromEntries(FIELDS.map((f) => [f[0], String(f[6])])),
   angle_from: "neutral",
+  liftoff: "rest-length",
   methods: ["geyer", "gravity-corrected", "schwind", "gravity-averaged"],
   strides: "10",
   // The stable-region / viability picture: its settings, and whether it is shown.
@@ -53,6 +57,7 @@ function readHash() {
   if (params.get("angle_from") === "vertical" || params.get("angle_from") === "neutral") {
     state.angle_from = params.get("angle_from");
   }
+  if (LIFTOFF_RULES.includes(params.get("liftoff"))) state.liftoff = params.get("liftoff");
   if (params.has("methods")) state.methods = params.get("methods").split(",").filter((m) => m);
   if (params.has("strides")) state.strides = params.get("strides");
   const r = state.region;
@@ -72,6 +77,7 @@ function readHash() {
 function writeHash() {
   const params = new URLSearchParams(state.values);
   params.set("angle_from", state.angle_from);
+  params.set("liftoff", state.liftoff);
   params.set("methods", state.methods.join(","));
   params.set("strides", state.strides);
   const r = state.region;
@@ -120,6 +126,11 @@ function buildControls(info) {
     methods.appendChild(label);
   }
   state.methods = state.methods.filter((m) => info.methods.includes(m));
+  $("liftoff").value = state.liftoff;
+  $("liftoff").addEventListener("change", () => {
+    state.liftoff = $("liftoff").value;
+    changed();
+  });
   $("angle_from").value = state.angle_from;
   $("angle_from").addEventListener("change", () => {
     state.angle_from = $("angle_from").value;
@@ -168,6 +179,15 @@ function setup() {
   return { values: out, strides };
 }
 
+// The request's `setup` from the numbers of `setup()`.
+function setupBody(v) {
+  return {
+    apex_height: v.apex_height, apex_speed: v.apex_speed, stiffness: v.stiffness,
+    mass: v.mass, leg_length: v.leg_length, gravity: v.gravity,
+    damping_ratio: v.damping_ratio, energy_input: v.energy_input, liftoff: state.liftoff,
+  };
+}
+
 async function post(path, body, signal) {
   const response = await fetch(path, {
     method: "POST",
@@ -193,10 +213,7 @@ async function update() {
   }
   const v = s.values;
   const condition = {
-    setup: {
-      apex_height: v.apex_height, apex_speed: v.apex_speed, stiffness: v.stiffness,
-      mass: v.mass, leg_length: v.leg_length, gravity: v.gravity,
-    },
+    setup: setupBody(v),
     touchdown_angle: v.touchdown_angle,
     angle_from: state.angle_from,
     methods: state.methods,
@@ -408,9 +425,10 @@ function fillTable(stride) {
     name.append(swatch(m.key), m.key);
     row.appendChild(name);
     const outcome = document.createElement("td");
-    outcome.textContent = m.outcome_words;
+    outcome.textContent = m.refused || m.outcome_words;
     outcome.dataset.field = "outcome";
-    outcome.dataset.value = m.outcome;
+    outcome.dataset.value = m.refused ? "refused" : m.outcome;
+    if (m.refused) outcome.className = "refused";
     row.appendChild(outcome);
     cell(row, m.next_apex && m.next_apex.x, 7, "next_apex_x");
     cell(row, m.next_apex && m.next_apex.height, 7, "next_apex_height");
@@ -442,6 +460,12 @@ function drawRun(run) {
   list.replaceChildren();
   for (const r of run.runs) {
     const li = document.createElement("li");
+    li.dataset.key = r.key;
+    list.appendChild(li);
+    if (r.refused) {
+      li.textContent = `${r.key}: ${r.refused}`;
+      continue;
+    }
     const reached = r.apexes.length - 1;
     const last = r.apexes[r.apexes.length - 1];
     const backwards = reached > 0 && last[2] < 0;
@@ -450,8 +474,6 @@ function drawRun(run) {
     li.textContent = `${r.key}: ${reached} of ${run.strides} strides to an apex` +
       (reached > 0 ? `, last apex height ${last[1].toFixed(4)} m, speed ${last[2].toFixed(4)} m/s` : "") +
       (end ? `; ${end}` : "");
-    li.dataset.key = r.key;
-    list.appendChild(li);
   }
 }
 
@@ -553,10 +575,7 @@ async function computeRegion() {
   if (problem) return regionDone(problem);
   const v = s.values;
   const body = {
-    setup: {
-      apex_height: v.apex_height, apex_speed: v.apex_speed, stiffness: v.stiffness,
-      mass: v.mass, leg_length: v.leg_length, gravity: v.gravity,
-    },
+    setup: setupBody(v),
     method: r.method,
     touchdown_angle: angle.axis,
   };
@@ -722,9 +741,12 @@ function drawRegionMarker() {
     ctx.moveTo(px - 7, py); ctx.lineTo(px + 7, py); ctx.moveTo(px, py - 7); ctx.lineTo(px, py + 7);
     ctx.stroke();
   }
+  // The picture holds for its energy and body; the stable region for any stiffness too.
+  const now = setupBody(v);
   const stale = Math.abs(energy - a.energy) > 1e-9 * a.energy ||
-    (region.kind === "viability" && v.stiffness !== region.setup.stiffness) ||
-    ["mass", "leg_length", "gravity"].some((f) => v[f] !== region.setup[f]);
+    (region.kind === "viability" && now.stiffness !== region.setup.stiffness) ||
+    ["mass", "leg_length", "gravity", "damping_ratio", "energy_input", "liftoff"]
+      .some((f) => now[f] !== region.setup[f]);
   $("region-stale").hidden = !stale;
   $("region-stale").textContent = stale
     ? `The condition above has changed since (E = ${energy.toPrecision(6)} J now): compute again for its picture.` : "";
