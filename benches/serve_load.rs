@@ -1,10 +1,12 @@
 //! A bounded load test of `slipmap serve` on loopback: requests per second on the one-stride
-//! endpoint (the page's request: four maps, 80 samples per path) over kept-alive connections,
-//! with malformed and oversized requests mixed in, the server's resident memory before and
-//! after, and a check that every answer is the expected one.
+//! endpoint (the page's request: four maps, 80 samples per path) and on the two grid endpoints
+//! (a viability grid of the page's default size, a smaller stable region) over kept-alive
+//! connections, with malformed and oversized requests mixed in, the server's resident memory
+//! before and after, and a check that every answer is the expected one.
 //!
-//! `cargo bench --bench serve_load [-- REQUESTS CONNECTIONS]` (default 4000 requests over 4
-//! connections, in two rounds to show that memory stays flat). Only 127.0.0.1 is contacted.
+//! `cargo bench --bench serve_load [-- REQUESTS CONNECTIONS]` (default 4000 stride requests over
+//! 4 connections, a twentieth of that of viability grids and a hundredth of stable regions, each
+//! in two rounds to show that memory stays flat). Only 127.0.0.1 is contacted.
 
 #[path = "../tests/http_client/mod.rs"]
 mod http_client;
@@ -17,6 +19,23 @@ const STRIDE: &str = r#"{"condition": {"setup": {"apex_height": 1.2, "apex_speed
   "stiffness": 500, "mass": 1, "leg_length": 1, "gravity": 9.81}, "touchdown_angle": 0.2,
   "angle_from": "neutral", "methods": ["geyer", "gravity-corrected", "schwind",
   "gravity-averaged"]}, "samples": 80}"#;
+const SETUP: &str = r#""setup": {"apex_height": 1.2, "apex_speed": 4, "stiffness": 500,
+  "mass": 1, "leg_length": 1, "gravity": 9.81}"#;
+/// The page's default viability grid: 60 apex heights × 41 touchdown angles, one step each.
+const VIABILITY_GRID: &str = r#""state": {"min": 0.1, "max": 0.995, "count": 60},
+  "touchdown_angle": {"min": 0, "max": 0.6, "count": 41}"#;
+/// A stable region of 12 stiffnesses × 16 touchdown angles, each a fixed-point search and a
+/// survival count of 24 strides (the page's default grid is 19 × 41).
+const STABLE_REGION_GRID: &str = r#""stiffness": {"min": 200, "max": 2000, "count": 12},
+  "touchdown_angle": {"min": 0, "max": 0.6, "count": 16}, "survival_limit": 24"#;
+
+/// One endpoint under load: its path, its request and how many per round (per 4000 strides).
+struct Load {
+    path: &'static str,
+    body: String,
+    per_4000: usize,
+}
+
 /// Every this many requests a connection sends a malformed one (answered 400, kept alive).
 const MALFORMED_EVERY: usize = 10;
 
@@ -56,7 +75,13 @@ struct Tally {
 
 /// One round: `requests` spread over `connections` threads, each on its own connection;
 /// each thread also sends one oversized request on a fresh connection.
-fn round(server: &Server, requests: usize, connections: usize, expected: &str) -> (Tally, f64) {
+fn round(
+    server: &Server,
+    load: &Load,
+    requests: usize,
+    connections: usize,
+    expected: &str,
+) -> (Tally, f64) {
     let start = Instant::now();
     let tallies: Vec<Tally> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..connections)
@@ -67,8 +92,12 @@ fn round(server: &Server, requests: usize, connections: usize, expected: &str) -
                     let share = requests / connections + usize::from(c < requests % connections);
                     for i in 0..share {
                         let malformed = i % MALFORMED_EVERY == MALFORMED_EVERY - 1;
-                        let body = if malformed { &STRIDE[..40] } else { STRIDE };
-                        match conn.request("POST", "/api/stride", body.as_bytes()) {
+                        let body = if malformed {
+                            &load.body[..40]
+                        } else {
+                            &load.body
+                        };
+                        match conn.request("POST", load.path, body.as_bytes()) {
                             Ok((200, text)) if !malformed && text == expected => tally.ok += 1,
                             Ok((400, _)) if malformed => tally.malformed_400 += 1,
                             other => tally.wrong.push(format!("{other:?}")),
@@ -76,7 +105,7 @@ fn round(server: &Server, requests: usize, connections: usize, expected: &str) -
                     }
                     let huge = format!("{{\"pad\": \"{}\"}}", "x".repeat(64 << 10));
                     match Connection::open(server.address)
-                        .and_then(|mut c| c.request("POST", "/api/stride", huge.as_bytes()))
+                        .and_then(|mut c| c.request("POST", load.path, huge.as_bytes()))
                     {
                         Ok((413, _)) => tally.oversized_413 += 1,
                         other => tally.wrong.push(format!("oversized: {other:?}")),
@@ -104,33 +133,56 @@ fn main() {
     let requests = numbers.first().copied().unwrap_or(4000).clamp(1, 100_000);
     let connections = numbers.get(1).copied().unwrap_or(4).clamp(1, 64);
     let server = Server::start(env!("CARGO_BIN_EXE_slipmap"), &[]);
-    let (status, expected) = server.request("POST", "/api/stride", STRIDE.as_bytes());
-    assert_eq!(status, 200, "{expected}");
-    let before = rss_kb(server.pid());
+    let loads = [
+        Load {
+            path: "/api/stride",
+            body: STRIDE.to_string(),
+            per_4000: 4000,
+        },
+        Load {
+            path: "/api/viability",
+            body: format!("{{{SETUP}, {VIABILITY_GRID}}}"),
+            per_4000: 200,
+        },
+        Load {
+            path: "/api/stable-region",
+            body: format!("{{{SETUP}, {STABLE_REGION_GRID}}}"),
+            per_4000: 40,
+        },
+    ];
     println!(
-        "slipmap serve on {}: {requests} requests per round to /api/stride over {connections} \
-         connections, one in {MALFORMED_EVERY} malformed, one oversized (64 KiB) per connection",
+        "slipmap serve on {} over {connections} connections, one request in {MALFORMED_EVERY} \
+         malformed, one oversized (64 KiB) per connection and round",
         server.address
     );
-    println!("resident memory after the first request: {before} kB");
-    for r in 1..=2 {
-        let cpu = cpu_seconds(server.pid());
-        let (tally, seconds) = round(&server, requests, connections, &expected);
-        let cpu = cpu_seconds(server.pid()) - cpu;
+    for load in &loads {
+        let (status, expected) = server.request("POST", load.path, load.body.as_bytes());
+        assert_eq!(status, 200, "{expected}");
+        let count = (requests * load.per_4000 / 4000).max(connections);
         println!(
-            "round {r}: {} ok (identical answers) in {seconds:.2} s = {:.0} strides/s, server \
-             CPU {:.2} ms per request; {} malformed -> 400, {} oversized -> 413, {} \
-             unexpected; resident {} kB",
-            tally.ok,
-            tally.ok as f64 / seconds,
-            1000.0 * cpu / (tally.ok + tally.malformed_400 + tally.oversized_413) as f64,
-            tally.malformed_400,
-            tally.oversized_413,
-            tally.wrong.len(),
+            "{}: {count} requests per round; resident memory after the first: {} kB",
+            load.path,
             rss_kb(server.pid())
         );
-        for w in tally.wrong.iter().take(5) {
-            println!("  unexpected: {w}");
+        for r in 1..=2 {
+            let cpu = cpu_seconds(server.pid());
+            let (tally, seconds) = round(&server, load, count, connections, &expected);
+            let cpu = cpu_seconds(server.pid()) - cpu;
+            println!(
+                "  round {r}: {} ok (identical answers) in {seconds:.2} s = {:.1} requests/s, \
+                 server CPU {:.2} ms per request; {} malformed -> 400, {} oversized -> 413, {} \
+                 unexpected; resident {} kB",
+                tally.ok,
+                tally.ok as f64 / seconds,
+                1000.0 * cpu / (tally.ok + tally.malformed_400 + tally.oversized_413) as f64,
+                tally.malformed_400,
+                tally.oversized_413,
+                tally.wrong.len(),
+                rss_kb(server.pid())
+            );
+            for w in tally.wrong.iter().take(5) {
+                println!("    unexpected: {w}");
+            }
         }
     }
     let (status, _) = server.request("GET", "/api/info", b"");
