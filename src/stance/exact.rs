@@ -1,34 +1,61 @@
 //! The exact stance: numerical integration of the full SLIP stance dynamics with located
-//! events. This is the project's ground truth (SPEC §2).
+//! events. This is the project's ground truth (SPEC §2), with the leg's losses and actuation
+//! (SPEC, "Losses and actuation").
 //!
 //! # Model
-//! A point mass $m$ on a massless spring leg of rest length $l_0$ and stiffness $k$, the toe
-//! pinned at the origin. In Cartesian coordinates about the toe (no polar singularity),
-//! $$ m\ddot{\mathbf x} = k\,(l_0 - r)\,\frac{\mathbf x}{r} - m g\,\hat{\mathbf y},
-//!   \qquad r = \lVert \mathbf x \rVert, $$
-//! equivalent to the polar form $m\ddot r = m r\dot\theta^2 + k(l_0 - r) - m g\cos\theta$,
-//! $\dot p_\theta = m g r \sin\theta$ (SPEC §1).
+//! A point mass $m$ on a massless leg of rest length $l_0$, stiffness $k$ and linear viscous
+//! damping $c$, the toe pinned at the origin. The leg pushes along itself with the force
+//! $F = k (l_0 - r) - c \dot r$; in Cartesian coordinates about the toe (no polar singularity),
+//! $$ m\ddot{\mathbf x} = F\,\frac{\mathbf x}{r} - m g\,\hat{\mathbf y},
+//!   \qquad r = \lVert \mathbf x \rVert, \quad \dot r = \frac{\mathbf x \cdot \dot{\mathbf x}}{r}, $$
+//! equivalent to the polar form $m\ddot r = m r\dot\theta^2 + k(l_0 - r) - c\dot r - m g\cos\theta$,
+//! $\dot p_\theta = m g r \sin\theta$ (SPEC §1; Saranlı et al., Nonlinear Dynamics 62, 2010,
+//! Eq. 1 for the damped leg).
 //!
 //! # Scaling
-//! The integration runs in units of $l_0$ and $\sqrt{l_0/g}$, where the dynamics have the single
-//! parameter $\kappa = k l_0/(m g)$ (the paper's dimensionless stiffness):
-//! $\ddot{\mathbf x} = \kappa (1/r - 1)\,\mathbf x - \hat{\mathbf y}$. The tolerance therefore
-//! means the same thing for a 1 kg hopper and an 80 kg runner.
+//! The integration runs in units of $l_0$, $T = \sqrt{l_0/g}$ and $\sqrt{g l_0}$. With
+//! $\mathbf x = l_0 \mathbf X$ and $t = T \tau$, dividing the model by $m g$ gives
+//! $$ \mathbf X'' = \Bigl[\kappa\,(1 - R) - \beta R'\Bigr] \frac{\mathbf X}{R} - \hat{\mathbf y},
+//!   \qquad \kappa = \frac{k l_0}{m g}, \quad
+//!   \beta = \frac{c\,\sqrt{g l_0}}{m g} = \frac{c\,T}{m} = 2 \zeta \sqrt{\kappa}, $$
+//! where $\kappa$ is the paper's dimensionless stiffness and $\beta$ the scaled damping
+//! ($\zeta = c / (2\sqrt{k m})$ the damping ratio). The tolerance therefore means the same
+//! thing for a 1 kg hopper and an 80 kg runner. Without damping ($\beta = 0$) the damping term
+//! is not evaluated at all, so lossless results are those of the undamped model to the bit.
+//!
+//! # Energy input
+//! The leg actuator adds the energy $\Delta E$ once per stance by a stiffness switch at the
+//! first maximum compression (the bottom, $\dot r = 0$, leg length $r_b$): the integration stops
+//! at the located bottom and restarts there with the stiffness
+//! $$ k_d = k + \frac{2 \Delta E}{(l_0 - r_b)^2}, \qquad
+//!   \text{scaled } \kappa_d = \kappa + \frac{2\,\Delta E / (m g l_0)}{(1 - R_b)^2}, $$
+//! so that the spring energy $\tfrac12 k_d (l_0 - r_b)^2$ exceeds $\tfrac12 k (l_0 - r_b)^2$ by
+//! exactly $\Delta E$ while the state is continuous. A $\Delta E \le -\tfrac12 k (l_0 - r_b)^2$
+//! (more than the spring stores) would need $k_d \le 0$ and is an error naming `energy_input`.
 //!
 //! # Events
-//! - liftoff: $r = l_0$ while rising (terminal; starts at exactly zero at touchdown);
-//! - bottom: $\dot r = 0$ while rising, i.e. maximum compression (recorded);
+//! - liftoff, by the [`LiftoffRule`]: $r = l_0$ while extending (`rest-length`; this guard
+//!   starts at exactly zero at touchdown), or the leg force $F$ falling through zero
+//!   (`zero-force`; positive from touchdown on, since $F = -c\dot r_{td} > 0$ there). Without
+//!   damping the two are the same event and the rest-length guard serves both (terminal);
+//! - bottom: $\dot r = 0$ while rising, i.e. maximum compression (recorded; terminal for the
+//!   stiffness switch when there is an energy input);
 //! - falls: the body reaches the ground $y = 0$ (terminal).
 //!
 //! A stance longer than [`ExactStance::max_stance_time`] is reported as `falls` (the leg never
-//! returns to its rest length). A touchdown whose outward (centrifugal) acceleration is so
-//! large against its compression rate that the leg compresses by less than
-//! [`MIN_COMPRESSION`] `l0` (a dip too shallow for any integrator to resolve) is not
-//! integrated: its stance lasts $\tau = -2\dot r_{td}/\ddot r_{td}$ and the liftoff state is
-//! the second-order Taylor expansion of the dynamics at touchdown, exact to $O(\tau^2)$.
+//! lifts off: overdamped, or too little energy to return to the liftoff condition). A touchdown
+//! whose outward (centrifugal and damping) acceleration is so large against its compression
+//! rate that the leg compresses by less than [`MIN_COMPRESSION`] `l0` (a dip too shallow for any
+//! integrator to resolve) is not integrated: the leg length follows its second-order Taylor
+//! expansion $R = 1 + \dot R \tau + \tfrac12 \ddot R \tau^2$ at touchdown, exact to
+//! $O(\tau^2)$, to the liftoff condition: $R = 1$ at $\tau = -2\dot R/\ddot R$, or the zero of the
+//! force $\kappa(1 - R) - \beta \dot R$ (a quadratic in $\tau$). An energy input there meets a
+//! spring that stores (almost) nothing: it is delivered as radial kinetic energy,
+//! $\dot R_{lo}^2 \to \dot R_{lo}^2 + 2\,\Delta E/(m g l_0)$, the limit of the stiffness switch
+//! for a vanishing compression.
 
 use crate::error::SlipError;
-use crate::model::{CartesianState, PolarState, SlipParams};
+use crate::model::{CartesianState, LiftoffRule, PolarState, SlipParams};
 use crate::ode::{
     integrate, DenseOutput, Direction, Event, EventFunctions, EventHit, Observer, OdeSystem,
     Options,
@@ -70,17 +97,33 @@ pub struct ExactRun {
     pub evaluations: usize,
 }
 
-/// Dimensionless stance dynamics about the toe; state `[x, y, ẋ, ẏ]`.
+/// Dimensionless stance dynamics about the toe; state `[x, y, ẋ, ẏ]`; scaled stiffness
+/// `kappa` and damping `beta` (see the module documentation).
+#[derive(Clone, Copy)]
 struct Dynamics {
     kappa: f64,
+    beta: f64,
+}
+
+impl Dynamics {
+    /// The leg force over `m g R`, `κ (1/R − 1) − β Ṙ/R`, which multiplies `X`.
+    #[inline]
+    fn force_per_length(&self, z: &[f64; 4]) -> f64 {
+        let r2 = z[0] * z[0] + z[1] * z[1];
+        let spring = self.kappa * (1.0 / r2.sqrt() - 1.0);
+        if self.beta == 0.0 {
+            spring
+        } else {
+            spring - self.beta * (z[0] * z[2] + z[1] * z[3]) / r2
+        }
+    }
 }
 
 impl OdeSystem<4> for Dynamics {
     #[inline]
     fn derivative(&self, _t: f64, z: &[f64; 4]) -> [f64; 4] {
-        let r = (z[0] * z[0] + z[1] * z[1]).sqrt();
-        let spring = self.kappa * (1.0 / r - 1.0);
-        [z[2], z[3], spring * z[0], spring * z[1] - 1.0]
+        let force = self.force_per_length(z);
+        [z[2], z[3], force * z[0], force * z[1] - 1.0]
     }
 }
 
@@ -89,22 +132,30 @@ const BOTTOM: usize = 1;
 // Guard 2 is the ground, y = 0.
 
 /// The guards; `r0` is the touchdown leg length as rounded in the dimensionless state, so that
-/// the liftoff guard is exactly zero at touchdown (see [`crate::ode`] on guards that start at
-/// zero).
+/// the rest-length liftoff guard is exactly zero at touchdown (see [`crate::ode`] on guards
+/// that start at zero). With `zero_force` the liftoff guard is the leg force of `dynamics`
+/// instead; `stop_at_bottom` makes the bottom terminal (for the stiffness switch).
 struct Guards {
     r0: f64,
+    dynamics: Dynamics,
+    zero_force: bool,
+    stop_at_bottom: bool,
 }
 
 impl EventFunctions<4, 3> for Guards {
     fn events(&self) -> [Event; 3] {
         [
             Event {
-                direction: Direction::Rising,
+                direction: if self.zero_force {
+                    Direction::Falling
+                } else {
+                    Direction::Rising
+                },
                 terminal: true,
             },
             Event {
                 direction: Direction::Rising,
-                terminal: false,
+                terminal: self.stop_at_bottom,
             },
             Event {
                 direction: Direction::Falling,
@@ -116,6 +167,7 @@ impl EventFunctions<4, 3> for Guards {
     #[inline]
     fn guard(&self, index: usize, _t: f64, z: &[f64; 4]) -> f64 {
         match index {
+            LIFTOFF if self.zero_force => self.dynamics.force_per_length(z),
             LIFTOFF => (z[0] * z[0] + z[1] * z[1]).sqrt() - self.r0,
             // r ṙ: zero at the bottom, rising through it.
             BOTTOM => z[0] * z[2] + z[1] * z[3],
@@ -185,6 +237,9 @@ impl ExactStance {
 
     /// Simulates one stance from `touchdown` (which must be valid; see [`crate::stance::stance`]),
     /// optionally sampling the state every `sample_dt` seconds from touchdown.
+    ///
+    /// Errors, besides integrator failures, when the energy input removes more than the spring
+    /// stores at the bottom (see the module documentation).
     pub fn run(
         &self,
         params: &SlipParams,
@@ -219,25 +274,51 @@ impl ExactStance {
         };
         let dynamics = Dynamics {
             kappa: params.dimensionless_stiffness(),
+            beta: params.damping() * time_unit / params.mass(),
         };
-        // At touchdown the spring is slack; when the centrifugal pull beats gravity the leg
-        // only dips by ṙ²/(2 r̈) for τ = −2ṙ/r̈. Below MIN_COMPRESSION no integration resolves
-        // that dip, but the Taylor expansion at touchdown is exact to O(τ²) there.
+        let energy_unit = params.mass() * params.gravity() * l0;
+        let energy_input = params.energy_input() / energy_unit;
+        if !dynamics.beta.is_finite() || !energy_input.is_finite() {
+            return Err(SlipError::Overflow {
+                quantity: "the damping or energy input in the exact map's units",
+            });
+        }
+        // Without damping the zero-force and rest-length rules are the same event.
+        let zero_force = params.liftoff() == LiftoffRule::ZeroForce && dynamics.beta > 0.0;
+        // At touchdown the spring is slack; when the centrifugal pull (and the damper's push)
+        // beats gravity the leg only dips by ṙ²/(2 r̈) for τ = −2ṙ/r̈. Below MIN_COMPRESSION no
+        // integration resolves that dip, but the Taylor expansion at touchdown is exact to
+        // O(τ²) there.
         let r_dot = touchdown.length_rate / speed_unit;
-        let r_ddot = (touchdown.angle_rate * time_unit).powi(2) - touchdown.angle.cos();
+        let r_ddot = (touchdown.angle_rate * time_unit).powi(2)
+            - touchdown.angle.cos()
+            - dynamics.beta * r_dot;
         if r_ddot > 0.0 && r_dot * r_dot / (2.0 * r_ddot) < MIN_COMPRESSION {
-            let tau = -2.0 * r_dot / r_ddot;
+            let compression = r_dot * r_dot / (2.0 * r_ddot);
+            let tau = if zero_force {
+                shallow_zero_force_time(dynamics, r_dot, r_ddot)
+            } else {
+                -2.0 * r_dot / r_ddot
+            };
             let a0 = dynamics.derivative(0.0, &z0);
-            let z = std::array::from_fn(|i| {
+            let mut z = std::array::from_fn(|i| {
                 if i < 2 {
                     z0[i] + tau * (z0[i + 2] + 0.5 * tau * a0[i + 2])
                 } else {
                     z0[i] + tau * a0[i]
                 }
             });
+            if energy_input != 0.0 {
+                // Only the sign rule applies: the stiffness switch itself is the limit below.
+                if energy_input < 0.0 {
+                    switch_stiffness(dynamics.kappa, compression, energy_input, params)?;
+                }
+                add_radial_energy(&mut z, energy_input);
+            }
             let mut liftoff = PolarState::from_cartesian(&to_physical(&z));
-            liftoff.length = l0;
-            let compression = r_dot * r_dot / (2.0 * r_ddot);
+            if !zero_force {
+                liftoff.length = l0;
+            }
             return Ok(ExactRun {
                 result: StanceResult::lifted_off(liftoff, Some(tau * time_unit), Some(compression)),
                 bottom: None,
@@ -257,10 +338,13 @@ impl ExactStance {
                 quantity: "the stance time bound in the exact map's units",
             });
         }
-        let guards = Guards {
+        let mut guards = Guards {
             r0: (z0[0] * z0[0] + z0[1] * z0[1]).sqrt(),
+            dynamics,
+            zero_force,
+            stop_at_bottom: energy_input != 0.0,
         };
-        let solution = integrate(
+        let mut solution = integrate(
             &dynamics,
             &guards,
             0.0,
@@ -269,6 +353,29 @@ impl ExactStance {
             self.options,
             &mut recorder,
         )?;
+        let (mut steps, mut evaluations) = (solution.steps, solution.evaluations);
+        if solution.terminal_event.is_some_and(|e| e.index == BOTTOM) {
+            // The energy input: decompress from the located bottom with the stiffness k_d.
+            let z = solution.y;
+            let compression = 1.0 - (z[0] * z[0] + z[1] * z[1]).sqrt();
+            let decompression = Dynamics {
+                kappa: switch_stiffness(dynamics.kappa, compression, energy_input, params)?,
+                ..dynamics
+            };
+            guards.dynamics = decompression;
+            guards.stop_at_bottom = false;
+            solution = integrate(
+                &decompression,
+                &guards,
+                solution.t,
+                z,
+                t_max,
+                self.options,
+                &mut recorder,
+            )?;
+            steps += solution.steps;
+            evaluations += solution.evaluations;
+        }
         let mut samples: Vec<(f64, CartesianState)> = recorder
             .samples
             .iter()
@@ -284,7 +391,9 @@ impl ExactStance {
             Some(LIFTOFF) => {
                 let mut liftoff = PolarState::from_cartesian(&to_physical(&solution.y));
                 // The event is located to rounding error; state the convention exactly.
-                liftoff.length = l0;
+                if !zero_force {
+                    liftoff.length = l0;
+                }
                 StanceResult::lifted_off(
                     liftoff,
                     Some(solution.t * time_unit),
@@ -298,9 +407,70 @@ impl ExactStance {
             result,
             bottom,
             samples,
-            steps: solution.steps,
-            evaluations: solution.evaluations,
+            steps,
+            evaluations,
         })
+    }
+}
+
+/// The scaled stiffness `κ_d = κ + 2 ΔE / (1 − R_b)²` after the energy input `energy_input`
+/// (units of `m g l0`) at the bottom of scaled `compression = 1 − R_b`; an error naming
+/// `energy_input` when it is not positive (the input removes more than the spring stores).
+fn switch_stiffness(
+    kappa: f64,
+    compression: f64,
+    energy_input: f64,
+    params: &SlipParams,
+) -> Result<f64, SlipError> {
+    let kappa_d = kappa + 2.0 * energy_input / (compression * compression);
+    if kappa_d > 0.0 && kappa_d.is_finite() {
+        return Ok(kappa_d);
+    }
+    let stored = 0.5 * params.stiffness() * (compression * params.leg_length()).powi(2);
+    Err(SlipError::invalid(
+        "energy_input",
+        params.energy_input(),
+        if kappa_d > 0.0 {
+            format!(
+                "gives a leg stiffness that overflows at maximum compression \
+                 {compression:e} l0 (the spring stores {stored:e} J there)"
+            )
+        } else {
+            format!(
+                "removes more than the spring stores at maximum compression, \
+                 k (l0 - r_b)^2 / 2 = {stored} J"
+            )
+        },
+    ))
+}
+
+/// The time of the zero of the leg force `κ (1 − R) − β Ṙ` on the Taylor expansion
+/// `R = 1 + ṙ τ + r̈ τ²/2` of a shallow dip: the positive root of
+/// `κ r̈ τ²/2 + (κ ṙ + β r̈) τ + β ṙ = 0` (whose roots have the product `2 β ṙ/(κ r̈) < 0`),
+/// taken in the form without cancellation.
+fn shallow_zero_force_time(dynamics: Dynamics, r_dot: f64, r_ddot: f64) -> f64 {
+    let Dynamics { kappa, beta } = dynamics;
+    let (a, b, c) = (
+        0.5 * kappa * r_ddot,
+        kappa * r_dot + beta * r_ddot,
+        beta * r_dot,
+    );
+    let root = (b * b - 4.0 * a * c).sqrt();
+    if b >= 0.0 {
+        2.0 * c / -(b + root)
+    } else {
+        (root - b) / (2.0 * a)
+    }
+}
+
+/// Adds the scaled energy `energy` to the radial kinetic energy of `z`:
+/// `Ṙ² → max(Ṙ² + 2 energy, 0)`, keeping the position and the tangential velocity.
+fn add_radial_energy(z: &mut [f64; 4], energy: f64) {
+    let r = (z[0] * z[0] + z[1] * z[1]).sqrt();
+    let radial = (z[0] * z[2] + z[1] * z[3]) / r;
+    let new_radial = (radial * radial + 2.0 * energy).max(0.0).sqrt();
+    for i in 0..2 {
+        z[i + 2] += (new_radial - radial) * z[i] / r;
     }
 }
 
@@ -313,6 +483,10 @@ impl StanceMap for ExactStance {
         "Numerical integration of the SLIP stance dynamics: Dormand-Prince 8(5,3) with dense \
          output and event location (Hairer, Norsett & Wanner, Solving Ordinary Differential \
          Equations I, 2nd ed., Springer 1993)"
+    }
+
+    fn models_losses(&self) -> bool {
+        true
     }
 
     fn liftoff(
