@@ -333,3 +333,51 @@ test("a grid beyond the server's limits shows the server's message", async () =>
   assert.ok(await page.$eval("#region-status", (e) => e.classList.contains("error")));
   await page.close();
 });
+
+test("damping and an energy input reach the exact map; the maps that do not model them say so", async () => {
+  const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(e.message));
+  await page.goto(`${url}#angle_from=vertical&touchdown_angle=0.25&methods=geyer,schwind`);
+  await waitForRender(page, 0);
+  const exactApex = () => page.$$eval('#results tr[data-key="exact"] td[data-field^="next_apex"]',
+    (tds) => Object.fromEntries(tds.map((td) => [td.dataset.field, Number(td.dataset.value)])));
+  // Per unit mass (1 kg): E = g y + ẋ²/2 at an apex.
+  const energy = (y, v) => 9.81 * y + v * v / 2;
+  const start = energy(1.2, 4);
+  const lossless = await exactApex();
+  assert.ok(Math.abs(energy(lossless.next_apex_height, lossless.next_apex_speed) - start) < 1e-8);
+
+  // An energy input of 0.5 J per stance and no damping: the next apex has 0.5 J more.
+  let before = await renders(page);
+  await page.fill("#energy_input", "0.5");
+  await waitForRender(page, before);
+  assert.match(page.url(), /energy_input=0.5/);
+  const pushed = await exactApex();
+  const gained = energy(pushed.next_apex_height, pushed.next_apex_speed) - start;
+  assert.ok(Math.abs(gained - 0.5) < 1e-8, `energy gained ${gained} J`);
+  for (const key of ["geyer", "schwind"]) {
+    const outcome = await page.$eval(`#results tr[data-key="${key}"] td[data-field="outcome"]`,
+      (td) => ({ value: td.dataset.value, text: td.textContent }));
+    assert.equal(outcome.value, "refused", key);
+    assert.match(outcome.text, /^invalid energy_input = 0\.5: method \S+ does not model an energy input/, outcome.text);
+    const run = await page.textContent(`#run-summary li[data-key="${key}"]`);
+    assert.ok(run.includes(outcome.text), run);
+  }
+
+  // Damping alone loses energy in the stance.
+  before = await renders(page);
+  await page.fill("#energy_input", "0");
+  await waitForRender(page, before);
+  before = await renders(page);
+  await page.fill("#damping_ratio", "0.1");
+  await waitForRender(page, before);
+  const damped = await exactApex();
+  const lost = start - energy(damped.next_apex_height, damped.next_apex_speed);
+  assert.ok(lost > 0.01, `energy lost ${lost} J`);
+  assert.match(await page.textContent('#results tr[data-key="geyer"] td[data-field="outcome"]'), /does not model leg damping/);
+  assert.equal(await page.isVisible("#error"), false);
+  await page.screenshot({ path: join(outDir, "explorer-damping.png"), fullPage: true });
+  assert.deepEqual(errors, []);
+  await page.close();
+});

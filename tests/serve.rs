@@ -515,37 +515,40 @@ fn the_leg_losses_reach_the_maps_and_a_map_that_refuses_them_says_why_in_its_row
         "/api/simulate",
         &json!({"condition": body["condition"], "strides": 3}),
     );
-    // The server answers what the library does with these parameters, map by map.
-    match apex_return_map(&ExactStance::default(), &params, &apex, angle) {
-        Err(e) => {
-            assert_eq!((status, run_status), (422, 422), "{answer}");
-            assert_eq!(error_of(&answer), e.to_string());
-            assert_eq!(error_of(&run), e.to_string());
-        }
-        Ok(step) => {
-            assert_eq!((status, run_status), (200, 200), "{answer} {run}");
-            let next = step.next_apex.unwrap();
-            assert_eq!(answer["maps"][0]["next_apex"]["x"].as_f64(), Some(next.x));
-            for (i, name) in methods.iter().enumerate() {
-                let map = slipmap::stance::MethodSpec::from_name(name)
-                    .unwrap()
-                    .build()
-                    .unwrap();
-                let (row, stride) = (&answer["maps"][i + 1], &run["runs"][i + 1]);
-                assert_eq!(row["key"], *name);
-                match apex_return_map(&*map, &params, &apex, angle) {
-                    Err(e) => {
-                        assert_eq!(row["refused"].as_str(), Some(e.to_string().as_str()));
-                        assert!(row["next_apex"].is_null() && row["outcome"].is_null());
-                        assert_eq!(stride["refused"], row["refused"]);
-                    }
-                    Ok(s) => {
-                        assert!(row["refused"].is_null(), "{row}");
-                        assert_eq!(row["next_apex"]["x"].as_f64(), s.next_apex.map(|a| a.x));
-                    }
-                }
-            }
-        }
+    assert_eq!((status, run_status), (200, 200), "{answer} {run}");
+    // The exact map models the losses: the library's step and run.
+    let step = apex_return_map(&ExactStance::default(), &params, &apex, angle).unwrap();
+    let next = step.next_apex.unwrap();
+    assert_eq!(answer["maps"][0]["outcome"], step.outcome.as_str());
+    assert_eq!(answer["maps"][0]["next_apex"]["x"].as_f64(), Some(next.x));
+    assert_eq!(answer["maps"][0]["next_apex"]["height"].as_f64(), Some(next.height));
+    assert_eq!(answer["maps"][0]["next_apex"]["speed"].as_f64(), Some(next.speed));
+    let controls = [Controls {
+        touchdown_angle: angle,
+        stiffness: None,
+    }; 3];
+    let sim = simulate(&ExactStance::default(), &params, &apex, &controls, None).unwrap();
+    assert_eq!(run["runs"][0]["outcome"], sim.outcome().as_str());
+    assert_eq!(
+        run["runs"][0]["apexes"][1][1].as_f64(),
+        Some(sim.strides[1].start.height)
+    );
+    // The approximations do not: each row and run holds the library's refusal instead.
+    for (i, name) in methods.iter().enumerate() {
+        let map = slipmap::stance::MethodSpec::from_name(name)
+            .unwrap()
+            .build()
+            .unwrap();
+        let refusal = apex_return_map(&*map, &params, &apex, angle)
+            .unwrap_err()
+            .to_string();
+        assert!(refusal.contains("does not model"), "{refusal}");
+        let (row, stride) = (&answer["maps"][i + 1], &run["runs"][i + 1]);
+        assert_eq!(row["key"], *name);
+        assert_eq!(row["refused"].as_str(), Some(refusal.as_str()));
+        assert!(row["next_apex"].is_null() && row["outcome"].is_null(), "{row}");
+        assert_eq!(stride["refused"].as_str(), Some(refusal.as_str()));
+        assert!(stride["apexes"].as_array().unwrap().is_empty());
     }
     // Damping is given one way, and by the library's rules.
     let mut both = setup();

@@ -251,7 +251,10 @@ impl Setup {
             (None, Some(zeta)) => builder.damping_ratio(zeta),
             (None, None) => builder,
         };
-        Ok((builder.build()?, ApexState::new(self.apex_height, self.apex_speed)?))
+        Ok((
+            builder.build()?,
+            ApexState::new(self.apex_height, self.apex_speed)?,
+        ))
     }
 }
 

@@ -537,7 +537,15 @@ function buildRegionControls(info) {
     $("region-hover").textContent = cell ? describeRegionCell(cell.i, cell.j) : "";
   });
   showRegionKind();
-  if (r.shown) computeRegion();
+  if (r.shown) {
+    computeRegion();
+  } else {
+    const ctx = regionContext(canvas);
+    ctx.fillStyle = "#666";
+    ctx.font = "14px system-ui, sans-serif";
+    ctx.textAlign = "center";
+    ctx.fillText("“compute” draws the picture for the condition above", 400, 190);
+  }
 }
 
 function showRegionKind() {
