@@ -521,8 +521,14 @@ fn the_leg_losses_reach_the_maps_and_a_map_that_refuses_them_says_why_in_its_row
     let next = step.next_apex.unwrap();
     assert_eq!(answer["maps"][0]["outcome"], step.outcome.as_str());
     assert_eq!(answer["maps"][0]["next_apex"]["x"].as_f64(), Some(next.x));
-    assert_eq!(answer["maps"][0]["next_apex"]["height"].as_f64(), Some(next.height));
-    assert_eq!(answer["maps"][0]["next_apex"]["speed"].as_f64(), Some(next.speed));
+    assert_eq!(
+        answer["maps"][0]["next_apex"]["height"].as_f64(),
+        Some(next.height)
+    );
+    assert_eq!(
+        answer["maps"][0]["next_apex"]["speed"].as_f64(),
+        Some(next.speed)
+    );
     let controls = [Controls {
         touchdown_angle: angle,
         stiffness: None,
@@ -546,7 +552,10 @@ fn the_leg_losses_reach_the_maps_and_a_map_that_refuses_them_says_why_in_its_row
         let (row, stride) = (&answer["maps"][i + 1], &run["runs"][i + 1]);
         assert_eq!(row["key"], *name);
         assert_eq!(row["refused"].as_str(), Some(refusal.as_str()));
-        assert!(row["next_apex"].is_null() && row["outcome"].is_null(), "{row}");
+        assert!(
+            row["next_apex"].is_null() && row["outcome"].is_null(),
+            "{row}"
+        );
         assert_eq!(stride["refused"].as_str(), Some(refusal.as_str()));
         assert!(stride["apexes"].as_array().unwrap().is_empty());
     }

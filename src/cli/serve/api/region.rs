@@ -314,6 +314,6 @@ mod tests {
             started: Instant::now(),
             limit: Duration::from_secs(3600),
         };
-        assert_eq!(par_cells(4, future, |i| Ok(i)).unwrap(), vec![0, 1, 2, 3]);
+        assert_eq!(par_cells(4, future, Ok).unwrap(), vec![0, 1, 2, 3]);
     }
 }
