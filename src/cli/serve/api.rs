@@ -10,13 +10,21 @@
 //! | `POST /api/stride` | `condition`, `samples` (80) | the stride through the exact map and each method, with `PE_ap`, `PE_lov` |
 //! | `POST /api/neutral` | `setup`, `method` (`exact`) | the map's neutral angle, or why there is none |
 //! | `POST /api/simulate` | `condition`, `strides` | the strides of each map at that fixed touchdown angle and stiffness |
+//! | `POST /api/stable-region` | `setup`, `method`, `stiffness`, `touchdown_angle` (axes), `survival_limit` | per (k, θ_td) at the setup's energy: the periodic gaits, the self-stable one and the strides survived from the setup's apex ([`region`]) |
+//! | `POST /api/viability` | `setup`, `method`, `state`, `touchdown_angle` (axes) | per (s, θ_td) at the setup's energy and stiffness: the step's fate and the viability kernel ([`region`]) |
 //!
 //! A `condition` is `{"setup": {apex_height, apex_speed, stiffness, mass, leg_length,
-//! gravity}, "touchdown_angle": θ, "angle_from": "vertical" | "neutral", "methods": [names]}`
-//! (SI units, rad); the exact map is always computed, first.
+//! gravity, damping | damping_ratio, energy_input, liftoff}, "touchdown_angle": θ,
+//! "angle_from": "vertical" | "neutral", "methods": [names]}` (SI units, rad; the leg's
+//! losses and actuation are optional, lossless by default); the exact map is always computed,
+//! first. An approximate map that refuses the condition (one that does not model damping, say)
+//! answers with its message in `refused` instead of a stride. An axis is `{min, max, count}`
+//! (evenly spaced, both ends included).
+
+mod region;
 
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
@@ -25,13 +33,13 @@ use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use axum::{Json, Router};
 use serde::{Deserialize, Serialize};
-use slipmap::apex_map::NextApex;
+use slipmap::apex_map::{apex_return_map, NextApex};
 use slipmap::experiments::example::{stride_paths, Curve, Path};
 use slipmap::experiments::study::{NamedMap, Truth};
 use slipmap::neutral::{neutral_angle, Neutral};
 use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, MethodSpec, StanceMap};
-use slipmap::{ApexState, Outcome, SlipError, SlipParams};
+use slipmap::{ApexState, LiftoffRule, Outcome, SlipError, SlipParams};
 use tokio::sync::Semaphore;
 
 /// Largest request body (bytes); larger ones are answered 413.
@@ -64,40 +72,70 @@ impl State {
 
     /// Runs `work` on the blocking pool within the time limit (waiting for a permit included).
     /// A computation past the limit is answered 503 and finishes in the background, still
-    /// holding its permit, so abandoned work cannot pile up beyond the cap.
+    /// holding its permit, so abandoned work cannot pile up beyond the cap; work that is long
+    /// by nature (the grids) checks its [`Deadline`] and stops early.
     async fn compute<T, F>(&self, work: F) -> Result<Json<T>, ApiError>
     where
         T: Serialize + Send + 'static,
-        F: FnOnce() -> Result<T, ApiError> + Send + 'static,
+        F: FnOnce(Deadline) -> Result<T, ApiError> + Send + 'static,
     {
+        let deadline = Deadline {
+            started: Instant::now(),
+            limit: self.time_limit,
+        };
         let permits = Arc::clone(&self.permits);
         let run = async move {
             let permit = permits.acquire_owned().await;
             tokio::task::spawn_blocking(move || {
                 let _permit = permit;
-                work()
+                work(deadline)
             })
             .await
         };
-        let started = std::time::Instant::now();
         let answer = tokio::time::timeout(self.time_limit, run).await;
         // The timer may fire late on a busy machine: a late answer is refused all the same.
-        let answer = answer.ok().filter(|_| started.elapsed() <= self.time_limit);
+        let answer = answer.ok().filter(|_| !deadline.passed());
         match answer {
             Some(Ok(result)) => result.map(Json),
             Some(Err(join)) => Err(ApiError::new(
                 StatusCode::INTERNAL_SERVER_ERROR,
                 format!("the computation failed: {join}"),
             )),
-            None => Err(ApiError::new(
-                StatusCode::SERVICE_UNAVAILABLE,
-                format!(
-                    "the computation took longer than the server's limit of {} s (or the \
-                     server is busy); try fewer strides or samples",
-                    self.time_limit.as_secs_f64()
-                ),
-            )),
+            None => Err(deadline.exceeded()),
         }
+    }
+}
+
+/// When a request's computation must be done: its start and the server's time limit.
+#[derive(Debug, Clone, Copy)]
+struct Deadline {
+    started: Instant,
+    limit: Duration,
+}
+
+impl Deadline {
+    fn passed(&self) -> bool {
+        self.started.elapsed() > self.limit
+    }
+
+    /// `Err(503)` once the time is up.
+    fn check(&self) -> Result<(), ApiError> {
+        if self.passed() {
+            Err(self.exceeded())
+        } else {
+            Ok(())
+        }
+    }
+
+    fn exceeded(&self) -> ApiError {
+        ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            format!(
+                "the computation took longer than the server's limit of {} s (or the server is \
+                 busy); try fewer strides, samples or grid cells",
+                self.limit.as_secs_f64()
+            ),
+        )
     }
 }
 
@@ -147,20 +185,28 @@ pub fn routes() -> Router<Arc<State>> {
         .route("/api/stride", post(|s, b| endpoint(s, b, stride_of)))
         .route("/api/neutral", post(|s, b| endpoint(s, b, neutral_of)))
         .route("/api/simulate", post(|s, b| endpoint(s, b, simulate_of)))
+        .route(
+            "/api/stable-region",
+            post(|s, b| endpoint(s, b, region::stable_region_of)),
+        )
+        .route(
+            "/api/viability",
+            post(|s, b| endpoint(s, b, region::viability_of)),
+        )
 }
 
 /// A computing endpoint: parse the body, then run `work` under the limits.
 async fn endpoint<Req, Ans>(
     axum::extract::State(state): axum::extract::State<Arc<State>>,
     body: Result<Bytes, BytesRejection>,
-    work: fn(Req) -> Result<Ans, ApiError>,
+    work: fn(Req, Deadline) -> Result<Ans, ApiError>,
 ) -> Result<Json<Ans>, ApiError>
 where
     Req: for<'de> Deserialize<'de> + Send + 'static,
     Ans: Serialize + Send + 'static,
 {
     let req = parse(body)?;
-    state.compute(move || work(req)).await
+    state.compute(move |deadline| work(req, deadline)).await
 }
 
 /// The body and the apex a request starts from, in SI units.
@@ -173,16 +219,42 @@ struct Setup {
     mass: f64,
     leg_length: f64,
     gravity: f64,
+    /// Leg damping `c` (N·s/m); or `damping_ratio` `ζ`, not both (default none).
+    #[serde(default)]
+    damping: Option<f64>,
+    #[serde(default)]
+    damping_ratio: Option<f64>,
+    /// Energy the leg adds per stance (J, default 0).
+    #[serde(default)]
+    energy_input: f64,
+    #[serde(default)]
+    liftoff: LiftoffRule,
 }
 
 impl Setup {
     fn check(&self) -> Result<(SlipParams, ApexState), ApiError> {
-        let params = SlipParams::builder(self.stiffness)
+        let builder = SlipParams::builder(self.stiffness)
             .mass(self.mass)
             .leg_length(self.leg_length)
             .gravity(self.gravity)
-            .build()?;
-        Ok((params, ApexState::new(self.apex_height, self.apex_speed)?))
+            .energy_input(self.energy_input)
+            .liftoff(self.liftoff);
+        let builder = match (self.damping, self.damping_ratio) {
+            (Some(_), Some(zeta)) => {
+                return Err(ApiError::invalid(
+                    "damping_ratio",
+                    zeta,
+                    "give the leg damping as damping or as damping_ratio, not both",
+                ))
+            }
+            (Some(c), None) => builder.damping(c),
+            (None, Some(zeta)) => builder.damping_ratio(zeta),
+            (None, None) => builder,
+        };
+        Ok((
+            builder.build()?,
+            ApexState::new(self.apex_height, self.apex_speed)?,
+        ))
     }
 }
 
@@ -278,6 +350,10 @@ struct Info {
     max_strides: usize,
     max_body_bytes: usize,
     time_limit_s: f64,
+    max_axis_count: usize,
+    max_stable_region_cells: usize,
+    max_viability_cells: usize,
+    max_survival_limit: usize,
 }
 
 async fn info(axum::extract::State(state): axum::extract::State<Arc<State>>) -> Json<Info> {
@@ -291,6 +367,10 @@ async fn info(axum::extract::State(state): axum::extract::State<Arc<State>>) -> 
         max_strides: MAX_STRIDES,
         max_body_bytes: MAX_BODY_BYTES,
         time_limit_s: state.time_limit.as_secs_f64(),
+        max_axis_count: region::MAX_AXIS_COUNT,
+        max_stable_region_cells: region::MAX_STABLE_REGION_CELLS,
+        max_viability_cells: region::MAX_VIABILITY_CELLS,
+        max_survival_limit: region::MAX_SURVIVAL_LIMIT,
     })
 }
 
@@ -363,12 +443,14 @@ struct StrideRequest {
     samples: Option<usize>,
 }
 
-/// One map's stride, positions in the world frame with the apex at `x = 0`.
+/// One map's stride, positions in the world frame with the apex at `x = 0`; or, for a map that
+/// refuses the condition, its message in `refused` and nothing else.
 #[derive(Serialize)]
 struct MapStride {
     key: String,
-    outcome: Outcome,
-    outcome_words: &'static str,
+    refused: Option<String>,
+    outcome: Option<Outcome>,
+    outcome_words: Option<&'static str>,
     stance: Path,
     liftoff: Option<(f64, f64)>,
     flight: Path,
@@ -385,9 +467,10 @@ impl MapStride {
     fn new(c: Curve, truth: Option<&Truth>) -> Self {
         let (pe_ap, pe_lov) = truth.map_or((None, None), |t| t.errors(&c.step));
         MapStride {
-            outcome_words: outcome_words(c.outcome),
+            outcome_words: Some(outcome_words(c.outcome)),
             key: c.key,
-            outcome: c.outcome,
+            refused: None,
+            outcome: Some(c.outcome),
             stance: c.stance,
             liftoff: c.liftoff,
             flight: c.flight,
@@ -399,6 +482,37 @@ impl MapStride {
             pe_lov,
         }
     }
+
+    fn refused(key: &str, message: String) -> Self {
+        MapStride {
+            key: key.to_string(),
+            refused: Some(message),
+            outcome: None,
+            outcome_words: None,
+            stance: Vec::new(),
+            liftoff: None,
+            flight: Vec::new(),
+            next_apex: None,
+            liftoff_velocity: None,
+            stance_time: None,
+            max_compression: None,
+            pe_ap: None,
+            pe_lov: None,
+        }
+    }
+}
+
+/// The library's message when `map` refuses the condition (a map that does not model the
+/// leg's losses, say), from one step of it.
+fn refusal(
+    map: &dyn StanceMap,
+    params: &SlipParams,
+    apex: &ApexState,
+    angle: f64,
+) -> Option<String> {
+    apex_return_map(map, params, apex, angle)
+        .err()
+        .map(|e| e.to_string())
 }
 
 #[derive(Serialize)]
@@ -416,7 +530,7 @@ struct StrideAnswer {
     maps: Vec<MapStride>,
 }
 
-fn stride_of(req: StrideRequest) -> Result<StrideAnswer, ApiError> {
+fn stride_of(req: StrideRequest, _: Deadline) -> Result<StrideAnswer, ApiError> {
     let samples = req.samples.unwrap_or(DEFAULT_SAMPLES);
     if samples > MAX_SAMPLES {
         return Err(ApiError::invalid(
@@ -432,8 +546,16 @@ fn stride_of(req: StrideRequest) -> Result<StrideAnswer, ApiError> {
         neutral,
         touchdown_angle: angle,
     } = req.condition.check()?;
-    let named: Vec<(&str, &dyn StanceMap)> =
-        maps.iter().map(|m| (m.key.as_str(), &*m.map)).collect();
+    let refusals: Vec<Option<String>> = maps
+        .iter()
+        .map(|m| refusal(&*m.map, &params, &apex, angle))
+        .collect();
+    let named: Vec<(&str, &dyn StanceMap)> = maps
+        .iter()
+        .zip(&refusals)
+        .filter(|(_, r)| r.is_none())
+        .map(|(m, _)| (m.key.as_str(), &*m.map))
+        .collect();
     let s = stride_paths(
         &ExactStance::default(),
         &named,
@@ -444,11 +566,16 @@ fn stride_of(req: StrideRequest) -> Result<StrideAnswer, ApiError> {
     )?;
     let truth = Truth::of(&s.truth.step);
     let mut answers = vec![MapStride::new(s.truth, None)];
-    answers.extend(
-        s.methods
-            .into_iter()
-            .map(|c| MapStride::new(c, Some(&truth))),
-    );
+    let mut curves = s.methods.into_iter();
+    for (m, refused) in maps.iter().zip(refusals) {
+        answers.push(match refused {
+            Some(message) => MapStride::refused(&m.key, message),
+            None => MapStride::new(
+                curves.next().expect("a curve per map that does not refuse"),
+                Some(&truth),
+            ),
+        });
+    }
     Ok(StrideAnswer {
         relative_angle: neutral.angle.map(|n| angle - n),
         neutral,
@@ -473,7 +600,7 @@ fn exact_name() -> String {
     "exact".to_string()
 }
 
-fn neutral_of(req: NeutralRequest) -> Result<NeutralAnswer, ApiError> {
+fn neutral_of(req: NeutralRequest, _: Deadline) -> Result<NeutralAnswer, ApiError> {
     let (params, apex) = req.setup.check()?;
     let map = MethodSpec::from_name(&req.method)?.build()?;
     Ok(neutral_angle(&*map, &params, &apex)?.into())
@@ -486,16 +613,18 @@ struct SimulateRequest {
     strides: usize,
 }
 
-/// One map's run: the apex before each stride and after the last one reached.
+/// One map's run: the apex before each stride and after the last one reached; or, for a map
+/// that refuses the condition, its message in `refused` and no strides.
 #[derive(Serialize)]
 struct Run {
     key: String,
+    refused: Option<String>,
     /// `(x, y_a, ẋ_a)` of each apex reached, the starting one first (the last may have
     /// `ẋ_a < 0`: the body bounced back, and the run ends there).
     apexes: Vec<(f64, f64, f64)>,
     /// Outcome of the last stride run.
-    outcome: Outcome,
-    outcome_words: &'static str,
+    outcome: Option<Outcome>,
+    outcome_words: Option<&'static str>,
     /// Body positions `(x, y)` along the run (flight and stance).
     path: Path,
 }
@@ -545,14 +674,15 @@ fn run_of(
         .collect();
     Ok(Run {
         key: key.to_string(),
+        refused: None,
         apexes,
-        outcome: sim.outcome(),
-        outcome_words: outcome_words(sim.outcome()),
+        outcome: Some(sim.outcome()),
+        outcome_words: Some(outcome_words(sim.outcome())),
         path,
     })
 }
 
-fn simulate_of(req: SimulateRequest) -> Result<SimulateAnswer, ApiError> {
+fn simulate_of(req: SimulateRequest, _: Deadline) -> Result<SimulateAnswer, ApiError> {
     if !(1..=MAX_STRIDES).contains(&req.strides) {
         return Err(ApiError::invalid(
             "strides",
@@ -577,7 +707,17 @@ fn simulate_of(req: SimulateRequest) -> Result<SimulateAnswer, ApiError> {
     let exact = ExactStance::default();
     let mut runs = vec![run_of("exact", &exact, &params, &apex, &controls)?];
     for m in &maps {
-        runs.push(run_of(&m.key, &*m.map, &params, &apex, &controls)?);
+        runs.push(match refusal(&*m.map, &params, &apex, angle) {
+            Some(message) => Run {
+                key: m.key.clone(),
+                refused: Some(message),
+                apexes: Vec::new(),
+                outcome: None,
+                outcome_words: None,
+                path: Vec::new(),
+            },
+            None => run_of(&m.key, &*m.map, &params, &apex, &controls)?,
+        });
     }
     Ok(SimulateAnswer {
         touchdown_angle: angle,
