@@ -1,5 +1,5 @@
 //! Multi-step simulation: strides of the apex return map from an apex, with a fixed or
-//! per-stride touchdown angle and stiffness, stopping at the first stride that is not `ok`
+//! per-stride touchdown angle, stiffness and energy input, stopping at the first stride that is not `ok`
 //! (a fall, a backward bounce, …) with that stride's outcome.
 
 use crate::apex_map::{apex_return_map, Step};
@@ -17,6 +17,15 @@ pub struct Controls {
     /// [`SlipParams`] given to [`simulate`]. This is the only rule: a stride runs with its own
     /// stiffness when it names one and with the body's otherwise.
     pub stiffness: Option<f64>,
+    /// Energy input `ΔE` (J) of this stride's stance (SPEC §7), by the same rule: `None`
+    /// keeps the energy input of the [`SlipParams`] given to [`simulate`].
+    #[serde(skip_serializing_if = "no_energy_input")]
+    pub energy_input: Option<f64>,
+}
+
+// A run without energy input serializes its controls as before energy inputs existed.
+fn no_energy_input(energy_input: &Option<f64>) -> bool {
+    energy_input.is_none_or(|e| e == 0.0)
 }
 
 impl Controls {
@@ -29,6 +38,20 @@ impl Controls {
             .map(|(&touchdown_angle, &stiffness)| Controls {
                 touchdown_angle,
                 stiffness: Some(stiffness),
+                energy_input: None,
+            })
+            .collect()
+    }
+
+    /// The same controls with the `i`-th energy input for the `i`-th stride (as many strides
+    /// as the shorter list has values).
+    pub fn with_energy_inputs(controls: &[Controls], energy_inputs: &[f64]) -> Vec<Controls> {
+        controls
+            .iter()
+            .zip(energy_inputs)
+            .map(|(c, &e)| Controls {
+                energy_input: Some(e),
+                ..*c
             })
             .collect()
     }
@@ -120,8 +143,8 @@ impl Simulation {
 }
 
 /// Runs `controls.len()` strides of `map` from `apex`, stopping after the first stride that
-/// is not `Ok`. Each stride uses its own [`Controls::stiffness`] when it names one, and the
-/// stiffness of `params` otherwise.
+/// is not `Ok`. Each stride uses its own [`Controls::stiffness`] and
+/// [`Controls::energy_input`] when it names them, and those of `params` otherwise.
 ///
 /// A later stride whose starting apex is not above its touchdown height `l0 cos θ_td` is a
 /// fall ([`Stride::step`] is `None`); for the first stride that is invalid input, as in
@@ -155,9 +178,14 @@ pub fn simulate<M: StanceMap + ?Sized>(
             Some(k) => params.with_stiffness(k)?,
             None => *params,
         };
+        let p = match c.energy_input {
+            Some(e) => p.with_energy_input(e)?,
+            None => p,
+        };
         let controls = Controls {
             touchdown_angle: c.touchdown_angle,
             stiffness: Some(p.stiffness()),
+            energy_input: Some(p.energy_input()),
         };
         let too_low = index > 0 && !(start.height() > touchdown_height(&p, c.touchdown_angle)?);
         if too_low {
@@ -269,6 +297,7 @@ mod tests {
             Controls {
                 touchdown_angle: angle,
                 stiffness,
+                energy_input: None,
             };
             strides
         ];
@@ -316,6 +345,7 @@ mod tests {
             let c = [Controls {
                 touchdown_angle: 0.25,
                 stiffness,
+                energy_input: None,
             }];
             simulate(&exact, params, &apex, &c, None).unwrap()
         };
@@ -333,5 +363,53 @@ mod tests {
         assert_eq!(own.final_apex.unwrap().height, direct(&stiffer));
         assert_eq!(once(&stiffer, Some(800.0)), own);
         assert_ne!(direct(&stiffer), direct(&params));
+    }
+
+    #[test]
+    fn a_stride_uses_its_own_energy_input_or_the_bodys() {
+        let params = SlipParams::builder(500.0)
+            .damping_ratio(0.1)
+            .energy_input(0.5)
+            .build()
+            .unwrap();
+        let apex = ApexState::new(1.2, 3.0).unwrap();
+        let exact = ExactStance::default();
+        let base = Controls::per_stride(&[0.25, 0.25], &[500.0, 500.0]);
+        let body = simulate(&exact, &params, &apex, &base, None).unwrap();
+        assert!(body
+            .strides
+            .iter()
+            .all(|s| s.controls.energy_input == Some(0.5)));
+        let own = Controls::with_energy_inputs(&base, &[1.0, 0.0]);
+        let sim = simulate(&exact, &params, &apex, &own, None).unwrap();
+        let used: Vec<_> = sim
+            .strides
+            .iter()
+            .map(|s| s.controls.energy_input)
+            .collect();
+        assert_eq!(used, [Some(1.0), Some(0.0)]);
+        let direct = |e: f64| {
+            let p = params.with_energy_input(e).unwrap();
+            apex_return_map(&exact, &p, &apex, 0.25)
+                .unwrap()
+                .next_apex
+                .unwrap()
+        };
+        let first = sim.strides[1].start;
+        assert_eq!(
+            (first.height, first.speed),
+            (direct(1.0).height, direct(1.0).speed)
+        );
+        assert!(direct(1.0).height > direct(0.5).height);
+        let e = simulate(
+            &exact,
+            &params,
+            &apex,
+            &Controls::with_energy_inputs(&base, &[f64::NAN]),
+            None,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("invalid energy_input = NaN"), "{e}");
     }
 }

@@ -91,6 +91,7 @@ fn apex_heights_repeat_stride_after_stride_at_the_neutral_angle() {
     let controls = [Controls {
         touchdown_angle: theta,
         stiffness: None,
+        energy_input: None,
     }; 8];
     let sim = simulate(&exact, &params, &apex, &controls, None).unwrap();
     assert_eq!(sim.strides.len(), 8);

@@ -268,6 +268,7 @@ fn an_interrupted_map_resumes_to_the_same_file() {
         let options = BatchOptions {
             chunk_rows: 100,
             on_malformed: OnMalformed::Fail,
+            ..BatchOptions::default()
         };
         map_file(&*map, &spec, &input, &cut, options, false, &mut |rows| {
             if rows == 400 {

@@ -5,7 +5,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use proptest::prelude::*;
 use slipmap::apex_map::apex_return_map;
-use slipmap::io::batch::{map_csv, OnMalformed};
+use slipmap::io::batch::{map_csv, BatchOptions, OnMalformed};
 use slipmap::neutral::neutral_angle;
 use slipmap::ode::OdeError;
 use slipmap::stance::{GravityAveraged, GravityAveragedOptions, MethodSpec, StanceMap};
@@ -147,7 +147,8 @@ proptest! {
         let input: Vec<u8> = header.iter().chain(&bytes).copied().collect();
         for on_malformed in [OnMalformed::Fail, OnMalformed::Invalid] {
             let mut out = Vec::new();
-            match map_csv(&*maps()[0], &input[..], &mut out, 8, on_malformed, |_| {}) {
+            let options = BatchOptions { chunk_rows: 8, on_malformed, ..BatchOptions::default() };
+            match map_csv(&*maps()[0], &input[..], &mut out, &options, |_| {}) {
                 Ok(_) => {
                     let text = String::from_utf8(out).unwrap();
                     prop_assert!(!text.contains("NaN"));

@@ -149,6 +149,7 @@ fn a_run_equals_the_library_simulation() {
     let controls = [Controls {
         touchdown_angle: 0.3,
         stiffness: None,
+        energy_input: None,
     }; 6];
     let sim = simulate(&ExactStance::default(), &params, &apex, &controls, None).unwrap();
     let exact = &answer["runs"][0];

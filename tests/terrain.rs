@@ -192,7 +192,8 @@ fn flat_ground_runs_are_the_flat_simulation_bit_for_bit() {
     let controls = vec![
         Controls {
             touchdown_angle: angle,
-            stiffness: Some(p.stiffness())
+            stiffness: Some(p.stiffness()),
+            energy_input: None,
         };
         strides
     ];

@@ -46,7 +46,7 @@ fn apex_map<'py>(
     let (codes, values, first_error) = py.detach(|| {
         par_rows(rows, FIELD_COUNT, crate::ROWS_PER_TASK, |i, out| {
             let inputs: Inputs = std::array::from_fn(|c| cols[c][i]);
-            let result = evaluate(&*map, &inputs);
+            let result = evaluate(&*map, &inputs, &slipmap::model::Losses::default());
             let values: [Option<f64>; FIELD_COUNT] = result.values;
             for (o, v) in out.iter_mut().zip(values) {
                 *o = v.unwrap_or(f64::NAN);

@@ -11,7 +11,11 @@ pub const EXAMPLE: &str = "Example:
   slipmap map --method exact --input in.csv --output out.csv
 
 Input columns: apex_height, apex_speed, touchdown_angle (rad), stiffness, and optionally
-mass, leg_length, gravity (defaults 1, 1, 9.81); other columns are copied through.
+mass, leg_length, gravity (defaults 1, 1, 9.81) and the leg's losses damping (N·s/m) or
+damping_ratio, energy_input (J) and liftoff (rest-length or zero-force), whose defaults are
+--damping, --damping-ratio, --energy-input and --liftoff (SPEC §7; a row's damping replaces a
+default damping ratio and the other way round). Other columns are copied through. Only the
+exact method models losses: another method gives invalid_input rows for them.
 '-' means stdin or stdout.
 
 A malformed row (a cell that is not a number, an empty required cell, a ragged row, invalid
@@ -23,6 +27,10 @@ column and reason, and the run goes on (the row keeps the header's width).";
 pub struct MapArgs {
     #[command(flatten)]
     method: super::MethodArgs,
+    #[command(flatten)]
+    losses: super::LossArgs,
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0, help = super::ENERGY_INPUT_HELP)]
+    energy_input: f64,
     /// Input CSV ('-' for stdin).
     #[arg(long)]
     input: PathBuf,
@@ -49,6 +57,17 @@ pub fn run(args: MapArgs) -> Result<()> {
     let map = spec.build()?;
     anyhow::ensure!(args.chunk_rows >= 1, "--chunk-rows must be at least 1");
     let to_stdout = args.output.as_os_str() == "-";
+    let options = batch::BatchOptions {
+        chunk_rows: args.chunk_rows,
+        on_malformed: args.on_malformed,
+        losses: args.losses.losses(args.energy_input),
+    };
+    anyhow::ensure!(
+        options.losses.is_lossless() || map.models_losses(),
+        "method {} does not model leg damping or an energy input (--damping, --damping-ratio, \
+         --energy-input); use a method that does, e.g. --method exact",
+        spec.name()
+    );
     let progress = super::progress::counter(args.quiet, "rows");
     if args.input.as_os_str() != "-" && !to_stdout {
         let summary = resumable::map_file(
@@ -56,10 +75,7 @@ pub fn run(args: MapArgs) -> Result<()> {
             &spec,
             &args.input,
             &args.output,
-            batch::BatchOptions {
-                chunk_rows: args.chunk_rows,
-                on_malformed: args.on_malformed,
-            },
+            options,
             args.resume,
             &mut |rows| progress.set_position(rows),
         )
@@ -82,26 +98,12 @@ pub fn run(args: MapArgs) -> Result<()> {
     let tick = |rows| progress.set_position(rows);
     let summary = if to_stdout {
         let stdout = std::io::BufWriter::new(std::io::stdout().lock());
-        batch::map_csv(
-            &*map,
-            input,
-            stdout,
-            args.chunk_rows,
-            args.on_malformed,
-            tick,
-        )
-        .with_context(|| format!("mapping {}", args.input.display()))?
+        batch::map_csv(&*map, input, stdout, &options, tick)
+            .with_context(|| format!("mapping {}", args.input.display()))?
     } else {
         let mut out = AtomicFile::create(&args.output)?;
-        let summary = batch::map_csv(
-            &*map,
-            input,
-            &mut out,
-            args.chunk_rows,
-            args.on_malformed,
-            tick,
-        )
-        .with_context(|| format!("mapping {}", args.input.display()))?;
+        let summary = batch::map_csv(&*map, input, &mut out, &options, tick)
+            .with_context(|| format!("mapping {}", args.input.display()))?;
         out.flush()?;
         out.commit()?;
         summary

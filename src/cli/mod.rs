@@ -97,17 +97,52 @@ pub struct BodyArgs {
     /// Gravity (m/s²).
     #[arg(long, default_value_t = slipmap::SlipParams::PAPER_GRAVITY, allow_negative_numbers = true)]
     gravity: f64,
+    #[command(flatten)]
+    losses: LossArgs,
 }
 
 impl BodyArgs {
-    fn params(&self, stiffness: f64) -> Result<slipmap::SlipParams> {
-        Ok(slipmap::SlipParams::builder(stiffness)
+    /// The body with leg stiffness `stiffness` and energy input `energy_input` (J).
+    fn params(&self, stiffness: f64, energy_input: f64) -> Result<slipmap::SlipParams> {
+        let builder = slipmap::SlipParams::builder(stiffness)
             .mass(self.mass)
             .leg_length(self.leg_length)
-            .gravity(self.gravity)
-            .build()?)
+            .gravity(self.gravity);
+        Ok(self.losses.losses(energy_input).apply(builder)?.build()?)
     }
 }
+
+/// The leg's damping and liftoff rule (SPEC §7); each command declares its own
+/// `--energy-input` (one value, or one per stride).
+#[derive(Args, Clone, Debug)]
+pub struct LossArgs {
+    /// Leg damping c (N·s/m, ≥ 0; default 0): the leg force is k (l0 − r) − c ṙ. Only the exact
+    /// method models it.
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "damping_ratio")]
+    damping: Option<f64>,
+    /// Leg damping as the damping ratio ζ = c / (2 sqrt(k m)) (≥ 0), instead of --damping.
+    #[arg(long, allow_negative_numbers = true)]
+    damping_ratio: Option<f64>,
+    /// When the stance ends: rest-length (r = l0) or zero-force (the leg force falls to zero,
+    /// before r = l0 with damping).
+    #[arg(long, default_value = "rest-length")]
+    liftoff: slipmap::LiftoffRule,
+}
+
+impl LossArgs {
+    fn losses(&self, energy_input: f64) -> slipmap::model::Losses {
+        slipmap::model::Losses {
+            damping: self.damping,
+            damping_ratio: self.damping_ratio,
+            energy_input,
+            liftoff: self.liftoff,
+        }
+    }
+}
+
+/// Help of every `--energy-input`.
+const ENERGY_INPUT_HELP: &str = "Energy ΔE (J) the leg actuator adds in each stance (negative: \
+removes), by a stiffness switch at maximum compression; default 0. Only the exact method models it";
 
 /// How to choose and configure a stance map.
 #[derive(Args, Clone, Debug)]

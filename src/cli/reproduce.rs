@@ -26,6 +26,9 @@ Study file (TOML; every section and key optional, defaults shown; docs/study-fil
   leg_length = 1.0
   gravity = 9.81
   truth_tolerance = 1e-12
+  # damping = 0.0        # N·s/m, or damping_ratio = ζ (SPEC §7; only exact models losses)
+  energy_input = 0.0     # J per stance
+  liftoff = \"rest-length\" # or \"zero-force\"
   [validity]
   max_compression = 0.25 # of l0
   min_next_apex = 1.0    # in l0

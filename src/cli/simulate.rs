@@ -14,9 +14,13 @@ pub const EXAMPLE: &str = "Examples:
       --strides 10 --output apexes.csv
   slipmap simulate --apex-height 1.2 --apex-speed 3 --touchdown-angle 0.25,0.2,0.3 \\
       --stiffness 500 --output - --trajectory path.csv --sample-dt 0.002
+  slipmap simulate --apex-height 1.2 --apex-speed 3 --touchdown-angle 0.25 --stiffness 500 \\
+      --damping-ratio 0.1 --energy-input 0.6 --strides 10 --output apexes.csv
 
-A single --touchdown-angle or --stiffness is used for every stride; a comma-separated list
-gives one value per stride (then --strides defaults to its length).
+A single --touchdown-angle, --stiffness or --energy-input is used for every stride; a
+comma-separated list gives one value per stride (then --strides defaults to its length).
+The leg may be damped (--damping or --damping-ratio) and lift off at rest length or at zero
+force (--liftoff); see SPEC §7.
 
 The run stops after the first stride that is not `ok`: it falls (also when its apex is too low
 to touch down at its angle), lifts off descending, reverses (bounces backwards: its next apex,
@@ -40,6 +44,10 @@ pub struct SimulateArgs {
     /// Leg stiffness(es) (N/m).
     #[arg(long, value_delimiter = ',', num_args = 1.., required = true, allow_negative_numbers = true)]
     stiffness: Vec<f64>,
+    /// Energy input(s) ΔE (J) the leg actuator adds in each stance (negative: removes), by a
+    /// stiffness switch at maximum compression; default 0. Only the exact method models it.
+    #[arg(long, value_delimiter = ',', num_args = 1.., allow_negative_numbers = true)]
+    energy_input: Vec<f64>,
     /// Number of strides.
     #[arg(long)]
     strides: Option<usize>,
@@ -70,18 +78,28 @@ fn per_stride(name: &str, values: &[f64], strides: usize) -> Result<Vec<f64>> {
 
 pub fn run(args: SimulateArgs) -> Result<super::Status> {
     let map = args.method.build()?;
-    let params = args.body.params(args.stiffness[0])?;
+    let params = args.body.params(args.stiffness[0], 0.0)?;
     let apex = args.apex.apex()?;
-    let listed = args.touchdown_angle.len().max(args.stiffness.len());
+    let listed = args
+        .touchdown_angle
+        .len()
+        .max(args.stiffness.len())
+        .max(args.energy_input.len());
     let strides = match (args.strides, listed) {
         (Some(n), _) => n,
         (None, n) if n > 1 => n,
-        (None, _) => bail!("--strides is required when a single angle and stiffness are given"),
+        (None, _) => {
+            bail!("--strides is required when a single angle, stiffness and energy input are given")
+        }
     };
     anyhow::ensure!(strides >= 1, "--strides must be at least 1");
     let angles = per_stride("touchdown-angle", &args.touchdown_angle, strides)?;
     let stiffnesses = per_stride("stiffness", &args.stiffness, strides)?;
-    let controls = Controls::per_stride(&angles, &stiffnesses);
+    let mut controls = Controls::per_stride(&angles, &stiffnesses);
+    if !args.energy_input.is_empty() {
+        let inputs = per_stride("energy-input", &args.energy_input, strides)?;
+        controls = Controls::with_energy_inputs(&controls, &inputs);
+    }
     let sampled = args.trajectory.is_some() || args.plot.is_some();
     let sample_dt = sampled.then_some(args.sample_dt);
     let sim = simulate(&*map, &params, &apex, &controls, sample_dt)?;

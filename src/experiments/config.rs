@@ -13,6 +13,9 @@
 //! leg_length = 1.0
 //! gravity = 9.81
 //! truth_tolerance = 1e-12
+//! # damping = 0.0         # the leg's losses (SPEC §7): c (N·s/m) or damping_ratio ζ,
+//! # energy_input = 0.0    # ΔE (J) per stance,
+//! # liftoff = "rest-length"  # or "zero-force"
 //!
 //! [validity]              # paper Sec. IV-A
 //! max_compression = 0.25  # of l0
@@ -35,7 +38,8 @@ use serde::{Deserialize, Serialize};
 use super::example::ExampleCondition;
 use super::grid::Grid;
 use super::study::{NamedMap, Study, Validity};
-use crate::error::{positive, SlipError};
+use crate::error::{non_negative, positive, SlipError};
+use crate::model::{LiftoffRule, Losses};
 use crate::stance::exact::DEFAULT_TOLERANCE;
 use crate::stance::{ExactStance, GravityAveragedOptions, MeanPoint, MethodSpec, SchwindOptions};
 
@@ -60,6 +64,26 @@ checked_field!(mass, |v| positive("parameters.mass", v));
 checked_field!(leg_length, |v| positive("parameters.leg_length", v));
 checked_field!(gravity, |v| positive("parameters.gravity", v));
 checked_field!(truth_tolerance, |v| ExactStance::new(v).map(|_| v));
+checked_field!(energy_input, |v| crate::error::finite(
+    "parameters.energy_input",
+    v
+));
+
+/// A `deserialize_with` function for an optional key checked by `rule` when given.
+macro_rules! checked_option {
+    ($fn_name:ident, $rule:expr) => {
+        fn $fn_name<'de, D: serde::Deserializer<'de>>(
+            deserializer: D,
+        ) -> Result<Option<f64>, D::Error> {
+            checked(deserializer, $rule).map(Some)
+        }
+    };
+}
+checked_option!(damping, |v| non_negative("parameters.damping", v));
+checked_option!(damping_ratio, |v| non_negative(
+    "parameters.damping_ratio",
+    v
+));
 checked_field!(pub(super) max_compression, |v| positive("validity.max_compression", v));
 checked_field!(pub(super) min_next_apex, |v| crate::error::finite("validity.min_next_apex", v));
 
@@ -80,6 +104,43 @@ pub struct StudyParameters {
     /// Integration tolerance of the exact stance.
     #[serde(deserialize_with = "truth_tolerance")]
     pub truth_tolerance: f64,
+    /// Leg damping `c` (N·s/m), if given (SPEC §7).
+    #[serde(deserialize_with = "damping", skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Leg damping as the damping ratio `ζ = c / (2 sqrt(k m))`, if given instead of
+    /// `damping`: the same `ζ` at every stiffness of the grid.
+    #[serde(
+        deserialize_with = "damping_ratio",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub damping_ratio: Option<f64>,
+    /// Energy input per stance `ΔE` (J).
+    #[serde(deserialize_with = "energy_input", skip_serializing_if = "is_zero")]
+    pub energy_input: f64,
+    /// The liftoff rule.
+    #[serde(skip_serializing_if = "is_rest_length")]
+    pub liftoff: LiftoffRule,
+}
+
+// Lossless parameters are written to study.toml as before losses were modelled.
+fn is_zero(value: &f64) -> bool {
+    *value == 0.0
+}
+
+fn is_rest_length(rule: &LiftoffRule) -> bool {
+    *rule == LiftoffRule::RestLength
+}
+
+impl StudyParameters {
+    /// The leg's losses these parameters give.
+    pub fn losses(&self) -> Losses {
+        Losses {
+            damping: self.damping,
+            damping_ratio: self.damping_ratio,
+            energy_input: self.energy_input,
+            liftoff: self.liftoff,
+        }
+    }
 }
 
 impl Default for StudyParameters {
@@ -89,6 +150,10 @@ impl Default for StudyParameters {
             leg_length: crate::SlipParams::PAPER_LEG_LENGTH,
             gravity: crate::SlipParams::PAPER_GRAVITY,
             truth_tolerance: DEFAULT_TOLERANCE,
+            damping: None,
+            damping_ratio: None,
+            energy_input: 0.0,
+            liftoff: LiftoffRule::RestLength,
         }
     }
 }
@@ -263,15 +328,33 @@ impl StudyConfig {
     pub fn check(&self) -> Result<(), SlipError> {
         self.grid.check()?;
         let p = &self.parameters;
-        crate::SlipParams::builder(1.0)
+        let losses = p.losses();
+        let builder = crate::SlipParams::builder(1.0)
             .mass(p.mass)
             .leg_length(p.leg_length)
-            .gravity(p.gravity)
-            .build()?;
+            .gravity(p.gravity);
+        losses.apply(builder)?.build()?;
         ExactStance::new(p.truth_tolerance)?;
         positive("validity.max_compression", self.validity.max_compression)?;
         crate::error::finite("validity.min_next_apex", self.validity.min_next_apex)?;
-        check_methods(&self.methods)
+        check_methods(&self.methods)?;
+        // Refused before the run rather than at its first condition.
+        if !losses.is_lossless() {
+            for m in &self.methods {
+                if !m.spec.build()?.models_losses() {
+                    return Err(SlipError::InvalidOption {
+                        name: "methods",
+                        value: m.name.clone(),
+                        rule: format!(
+                            "method {} does not model the leg damping or energy input of \
+                             [parameters]; compare only methods that do (e.g. exact)",
+                            m.spec.name()
+                        ),
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The study this configuration describes.
@@ -283,6 +366,7 @@ impl StudyConfig {
             mass: p.mass,
             leg_length: p.leg_length,
             gravity: p.gravity,
+            losses: p.losses(),
             validity: self.validity,
             truth: Box::new(ExactStance::new(p.truth_tolerance)?),
             methods: self
@@ -397,6 +481,69 @@ mod tests {
                 "{text:?}: {e}"
             );
         }
+    }
+
+    #[test]
+    fn the_legs_losses_are_parameters() {
+        let c = StudyConfig::from_toml(
+            "[parameters]\ndamping_ratio = 0.1\nenergy_input = 0.5\nliftoff = \"zero-force\"\n\
+             [[methods]]\nmethod = \"exact\"\n",
+        )
+        .unwrap();
+        let losses = c.parameters.losses();
+        assert_eq!(
+            (losses.damping_ratio, losses.energy_input, losses.liftoff),
+            (Some(0.1), 0.5, LiftoffRule::ZeroForce)
+        );
+        assert_eq!(StudyConfig::from_toml(&c.to_toml()).unwrap(), c);
+        let study = c.study().unwrap();
+        // The same ratio at every stiffness: c = 2 ζ sqrt(k m).
+        let p = study.params(400.0).unwrap();
+        assert_eq!((p.damping(), p.energy_input()), (4.0, 0.5));
+        // The lossless defaults are not written.
+        assert!(!StudyConfig::default().to_toml().contains("damping"));
+        let cases = [
+            (
+                "[parameters]\n\ndamping = -1.0\n",
+                3,
+                "invalid parameters.damping = -1",
+            ),
+            (
+                "[parameters]\ndamping_ratio = -0.5\n",
+                2,
+                "parameters.damping_ratio = -0.5",
+            ),
+            (
+                "[parameters]\nenergy_input = nan\n",
+                2,
+                "parameters.energy_input = NaN",
+            ),
+            (
+                "[parameters]\nliftoff = \"early\"\n",
+                2,
+                "unknown variant `early`",
+            ),
+        ];
+        for (text, line, message) in cases {
+            let e = StudyConfig::from_toml(text).unwrap_err().to_string();
+            assert!(
+                e.starts_with(&format!("study configuration, line {line}: "))
+                    && e.contains(message),
+                "{text:?}: {e}"
+            );
+        }
+        let e = StudyConfig::from_toml("[parameters]\ndamping = 1.0\ndamping_ratio = 0.1\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not both"), "{e}");
+        // The paper's maps do not model losses: refused before the run, by name.
+        let e = StudyConfig::from_toml("[parameters]\nenergy_input = 0.5\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("\"geyer\"") && e.contains("does not model"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -188,11 +188,7 @@ impl Study {
         condition: &ExampleCondition,
     ) -> Result<Option<StrideExample>, SlipError> {
         let apex = ApexState::new(condition.apex_height, condition.apex_speed)?;
-        let params = SlipParams::builder(condition.stiffness)
-            .mass(self.mass)
-            .leg_length(self.leg_length)
-            .gravity(self.gravity)
-            .build()?;
+        let params = self.params(condition.stiffness)?;
         let Some(neutral) = neutral_angle(&*self.truth, &params, &apex)?.angle() else {
             return Ok(None);
         };

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::grid::Grid;
 use crate::apex_map::{apex_error, apex_return_map, percentage_error, NextApex, Step};
 use crate::error::SlipError;
-use crate::model::{ApexState, Outcome, SlipParams};
+use crate::model::{ApexState, Losses, Outcome, SlipParams};
 use crate::neutral::neutral_angle_seeded;
 use crate::stance::{GravityAveraged, StanceMap};
 
@@ -54,6 +54,8 @@ pub struct Study {
     pub leg_length: f64,
     /// Gravity `g` (m/s²).
     pub gravity: f64,
+    /// The leg's losses and actuation (SPEC §7), the same at every grid point.
+    pub losses: Losses,
     /// Validity limits.
     pub validity: Validity,
     /// Ground truth (the exact stance).
@@ -184,12 +186,12 @@ pub struct Timing {
 
 impl Study {
     /// The parameters of a grid point with stiffness `k`.
-    fn params(&self, stiffness: f64) -> Result<SlipParams, SlipError> {
-        SlipParams::builder(stiffness)
+    pub(super) fn params(&self, stiffness: f64) -> Result<SlipParams, SlipError> {
+        let builder = SlipParams::builder(stiffness)
             .mass(self.mass)
             .leg_length(self.leg_length)
-            .gravity(self.gravity)
-            .build()
+            .gravity(self.gravity);
+        self.losses.apply(builder)?.build()
     }
 
     /// The grid values of point `index`: `(y_a, ẋ_a, k, θ_rel)`.

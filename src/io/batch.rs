@@ -2,8 +2,9 @@
 //!
 //! Input: CSV with a header row and the columns `apex_height`, `apex_speed`,
 //! `touchdown_angle` (rad, SPEC convention) and `stiffness`, optionally `mass`, `leg_length`
-//! and `gravity` (defaults 1, 1, 9.81; an empty cell takes the default), in any order; other
-//! columns are copied through. Output: the input columns, then [`OUTPUT_COLUMNS`]. Cells that
+//! and `gravity` (defaults 1, 1, 9.81; an empty cell takes the default) and the leg's losses
+//! [`LOSS_COLUMNS`] (defaults from [`BatchOptions::losses`]), in any order; other columns are
+//! copied through. Output: the input columns, then [`OUTPUT_COLUMNS`]. Cells that
 //! are not defined for a row's outcome are empty.
 //!
 //! Rows are read and written in chunks of bounded size, each chunk evaluated in parallel;
@@ -18,7 +19,7 @@ use rayon::prelude::*;
 use crate::apex_map::apex_return_map;
 use crate::error::SlipError;
 use crate::io::IoSource;
-use crate::model::{ApexState, SlipParams};
+use crate::model::{ApexState, LiftoffRule, Losses, SlipParams};
 use crate::stance::StanceMap;
 
 /// Required input columns.
@@ -31,6 +32,13 @@ pub const OPTIONAL_COLUMNS: [(&str, f64); 3] = [
     ("leg_length", SlipParams::PAPER_LEG_LENGTH),
     ("gravity", SlipParams::PAPER_GRAVITY),
 ];
+
+/// Optional input columns of the leg's losses and actuation (SPEC §7): `damping` (N·s/m) or
+/// `damping_ratio`, `energy_input` (J) and `liftoff` (`rest-length` or `zero-force`). A row's
+/// cell replaces the batch's default ([`BatchOptions::losses`]); an empty cell keeps it. A
+/// row's `damping` replaces a default `damping_ratio` and the other way round; a row with
+/// both is invalid input.
+pub const LOSS_COLUMNS: [&str; 4] = ["damping", "damping_ratio", "energy_input", "liftoff"];
 
 /// Columns appended to each row.
 pub const OUTPUT_COLUMNS: [&str; 10] = [
@@ -67,12 +75,24 @@ crate::names::named_enum! {
 }
 
 /// How a batch reads its input.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BatchOptions {
     /// Rows read, evaluated in parallel and written at a time ([`DEFAULT_CHUNK_ROWS`]).
     pub chunk_rows: usize,
     /// What to do with a malformed row.
     pub on_malformed: OnMalformed,
+    /// The leg's losses of rows that do not give their own ([`LOSS_COLUMNS`]).
+    pub losses: Losses,
+}
+
+impl Default for BatchOptions {
+    fn default() -> Self {
+        BatchOptions {
+            chunk_rows: DEFAULT_CHUNK_ROWS,
+            on_malformed: OnMalformed::default(),
+            losses: Losses::default(),
+        }
+    }
 }
 
 /// Rows per chunk by default: large enough to keep every core busy, small enough for flat
@@ -105,14 +125,17 @@ impl RowResult {
     }
 }
 
-/// Evaluates one row with `map`. Never fails: invalid values become [`INVALID_INPUT`].
-pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs) -> RowResult {
+/// Evaluates one row with `map` and the leg's `losses`. Never fails: invalid values (also
+/// losses that `map` does not model) become [`INVALID_INPUT`].
+pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs, losses: &Losses) -> RowResult {
     let [height, speed, angle, stiffness, mass, leg_length, gravity] = *inputs;
-    let step = SlipParams::builder(stiffness)
+    let builder = SlipParams::builder(stiffness)
         .mass(mass)
         .leg_length(leg_length)
-        .gravity(gravity)
-        .build()
+        .gravity(gravity);
+    let step = losses
+        .apply(builder)
+        .and_then(|b| b.build())
         .and_then(|params| {
             let apex = ApexState::new(height, speed)?;
             apex_return_map(map, &params, &apex, angle)
@@ -153,6 +176,7 @@ pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs) -> RowResult {
 struct Layout {
     required: [usize; 4],
     optional: [Option<usize>; 3],
+    losses: [Option<usize>; 4],
 }
 
 impl Layout {
@@ -198,12 +222,27 @@ impl Layout {
         for (slot, (name, _)) in optional.iter_mut().zip(OPTIONAL_COLUMNS) {
             *slot = find(name)?;
         }
-        Ok(Layout { required, optional })
+        let mut losses = [None; 4];
+        for (slot, name) in losses.iter_mut().zip(LOSS_COLUMNS) {
+            *slot = find(name)?;
+        }
+        Ok(Layout {
+            required,
+            optional,
+            losses,
+        })
     }
 
-    fn parse(&self, record: &StringRecord, line: u64) -> Result<Inputs, SlipError> {
+    /// The row's inputs and its losses, those it leaves out taken from `defaults`.
+    fn parse(
+        &self,
+        record: &StringRecord,
+        line: u64,
+        defaults: &Losses,
+    ) -> Result<(Inputs, Losses), SlipError> {
+        let text = |index: Option<usize>| index.map_or("", |i| record.get(i).unwrap_or("").trim());
         let cell = |index: usize, name: &str| -> Result<Option<f64>, SlipError> {
-            let text = record.get(index).unwrap_or("").trim();
+            let text = text(Some(index));
             if text.is_empty() {
                 return Ok(None);
             }
@@ -215,6 +254,27 @@ impl Layout {
                     message: format!("{text:?} is not a number"),
                 })
         };
+        let loss = |i: usize| self.losses[i].map_or(Ok(None), |index| cell(index, LOSS_COLUMNS[i]));
+        let mut losses = *defaults;
+        match (loss(0)?, loss(1)?) {
+            (None, None) => {}
+            (damping, damping_ratio) => {
+                (losses.damping, losses.damping_ratio) = (damping, damping_ratio);
+            }
+        }
+        if let Some(e) = loss(2)? {
+            losses.energy_input = e;
+        }
+        let rule = text(self.losses[3]);
+        if !rule.is_empty() {
+            losses.liftoff =
+                rule.parse::<LiftoffRule>()
+                    .map_err(|e| SlipError::MalformedInput {
+                        line,
+                        column: LOSS_COLUMNS[3].to_string(),
+                        message: e.to_string(),
+                    })?;
+        }
         let mut out = [0.0; 7];
         for (i, (&index, name)) in self.required.iter().zip(REQUIRED_COLUMNS).enumerate() {
             out[i] = cell(index, name)?.ok_or_else(|| SlipError::MalformedInput {
@@ -230,7 +290,7 @@ impl Layout {
                 None => default,
             };
         }
-        Ok(out)
+        Ok((out, losses))
     }
 }
 
@@ -343,19 +403,19 @@ impl<W: Write, P: FnMut(u64)> BatchSink for StreamSink<W, P> {
     }
 }
 
-/// Streams `input` through `map` into `output`, `chunk_rows` rows at a time, calling
+/// Streams `input` through `map` into `output`, `options.chunk_rows` rows at a time, calling
 /// `progress` with the number of rows done after each chunk.
 ///
 /// A malformed header (missing column, no header) stops with [`SlipError::MalformedInput`]
-/// naming line and column; so does a malformed row (unparsable number, ragged row, invalid
-/// UTF-8) unless `on_malformed` is [`OnMalformed::Invalid`]. Rows already written stay in
-/// `output`, so write to an [`super::AtomicFile`] to leave nothing behind.
+/// naming line and column; so does a malformed row (unparsable number or liftoff rule, ragged
+/// row, invalid UTF-8) unless `options.on_malformed` is [`OnMalformed::Invalid`]. Rows
+/// already written stay in `output`, so write to an [`super::AtomicFile`] to leave nothing
+/// behind.
 pub fn map_csv<M, R, W>(
     map: &M,
     input: R,
     output: W,
-    chunk_rows: usize,
-    on_malformed: OnMalformed,
+    options: &BatchOptions,
     progress: impl FnMut(u64),
 ) -> Result<BatchSummary, SlipError>
 where
@@ -368,13 +428,13 @@ where
         progress,
         rows: 0,
     };
-    let summary = map_chunks(map, input, chunk_rows, 0, on_malformed, &mut sink)?;
+    let summary = map_chunks(map, input, options, 0, &mut sink)?;
     sink.out.flush().map_err(write_error)?;
     Ok(summary)
 }
 
-/// The engine of the batch format: reads `input` in chunks of `chunk_rows` rows, skips the
-/// first `skip_chunks` chunks (already done by an interrupted run), and hands each further
+/// The engine of the batch format: reads `input` in chunks of `options.chunk_rows` rows, skips
+/// the first `skip_chunks` chunks (already done by an interrupted run), and hands each further
 /// chunk's output to `sink`.
 ///
 /// Parsing, evaluation and formatting run in parallel; reading and writing bytes are the only
@@ -382,16 +442,15 @@ where
 pub fn map_chunks<M, R>(
     map: &M,
     input: R,
-    chunk_rows: usize,
+    options: &BatchOptions,
     skip_chunks: usize,
-    on_malformed: OnMalformed,
     sink: &mut dyn BatchSink,
 ) -> Result<BatchSummary, SlipError>
 where
     M: StanceMap + ?Sized,
     R: Read,
 {
-    let lenient = on_malformed == OnMalformed::Invalid;
+    let lenient = options.on_malformed == OnMalformed::Invalid;
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(lenient)
@@ -409,7 +468,7 @@ where
     head.write_record(header.iter().chain(OUTPUT_COLUMNS))
         .map_err(write_error)?;
     sink.header(&head.into_inner().map_err(write_error)?)?;
-    let chunk_rows = chunk_rows.max(1);
+    let chunk_rows = options.chunk_rows.max(1);
     let mut summary = BatchSummary::default();
     let mut records = vec![StringRecord::new(); chunk_rows];
     // What is wrong with each row read leniently.
@@ -450,8 +509,8 @@ where
                     let line = record.position().map_or(0, |p| p.line());
                     let result = match flaw {
                         Some(e) => RowResult::invalid_input(e),
-                        None => match layout.parse(record, line) {
-                            Ok(inputs) => evaluate(map, &inputs),
+                        None => match layout.parse(record, line, &options.losses) {
+                            Ok((inputs, losses)) => evaluate(map, &inputs, &losses),
                             Err(e) if lenient => RowResult::invalid_input(&e),
                             Err(e) => return Err(e),
                         },

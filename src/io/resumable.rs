@@ -12,6 +12,7 @@ use super::batch::{map_chunks, BatchOptions, BatchSink, BatchSummary, OnMalforme
 use super::checkpoint::{open_chunk_dir, write_atomic};
 use super::{io_error, AtomicFile};
 use crate::error::SlipError;
+use crate::model::Losses;
 use crate::stance::StanceMap;
 
 /// What an interrupted run must share with its resumption.
@@ -24,6 +25,8 @@ struct Manifest {
     method: serde_json::Value,
     chunk_rows: usize,
     on_malformed: OnMalformed,
+    #[serde(default, skip_serializing_if = "Losses::is_default")]
+    losses: Losses,
 }
 
 fn chunk_path(dir: &Path, index: usize) -> PathBuf {
@@ -77,6 +80,7 @@ pub fn map_file<M: StanceMap + ?Sized>(
     let BatchOptions {
         chunk_rows,
         on_malformed,
+        losses,
     } = options;
     let chunk_rows = chunk_rows.max(1);
     let manifest = Manifest {
@@ -91,13 +95,14 @@ pub fn map_file<M: StanceMap + ?Sized>(
         method: serde_json::to_value(method).map_err(|e| io_error(output, e))?,
         chunk_rows,
         on_malformed,
+        losses,
     };
     let dir = chunk_dir(output);
     let resumed = open_chunk_dir(
         &dir,
         &manifest,
         resume,
-        "input, method, chunk size or --on-malformed",
+        "input, method, chunk size, --on-malformed or losses",
     )?;
     let skip = if resumed {
         (0..).take_while(|&i| chunk_path(&dir, i).exists()).count()
@@ -110,14 +115,7 @@ pub fn map_file<M: StanceMap + ?Sized>(
         on_chunk,
         rows: 0,
     };
-    let summary = match map_chunks(
-        map,
-        BufReader::new(file),
-        chunk_rows,
-        skip,
-        on_malformed,
-        &mut sink,
-    ) {
+    let summary = match map_chunks(map, BufReader::new(file), &options, skip, &mut sink) {
         Ok(s) => s,
         Err(e @ SlipError::MalformedInput { .. }) => {
             // Bad input is not resumable: leave nothing behind.

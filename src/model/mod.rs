@@ -22,5 +22,5 @@ mod params;
 mod state;
 
 pub use outcome::Outcome;
-pub use params::{LiftoffRule, SlipParams, SlipParamsBuilder};
+pub use params::{LiftoffRule, Losses, SlipParams, SlipParamsBuilder};
 pub use state::{ApexState, CartesianState, PolarState};

@@ -11,7 +11,8 @@ crate::names::named_enum! {
         Reverses = "reverses",
         /// Lifts off with `ẏ ≤ 0`: no next apex (the liftoff state is still reported).
         DescendingLiftoff = "descending_liftoff",
-        /// The body reaches the ground, or the leg never returns to its rest length.
+        /// The body reaches the ground, or the leg never lifts off (it never returns to its
+        /// rest length or zero force: an overdamped leg, or too little energy).
         Falls = "falls",
         /// At touchdown `ṙ ≥ 0`: the leg would leave the ground at once.
         NoStance = "no_stance",

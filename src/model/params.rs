@@ -286,6 +286,60 @@ impl SlipParamsBuilder {
     }
 }
 
+/// The leg's losses and actuation as given by a user (command-line flags, a study file, a CSV
+/// row, Python keywords), before the body's stiffness and mass are known: applied to a
+/// [`SlipParamsBuilder`] by [`apply`](Self::apply). The default is the lossless leg.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct Losses {
+    /// Damping coefficient `c` (N·s/m), if given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Damping ratio `ζ`, if given (instead of `damping`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<f64>,
+    /// Energy input per stance `ΔE` (J).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub energy_input: f64,
+    /// The liftoff rule.
+    #[serde(default, skip_serializing_if = "is_rest_length")]
+    pub liftoff: LiftoffRule,
+}
+
+impl Losses {
+    /// True for the lossless default (nothing given).
+    pub fn is_default(&self) -> bool {
+        *self == Losses::default()
+    }
+
+    /// True when the leg neither loses nor gains energy (no damping, no energy input; the
+    /// liftoff rules then coincide), as [`SlipParams::is_lossless`].
+    pub fn is_lossless(&self) -> bool {
+        self.damping.unwrap_or(0.0) == 0.0
+            && self.damping_ratio.unwrap_or(0.0) == 0.0
+            && self.energy_input == 0.0
+    }
+
+    /// The builder with these values; an error when both `damping` and `damping_ratio` are
+    /// given (the values themselves are checked by [`SlipParamsBuilder::build`]).
+    pub fn apply(&self, builder: SlipParamsBuilder) -> Result<SlipParamsBuilder, SlipError> {
+        let builder = match (self.damping, self.damping_ratio) {
+            (Some(_), Some(zeta)) => {
+                return Err(SlipError::invalid(
+                    "damping_ratio",
+                    zeta,
+                    "give the damping as damping or as damping_ratio, not both",
+                ))
+            }
+            (Some(c), None) => builder.damping(c),
+            (None, Some(zeta)) => builder.damping_ratio(zeta),
+            (None, None) => builder,
+        };
+        Ok(builder
+            .energy_input(self.energy_input)
+            .liftoff(self.liftoff))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -418,6 +472,46 @@ mod tests {
             e.contains("liftoff") && e.contains("rest-length, zero-force"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn losses_apply_to_a_builder_and_refuse_two_dampings() {
+        let b = SlipParams::builder(400.0).mass(4.0);
+        assert_eq!(
+            Losses::default().apply(b).unwrap().build().unwrap(),
+            b.build().unwrap()
+        );
+        assert!(Losses::default().is_default());
+        let losses = Losses {
+            damping_ratio: Some(0.25),
+            energy_input: 2.0,
+            liftoff: LiftoffRule::ZeroForce,
+            ..Losses::default()
+        };
+        let p = losses.apply(b).unwrap().build().unwrap();
+        assert_eq!(
+            (p.damping(), p.energy_input(), p.liftoff()),
+            (20.0, 2.0, LiftoffRule::ZeroForce)
+        );
+        let both = Losses {
+            damping: Some(1.0),
+            ..losses
+        };
+        let e = both.apply(b).unwrap_err().to_string();
+        assert!(
+            e.contains("damping_ratio = 0.25") && e.contains("not both"),
+            "{e}"
+        );
+        let e = Losses {
+            damping: Some(-1.0),
+            ..Losses::default()
+        }
+        .apply(b)
+        .unwrap()
+        .build()
+        .unwrap_err();
+        assert!(e.to_string().starts_with("invalid damping = -1"), "{e}");
+        assert_eq!(serde_json::to_string(&Losses::default()).unwrap(), "{}");
     }
 
     #[test]

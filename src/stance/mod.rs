@@ -144,7 +144,8 @@ impl StanceResult {
         self.outcome
     }
 
-    /// Liftoff state (`r = l0`), present exactly when the leg lifts off.
+    /// Liftoff state, present exactly when the leg lifts off: `r = l0` under the rest-length
+    /// [liftoff rule](crate::LiftoffRule), shorter under the zero-force rule with damping.
     #[inline]
     pub fn liftoff(&self) -> Option<PolarState> {
         self.liftoff
@@ -390,7 +391,8 @@ mod tests {
             let e = stance(&map, &damped, &td).unwrap_err().to_string();
             assert!(
                 e.starts_with(&format!(
-                    "invalid damping = 12: method {name} does not model leg damping; "
+                    "invalid damping = 12: method {name} does not model leg damping; use one \
+                     that does (exact"
                 )),
                 "{e}"
             );
@@ -409,5 +411,6 @@ mod tests {
             assert!(crate::apex_map::apex_return_map(&map, &damped, &apex, 0.3).is_err());
             assert!(stance_path(&map, &actuated, &td, 10).is_err());
         }
+        assert!(loss_modelling_methods().contains(&"exact"));
     }
 }

@@ -571,6 +571,7 @@ fn simulate_of(req: SimulateRequest) -> Result<SimulateAnswer, ApiError> {
         Controls {
             touchdown_angle: angle,
             stiffness: None,
+            energy_input: None,
         };
         req.strides
     ];

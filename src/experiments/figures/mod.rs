@@ -502,6 +502,7 @@ mod tests {
             mass: 1.0,
             leg_length: 1.0,
             gravity: 9.81,
+            losses: Default::default(),
             validity: Validity::default(),
             truth: Box::new(ExactStance::default()),
             methods: vec![named(METHODS[0], 1e-2), named(METHODS[1], 1e-4)],
