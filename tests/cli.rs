@@ -599,3 +599,189 @@ fn the_study_file_in_reproduce_help_is_a_valid_study_file() {
     assert_eq!(config.example, default.example);
     assert_eq!(config.methods[0].name, "schwind-3");
 }
+
+#[test]
+fn map_simulate_and_neutral_take_the_legs_losses_as_flags_and_columns() {
+    use slipmap::{ApexState, LiftoffRule, SlipParams};
+    let exact = slipmap::stance::ExactStance::default();
+    let apex = ApexState::new(1.2, 3.0).unwrap();
+    let damped = |zeta: f64, input: f64, liftoff: LiftoffRule| {
+        let p = SlipParams::builder(500.0)
+            .damping_ratio(zeta)
+            .energy_input(input)
+            .liftoff(liftoff)
+            .build()
+            .unwrap();
+        let step = slipmap::apex_map::apex_return_map(&exact, &p, &apex, 0.25).unwrap();
+        step.next_apex.unwrap().height
+    };
+    // Flags give the defaults; a row's cells replace them (its damping replaces the
+    // flags' damping ratio).
+    let input = "apex_height,apex_speed,touchdown_angle,stiffness,damping,energy_input,liftoff\n\
+                 1.2,3,0.25,500,,,\n\
+                 1.2,3,0.25,500,,0.2,zero-force\n\
+                 1.2,3,0.25,500,0,0,\n\
+                 1.2,3,0.25,500,-1,,\n";
+    let o = slipmap(
+        &[
+            "map",
+            "--input",
+            "-",
+            "--output",
+            "-",
+            "--quiet",
+            "--damping-ratio",
+            "0.1",
+            "--energy-input",
+            "0.5",
+        ],
+        Some(input.as_bytes()),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut r = csv::Reader::from_reader(&o.stdout[..]);
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = r.records().map(|r| r.unwrap()).collect();
+    let height = |i: usize| rows[i][col("next_apex_height")].parse::<f64>().unwrap();
+    assert_eq!(height(0), damped(0.1, 0.5, LiftoffRule::RestLength));
+    assert_eq!(height(1), damped(0.1, 0.2, LiftoffRule::ZeroForce));
+    assert_eq!(height(2), damped(0.0, 0.0, LiftoffRule::RestLength));
+    assert_eq!(&rows[3][col("outcome")], "invalid_input");
+    assert!(rows[3][col("message")].contains("invalid damping = -1: must not be negative"));
+    // A liftoff rule that does not exist is malformed input, named by line and column.
+    let o = slipmap(
+        &["map", "--input", "-", "--output", "-"],
+        Some(b"apex_height,apex_speed,touchdown_angle,stiffness,liftoff\n1.2,3,0.25,500,early\n"),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("line 2, column liftoff") && stderr(&o).contains("zero-force"),
+        "{}",
+        stderr(&o)
+    );
+    // A method that does not model losses is refused before any row.
+    let o = slipmap(
+        &[
+            "map",
+            "--input",
+            "-",
+            "--output",
+            "-",
+            "--method",
+            "geyer",
+            "--damping",
+            "2",
+        ],
+        Some(input.as_bytes()),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("method geyer does not model leg damping"),
+        "{}",
+        stderr(&o)
+    );
+    // Per-stride energy inputs in simulate, like the stiffness.
+    let o = simulate_from_1_2(&[
+        "--apex-speed",
+        "3",
+        "--touchdown-angle",
+        "0.25",
+        "--damping-ratio",
+        "0.1",
+        "--energy-input",
+        "0.5,0.7",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    let first_next: f64 = text
+        .lines()
+        .nth(2)
+        .unwrap()
+        .split(',')
+        .nth(3)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(first_next, damped(0.1, 0.5, LiftoffRule::RestLength));
+    assert_eq!(
+        text.lines().count(),
+        4,
+        "two strides and the final apex: {text}"
+    );
+    // Bad values name the flag's value and the rule.
+    for (args, message) in [
+        (
+            &["--damping", "-3"][..],
+            "invalid damping = -3: must not be negative",
+        ),
+        (
+            &["--damping-ratio", "nan"][..],
+            "invalid damping_ratio = NaN",
+        ),
+        (&["--energy-input", "inf"][..], "invalid energy_input = inf"),
+        (&["--liftoff", "early"][..], "zero-force"),
+        (
+            &["--damping", "1", "--damping-ratio", "0.1"][..],
+            "cannot be used with",
+        ),
+    ] {
+        let mut all = vec![
+            "--apex-speed",
+            "3",
+            "--touchdown-angle",
+            "0.25",
+            "--strides",
+            "1",
+        ];
+        all.extend(args);
+        let o = simulate_from_1_2(&all);
+        assert!(!o.status.success(), "{args:?}");
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+    }
+    // An energy input that removes more than the spring stores is an error naming it.
+    let o = simulate_from_1_2(&[
+        "--apex-speed",
+        "3",
+        "--touchdown-angle",
+        "0.25",
+        "--strides",
+        "1",
+        "--energy-input",
+        "-100",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("more than the spring stores"),
+        "{}",
+        stderr(&o)
+    );
+    // neutral: the angle of a symmetric damped stance.
+    let o = slipmap(
+        &[
+            "neutral",
+            "--apex-height",
+            "1.2",
+            "--apex-speed",
+            "3",
+            "--stiffness",
+            "500",
+            "--damping-ratio",
+            "0.1",
+            "--energy-input",
+            "0.5",
+        ],
+        None,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let got: f64 = String::from_utf8_lossy(&o.stdout).trim().parse().unwrap();
+    let p = SlipParams::builder(500.0)
+        .damping_ratio(0.1)
+        .energy_input(0.5)
+        .build()
+        .unwrap();
+    let expected = slipmap::neutral::neutral_angle(&exact, &p, &apex)
+        .unwrap()
+        .angle()
+        .unwrap();
+    assert_eq!(got, expected);
+}
