@@ -7,7 +7,7 @@
 use crate::error::SlipError;
 use crate::flight::{apex_to_touchdown, ascent, Touchdown};
 use crate::model::{ApexState, Outcome, SlipParams};
-use crate::stance::{stance, StanceMap, StanceResult};
+use crate::stance::{stance, stances, StanceMap, StanceResult};
 
 /// The apex after a step, with the previous apex at `x = 0`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -64,6 +64,40 @@ pub fn apex_return_map<M: StanceMap + ?Sized>(
 ) -> Result<Step, SlipError> {
     let touchdown = apex_to_touchdown(params, apex, touchdown_angle)?;
     let result = stance(map, params, &touchdown.state)?;
+    step(params, touchdown, result)
+}
+
+/// [`apex_return_map`] on every `(params, apex, touchdown_angle)` of `steps`, in order: the
+/// same results, with the stances computed together ([`crate::stance::stances`]; the exact
+/// map integrates them in lockstep).
+pub fn apex_return_maps<M: StanceMap + ?Sized>(
+    map: &M,
+    steps: &[(SlipParams, ApexState, f64)],
+) -> Vec<Result<Step, SlipError>> {
+    let touchdowns: Vec<Result<Touchdown, SlipError>> = steps
+        .iter()
+        .map(|(params, apex, angle)| apex_to_touchdown(params, apex, *angle))
+        .collect();
+    let pending: Vec<(SlipParams, crate::model::PolarState)> = steps
+        .iter()
+        .zip(&touchdowns)
+        .filter_map(|((params, ..), td)| td.as_ref().ok().map(|td| (*params, td.state)))
+        .collect();
+    let mut results = stances(map, &pending).into_iter();
+    steps
+        .iter()
+        .zip(touchdowns)
+        .map(|((params, ..), touchdown)| {
+            let touchdown = touchdown?;
+            let result = results.next().expect("one stance per touchdown")?;
+            step(params, touchdown, result)
+        })
+        .collect()
+}
+
+/// The step from its touchdown and the stance map's `result`.
+#[inline]
+fn step(params: &SlipParams, touchdown: Touchdown, result: StanceResult) -> Result<Step, SlipError> {
     let liftoff = result.liftoff_cartesian();
     let liftoff_velocity = liftoff.map(|c| (c.vx, c.vy));
     let next_apex = match (result.outcome(), liftoff) {

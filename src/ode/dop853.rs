@@ -1,6 +1,7 @@
 //! The DOP853 stepper: one accepted adaptive step at a time, with the dense output of the last
 //! step built on demand.
 
+use super::lanes::{Arithmetic, Lanes};
 use super::tableau::{A, BHH, C, D, E5, STAGES, STAGES_EXTENDED};
 use super::OdeError;
 use super::{OdeSystem, Options};
@@ -34,13 +35,14 @@ pub struct Dop853<'a, S, const N: usize> {
     evaluations: usize,
 }
 
-/// The 7th-order continuous extension of one accepted step, valid on `[t_old, t_old + h]`.
+/// The 7th-order continuous extension of one accepted step, valid on `[t_old, t_old + h]`;
+/// with `T` = [`super::Lanes`], that of one step in each lane.
 #[derive(Debug, Clone, Copy)]
-pub struct DenseOutput<const N: usize> {
-    t_old: f64,
-    h: f64,
-    y_old: [f64; N],
-    coefficients: [[f64; N]; 7],
+pub struct DenseOutput<const N: usize, T = f64> {
+    t_old: T,
+    h: T,
+    y_old: [T; N],
+    coefficients: [[T; N]; 7],
 }
 
 impl<const N: usize> DenseOutput<N> {
@@ -75,21 +77,209 @@ impl<const N: usize> DenseOutput<N> {
     }
 }
 
-fn axpy_stages<const N: usize>(
-    y: &[f64; N],
-    h: f64,
+impl<const N: usize, const L: usize> DenseOutput<N, Lanes<L>> {
+    /// The dense output of lane `lane`.
+    pub fn lane(&self, lane: usize) -> DenseOutput<N> {
+        DenseOutput {
+            t_old: self.t_old.0[lane],
+            h: self.h.0[lane],
+            y_old: self.y_old.map(|v| v.0[lane]),
+            coefficients: self.coefficients.map(|row| row.map(|v| v.0[lane])),
+        }
+    }
+}
+
+/// Stage derivatives of one step: stages 0–11 of the step proper, 12 at the new point, 13–15
+/// for the dense output.
+pub(super) type Stages<T, const N: usize> = [[T; N]; STAGES_EXTENDED];
+
+/// `y + h Σ_j w_j k_j` over the weights of one row of the tableau (the stage sums).
+#[inline(always)]
+fn axpy_stages<T: Arithmetic, const N: usize>(
+    y: &[T; N],
+    h: T,
     weights: &[f64],
-    k: &[[f64; N]; STAGES_EXTENDED],
-) -> [f64; N] {
+    k: &Stages<T, N>,
+) -> [T; N] {
     let mut out = *y;
     for i in 0..N {
-        let mut sum = 0.0;
-        for (w, kj) in weights.iter().zip(k.iter()) {
-            sum += w * kj[i];
+        let mut sum = T::splat(0.0);
+        for (&w, kj) in weights.iter().zip(k.iter()) {
+            sum = sum + T::splat(w) * kj[i];
         }
-        out[i] += h * sum;
+        out[i] = out[i] + h * sum;
     }
     out
+}
+
+/// Stages 1–11 of a step of size `h` from `(t, y)` (stage 0, the derivative at `(t, y)`, is
+/// already in `k[0]`); returns the 8th-order solution at `t + h`. Eleven evaluations.
+#[inline(always)]
+pub(super) fn step_stages<T: Arithmetic, S: OdeSystem<N, T> + ?Sized, const N: usize>(
+    system: &S,
+    t: T,
+    y: &[T; N],
+    h: T,
+    k: &mut Stages<T, N>,
+) -> [T; N] {
+    for s in 1..STAGES {
+        let ys = axpy_stages(y, h, &A[s][..s], k);
+        k[s] = system.derivative(t + T::splat(C[s]) * h, &ys);
+    }
+    axpy_stages(y, h, &A[STAGES][..STAGES], k)
+}
+
+/// Stages 13–15 of the step of size `h` from `(t_old, y_old)`, for its dense output. Three
+/// evaluations.
+#[inline(always)]
+pub(super) fn extended_stages<T: Arithmetic, S: OdeSystem<N, T> + ?Sized, const N: usize>(
+    system: &S,
+    t_old: T,
+    y_old: &[T; N],
+    h: T,
+    k: &mut Stages<T, N>,
+) {
+    for s in STAGES + 1..STAGES_EXTENDED {
+        let ys = axpy_stages(y_old, h, &A[s][..s], k);
+        k[s] = system.derivative(t_old + T::splat(C[s]) * h, &ys);
+    }
+}
+
+/// The sums of squares of the scaled 5th- and 3rd-order error estimates of a step from `y` to
+/// `y_new` (`dop853.f`), before [`error_norm`] combines them.
+#[inline(always)]
+pub(super) fn error_sums<T: Arithmetic, const N: usize>(
+    options: &Options,
+    y: &[T; N],
+    y_new: &[T; N],
+    k: &Stages<T, N>,
+) -> (T, T) {
+    let atol = T::splat(options.absolute_tolerance);
+    let rtol = T::splat(options.relative_tolerance);
+    let (mut err5, mut err3) = (T::splat(0.0), T::splat(0.0));
+    for i in 0..N {
+        let sk = atol + rtol * y[i].abs().max(y_new[i].abs());
+        let mut e5 = T::splat(0.0);
+        let mut e3 = T::splat(0.0);
+        for j in 0..STAGES {
+            e5 = e5 + T::splat(E5[j]) * k[j][i];
+            e3 = e3 + T::splat(A[STAGES][j]) * k[j][i];
+        }
+        for (j, bhh) in BHH {
+            e3 = e3 - T::splat(bhh) * k[j][i];
+        }
+        let (q5, q3) = (e5 / sk, e3 / sk);
+        err5 = err5 + q5 * q5;
+        err3 = err3 + q3 * q3;
+    }
+    (err5, err3)
+}
+
+/// The error norm of the 8(5,3) pair in `dop853.f` from [`error_sums`], scaled so that `≤ 1`
+/// is acceptable.
+#[inline]
+pub(super) fn error_norm(n: usize, h: f64, err5: f64, err3: f64) -> f64 {
+    let mut deno = err5 + 0.01 * err3;
+    if deno <= 0.0 {
+        deno = 1.0;
+    }
+    h.abs() * err5 * (1.0 / (n as f64 * deno)).sqrt()
+}
+
+/// The coefficients of the dense output of the step of size `h` from `y_old` to `y` (Hairer's
+/// `contd8`), from all sixteen stages.
+#[inline(always)]
+pub(super) fn dense_output<T: Arithmetic, const N: usize>(
+    t_old: T,
+    h: T,
+    y_old: &[T; N],
+    y: &[T; N],
+    k: &Stages<T, N>,
+) -> DenseOutput<N, T> {
+    let mut r = [[T::splat(0.0); N]; 7];
+    for i in 0..N {
+        let dy = y[i] - y_old[i];
+        let f_old = k[0][i];
+        let f_new = k[STAGES][i];
+        r[0][i] = dy;
+        r[1][i] = h * f_old - dy;
+        r[2][i] = T::splat(2.0) * dy - h * (f_new + f_old);
+        for (row, d) in D.iter().enumerate() {
+            let mut sum = T::splat(0.0);
+            for j in 0..STAGES_EXTENDED {
+                sum = sum + T::splat(d[j]) * k[j][i];
+            }
+            r[3 + row][i] = h * sum;
+        }
+    }
+    DenseOutput {
+        t_old,
+        h,
+        y_old: *y_old,
+        coefficients: r,
+    }
+}
+
+/// The size of the next attempt from `t` towards `t_bound` with proposed size `h`, and the
+/// distance left; errors when `steps` reached the limit or the step size underflows.
+#[inline]
+pub(super) fn attempt_size(
+    options: &Options,
+    steps: usize,
+    t: f64,
+    h: f64,
+    t_bound: f64,
+) -> Result<(f64, f64), OdeError> {
+    if steps >= options.max_steps {
+        return Err(OdeError::StepLimit {
+            max_steps: options.max_steps,
+            t,
+        });
+    }
+    let remaining = t_bound - t;
+    let mut h = h.min(options.max_step);
+    // Stretch a step that would leave a sliver before t_bound.
+    if 1.01 * h >= remaining {
+        h = remaining;
+    }
+    if !(h > 10.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE)) {
+        return Err(OdeError::StepSizeUnderflow { t, step: h });
+    }
+    Ok((h, remaining))
+}
+
+/// The step-size controller's verdict on an attempt.
+pub(super) enum Verdict {
+    /// Accepted; the next step's proposed size and `facold`.
+    Accept { h_new: f64, facold: f64 },
+    /// Rejected; the size to try again with.
+    Reject { h_new: f64 },
+}
+
+/// The controller of `dop853.f` on an attempt of size `h` with error norm `err`;
+/// `after_rejection` when the previous attempt was rejected.
+#[inline]
+pub(super) fn verdict(err: f64, h: f64, after_rejection: bool) -> Verdict {
+    let fac11 = err.powf(0.125);
+    if err.is_finite() && err <= 1.0 {
+        let fac = FAC_MIN.max(FAC_MAX.min(fac11 / SAFETY));
+        let mut h_new = h / fac;
+        if after_rejection {
+            h_new = h_new.min(h);
+        }
+        Verdict::Accept {
+            h_new,
+            facold: err.max(1e-4),
+        }
+    } else {
+        Verdict::Reject {
+            h_new: if err.is_finite() {
+                h / FAC_MAX.min(fac11 / SAFETY)
+            } else {
+                0.1 * h
+            },
+        }
+    }
 }
 
 impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
@@ -140,6 +330,16 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
     /// Current state.
     pub fn y(&self) -> &[f64; N] {
         &self.y
+    }
+
+    /// The derivative at the current state (the first stage of the next step).
+    pub(super) fn derivative(&self) -> &[f64; N] {
+        &self.f
+    }
+
+    /// The proposed size of the next step.
+    pub(super) fn proposed_step(&self) -> f64 {
+        self.h
     }
 
     /// Accepted steps so far.
@@ -200,89 +400,43 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
         (100.0 * h).min(h1).min(self.options.max_step)
     }
 
-    /// Error estimate of the 8(5,3) pair in `dop853.f`, scaled so that `≤ 1` is acceptable.
-    fn error_norm(&self, h: f64, y_new: &[f64; N]) -> f64 {
-        let (mut err5, mut err3) = (0.0, 0.0);
-        for i in 0..N {
-            let sk = self.scale(self.y[i], y_new[i]);
-            let mut e5 = 0.0;
-            let mut e3 = 0.0;
-            for j in 0..STAGES {
-                e5 += E5[j] * self.k[j][i];
-                e3 += A[STAGES][j] * self.k[j][i];
-            }
-            for (j, bhh) in BHH {
-                e3 -= bhh * self.k[j][i];
-            }
-            err5 += (e5 / sk).powi(2);
-            err3 += (e3 / sk).powi(2);
-        }
-        let mut deno = err5 + 0.01 * err3;
-        if deno <= 0.0 {
-            deno = 1.0;
-        }
-        h.abs() * err5 * (1.0 / (N as f64 * deno)).sqrt()
-    }
-
     /// Takes one accepted step, not past `t_bound` (which must lie ahead of the current time).
     ///
     /// Errors when the step limit is reached, the step size underflows, or the state stops
     /// being finite.
     pub fn step(&mut self, t_bound: f64) -> Result<(), OdeError> {
         loop {
-            if self.steps >= self.options.max_steps {
-                return Err(OdeError::StepLimit {
-                    max_steps: self.options.max_steps,
-                    t: self.t,
-                });
-            }
-            let remaining = t_bound - self.t;
-            let mut h = self.h.min(self.options.max_step);
-            // Stretch a step that would leave a sliver before t_bound.
-            if 1.01 * h >= remaining {
-                h = remaining;
-            }
-            if !(h > 10.0 * f64::EPSILON * self.t.abs().max(f64::MIN_POSITIVE)) {
-                return Err(OdeError::StepSizeUnderflow { t: self.t, step: h });
-            }
+            let (h, remaining) =
+                attempt_size(&self.options, self.steps, self.t, self.h, t_bound)?;
             self.k[0] = self.f;
-            for s in 1..STAGES {
-                let ys = axpy_stages(&self.y, h, &A[s][..s], &self.k);
-                self.k[s] = self.eval(self.t + C[s] * h, &ys);
-            }
-            let y_new = axpy_stages(&self.y, h, &A[STAGES][..STAGES], &self.k);
-            let err = self.error_norm(h, &y_new);
-            let fac11 = err.powf(0.125);
-            if err.is_finite() && err <= 1.0 {
-                let f_new = self.eval(self.t + h, &y_new);
-                self.k[STAGES] = f_new;
-                self.facold = err.max(1e-4);
-                let fac = FAC_MIN.max(FAC_MAX.min(fac11 / SAFETY));
-                let mut h_new = h / fac;
-                if self.rejected {
-                    h_new = h_new.min(h);
+            let y_new = step_stages(self.system, self.t, &self.y, h, &mut self.k);
+            self.evaluations += STAGES - 1;
+            let (err5, err3) = error_sums(&self.options, &self.y, &y_new, &self.k);
+            match verdict(error_norm(N, h, err5, err3), h, self.rejected) {
+                Verdict::Accept { h_new, facold } => {
+                    let f_new = self.eval(self.t + h, &y_new);
+                    self.k[STAGES] = f_new;
+                    self.facold = facold;
+                    self.rejected = false;
+                    self.t_old = self.t;
+                    self.y_old = self.y;
+                    self.t = if h == remaining { t_bound } else { self.t + h };
+                    self.y = y_new;
+                    self.f = f_new;
+                    self.h = h_new;
+                    self.extended = false;
+                    self.steps += 1;
+                    if self.f.iter().chain(self.y.iter()).any(|v| !v.is_finite()) {
+                        return Err(OdeError::NonFinite { t: self.t });
+                    }
+                    return Ok(());
                 }
-                self.rejected = false;
-                self.t_old = self.t;
-                self.y_old = self.y;
-                self.t = if h == remaining { t_bound } else { self.t + h };
-                self.y = y_new;
-                self.f = f_new;
-                self.h = h_new;
-                self.extended = false;
-                self.steps += 1;
-                if self.f.iter().chain(self.y.iter()).any(|v| !v.is_finite()) {
-                    return Err(OdeError::NonFinite { t: self.t });
+                Verdict::Reject { h_new } => {
+                    self.rejected = true;
+                    self.rejected_steps += 1;
+                    self.h = h_new;
                 }
-                return Ok(());
             }
-            self.rejected = true;
-            self.rejected_steps += 1;
-            self.h = if err.is_finite() {
-                h / FAC_MAX.min(fac11 / SAFETY)
-            } else {
-                0.1 * h
-            };
         }
     }
 
@@ -291,33 +445,10 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
     pub fn dense_output(&mut self) -> DenseOutput<N> {
         let h = self.t - self.t_old;
         if !self.extended {
-            for s in STAGES + 1..STAGES_EXTENDED {
-                let ys = axpy_stages(&self.y_old, h, &A[s][..s], &self.k);
-                self.k[s] = self.eval(self.t_old + C[s] * h, &ys);
-            }
+            extended_stages(self.system, self.t_old, &self.y_old, h, &mut self.k);
+            self.evaluations += STAGES_EXTENDED - STAGES - 1;
             self.extended = true;
         }
-        let mut r = [[0.0; N]; 7];
-        for i in 0..N {
-            let dy = self.y[i] - self.y_old[i];
-            let f_old = self.k[0][i];
-            let f_new = self.k[STAGES][i];
-            r[0][i] = dy;
-            r[1][i] = h * f_old - dy;
-            r[2][i] = 2.0 * dy - h * (f_new + f_old);
-            for (row, d) in D.iter().enumerate() {
-                let mut sum = 0.0;
-                for j in 0..STAGES_EXTENDED {
-                    sum += d[j] * self.k[j][i];
-                }
-                r[3 + row][i] = h * sum;
-            }
-        }
-        DenseOutput {
-            t_old: self.t_old,
-            h,
-            y_old: self.y_old,
-            coefficients: r,
-        }
+        dense_output(self.t_old, h, &self.y_old, &self.y, &self.k)
     }
 }

@@ -35,16 +35,21 @@
 
 mod dop853;
 mod error;
+mod lanes;
+mod lockstep;
 mod tableau;
 
 use crate::math::brent::brent;
 pub use dop853::{DenseOutput, Dop853};
 pub use error::OdeError;
+pub use lanes::{Arithmetic, Lanes};
+pub use lockstep::{integrate_lanes, LaneProblem, LaneSystem};
 
-/// A first-order system `y' = f(t, y)` with `N` components.
-pub trait OdeSystem<const N: usize> {
+/// A first-order system `y' = f(t, y)` with `N` components, over numbers `T`: `f64` for one
+/// problem, [`Lanes`] for several integrated in lockstep ([`integrate_lanes`]).
+pub trait OdeSystem<const N: usize, T = f64> {
     /// The right-hand side `f(t, y)`.
-    fn derivative(&self, t: f64, y: &[f64; N]) -> [f64; N];
+    fn derivative(&self, t: T, y: &[T; N]) -> [T; N];
 }
 
 /// Integrator settings, built by [`Options::with_tolerance`] and refined by the checked
@@ -287,107 +292,153 @@ where
     let events = guards.events();
     let mut stepper = Dop853::new(system, t0, y0, options)?;
     let mut previous: [f64; M] = std::array::from_fn(|i| guards.guard(i, t0, &y0));
-    let wants_steps = observer.wants_steps();
     loop {
         stepper.step(t_end)?;
         let (t_new, y_new) = (stepper.t(), *stepper.y());
         let current: [f64; M] = std::array::from_fn(|i| guards.guard(i, t_new, &y_new));
-        let mut dense: Option<DenseOutput<N>> = None;
-        // Located events of this step, at most one per guard.
-        let mut hits: [Option<EventHit<N>>; M] = [None; M];
-        for i in 0..M {
-            let (g0, g1) = (previous[i], current[i]);
-            let bracket_start = if g0 == 0.0 {
-                // Leaving zero away from the event side cannot be an event (a return within
-                // the same step is missed as any double crossing is).
-                let away = match events[i].direction {
-                    Direction::Rising => g1 < 0.0,
-                    Direction::Falling => g1 > 0.0,
-                    Direction::Either => false,
-                };
-                if g1 == 0.0 || away {
-                    continue;
-                }
-                // Sign unknown at the start: find the last sample of the other sign.
-                let d = *dense.get_or_insert_with(|| stepper.dense_output());
-                let t_old = d.t_start();
-                let h = t_new - t_old;
-                // The latest sample of the other sign brackets the return with t_new.
-                START_SAMPLES
-                    .iter()
-                    .map(|f| {
-                        let t = t_old + h * f;
-                        (t, guards.guard(i, t, &d.eval(t)))
-                    })
-                    .find(|&(_, g)| g != 0.0 && g.signum() != g1.signum())
-            } else {
-                Some((stepper.t_previous(), g0))
-            };
-            let Some((ta, ga)) = bracket_start else {
-                continue;
-            };
-            let rising = ga < 0.0 && g1 >= 0.0;
-            let falling = ga > 0.0 && g1 <= 0.0;
-            let counts = match events[i].direction {
-                Direction::Rising => rising,
-                Direction::Falling => falling,
-                Direction::Either => rising || falling,
-            };
-            if !counts {
-                continue;
-            }
-            let d = *dense.get_or_insert_with(|| stepper.dense_output());
-            let t = brent(
-                |t| guards.guard(i, t, &d.eval(t)),
-                (ta, ga),
-                (t_new, g1),
-                0.0,
-                100,
-            )?;
-            hits[i] = Some(EventHit {
-                index: i,
-                t,
-                y: d.eval(t),
-            });
-        }
-        // In time order; `None`s last.
-        hits.sort_by(|a, b| match (a, b) {
-            (Some(a), Some(b)) => a.t.total_cmp(&b.t),
-            _ => b.is_some().cmp(&a.is_some()),
-        });
-        let terminal = hits
-            .iter()
-            .flatten()
-            .find(|h| events[h.index].terminal)
-            .copied();
-        let until = terminal.map_or(t_new, |h| h.t);
-        for hit in hits.iter().flatten().filter(|h| h.t <= until) {
-            observer.event(hit);
-        }
-        if wants_steps {
-            let d = *dense.get_or_insert_with(|| stepper.dense_output());
-            observer.step(&d, until);
-        }
-        if let Some(hit) = terminal {
+        let t_old = stepper.t_previous();
+        let terminal = step_events(
+            guards,
+            &events,
+            (&previous, &current),
+            (t_old, t_new),
+            &mut || stepper.dense_output(),
+            observer,
+        )?;
+        if let Some(solution) = finished(terminal, t_new, &y_new, t_end, stepper.steps()) {
             return Ok(Solution {
-                terminal_event: Some(hit),
-                t: hit.t,
-                y: hit.y,
-                steps: stepper.steps(),
                 evaluations: stepper.evaluations(),
-            });
-        }
-        if t_new >= t_end {
-            return Ok(Solution {
-                terminal_event: None,
-                t: t_new,
-                y: y_new,
-                steps: stepper.steps(),
-                evaluations: stepper.evaluations(),
+                ..solution
             });
         }
         previous = current;
     }
+}
+
+/// The solution when an accepted step ending at `(t_new, y_new)` ends the integration: at
+/// its terminal event, or at `t_end` (evaluations left for the caller to fill in).
+#[inline]
+fn finished<const N: usize>(
+    terminal: Option<EventHit<N>>,
+    t_new: f64,
+    y_new: &[f64; N],
+    t_end: f64,
+    steps: usize,
+) -> Option<Solution<N>> {
+    if let Some(hit) = terminal {
+        Some(Solution {
+            terminal_event: Some(hit),
+            t: hit.t,
+            y: hit.y,
+            steps,
+            evaluations: 0,
+        })
+    } else if t_new >= t_end {
+        Some(Solution {
+            terminal_event: None,
+            t: t_new,
+            y: *y_new,
+            steps,
+            evaluations: 0,
+        })
+    } else {
+        None
+    }
+}
+
+/// Locates the events of one accepted step from `t_old` to `t_new`, given the guards'
+/// values at both ends, reports them (and the step, if asked for) to `observer`, and returns
+/// the terminal one. `dense` gives the step's dense output; it is asked for only when needed,
+/// at most once.
+#[inline]
+fn step_events<E, O, const N: usize, const M: usize>(
+    guards: &E,
+    events: &[Event; M],
+    (previous, current): (&[f64; M], &[f64; M]),
+    (t_old, t_new): (f64, f64),
+    dense: &mut dyn FnMut() -> DenseOutput<N>,
+    observer: &mut O,
+) -> Result<Option<EventHit<N>>, OdeError>
+where
+    E: EventFunctions<N, M>,
+    O: Observer<N>,
+{
+    let mut cached: Option<DenseOutput<N>> = None;
+    let mut dense = || *cached.get_or_insert_with(&mut *dense);
+    // Located events of this step, at most one per guard.
+    let mut hits: [Option<EventHit<N>>; M] = [None; M];
+    for i in 0..M {
+        let (g0, g1) = (previous[i], current[i]);
+        let bracket_start = if g0 == 0.0 {
+            // Leaving zero away from the event side cannot be an event (a return within
+            // the same step is missed as any double crossing is).
+            let away = match events[i].direction {
+                Direction::Rising => g1 < 0.0,
+                Direction::Falling => g1 > 0.0,
+                Direction::Either => false,
+            };
+            if g1 == 0.0 || away {
+                continue;
+            }
+            // Sign unknown at the start: find the last sample of the other sign.
+            let d = dense();
+            let h = t_new - t_old;
+            // The latest sample of the other sign brackets the return with t_new.
+            START_SAMPLES
+                .iter()
+                .map(|f| {
+                    let t = t_old + h * f;
+                    (t, guards.guard(i, t, &d.eval(t)))
+                })
+                .find(|&(_, g)| g != 0.0 && g.signum() != g1.signum())
+        } else {
+            Some((t_old, g0))
+        };
+        let Some((ta, ga)) = bracket_start else {
+            continue;
+        };
+        let rising = ga < 0.0 && g1 >= 0.0;
+        let falling = ga > 0.0 && g1 <= 0.0;
+        let counts = match events[i].direction {
+            Direction::Rising => rising,
+            Direction::Falling => falling,
+            Direction::Either => rising || falling,
+        };
+        if !counts {
+            continue;
+        }
+        let d = dense();
+        let t = brent(
+            |t| guards.guard(i, t, &d.eval(t)),
+            (ta, ga),
+            (t_new, g1),
+            0.0,
+            100,
+        )?;
+        hits[i] = Some(EventHit {
+            index: i,
+            t,
+            y: d.eval(t),
+        });
+    }
+    // In time order; `None`s last.
+    hits.sort_by(|a, b| match (a, b) {
+        (Some(a), Some(b)) => a.t.total_cmp(&b.t),
+        _ => b.is_some().cmp(&a.is_some()),
+    });
+    let terminal = hits
+        .iter()
+        .flatten()
+        .find(|h| events[h.index].terminal)
+        .copied();
+    let until = terminal.map_or(t_new, |h| h.t);
+    for hit in hits.iter().flatten().filter(|h| h.t <= until) {
+        observer.event(hit);
+    }
+    if observer.wants_steps() {
+        observer.step(&dense(), until);
+    }
+    Ok(terminal)
 }
 
 #[cfg(test)]

@@ -382,3 +382,117 @@ fn arenstorf_orbit_closes_after_one_period() {
         );
     }
 }
+
+/// `y'' = −ω² y` for one `ω²` per lane.
+struct Spring<T> {
+    omega2: T,
+}
+
+impl<T: Arithmetic> OdeSystem<2, T> for Spring<T> {
+    fn derivative(&self, _t: T, y: &[T; 2]) -> [T; 2] {
+        [y[1], T::splat(0.0) - self.omega2 * y[0]]
+    }
+}
+
+impl<const L: usize> LaneSystem<2, L> for Spring<f64> {
+    type Lanes = Spring<Lanes<L>>;
+    fn splat(&self) -> Self::Lanes {
+        Spring {
+            omega2: Lanes::splat(self.omega2),
+        }
+    }
+    fn put(&self, lanes: &mut Self::Lanes, lane: usize) {
+        lanes.omega2.0[lane] = self.omega2;
+    }
+}
+
+/// Every problem of `problems` through [`integrate_lanes`] with `L` lanes, in input order.
+fn in_lockstep<const L: usize>(
+    problems: &[(f64, [f64; 2], f64)],
+    guards: &Crossings<2>,
+    options: Options,
+) -> Vec<(Result<Solution<2>, OdeError>, Vec<(usize, f64)>)> {
+    let mut out: Vec<_> = problems.iter().map(|_| None).collect();
+    let queue = problems
+        .iter()
+        .enumerate()
+        .map(|(i, &(omega2, y0, t_end))| LaneProblem {
+            system: Spring { omega2 },
+            guards: Crossings(guards.0),
+            observer: (i, Recorder::default()),
+            t0: 0.0,
+            y0,
+            t_end,
+        });
+    integrate_lanes::<_, _, _, 2, 2, L>(queue, options, |problem, solution| {
+        let (i, recorder) = problem.observer;
+        out[i] = Some((solution, recorder.hits));
+    });
+    out.into_iter().map(Option::unwrap).collect()
+}
+
+impl<const N: usize> Observer<N> for (usize, Recorder) {
+    fn event(&mut self, hit: &EventHit<N>) {
+        self.1.event(hit);
+    }
+}
+
+#[test]
+fn problems_in_lockstep_end_with_the_bits_they_end_with_alone() {
+    // Springs of different stiffness with a recorded and a terminal crossing, some ending at
+    // t_end first, one with t_end before t0 (an error) and one hitting the step limit: more
+    // problems than lanes, so lanes are refilled; and fewer, so lanes idle.
+    let guards = Crossings([
+        Event {
+            direction: Direction::Falling,
+            terminal: false,
+        },
+        Event {
+            direction: Direction::Rising,
+            terminal: true,
+        },
+    ]);
+    let mut problems: Vec<(f64, [f64; 2], f64)> = (0..11)
+        .map(|i| {
+            let omega2 = 0.3 + 0.7 * i as f64;
+            (omega2, [1.0, 0.1 * i as f64], [30.0, 2.0, 0.5][i % 3])
+        })
+        .collect();
+    problems.push((1.0, [1.0, 0.0], -1.0));
+    problems.push((-1.0, [1.0, 0.0], 1e4));
+    let options = Options::with_tolerance(1e-10)
+        .unwrap()
+        .with_max_steps(400)
+        .unwrap();
+    let alone: Vec<_> = problems
+        .iter()
+        .map(|&(omega2, y0, t_end)| {
+            let mut recorder = Recorder::default();
+            let solution = integrate(
+                &Spring { omega2 },
+                &guards,
+                0.0,
+                y0,
+                t_end,
+                options,
+                &mut recorder,
+            );
+            (solution, recorder.hits)
+        })
+        .collect();
+    assert!(matches!(alone[11].0, Err(OdeError::InvalidValue { .. })));
+    assert!(matches!(alone[12].0, Err(OdeError::StepLimit { .. })));
+    assert!(alone.iter().any(|(s, _)| s
+        .as_ref()
+        .is_ok_and(|s| s.terminal_event.is_none())));
+    assert!(alone.iter().any(|(s, _)| s
+        .as_ref()
+        .is_ok_and(|s| s.terminal_event.is_some())));
+    let bits = |r: &[(Result<Solution<2>, OdeError>, Vec<(usize, f64)>)]| format!("{r:?}");
+    assert_eq!(bits(&in_lockstep::<4>(&problems, &guards, options)), bits(&alone));
+    assert_eq!(bits(&in_lockstep::<3>(&problems, &guards, options)), bits(&alone));
+    assert_eq!(
+        bits(&in_lockstep::<4>(&problems[..2], &guards, options)),
+        bits(&alone[..2])
+    );
+}

@@ -30,8 +30,8 @@
 use crate::error::SlipError;
 use crate::model::{CartesianState, PolarState, SlipParams};
 use crate::ode::{
-    integrate, DenseOutput, Direction, Event, EventFunctions, EventHit, Observer, OdeSystem,
-    Options,
+    integrate, integrate_lanes, Arithmetic, DenseOutput, Direction, Event, EventFunctions,
+    EventHit, LaneProblem, LaneSystem, Lanes, Observer, OdeSystem, Options, Solution,
 };
 use crate::stance::{NoLiftoff, StanceMap, StanceResult};
 
@@ -70,17 +70,37 @@ pub struct ExactRun {
     pub evaluations: usize,
 }
 
-/// Dimensionless stance dynamics about the toe; state `[x, y, ẋ, ẏ]`.
-struct Dynamics {
-    kappa: f64,
+/// Stances integrated side by side by [`ExactStance::liftoffs`]: four lanes measured fastest
+/// (`cargo bench --bench maps`, the `exact` rows), two SSE2 or one AVX register per operation.
+pub const LANES: usize = 4;
+
+/// Dimensionless stance dynamics about the toe; state `[x, y, ẋ, ẏ]`. With `T` =
+/// [`Lanes`], several stances of different stiffness at once.
+struct Dynamics<T> {
+    kappa: T,
 }
 
-impl OdeSystem<4> for Dynamics {
-    #[inline]
-    fn derivative(&self, _t: f64, z: &[f64; 4]) -> [f64; 4] {
+impl<T: Arithmetic> OdeSystem<4, T> for Dynamics<T> {
+    #[inline(always)]
+    fn derivative(&self, _t: T, z: &[T; 4]) -> [T; 4] {
+        let one = T::splat(1.0);
         let r = (z[0] * z[0] + z[1] * z[1]).sqrt();
-        let spring = self.kappa * (1.0 / r - 1.0);
-        [z[2], z[3], spring * z[0], spring * z[1] - 1.0]
+        let spring = self.kappa * (one / r - one);
+        [z[2], z[3], spring * z[0], spring * z[1] - one]
+    }
+}
+
+impl<const L: usize> LaneSystem<4, L> for Dynamics<f64> {
+    type Lanes = Dynamics<Lanes<L>>;
+
+    fn splat(&self) -> Self::Lanes {
+        Dynamics {
+            kappa: Lanes::splat(self.kappa),
+        }
+    }
+
+    fn put(&self, lanes: &mut Self::Lanes, lane: usize) {
+        lanes.kappa.0[lane] = self.kappa;
     }
 }
 
@@ -191,12 +211,114 @@ impl ExactStance {
         touchdown: &PolarState,
         sample_dt: Option<f64>,
     ) -> Result<ExactRun, SlipError> {
-        let l0 = params.leg_length();
-        let time_unit = (l0 / params.gravity()).sqrt();
-        let speed_unit = (params.gravity() * l0).sqrt();
         if let Some(dt) = sample_dt {
             crate::error::positive("sample_dt", dt)?;
         }
+        match Stance::start(params, touchdown, sample_dt)? {
+            Start::Done(run) => Ok(run),
+            Start::Integrate(mut stance) => {
+                let solution = integrate(
+                    &stance.dynamics,
+                    &stance.guards,
+                    0.0,
+                    stance.z0,
+                    stance.t_max,
+                    self.options,
+                    &mut stance.recorder,
+                )?;
+                Ok(stance.finish(solution))
+            }
+        }
+    }
+
+    /// The liftoff of every stance of `stances`, in order: the results of
+    /// [`StanceMap::liftoff`] on each, to the last bit, with the integrations run
+    /// [`LANES`] at a time in lockstep ([`crate::ode::integrate_lanes`]).
+    pub fn liftoffs(
+        &self,
+        stances: &[(SlipParams, PolarState)],
+    ) -> Vec<Result<StanceResult, SlipError>> {
+        let mut out: Vec<Option<Result<StanceResult, SlipError>>> =
+            std::iter::repeat_with(|| None).take(stances.len()).collect();
+        let mut queue = Vec::with_capacity(stances.len());
+        for (index, (params, touchdown)) in stances.iter().enumerate() {
+            match Stance::start(params, touchdown, None) {
+                Ok(Start::Done(run)) => out[index] = Some(Ok(run.result)),
+                Ok(Start::Integrate(stance)) => queue.push((index, stance)),
+                Err(e) => out[index] = Some(Err(e)),
+            }
+        }
+        let problems = queue.into_iter().map(|(index, stance)| LaneProblem {
+            t0: 0.0,
+            y0: stance.z0,
+            t_end: stance.t_max,
+            system: Dynamics {
+                kappa: stance.dynamics.kappa,
+            },
+            guards: Guards {
+                r0: stance.guards.r0,
+            },
+            observer: (index, stance),
+        });
+        integrate_lanes::<_, _, _, 4, 3, LANES>(problems, self.options, |problem, solution| {
+            let (index, mut stance) = problem.observer;
+            out[index] = Some(
+                solution
+                    .map(|solution| stance.finish(solution).result)
+                    .map_err(SlipError::from),
+            );
+        });
+        out.into_iter()
+            .map(|r| r.expect("every stance has its result"))
+            .collect()
+    }
+}
+
+/// What one stance needs from its start to its result: its units, dynamics, guards and
+/// recorder.
+struct Stance {
+    params: SlipParams,
+    sample_dt: Option<f64>,
+    dynamics: Dynamics<f64>,
+    guards: Guards,
+    recorder: Recorder,
+    /// Initial state and time bound, dimensionless.
+    z0: [f64; 4],
+    t_max: f64,
+}
+
+/// A stance's start: finished without integration, or to be integrated.
+enum Start {
+    Done(ExactRun),
+    Integrate(Stance),
+}
+
+/// The recorder of one lane: the stance's own, whose events the lane reports.
+impl Observer<4> for (usize, Stance) {
+    fn event(&mut self, hit: &EventHit<4>) {
+        self.1.recorder.event(hit);
+    }
+
+    fn wants_steps(&self) -> bool {
+        self.1.recorder.wants_steps()
+    }
+
+    fn step(&mut self, dense: &DenseOutput<4>, until: f64) {
+        self.1.recorder.step(dense, until);
+    }
+}
+
+impl Stance {
+    /// The integration's set-up, or the stance when it needs none (see the module
+    /// documentation).
+    fn start(
+        params: &SlipParams,
+        touchdown: &PolarState,
+        sample_dt: Option<f64>,
+    ) -> Result<Start, SlipError> {
+        let l0 = params.leg_length();
+        let time_unit = (l0 / params.gravity()).sqrt();
+        let speed_unit = (params.gravity() * l0).sqrt();
         let c = touchdown.to_cartesian();
         let z0 = [c.x / l0, c.y / l0, c.vx / speed_unit, c.vy / speed_unit];
         // Finite inputs can still overflow here (a huge θ̇ times l0, or a tiny √(g l0)).
@@ -205,18 +327,6 @@ impl ExactStance {
                 quantity: "the touchdown state in the exact map's units",
             });
         }
-        let to_physical = |z: &[f64; 4]| CartesianState {
-            x: z[0] * l0,
-            y: z[1] * l0,
-            vx: z[2] * speed_unit,
-            vy: z[3] * speed_unit,
-        };
-        let mut recorder = Recorder {
-            bottom: None,
-            sample_dt: sample_dt.map(|dt| dt / time_unit),
-            next_sample: 0,
-            samples: Vec::new(),
-        };
         let dynamics = Dynamics {
             kappa: params.dimensionless_stiffness(),
         };
@@ -235,10 +345,11 @@ impl ExactStance {
                     z0[i] + tau * a0[i]
                 }
             });
+            let to_physical = physical(l0, speed_unit);
             let mut liftoff = PolarState::from_cartesian(&to_physical(&z));
             liftoff.length = l0;
             let compression = r_dot * r_dot / (2.0 * r_ddot);
-            return Ok(ExactRun {
+            return Ok(Start::Done(ExactRun {
                 result: StanceResult::lifted_off(liftoff, Some(tau * time_unit), Some(compression)),
                 bottom: None,
                 samples: if sample_dt.is_some() {
@@ -248,33 +359,45 @@ impl ExactStance {
                 },
                 steps: 0,
                 evaluations: 1,
-            });
+            }));
         }
-        let t_max = Self::max_stance_time(params) / time_unit;
+        let t_max = ExactStance::max_stance_time(params) / time_unit;
         // Finite parameters can overflow here too (a dimensionless stiffness that underflows).
         if !t_max.is_finite() {
             return Err(SlipError::Overflow {
                 quantity: "the stance time bound in the exact map's units",
             });
         }
-        let guards = Guards {
-            r0: (z0[0] * z0[0] + z0[1] * z0[1]).sqrt(),
-        };
-        let solution = integrate(
-            &dynamics,
-            &guards,
-            0.0,
+        Ok(Start::Integrate(Stance {
+            params: *params,
+            sample_dt,
+            dynamics,
+            guards: Guards {
+                r0: (z0[0] * z0[0] + z0[1] * z0[1]).sqrt(),
+            },
+            recorder: Recorder {
+                bottom: None,
+                sample_dt: sample_dt.map(|dt| dt / time_unit),
+                next_sample: 0,
+                samples: Vec::new(),
+            },
             z0,
             t_max,
-            self.options,
-            &mut recorder,
-        )?;
+        }))
+    }
+
+    /// The run from the integration's `solution` and what the recorder saw.
+    fn finish(&mut self, solution: Solution<4>) -> ExactRun {
+        let l0 = self.params.leg_length();
+        let time_unit = (l0 / self.params.gravity()).sqrt();
+        let to_physical = physical(l0, (self.params.gravity() * l0).sqrt());
+        let recorder = &mut self.recorder;
         let mut samples: Vec<(f64, CartesianState)> = recorder
             .samples
             .iter()
             .map(|(t, z)| (t * time_unit, to_physical(z)))
             .collect();
-        if sample_dt.is_some() {
+        if self.sample_dt.is_some() {
             samples.push((solution.t * time_unit, to_physical(&solution.y)));
         }
         let bottom = recorder
@@ -294,13 +417,23 @@ impl ExactStance {
             // The ground (GROUND), or still in stance at t_max.
             _ => StanceResult::without_liftoff(NoLiftoff::Falls),
         };
-        Ok(ExactRun {
+        ExactRun {
             result,
             bottom,
             samples,
             steps: solution.steps,
             evaluations: solution.evaluations,
-        })
+        }
+    }
+}
+
+/// The dimensionless state `z` in physical units about the toe.
+fn physical(l0: f64, speed_unit: f64) -> impl Fn(&[f64; 4]) -> CartesianState {
+    move |z| CartesianState {
+        x: z[0] * l0,
+        y: z[1] * l0,
+        vx: z[2] * speed_unit,
+        vy: z[3] * speed_unit,
     }
 }
 
@@ -321,6 +454,13 @@ impl StanceMap for ExactStance {
         touchdown: &PolarState,
     ) -> Result<StanceResult, SlipError> {
         Ok(self.run(params, touchdown, None)?.result)
+    }
+
+    fn liftoffs(
+        &self,
+        stances: &[(SlipParams, PolarState)],
+    ) -> Vec<Result<StanceResult, SlipError>> {
+        ExactStance::liftoffs(self, stances)
     }
 
     fn path(

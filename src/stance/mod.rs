@@ -192,6 +192,19 @@ pub trait StanceMap: Send + Sync {
         touchdown: &PolarState,
     ) -> Result<StanceResult, SlipError>;
 
+    /// [`StanceMap::liftoff`] of every stance of `stances`, in order (the default calls it on
+    /// each). A map that computes several stances faster together overrides it, with the same
+    /// results; [`ExactStance`] integrates them in lockstep. Call maps through [`stances`].
+    fn liftoffs(
+        &self,
+        stances: &[(SlipParams, PolarState)],
+    ) -> Vec<Result<StanceResult, SlipError>> {
+        stances
+            .iter()
+            .map(|(params, touchdown)| self.liftoff(params, touchdown))
+            .collect()
+    }
+
     /// The predicted stance trajectory for plotting: about `samples` pairs `(time since
     /// touchdown, state)` from touchdown to liftoff; `None` for maps that predict only the
     /// liftoff state.
@@ -227,6 +240,13 @@ impl<T: StanceMap + ?Sized> StanceMap for Box<T> {
         (**self).liftoff(params, touchdown)
     }
 
+    fn liftoffs(
+        &self,
+        stances: &[(SlipParams, PolarState)],
+    ) -> Vec<Result<StanceResult, SlipError>> {
+        (**self).liftoffs(stances)
+    }
+
     fn path(
         &self,
         params: &SlipParams,
@@ -252,11 +272,52 @@ pub fn stance<M: StanceMap + ?Sized>(
     params: &SlipParams,
     touchdown: &PolarState,
 ) -> Result<StanceResult, SlipError> {
-    check_touchdown(params, touchdown)?;
-    if touchdown.length_rate >= 0.0 {
-        return Ok(StanceResult::without_liftoff(NoLiftoff::NoStance));
+    Ok(match before_stance(params, touchdown)? {
+        Some(result) => result,
+        None => checked(map.liftoff(params, touchdown)?),
+    })
+}
+
+/// [`stance`] on every stance of `stances`, in order, through [`StanceMap::liftoffs`] (the
+/// same results, faster for a map that computes stances together).
+pub fn stances<M: StanceMap + ?Sized>(
+    map: &M,
+    stances: &[(SlipParams, PolarState)],
+) -> Vec<Result<StanceResult, SlipError>> {
+    let mut out: Vec<Option<Result<StanceResult, SlipError>>> = Vec::with_capacity(stances.len());
+    let mut pending = Vec::with_capacity(stances.len());
+    for (params, touchdown) in stances {
+        match before_stance(params, touchdown) {
+            Ok(None) => {
+                out.push(None);
+                pending.push((*params, *touchdown));
+            }
+            decided => out.push(Some(decided.map(|r| r.expect("decided")))),
+        }
     }
-    let result = map.liftoff(params, touchdown)?;
+    let mut results = map.liftoffs(&pending).into_iter();
+    out.into_iter()
+        .map(|r| match r {
+            Some(decided) => decided,
+            None => results.next().expect("one result per stance").map(checked),
+        })
+        .collect()
+}
+
+/// The touchdown checked ([`stance`]'s errors), and the result when there is no stance to
+/// map (`ṙ_td ≥ 0`).
+#[inline]
+fn before_stance(
+    params: &SlipParams,
+    touchdown: &PolarState,
+) -> Result<Option<StanceResult>, SlipError> {
+    check_touchdown(params, touchdown)?;
+    Ok((touchdown.length_rate >= 0.0).then(|| StanceResult::without_liftoff(NoLiftoff::NoStance)))
+}
+
+/// A map's `result`, or [`Outcome::NoSolution`] when it is not finite.
+#[inline]
+fn checked(result: StanceResult) -> StanceResult {
     let finite = |v: Option<f64>| v.is_none_or(f64::is_finite);
     let sane = result.liftoff.is_none_or(|lo| lo.is_finite())
         && result
@@ -264,11 +325,11 @@ pub fn stance<M: StanceMap + ?Sized>(
             .is_none_or(|c| [c.x, c.y, c.vx, c.vy].iter().all(|v| v.is_finite()))
         && finite(result.stance_time)
         && finite(result.max_compression);
-    Ok(if sane {
+    if sane {
         result
     } else {
         StanceResult::without_liftoff(NoLiftoff::NoSolution)
-    })
+    }
 }
 
 /// The predicted stance trajectory of `map` (see [`StanceMap::path`]) from a touchdown state

@@ -1,0 +1,92 @@
+//! Numbers the integrator's arithmetic is written over: `f64` for one problem, [`Lanes`] for
+//! several side by side.
+//!
+//! Every step of DOP853 (its stage sums, error sums and dense output) is written once over
+//! [`Arithmetic`]. A [`Lanes`] value is a plain `[f64; L]` whose operations act lane by lane,
+//! so the compiler turns the stage sums over a structure of arrays into vector instructions
+//! (two lanes per SSE2 register, four per AVX register) on stable Rust, without a SIMD crate.
+//! Each lane performs exactly the IEEE operations the scalar code performs, in the same order
+//! (Rust never contracts `a * b + c` into a fused multiply-add on its own), so a problem
+//! integrated in a lane gives the same bits as integrated alone.
+
+use std::ops::{Add, Div, Mul, Sub};
+
+/// The operations the integrator's arithmetic needs.
+pub trait Arithmetic:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+{
+    /// `value` in every lane.
+    fn splat(value: f64) -> Self;
+    /// Square root.
+    fn sqrt(self) -> Self;
+    /// Absolute value.
+    fn abs(self) -> Self;
+    /// The larger of the two ([`f64::max`] lane by lane).
+    fn max(self, other: Self) -> Self;
+}
+
+impl Arithmetic for f64 {
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        value
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        f64::max(self, other)
+    }
+}
+
+/// `L` numbers operated on lane by lane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lanes<const L: usize>(pub [f64; L]);
+
+impl<const L: usize> Lanes<L> {
+    #[inline(always)]
+    fn map2(self, other: Self, op: impl Fn(f64, f64) -> f64) -> Self {
+        Lanes(std::array::from_fn(|i| op(self.0[i], other.0[i])))
+    }
+}
+
+macro_rules! lane_op {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl<const L: usize> $trait for Lanes<L> {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, other: Self) -> Self {
+                self.map2(other, |a, b| a $op b)
+            }
+        }
+    };
+}
+
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl<const L: usize> Arithmetic for Lanes<L> {
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        Lanes([value; L])
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Lanes(self.0.map(f64::sqrt))
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Lanes(self.0.map(f64::abs))
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        self.map2(other, f64::max)
+    }
+}

@@ -1,0 +1,285 @@
+//! Many problems of one form integrated `L` at a time in lockstep.
+//!
+//! [`integrate_lanes`] keeps `L` problems in the lanes of one structure of arrays
+//! ([`Lanes`]) and advances them together: every iteration makes one attempt in each lane,
+//! with the lane's own step size, error norm and controller state, so a lane accepts or
+//! rejects independently of the others. After an accepted step a lane's events are located
+//! on its own dense output, exactly as [`super::integrate`] locates them (the same code), and
+//! a lane whose integration ends takes the next problem from the queue, so the lanes stay
+//! busy until the queue runs dry.
+//!
+//! The expensive part of a step, the stage sums and the right-hand side, runs on all lanes at
+//! once; the scalar bookkeeping (step control, events) runs per lane. Each lane performs the
+//! scalar integrator's operations in the same order ([`super::Arithmetic`]), so every problem
+//! ends with the same bits as [`super::integrate`] gives it alone; the tests check this.
+
+use super::dop853::{
+    attempt_size, dense_output, error_norm, error_sums, extended_stages, step_stages, verdict,
+    DenseOutput, Dop853, Stages, Verdict,
+};
+use super::lanes::Lanes;
+use super::tableau::{STAGES, STAGES_EXTENDED};
+use super::{
+    finished, step_events, Event, EventFunctions, Observer, OdeError, OdeSystem, Options,
+    Solution,
+};
+
+/// A system of a family whose members differ in parameters, integrated `L` at a time.
+pub trait LaneSystem<const N: usize, const L: usize>: OdeSystem<N> {
+    /// `L` members of the family side by side, one per lane.
+    type Lanes: OdeSystem<N, Lanes<L>>;
+    /// `L` lanes that all hold this member.
+    fn splat(&self) -> Self::Lanes;
+    /// Puts this member into lane `lane` of `lanes`.
+    fn put(&self, lanes: &mut Self::Lanes, lane: usize);
+}
+
+/// One initial-value problem for [`integrate_lanes`]: the arguments of [`super::integrate`].
+pub struct LaneProblem<S, E, O, const N: usize> {
+    /// The system.
+    pub system: S,
+    /// Its event guards.
+    pub guards: E,
+    /// Its observer, handed back with the solution.
+    pub observer: O,
+    /// Initial time.
+    pub t0: f64,
+    /// Initial state.
+    pub y0: [f64; N],
+    /// Time at which the integration stops if no terminal event came first.
+    pub t_end: f64,
+}
+
+/// The scalar state of the problem in one lane (its vectors are in the lanes' arrays).
+struct Lane<S, E, O, const N: usize, const M: usize> {
+    problem: LaneProblem<S, E, O, N>,
+    events: [Event; M],
+    /// The guards' values at `t`.
+    previous: [f64; M],
+    t: f64,
+    t_old: f64,
+    /// Proposed size of the next step.
+    h: f64,
+    rejected: bool,
+    steps: usize,
+    evaluations: usize,
+}
+
+/// `lanes[..][lane] = values`.
+#[inline(always)]
+fn put_lane<const N: usize, const L: usize>(
+    lanes: &mut [Lanes<L>; N],
+    lane: usize,
+    values: &[f64; N],
+) {
+    for (l, v) in lanes.iter_mut().zip(values) {
+        l.0[lane] = *v;
+    }
+}
+
+/// `lanes[..][lane]`.
+#[inline(always)]
+fn get_lane<const N: usize, const L: usize>(lanes: &[Lanes<L>; N], lane: usize) -> [f64; N] {
+    lanes.map(|l| l.0[lane])
+}
+
+/// Integrates every problem of `problems` as [`super::integrate`] would, `L` at a time in
+/// lockstep, and hands each back to `done` with its solution (or its error) as it finishes;
+/// problems finish in no particular order. Results are identical to [`super::integrate`]'s
+/// on each problem alone, evaluation counts included.
+pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
+    problems: impl IntoIterator<Item = LaneProblem<S, E, O, N>>,
+    options: Options,
+    mut done: impl FnMut(LaneProblem<S, E, O, N>, Result<Solution<N>, OdeError>),
+) where
+    S: LaneSystem<N, L>,
+    E: EventFunctions<N, M>,
+    O: Observer<N>,
+{
+    let mut queue = problems.into_iter();
+    let mut slots: [Option<Lane<S, E, O, N, M>>; L] = std::array::from_fn(|_| None);
+    let mut system: Option<S::Lanes> = None;
+    let zero = [Lanes([0.0; L]); N];
+    let (mut y, mut f, mut y_old) = (zero, zero, zero);
+    let mut k: Stages<Lanes<L>, N> = [zero; STAGES_EXTENDED];
+    loop {
+        // Each lane's next attempt; a lane that has finished takes the next problem.
+        let mut t = [0.0; L];
+        let mut h = [0.0; L];
+        let mut remaining = [0.0; L];
+        for (lane, slot) in slots.iter_mut().enumerate() {
+            loop {
+                if slot.is_none() {
+                    let Some(problem) = queue.next() else { break };
+                    match start(problem, options) {
+                        Ok((started, f0)) => {
+                            let lanes = system.get_or_insert_with(|| started.problem.system.splat());
+                            started.problem.system.put(lanes, lane);
+                            put_lane(&mut y, lane, &started.problem.y0);
+                            put_lane(&mut f, lane, &f0);
+                            *slot = Some(started);
+                        }
+                        Err((problem, e)) => {
+                            done(problem, Err(e));
+                            continue;
+                        }
+                    }
+                }
+                let Some(s) = slot else { break };
+                match attempt_size(&options, s.steps, s.t, s.h, s.problem.t_end) {
+                    Ok((size, left)) => {
+                        (t[lane], h[lane], remaining[lane]) = (s.t, size, left);
+                        break;
+                    }
+                    Err(e) => done(slot.take().expect("occupied").problem, Err(e)),
+                }
+            }
+        }
+        if slots.iter().all(Option::is_none) {
+            return;
+        }
+        let system = system.as_ref().expect("a lane is occupied");
+        let (tv, hv) = (Lanes(t), Lanes(h));
+        k[0] = f;
+        let y_new = step_stages(system, tv, &y, hv, &mut k);
+        let (err5, err3) = error_sums(&options, &y, &y_new, &k);
+        let mut accepted = [None; L];
+        for (lane, slot) in slots.iter_mut().enumerate() {
+            let Some(s) = slot else { continue };
+            s.evaluations += STAGES - 1;
+            let err = error_norm(N, h[lane], err5.0[lane], err3.0[lane]);
+            match verdict(err, h[lane], s.rejected) {
+                Verdict::Accept { h_new, .. } => accepted[lane] = Some(h_new),
+                Verdict::Reject { h_new } => {
+                    s.rejected = true;
+                    s.h = h_new;
+                }
+            }
+        }
+        if accepted.iter().all(Option::is_none) {
+            continue;
+        }
+        let f_new = system.derivative(tv + hv, &y_new);
+        k[STAGES] = f_new;
+        for (lane, slot) in slots.iter_mut().enumerate() {
+            let (Some(s), Some(h_new)) = (slot.as_mut(), accepted[lane]) else {
+                continue;
+            };
+            s.evaluations += 1;
+            s.rejected = false;
+            s.t_old = s.t;
+            s.t = if h[lane] == remaining[lane] {
+                s.problem.t_end
+            } else {
+                s.t + h[lane]
+            };
+            s.h = h_new;
+            s.steps += 1;
+            for i in 0..N {
+                y_old[i].0[lane] = y[i].0[lane];
+                y[i].0[lane] = y_new[i].0[lane];
+                f[i].0[lane] = f_new[i].0[lane];
+            }
+        }
+        // The dense output of this iteration's steps, built for all lanes the first time a
+        // lane asks for it (only accepted lanes' are used).
+        let mut t_old = [0.0; L];
+        let mut h_done = [0.0; L];
+        for (lane, s) in slots.iter().enumerate() {
+            if let (Some(s), Some(_)) = (s, accepted[lane]) {
+                (t_old[lane], h_done[lane]) = (s.t_old, s.t - s.t_old);
+            }
+        }
+        let mut dense: Option<DenseOutput<N, Lanes<L>>> = None;
+        for (lane, slot) in slots.iter_mut().enumerate() {
+            if accepted[lane].is_none() {
+                continue;
+            }
+            let s = slot.as_mut().expect("accepted lanes are occupied");
+            let (y_lane, f_lane) = (get_lane(&y, lane), get_lane(&f, lane));
+            if f_lane.iter().chain(&y_lane).any(|v| !v.is_finite()) {
+                let t = s.t;
+                done(
+                    slot.take().expect("occupied").problem,
+                    Err(OdeError::NonFinite { t }),
+                );
+                continue;
+            }
+            let current: [f64; M] =
+                std::array::from_fn(|i| s.problem.guards.guard(i, s.t, &y_lane));
+            let mut asked = false;
+            let terminal = step_events(
+                &s.problem.guards,
+                &s.events,
+                (&s.previous, &current),
+                (s.t_old, s.t),
+                &mut || {
+                    asked = true;
+                    dense
+                        .get_or_insert_with(|| {
+                            let (t_old, h) = (Lanes(t_old), Lanes(h_done));
+                            extended_stages(system, t_old, &y_old, h, &mut k);
+                            dense_output(t_old, h, &y_old, &y, &k)
+                        })
+                        .lane(lane)
+                },
+                &mut s.problem.observer,
+            );
+            if asked {
+                s.evaluations += STAGES_EXTENDED - STAGES - 1;
+            }
+            let end = match terminal {
+                Ok(terminal) => {
+                    finished(terminal, s.t, &y_lane, s.problem.t_end, s.steps).map(|solution| {
+                        Ok(Solution {
+                            evaluations: s.evaluations,
+                            ..solution
+                        })
+                    })
+                }
+                Err(e) => Some(Err(e)),
+            };
+            match end {
+                Some(result) => done(slot.take().expect("occupied").problem, result),
+                None => s.previous = current,
+            }
+        }
+    }
+}
+
+/// Starts `problem`: the checks, first derivative and first step size of
+/// [`super::integrate`] (through the scalar stepper, so they are its own).
+#[allow(clippy::type_complexity)]
+fn start<S, E, O, const N: usize, const M: usize>(
+    problem: LaneProblem<S, E, O, N>,
+    options: Options,
+) -> Result<(Lane<S, E, O, N, M>, [f64; N]), (LaneProblem<S, E, O, N>, OdeError)>
+where
+    S: OdeSystem<N>,
+    E: EventFunctions<N, M>,
+{
+    let (t0, y0, t_end) = (problem.t0, problem.y0, problem.t_end);
+    if !(t_end > t0) {
+        let e = OdeError::invalid("t_end", t_end, format!("must be after t0 = {t0}"));
+        return Err((problem, e));
+    }
+    let (f0, h, evaluations) = match Dop853::new(&problem.system, t0, y0, options) {
+        Ok(s) => (*s.derivative(), s.proposed_step(), s.evaluations()),
+        Err(e) => return Err((problem, e)),
+    };
+    let previous = std::array::from_fn(|i| problem.guards.guard(i, t0, &y0));
+    Ok((
+        Lane {
+            events: problem.guards.events(),
+            problem,
+            previous,
+            t: t0,
+            t_old: t0,
+            h,
+            rejected: false,
+            steps: 0,
+            evaluations,
+        },
+        f0,
+    ))
+}
