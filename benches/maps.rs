@@ -3,12 +3,14 @@
 //! k 125–1000 N/m, θ_td 0.1–0.6 rad.
 //!
 //! `cargo bench --bench maps`; criterion reports apex return maps per second (`elem/s`), on
-//! one core. Targets: exact (tolerance 1e-12) ≥ 50 000/s; geyer and gravity-corrected
+//! one core. The `exact (lockstep)` row maps the same conditions through
+//! [`apex_return_maps`], whose exact stances are integrated four at a time in lockstep, against
+//! the `exact` row's one at a time. Targets: exact (tolerance 1e-12) ≥ 50 000/s; geyer and gravity-corrected
 //! ≥ 5 million/s; schwind (10 iterations) ≥ 500 000/s; gravity-averaged within 2× the time of
 //! gravity-corrected.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
-use slipmap::apex_map::apex_return_map;
+use slipmap::apex_map::{apex_return_map, apex_return_maps};
 use slipmap::stance::{
     Geyer, GravityAveraged, GravityAveragedOptions, GravityCorrected, MethodSpec, StanceMap,
 };
@@ -53,6 +55,10 @@ fn bench(c: &mut Criterion) {
         let map = MethodSpec::from_name(name).unwrap().build().unwrap();
         group.bench_function(name, |b| b.iter(|| run(&*map, &conditions)));
     }
+    let exact = MethodSpec::from_name("exact").unwrap().build().unwrap();
+    group.bench_function("exact (lockstep)", |b| {
+        b.iter(|| black_box(apex_return_maps(&*exact, &conditions)))
+    });
     // The closed-form maps through their concrete types, as a library caller who names the
     // map gets them (the compiler inlines the stance into the apex map).
     group.bench_function("geyer (static)", |b| b.iter(|| run(&Geyer, &conditions)));

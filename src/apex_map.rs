@@ -97,7 +97,11 @@ pub fn apex_return_maps<M: StanceMap + ?Sized>(
 
 /// The step from its touchdown and the stance map's `result`.
 #[inline]
-fn step(params: &SlipParams, touchdown: Touchdown, result: StanceResult) -> Result<Step, SlipError> {
+fn step(
+    params: &SlipParams,
+    touchdown: Touchdown,
+    result: StanceResult,
+) -> Result<Step, SlipError> {
     let liftoff = result.liftoff_cartesian();
     let liftoff_velocity = liftoff.map(|c| (c.vx, c.vy));
     let next_apex = match (result.outcome(), liftoff) {

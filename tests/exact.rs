@@ -5,8 +5,9 @@ mod common;
 use common::reference::{self, Reference};
 use common::Rng;
 use slipmap::apex_map::apex_return_map;
+use slipmap::experiments::config::StudyConfig;
 use slipmap::flight::{apex_to_touchdown, liftoff_to_apex};
-use slipmap::stance::{stance, stance_path, ExactStance};
+use slipmap::stance::{stance, stance_path, stances, ExactStance};
 use slipmap::{ApexState, Outcome, PolarState, SlipParams};
 
 /// A random condition in the robustness ranges: m 0.2–100 kg, l0 0.1–1.5 m, g 1–25 m/s²,
@@ -371,4 +372,59 @@ fn a_dip_below_resolution_is_expanded_at_touchdown() {
     ));
     let e0 = td.stance_energy(&params);
     assert!(close(lo.stance_energy(&params), e0, 1e-14, 0.0));
+}
+
+#[test]
+fn lockstep_liftoffs_equal_one_at_a_time_on_the_default_study() {
+    // Every true step of the default study (its grid at the true neutral angles), stance by
+    // stance through the scalar integrator and all together through the lockstep one. The
+    // tolerance would allow differences of about 1e-12 in each dimensionless liftoff
+    // component, but the lockstep integrator performs each lane's operations in the scalar
+    // order, so the measured difference is zero and the test asks for that.
+    let mut study = StudyConfig::default().study().unwrap();
+    study.methods.clear();
+    let (conditions, _) = study.run(0..study.grid.len(), &|_| {}).unwrap();
+    let exact = ExactStance::default();
+    let touchdowns: Vec<(SlipParams, PolarState)> = conditions
+        .iter()
+        .filter_map(|c| {
+            let params = SlipParams::paper(c.stiffness).ok()?;
+            let apex = ApexState::new(c.apex_height, c.apex_speed).ok()?;
+            let td = apex_to_touchdown(&params, &apex, c.touchdown_angle?).ok()?;
+            Some((params, td.state))
+        })
+        .collect();
+    assert!(touchdowns.len() > 20_000, "{}", touchdowns.len());
+    let together = stances(&exact, &touchdowns);
+    // Largest difference per liftoff component, stance time and compression.
+    let mut max_difference = [0.0f64; 6];
+    let mut lifted_off = 0;
+    for ((params, td), lockstep) in touchdowns.iter().zip(&together) {
+        let alone = stance(&exact, params, td).unwrap();
+        let lockstep = lockstep.as_ref().unwrap();
+        assert_eq!(alone.outcome(), lockstep.outcome(), "{td:?}");
+        let (Some(a), Some(b)) = (alone.liftoff(), lockstep.liftoff()) else {
+            continue;
+        };
+        lifted_off += 1;
+        let pairs = [
+            (a.length, b.length),
+            (a.angle, b.angle),
+            (a.length_rate, b.length_rate),
+            (a.angle_rate, b.angle_rate),
+            (
+                alone.stance_time().unwrap(),
+                lockstep.stance_time().unwrap(),
+            ),
+            (
+                alone.max_compression().unwrap(),
+                lockstep.max_compression().unwrap(),
+            ),
+        ];
+        for (m, (x, y)) in max_difference.iter_mut().zip(pairs) {
+            *m = m.max((x - y).abs());
+        }
+    }
+    assert!(lifted_off > 20_000, "{lifted_off}");
+    assert_eq!(max_difference, [0.0; 6], "largest differences");
 }

@@ -8,11 +8,17 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::grid::Grid;
-use crate::apex_map::{apex_error, apex_return_map, percentage_error, NextApex, Step};
+use crate::apex_map::{
+    apex_error, apex_return_map, apex_return_maps, percentage_error, NextApex, Step,
+};
 use crate::error::SlipError;
 use crate::model::{ApexState, Outcome, SlipParams};
 use crate::neutral::neutral_angle_seeded;
 use crate::stance::{GravityAveraged, StanceMap};
+
+/// Conditions whose true steps are computed together (a few lockstep batches; small enough
+/// to spread over the cores).
+const TRUTH_BLOCK: usize = 64;
 
 /// A stance map under a name of the study's choosing (the method's key in every output).
 pub struct NamedMap {
@@ -263,16 +269,23 @@ impl Study {
         timing.neutral = clock.elapsed().as_secs_f64();
 
         let clock = Instant::now();
-        let mut conditions: Vec<Condition> = range
-            .clone()
+        // In blocks, whose true steps are integrated together (in lockstep for the exact map).
+        let blocks: Vec<Range<usize>> = (range.start..range.end)
+            .step_by(TRUTH_BLOCK)
+            .map(|start| start..(start + TRUTH_BLOCK).min(range.end))
+            .collect();
+        let blocks: Vec<Vec<Condition>> = blocks
             .into_par_iter()
-            .with_min_len(16)
-            .map(|i| {
-                let c = self.truth_of(i, neutral[self.grid.neutral_index(i) - first_triple]);
-                progress(1);
-                c
+            .map(|block| {
+                let len = block.len() as u64;
+                let conditions = self.truths_of(block, &|i| {
+                    neutral[self.grid.neutral_index(i) - first_triple]
+                });
+                progress(len);
+                conditions
             })
             .collect::<Result<_, SlipError>>()?;
+        let mut conditions: Vec<Condition> = blocks.into_iter().flatten().collect();
         timing.truth = clock.elapsed().as_secs_f64();
 
         for method in &self.methods {
@@ -294,7 +307,37 @@ impl Study {
         Ok((conditions, timing))
     }
 
-    fn truth_of(&self, index: usize, neutral: Option<f64>) -> Result<Condition, SlipError> {
+    /// The conditions of `block` with their true steps; `neutral` gives each one's true
+    /// neutral angle.
+    fn truths_of(
+        &self,
+        block: Range<usize>,
+        neutral: &dyn Fn(usize) -> Option<f64>,
+    ) -> Result<Vec<Condition>, SlipError> {
+        let mut conditions = Vec::with_capacity(block.len());
+        let mut steps = Vec::with_capacity(block.len());
+        for index in block {
+            let (c, step) = self.condition(index, neutral(index));
+            conditions.push(c);
+            steps.extend(step);
+        }
+        let mut steps = apex_return_maps(&*self.truth, &steps).into_iter();
+        for c in &mut conditions {
+            if c.invalid.is_none() {
+                let step = steps.next().expect("one step per condition to run");
+                self.judge(c, step)?;
+            }
+        }
+        Ok(conditions)
+    }
+
+    /// Condition `index` before its true step, and what that step needs unless the
+    /// condition is already invalid.
+    fn condition(
+        &self,
+        index: usize,
+        neutral: Option<f64>,
+    ) -> (Condition, Option<(SlipParams, ApexState, f64)>) {
         let (apex_height, apex_speed, stiffness, relative_angle) = self.values(index);
         let mut c = Condition {
             index,
@@ -310,17 +353,22 @@ impl Study {
         };
         let Some((apex, params)) = self.point(index) else {
             c.invalid = Some(InvalidReason::InvalidInput);
-            return Ok(c);
+            return (c, None);
         };
         let Some(angle) = c.touchdown_angle else {
             c.invalid = Some(InvalidReason::NoNeutralAngle);
-            return Ok(c);
+            return (c, None);
         };
-        let step = match apex_return_map(&*self.truth, &params, &apex, angle) {
+        (c, Some((params, apex, angle)))
+    }
+
+    /// Records the true `step` of `c` and whether it is valid.
+    fn judge(&self, c: &mut Condition, step: Result<Step, SlipError>) -> Result<(), SlipError> {
+        let step = match step {
             Ok(step) => step,
             Err(SlipError::InvalidValue { .. }) => {
                 c.invalid = Some(InvalidReason::TouchdownOutOfRange);
-                return Ok(c);
+                return Ok(());
             }
             Err(e) => return Err(e),
         };
@@ -348,7 +396,7 @@ impl Study {
             (Outcome::Falls, _) => Some(InvalidReason::Falls),
             (Outcome::NoSolution, _) => Some(InvalidReason::NoSolution),
         };
-        Ok(c)
+        Ok(())
     }
 
     fn method_on(

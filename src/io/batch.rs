@@ -15,7 +15,7 @@ use std::io::{Read, Write};
 use csv::StringRecord;
 use rayon::prelude::*;
 
-use crate::apex_map::apex_return_map;
+use crate::apex_map::{apex_return_map, apex_return_maps, Step};
 use crate::error::SlipError;
 use crate::io::IoSource;
 use crate::model::{ApexState, SlipParams};
@@ -107,16 +107,40 @@ impl RowResult {
 
 /// Evaluates one row with `map`. Never fails: invalid values become [`INVALID_INPUT`].
 pub fn evaluate<M: StanceMap + ?Sized>(map: &M, inputs: &Inputs) -> RowResult {
+    row_result(
+        step_inputs(inputs)
+            .and_then(|(params, apex, angle)| apex_return_map(map, &params, &apex, angle)),
+    )
+}
+
+/// [`evaluate`] on every row of `rows`, in order, with the stances computed together
+/// ([`apex_return_maps`]: the exact map integrates them in lockstep). The same results.
+pub fn evaluate_all<M: StanceMap + ?Sized>(map: &M, rows: &[Inputs]) -> Vec<RowResult> {
+    let inputs: Vec<_> = rows.iter().map(step_inputs).collect();
+    let valid: Vec<_> = inputs
+        .iter()
+        .filter_map(|i| i.as_ref().ok().copied())
+        .collect();
+    let mut steps = apex_return_maps(map, &valid).into_iter();
+    inputs
+        .into_iter()
+        .map(|i| row_result(i.and_then(|_| steps.next().expect("one step per valid row"))))
+        .collect()
+}
+
+/// The parameters, apex and touchdown angle of a row.
+fn step_inputs(inputs: &Inputs) -> Result<(SlipParams, ApexState, f64), SlipError> {
     let [height, speed, angle, stiffness, mass, leg_length, gravity] = *inputs;
-    let step = SlipParams::builder(stiffness)
+    let params = SlipParams::builder(stiffness)
         .mass(mass)
         .leg_length(leg_length)
         .gravity(gravity)
-        .build()
-        .and_then(|params| {
-            let apex = ApexState::new(height, speed)?;
-            apex_return_map(map, &params, &apex, angle)
-        });
+        .build()?;
+    Ok((params, ApexState::new(height, speed)?, angle))
+}
+
+/// The output of a row from its step.
+fn row_result(step: Result<Step, SlipError>) -> RowResult {
     match step {
         Ok(step) => {
             let lo = step.stance.liftoff();
@@ -446,16 +470,28 @@ where
             .map(|(task, flaws)| {
                 let mut bytes = Vec::with_capacity(task.len() * 160);
                 let mut outcomes = Vec::with_capacity(task.len());
+                // Each row's result when it is decided before evaluation, and the inputs of
+                // the others, evaluated together.
+                let mut decided = Vec::with_capacity(task.len());
+                let mut inputs = Vec::with_capacity(task.len());
                 for (record, flaw) in task.iter().zip(flaws) {
                     let line = record.position().map_or(0, |p| p.line());
-                    let result = match flaw {
-                        Some(e) => RowResult::invalid_input(e),
+                    decided.push(match flaw {
+                        Some(e) => Some(RowResult::invalid_input(e)),
                         None => match layout.parse(record, line) {
-                            Ok(inputs) => evaluate(map, &inputs),
-                            Err(e) if lenient => RowResult::invalid_input(&e),
+                            Ok(row) => {
+                                inputs.push(row);
+                                None
+                            }
+                            Err(e) if lenient => Some(RowResult::invalid_input(&e)),
                             Err(e) => return Err(e),
                         },
-                    };
+                    });
+                }
+                let mut evaluated = evaluate_all(map, &inputs).into_iter();
+                for (record, result) in task.iter().zip(decided) {
+                    let result =
+                        result.unwrap_or_else(|| evaluated.next().expect("one result per row"));
                     push_row(&mut bytes, record, &result);
                     outcomes.push(result.outcome);
                 }

@@ -1,7 +1,7 @@
 //! The DOP853 stepper: one accepted adaptive step at a time, with the dense output of the last
 //! step built on demand.
 
-use super::lanes::{Arithmetic, Lanes};
+use super::lanes::Arithmetic;
 use super::tableau::{A, BHH, C, D, E5, STAGES, STAGES_EXTENDED};
 use super::OdeError;
 use super::{OdeSystem, Options};
@@ -35,8 +35,7 @@ pub struct Dop853<'a, S, const N: usize> {
     evaluations: usize,
 }
 
-/// The 7th-order continuous extension of one accepted step, valid on `[t_old, t_old + h]`;
-/// with `T` = [`super::Lanes`], that of one step in each lane.
+/// The 7th-order continuous extension of one accepted step, valid on `[t_old, t_old + h]`.
 #[derive(Debug, Clone, Copy)]
 pub struct DenseOutput<const N: usize, T = f64> {
     t_old: T,
@@ -77,39 +76,60 @@ impl<const N: usize> DenseOutput<N> {
     }
 }
 
-impl<const N: usize, const L: usize> DenseOutput<N, Lanes<L>> {
-    /// The dense output of lane `lane`.
-    pub fn lane(&self, lane: usize) -> DenseOutput<N> {
-        DenseOutput {
-            t_old: self.t_old.0[lane],
-            h: self.h.0[lane],
-            y_old: self.y_old.map(|v| v.0[lane]),
-            coefficients: self.coefficients.map(|row| row.map(|v| v.0[lane])),
-        }
-    }
-}
-
 /// Stage derivatives of one step: stages 0–11 of the step proper, 12 at the new point, 13–15
 /// for the dense output.
 pub(super) type Stages<T, const N: usize> = [[T; N]; STAGES_EXTENDED];
 
+/// The first `S` weights of a row of the tableau, as an array whose length the compiler knows.
+const fn row<const S: usize>(row: &[f64; STAGES_EXTENDED]) -> [f64; S] {
+    let mut out = [0.0; S];
+    let mut j = 0;
+    while j < S {
+        out[j] = row[j];
+        j += 1;
+    }
+    out
+}
+
+/// `Σ_j w_j k_j[i]`. Inlined with a constant row of the tableau, the loop unrolls and the
+/// terms of zero weight vanish: leaving out `0 · k_j` (`±0`) does not change a sum of finite
+/// terms that starts at `+0`.
+#[inline(always)]
+fn weighted_sum<T: Arithmetic, const N: usize, const S: usize>(
+    weights: &[f64; S],
+    k: &Stages<T, N>,
+    i: usize,
+) -> T {
+    let mut sum = T::splat(0.0);
+    for j in 0..S {
+        if weights[j] != 0.0 {
+            sum = sum + T::splat(weights[j]) * k[j][i];
+        }
+    }
+    sum
+}
+
 /// `y + h Σ_j w_j k_j` over the weights of one row of the tableau (the stage sums).
 #[inline(always)]
-fn axpy_stages<T: Arithmetic, const N: usize>(
+fn axpy_stages<T: Arithmetic, const N: usize, const S: usize>(
     y: &[T; N],
     h: T,
-    weights: &[f64],
+    weights: &[f64; S],
     k: &Stages<T, N>,
 ) -> [T; N] {
     let mut out = *y;
     for i in 0..N {
-        let mut sum = T::splat(0.0);
-        for (&w, kj) in weights.iter().zip(k.iter()) {
-            sum = sum + T::splat(w) * kj[i];
-        }
-        out[i] = out[i] + h * sum;
+        out[i] = out[i] + h * weighted_sum(weights, k, i);
     }
     out
+}
+
+/// Stage `$s` (its weights on stages `0..$s`) from `(t, y)`, one evaluation.
+macro_rules! stage {
+    ($system:expr, $t:expr, $y:expr, $h:expr, $k:expr, $($s:literal)*) => {$(
+        let ys = axpy_stages($y, $h, &const { row::<$s>(&A[$s]) }, $k);
+        $k[$s] = $system.derivative($t + T::splat(C[$s]) * $h, &ys);
+    )*};
 }
 
 /// Stages 1–11 of a step of size `h` from `(t, y)` (stage 0, the derivative at `(t, y)`, is
@@ -122,11 +142,8 @@ pub(super) fn step_stages<T: Arithmetic, S: OdeSystem<N, T> + ?Sized, const N: u
     h: T,
     k: &mut Stages<T, N>,
 ) -> [T; N] {
-    for s in 1..STAGES {
-        let ys = axpy_stages(y, h, &A[s][..s], k);
-        k[s] = system.derivative(t + T::splat(C[s]) * h, &ys);
-    }
-    axpy_stages(y, h, &A[STAGES][..STAGES], k)
+    stage!(system, t, y, h, k, 1 2 3 4 5 6 7 8 9 10 11);
+    axpy_stages(y, h, &const { row::<STAGES>(&A[STAGES]) }, k)
 }
 
 /// Stages 13–15 of the step of size `h` from `(t_old, y_old)`, for its dense output. Three
@@ -139,10 +156,7 @@ pub(super) fn extended_stages<T: Arithmetic, S: OdeSystem<N, T> + ?Sized, const 
     h: T,
     k: &mut Stages<T, N>,
 ) {
-    for s in STAGES + 1..STAGES_EXTENDED {
-        let ys = axpy_stages(y_old, h, &A[s][..s], k);
-        k[s] = system.derivative(t_old + T::splat(C[s]) * h, &ys);
-    }
+    stage!(system, t_old, y_old, h, k, 13 14 15);
 }
 
 /// The sums of squares of the scaled 5th- and 3rd-order error estimates of a step from `y` to
@@ -159,12 +173,8 @@ pub(super) fn error_sums<T: Arithmetic, const N: usize>(
     let (mut err5, mut err3) = (T::splat(0.0), T::splat(0.0));
     for i in 0..N {
         let sk = atol + rtol * y[i].abs().max(y_new[i].abs());
-        let mut e5 = T::splat(0.0);
-        let mut e3 = T::splat(0.0);
-        for j in 0..STAGES {
-            e5 = e5 + T::splat(E5[j]) * k[j][i];
-            e3 = e3 + T::splat(A[STAGES][j]) * k[j][i];
-        }
+        let e5 = weighted_sum(&E5, k, i);
+        let mut e3 = weighted_sum(&const { row::<STAGES>(&A[STAGES]) }, k, i);
         for (j, bhh) in BHH {
             e3 = e3 - T::splat(bhh) * k[j][i];
         }
@@ -205,11 +215,7 @@ pub(super) fn dense_output<T: Arithmetic, const N: usize>(
         r[1][i] = h * f_old - dy;
         r[2][i] = T::splat(2.0) * dy - h * (f_new + f_old);
         for (row, d) in D.iter().enumerate() {
-            let mut sum = T::splat(0.0);
-            for j in 0..STAGES_EXTENDED {
-                sum = sum + T::splat(d[j]) * k[j][i];
-            }
-            r[3 + row][i] = h * sum;
+            r[3 + row][i] = h * weighted_sum(d, k, i);
         }
     }
     DenseOutput {
@@ -406,8 +412,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
     /// being finite.
     pub fn step(&mut self, t_bound: f64) -> Result<(), OdeError> {
         loop {
-            let (h, remaining) =
-                attempt_size(&self.options, self.steps, self.t, self.h, t_bound)?;
+            let (h, remaining) = attempt_size(&self.options, self.steps, self.t, self.h, t_bound)?;
             self.k[0] = self.f;
             let y_new = step_stages(self.system, self.t, &self.y, h, &mut self.k);
             self.evaluations += STAGES - 1;

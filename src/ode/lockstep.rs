@@ -15,13 +15,12 @@
 
 use super::dop853::{
     attempt_size, dense_output, error_norm, error_sums, extended_stages, step_stages, verdict,
-    DenseOutput, Dop853, Stages, Verdict,
+    Dop853, Stages, Verdict,
 };
 use super::lanes::Lanes;
 use super::tableau::{STAGES, STAGES_EXTENDED};
 use super::{
-    finished, step_events, Event, EventFunctions, Observer, OdeError, OdeSystem, Options,
-    Solution,
+    finished, step_events, Event, EventFunctions, Observer, OdeError, OdeSystem, Options, Solution,
 };
 
 /// A system of a family whose members differ in parameters, integrated `L` at a time.
@@ -87,6 +86,10 @@ fn get_lane<const N: usize, const L: usize>(lanes: &[Lanes<L>; N], lane: usize) 
 /// lockstep, and hands each back to `done` with its solution (or its error) as it finishes;
 /// problems finish in no particular order. Results are identical to [`super::integrate`]'s
 /// on each problem alone, evaluation counts included.
+///
+/// Always inlined, so that a caller compiled for wider vector registers (`#[target_feature]`)
+/// gets the whole integrator compiled for them.
+#[inline(always)]
 pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
     problems: impl IntoIterator<Item = LaneProblem<S, E, O, N>>,
     options: Options,
@@ -113,7 +116,8 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
                     let Some(problem) = queue.next() else { break };
                     match start(problem, options) {
                         Ok((started, f0)) => {
-                            let lanes = system.get_or_insert_with(|| started.problem.system.splat());
+                            let lanes =
+                                system.get_or_insert_with(|| started.problem.system.splat());
                             started.problem.system.put(lanes, lane);
                             put_lane(&mut y, lane, &started.problem.y0);
                             put_lane(&mut f, lane, &f0);
@@ -181,16 +185,6 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
                 f[i].0[lane] = f_new[i].0[lane];
             }
         }
-        // The dense output of this iteration's steps, built for all lanes the first time a
-        // lane asks for it (only accepted lanes' are used).
-        let mut t_old = [0.0; L];
-        let mut h_done = [0.0; L];
-        for (lane, s) in slots.iter().enumerate() {
-            if let (Some(s), Some(_)) = (s, accepted[lane]) {
-                (t_old[lane], h_done[lane]) = (s.t_old, s.t - s.t_old);
-            }
-        }
-        let mut dense: Option<DenseOutput<N, Lanes<L>>> = None;
         for (lane, slot) in slots.iter_mut().enumerate() {
             if accepted[lane].is_none() {
                 continue;
@@ -205,25 +199,30 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
                 );
                 continue;
             }
-            let current: [f64; M] =
-                std::array::from_fn(|i| s.problem.guards.guard(i, s.t, &y_lane));
+            let LaneProblem {
+                system: member,
+                guards,
+                observer,
+                ..
+            } = &mut s.problem;
+            let current: [f64; M] = std::array::from_fn(|i| guards.guard(i, s.t, &y_lane));
             let mut asked = false;
+            // A step with an event is rare: its dense output is built for its lane alone.
+            let (t_old, t_new) = (s.t_old, s.t);
             let terminal = step_events(
-                &s.problem.guards,
+                &*guards,
                 &s.events,
                 (&s.previous, &current),
-                (s.t_old, s.t),
+                (t_old, t_new),
                 &mut || {
                     asked = true;
-                    dense
-                        .get_or_insert_with(|| {
-                            let (t_old, h) = (Lanes(t_old), Lanes(h_done));
-                            extended_stages(system, t_old, &y_old, h, &mut k);
-                            dense_output(t_old, h, &y_old, &y, &k)
-                        })
-                        .lane(lane)
+                    let mut stages: Stages<f64, N> = k.map(|stage| get_lane(&stage, lane));
+                    let y_start = get_lane(&y_old, lane);
+                    let h = t_new - t_old;
+                    extended_stages(&*member, t_old, &y_start, h, &mut stages);
+                    dense_output(t_old, h, &y_start, &y_lane, &stages)
                 },
-                &mut s.problem.observer,
+                observer,
             );
             if asked {
                 s.evaluations += STAGES_EXTENDED - STAGES - 1;

@@ -482,15 +482,21 @@ fn problems_in_lockstep_end_with_the_bits_they_end_with_alone() {
         .collect();
     assert!(matches!(alone[11].0, Err(OdeError::InvalidValue { .. })));
     assert!(matches!(alone[12].0, Err(OdeError::StepLimit { .. })));
-    assert!(alone.iter().any(|(s, _)| s
-        .as_ref()
-        .is_ok_and(|s| s.terminal_event.is_none())));
-    assert!(alone.iter().any(|(s, _)| s
-        .as_ref()
-        .is_ok_and(|s| s.terminal_event.is_some())));
+    assert!(alone
+        .iter()
+        .any(|(s, _)| s.as_ref().is_ok_and(|s| s.terminal_event.is_none())));
+    assert!(alone
+        .iter()
+        .any(|(s, _)| s.as_ref().is_ok_and(|s| s.terminal_event.is_some())));
     let bits = |r: &[(Result<Solution<2>, OdeError>, Vec<(usize, f64)>)]| format!("{r:?}");
-    assert_eq!(bits(&in_lockstep::<4>(&problems, &guards, options)), bits(&alone));
-    assert_eq!(bits(&in_lockstep::<3>(&problems, &guards, options)), bits(&alone));
+    assert_eq!(
+        bits(&in_lockstep::<4>(&problems, &guards, options)),
+        bits(&alone)
+    );
+    assert_eq!(
+        bits(&in_lockstep::<3>(&problems, &guards, options)),
+        bits(&alone)
+    );
     assert_eq!(
         bits(&in_lockstep::<4>(&problems[..2], &guards, options)),
         bits(&alone[..2])

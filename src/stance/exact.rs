@@ -31,7 +31,7 @@ use crate::error::SlipError;
 use crate::model::{CartesianState, PolarState, SlipParams};
 use crate::ode::{
     integrate, integrate_lanes, Arithmetic, DenseOutput, Direction, Event, EventFunctions,
-    EventHit, LaneProblem, LaneSystem, Lanes, Observer, OdeSystem, Options, Solution,
+    EventHit, LaneProblem, LaneSystem, Lanes, Observer, OdeError, OdeSystem, Options, Solution,
 };
 use crate::stance::{NoLiftoff, StanceMap, StanceResult};
 
@@ -238,8 +238,9 @@ impl ExactStance {
         &self,
         stances: &[(SlipParams, PolarState)],
     ) -> Vec<Result<StanceResult, SlipError>> {
-        let mut out: Vec<Option<Result<StanceResult, SlipError>>> =
-            std::iter::repeat_with(|| None).take(stances.len()).collect();
+        let mut out: Vec<Option<Result<StanceResult, SlipError>>> = std::iter::repeat_with(|| None)
+            .take(stances.len())
+            .collect();
         let mut queue = Vec::with_capacity(stances.len());
         for (index, (params, touchdown)) in stances.iter().enumerate() {
             match Stance::start(params, touchdown, None) {
@@ -260,7 +261,7 @@ impl ExactStance {
             },
             observer: (index, stance),
         });
-        integrate_lanes::<_, _, _, 4, 3, LANES>(problems, self.options, |problem, solution| {
+        in_lockstep(problems, self.options, &mut |problem, solution| {
             let (index, mut stance) = problem.observer;
             out[index] = Some(
                 solution
@@ -272,6 +273,40 @@ impl ExactStance {
             .map(|r| r.expect("every stance has its result"))
             .collect()
     }
+}
+
+/// A stance as a problem for the lockstep integrator, with its position in the batch.
+type LaneStance = LaneProblem<Dynamics<f64>, Guards, (usize, Stance), 4>;
+
+/// What [`in_lockstep`] hands back for each stance.
+type Finished<'a> = dyn FnMut(LaneStance, Result<Solution<4>, OdeError>) + 'a;
+
+/// Integrates `stances` [`LANES`] at a time ([`integrate_lanes`]). On x86-64 processors with
+/// AVX the integrator is compiled for AVX too and chosen at run time: one 256-bit register
+/// holds four lanes where SSE2, the baseline, holds two. The operations are the same IEEE
+/// ones (no fused multiply-adds), so are the results.
+fn in_lockstep(
+    stances: impl Iterator<Item = LaneStance>,
+    options: Options,
+    done: &mut Finished<'_>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the processor has AVX.
+        return unsafe { in_lockstep_avx(stances, options, done) };
+    }
+    integrate_lanes::<_, _, _, 4, 3, LANES>(stances, options, done)
+}
+
+/// [`integrate_lanes`] compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn in_lockstep_avx(
+    stances: impl Iterator<Item = LaneStance>,
+    options: Options,
+    done: &mut Finished<'_>,
+) {
+    integrate_lanes::<_, _, _, 4, 3, LANES>(stances, options, done)
 }
 
 /// What one stance needs from its start to its result: its units, dynamics, guards and
