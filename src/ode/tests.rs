@@ -406,12 +406,15 @@ impl<const L: usize> LaneSystem<2, L> for Spring<f64> {
     }
 }
 
+/// How one problem ended, with the events it recorded.
+type Outcome = (Result<Solution<2>, OdeError>, Vec<(usize, f64)>);
+
 /// Every problem of `problems` through [`integrate_lanes`] with `L` lanes, in input order.
 fn in_lockstep<const L: usize>(
     problems: &[(f64, [f64; 2], f64)],
     guards: &Crossings<2>,
     options: Options,
-) -> Vec<(Result<Solution<2>, OdeError>, Vec<(usize, f64)>)> {
+) -> Vec<Outcome> {
     let mut out: Vec<_> = problems.iter().map(|_| None).collect();
     let queue = problems
         .iter()
@@ -488,7 +491,7 @@ fn problems_in_lockstep_end_with_the_bits_they_end_with_alone() {
     assert!(alone
         .iter()
         .any(|(s, _)| s.as_ref().is_ok_and(|s| s.terminal_event.is_some())));
-    let bits = |r: &[(Result<Solution<2>, OdeError>, Vec<(usize, f64)>)]| format!("{r:?}");
+    let bits = |r: &[Outcome]| format!("{r:?}");
     assert_eq!(
         bits(&in_lockstep::<4>(&problems, &guards, options)),
         bits(&alone)

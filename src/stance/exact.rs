@@ -555,7 +555,7 @@ impl Stance {
         solution: Solution<4>,
         options: Options,
     ) -> Result<Solution<4>, SlipError> {
-        if !solution.terminal_event.is_some_and(|e| e.index == BOTTOM) {
+        if solution.terminal_event.is_none_or(|e| e.index != BOTTOM) {
             return Ok(solution);
         }
         let z = solution.y;
