@@ -533,6 +533,7 @@ fn the_leg_losses_reach_the_maps_and_a_map_that_refuses_them_says_why_in_its_row
     let controls = [Controls {
         touchdown_angle: angle,
         stiffness: None,
+        energy_input: None,
     }; 3];
     let sim = simulate(&ExactStance::default(), &params, &apex, &controls, None).unwrap();
     assert_eq!(run["runs"][0]["outcome"], sim.outcome().as_str());
