@@ -119,7 +119,9 @@ def test_invalid_mark_keeps_the_valid_rows():
 
 def test_methods_list_names_references_and_default_options():
     by_name = {m.name: m for m in slipmap.methods()}
-    assert set(by_name) == {"exact", "geyer", "gravity-corrected", "schwind", "gravity-averaged"}
+    assert set(by_name) == {
+        "exact", "geyer", "gravity-corrected", "schwind", "gravity-averaged", "damped"
+    }
     assert by_name["exact"].options == {"tolerance": 1e-12}
     assert by_name["schwind"].options["iterations"] == 10
     assert all(m.reference for m in by_name.values())

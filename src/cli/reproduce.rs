@@ -21,6 +21,7 @@ Study file (TOML; every section and key optional, defaults shown; docs/study-fil
   apex_speed     = { min = 0.0,   max = 8.0,    count = 17 }  # m/s
   stiffness      = { min = 125.0, max = 1000.0, count = 15 }  # N/m
   relative_angle = { min = -0.4,  max = 0.4,    count = 20 }  # rad from neutral
+  damping_ratio  = { min = 0.0,   max = 0.0,    count = 1 }   # leg ζ (docs/damped-study.toml)
   [parameters]
   mass = 1.0
   leg_length = 1.0
@@ -36,10 +37,11 @@ Study file (TOML; every section and key optional, defaults shown; docs/study-fil
   relative_angle = 0.2
   [[methods]]            # one per map; none given: the paper's maps and gravity-averaged
   name = \"schwind-3\"     # key in every output (default: the method)
-  method = \"schwind\"     # exact, geyer, gravity-corrected, schwind, gravity-averaged
+  method = \"schwind\"     # exact, geyer, gravity-corrected, schwind, gravity-averaged, damped
   iterations = 3         # the method's options, as for --option
 Errors name the line. Grid points that break a rule (apex height <= 0, speed < 0,
-stiffness <= 0) are conditions with invalid_reason = invalid_input.";
+stiffness <= 0) are conditions with invalid_reason = invalid_input. With damping_ratio > 0 the
+maps that do not model leg losses are evaluated on the damping_ratio = 0 conditions only.";
 
 pub const MERGE_EXAMPLE: &str = "Example:
   for i in 0 1 2; do slipmap reproduce --shard $i/3 --out shard-$i; done

@@ -10,7 +10,8 @@ use crate::error::SlipError;
 use crate::io::IoSource;
 use crate::model::Outcome;
 
-/// The columns of `conditions.csv` before the per-method ones.
+/// The columns of `conditions.csv` before the per-method ones; a study that varies the leg
+/// damping has [`DAMPING_COLUMN`] after `relative_angle` as well.
 pub const CONDITION_COLUMNS: [&str; 16] = [
     "index",
     "apex_height",
@@ -30,6 +31,12 @@ pub const CONDITION_COLUMNS: [&str; 16] = [
     "true_max_compression",
 ];
 
+/// The column of the damping ratio `ζ`, in the studies that vary it.
+pub const DAMPING_COLUMN: &str = "damping_ratio";
+
+/// Position of [`DAMPING_COLUMN`] among the condition columns.
+const DAMPING_POSITION: usize = 5;
+
 /// Per-method column suffixes.
 pub const METHOD_COLUMNS: [&str; 3] = ["outcome", "pe_ap", "pe_lov"];
 
@@ -37,9 +44,22 @@ fn io_err(e: impl IoSource) -> SlipError {
     SlipError::io("conditions.csv", e.into_io())
 }
 
-/// The header of `conditions.csv` for the given method keys.
-pub fn conditions_header(methods: &[String]) -> Vec<String> {
-    let mut h: Vec<String> = CONDITION_COLUMNS.iter().map(|s| s.to_string()).collect();
+/// The condition columns, with the damping ratio when `damped`.
+fn condition_columns(damped: bool) -> Vec<&'static str> {
+    let mut columns = CONDITION_COLUMNS.to_vec();
+    if damped {
+        columns.insert(DAMPING_POSITION, DAMPING_COLUMN);
+    }
+    columns
+}
+
+/// The header of `conditions.csv` for the given method keys, with the damping ratio column
+/// when `damped`.
+pub fn conditions_header(methods: &[String], damped: bool) -> Vec<String> {
+    let mut h: Vec<String> = condition_columns(damped)
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
     for m in methods {
         for suffix in METHOD_COLUMNS {
             h.push(format!("{m}_{suffix}"));
@@ -50,14 +70,18 @@ pub fn conditions_header(methods: &[String]) -> Vec<String> {
 
 /// Appends one row of `conditions.csv` for `c` (with its line end) to `out`. Every cell is a
 /// number, a name or empty, so none needs CSV quoting; numbers are the shortest decimals that
-/// parse back to the same bits.
-pub fn push_condition_row(out: &mut Vec<u8>, c: &Condition) {
+/// parse back to the same bits. `damped` adds the damping ratio column.
+pub fn push_condition_row(out: &mut Vec<u8>, c: &Condition, damped: bool) {
     use crate::io::number::push_opt;
     let t = c.truth;
     let next = t.and_then(|t| t.next_apex);
     let v = t.and_then(|t| t.liftoff_velocity);
     let _ = write!(out, "{}", c.index);
-    for x in [c.apex_height, c.apex_speed, c.stiffness, c.relative_angle] {
+    let damping = damped.then_some(c.damping_ratio);
+    for x in [c.apex_height, c.apex_speed, c.stiffness, c.relative_angle]
+        .into_iter()
+        .chain(damping)
+    {
         out.push(b',');
         crate::io::number::push_f64(out, x);
     }
@@ -97,43 +121,49 @@ pub fn push_condition_row(out: &mut Vec<u8>, c: &Condition) {
 }
 
 /// The header line of `conditions.csv` (CSV bytes with its line end).
-pub fn header_line(methods: &[String]) -> Vec<u8> {
+pub fn header_line(methods: &[String], damped: bool) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(conditions_header(methods))
+    w.write_record(conditions_header(methods, damped))
         .expect("writing to memory cannot fail");
     w.into_inner().expect("writing to memory cannot fail")
 }
 
 /// The rows of `conditions.csv` for `conditions`, formatted in parallel and concatenated in
 /// their order.
-pub fn condition_rows(conditions: &[Condition]) -> Vec<u8> {
+pub fn condition_rows(conditions: &[Condition], damped: bool) -> Vec<u8> {
     use rayon::prelude::*;
     let pieces: Vec<Vec<u8>> = conditions
         .par_chunks(64)
         .map(|part| {
             let mut bytes = Vec::with_capacity(part.len() * 400);
-            part.iter().for_each(|c| push_condition_row(&mut bytes, c));
+            part.iter()
+                .for_each(|c| push_condition_row(&mut bytes, c, damped));
             bytes
         })
         .collect();
     pieces.concat()
 }
 
-/// Writes `conditions` as CSV rows, with the header when `header` is set.
+/// Writes `conditions` as CSV rows, with the header when `header` is set and the damping
+/// ratio column when `damped`.
 pub fn write_conditions<W: Write>(
     mut out: W,
     methods: &[String],
     conditions: &[Condition],
     header: bool,
+    damped: bool,
 ) -> Result<(), SlipError> {
     if header {
-        out.write_all(&header_line(methods)).map_err(io_err)?;
+        out.write_all(&header_line(methods, damped))
+            .map_err(io_err)?;
     }
-    out.write_all(&condition_rows(conditions)).map_err(io_err)?;
+    out.write_all(&condition_rows(conditions, damped))
+        .map_err(io_err)?;
     out.flush().map_err(io_err)
 }
 
-/// Reads `conditions.csv` back: the method keys and the conditions, bit for bit as written.
+/// Reads `conditions.csv` back (with or without the damping ratio column): the method keys
+/// and the conditions, bit for bit as written.
 pub fn read_conditions<R: Read>(input: R) -> Result<(Vec<String>, Vec<Condition>), SlipError> {
     let mut r = csv::Reader::from_reader(input);
     let header = r.headers().map_err(io_err)?.clone();
@@ -142,9 +172,11 @@ pub fn read_conditions<R: Read>(input: R) -> Result<(Vec<String>, Vec<Condition>
         column: column.to_string(),
         message,
     };
-    let fixed = CONDITION_COLUMNS.len();
+    let damped = header.get(DAMPING_POSITION) == Some(DAMPING_COLUMN);
+    let columns = condition_columns(damped);
+    let fixed = columns.len();
     if header.len() < fixed
-        || header.iter().zip(CONDITION_COLUMNS).any(|(a, b)| a != b)
+        || header.iter().zip(&columns).any(|(a, b)| a != *b)
         || !(header.len() - fixed).is_multiple_of(METHOD_COLUMNS.len())
     {
         return Err(malformed(1, "-", "not a conditions.csv header".into()));
@@ -182,19 +214,21 @@ pub fn read_conditions<R: Read>(input: R) -> Result<(Vec<String>, Vec<Condition>
                 .map_err(|_| malformed(line, &header[i], format!("unknown outcome {s:?}")))
         };
         let pair = |a: Option<f64>, b: Option<f64>| a.zip(b);
-        let truth = outcome(9)?.map(|o| -> Result<Truth, SlipError> {
+        // Column `i` of the lossless layout.
+        let at = |i: usize| i + usize::from(damped && i >= DAMPING_POSITION);
+        let truth = outcome(at(9))?.map(|o| -> Result<Truth, SlipError> {
             Ok(Truth {
                 outcome: o,
-                next_apex: match (opt(10)?, opt(11)?, opt(12)?) {
+                next_apex: match (opt(at(10))?, opt(at(11))?, opt(at(12))?) {
                     (Some(x), Some(height), Some(speed)) => Some(NextApex { x, height, speed }),
                     _ => None,
                 },
-                liftoff_velocity: pair(opt(13)?, opt(14)?),
-                max_compression: opt(15)?,
+                liftoff_velocity: pair(opt(at(13))?, opt(at(14))?),
+                max_compression: opt(at(15))?,
             })
         });
         let invalid =
-            match field(8) {
+            match field(at(8)) {
                 "" => None,
                 s => Some(s.parse::<InvalidReason>().map_err(|_| {
                     malformed(line, "invalid_reason", format!("unknown reason {s:?}"))
@@ -218,8 +252,9 @@ pub fn read_conditions<R: Read>(input: R) -> Result<(Vec<String>, Vec<Condition>
             apex_speed: req(2)?,
             stiffness: req(3)?,
             relative_angle: req(4)?,
-            neutral_angle: opt(5)?,
-            touchdown_angle: opt(6)?,
+            damping_ratio: if damped { req(DAMPING_POSITION)? } else { 0.0 },
+            neutral_angle: opt(at(5))?,
+            touchdown_angle: opt(at(6))?,
             truth: truth.transpose()?,
             invalid,
             methods: method_results,
@@ -292,9 +327,15 @@ pub fn report_markdown(summary: &Summary, figures: &[(String, String)], command:
     );
     for key in &summary.method_order {
         let m = &summary.methods[key];
+        // A map that does not model leg losses is measured on the lossless conditions only.
+        let only = if m.not_evaluated > 0 {
+            format!(" (ζ = 0 only: {} of {})", m.pe_ap.count + m.failures, summary.valid)
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             s,
-            "| {key} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {key}{only} | {} | {} | {} | {} | {} | {} | {} |",
             m.failures,
             pct(m.pe_ap.mean),
             pct(m.pe_ap.std),
@@ -327,6 +368,9 @@ pub fn report_markdown(summary: &Summary, figures: &[(String, String)], command:
             s.push('\n');
         }
     }
+    if !summary.by_damping_ratio.is_empty() {
+        damping_tables(&mut s, summary);
+    }
     s.push('\n');
     if !figures.is_empty() {
         let _ = writeln!(s, "\n## Figures\n");
@@ -337,10 +381,15 @@ pub fn report_markdown(summary: &Summary, figures: &[(String, String)], command:
     let g = &summary.grid;
     let p = &summary.parameters;
     let axis = |a: &super::grid::Axis| format!("{} values in [{}, {}]", a.count, a.min, a.max);
+    let damping = if g.is_damped() {
+        format!("- leg damping ratio ζ: {}\n", axis(&g.damping_ratio))
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         s,
         "## Setup\n\n- apex height y_a: {} m\n- apex speed ẋ_a: {} m/s\n- stiffness k: {} N/m\n\
-         - relative touchdown angle θ_rel: {} rad\n- m = {} kg, l0 = {} m, g = {} m/s²\n\
+         - relative touchdown angle θ_rel: {} rad\n{damping}- m = {} kg, l0 = {} m, g = {} m/s²\n\
          - valid: a true neutral angle exists, the true step is ok, the true next apex is at \
          least {} l0 and the true compression at most {} l0\n- methods: {}\n",
         axis(&g.apex_height),
@@ -356,6 +405,45 @@ pub fn report_markdown(summary: &Summary, figures: &[(String, String)], command:
     );
     let _ = writeln!(s, "Produced by:\n\n```sh\n{command}\n```");
     s
+}
+
+/// The tables by damping ratio: per method the mean and maximum `PE_ap` and the failures; a
+/// method that does not model leg losses shows `–` where it was not evaluated.
+fn damping_tables(s: &mut String, summary: &Summary) {
+    use std::fmt::Write as _;
+    let _ = writeln!(
+        s,
+        "\n## PE_ap by leg damping ratio (%)\n\nMean / maximum PE_ap and failures (valid \
+         conditions on which the method reached no next apex) at each ζ. A method that does not \
+         model leg losses is evaluated on the lossless conditions (ζ = 0) only.\n"
+    );
+    let _ = write!(s, "| ζ | valid |");
+    for key in &summary.method_order {
+        let _ = write!(s, " {key} mean / max | {key} failures |");
+    }
+    let _ = write!(s, "\n|---:|---:|");
+    for _ in &summary.method_order {
+        let _ = write!(s, "---:|---:|");
+    }
+    s.push('\n');
+    for bin in &summary.by_damping_ratio {
+        let _ = write!(s, "| {:.3} | {} |", bin.damping_ratio, bin.count);
+        for key in &summary.method_order {
+            let m = &bin.methods[key];
+            if m.not_evaluated > 0 && m.pe_ap.count == 0 && m.failures == 0 {
+                let _ = write!(s, " – | – |");
+            } else {
+                let _ = write!(
+                    s,
+                    " {} / {} | {} |",
+                    pct(m.pe_ap.mean),
+                    pct(m.pe_ap.max),
+                    m.failures
+                );
+            }
+        }
+        s.push('\n');
+    }
 }
 
 #[cfg(test)]

@@ -146,7 +146,8 @@ const STATS_MAGIC: &[u8; 8] = b"SLIPST01";
 /// A chunk's statistics input: the magic, the first condition index, the number of conditions
 /// and of methods (u64 little-endian each), then per condition one byte, `0` when valid or
 /// `1 + i` for reason `InvalidReason::ALL[i]`, and for a valid one per method a byte of how
-/// many of `PE_ap`, `PE_lov` follow (0: the method failed) and those values (f64 LE).
+/// many of `PE_ap`, `PE_lov` follow (0: the method failed; 3: none, the method was not
+/// evaluated) and those values (f64 LE).
 fn encode_stats(conditions: &[Condition], methods: usize) -> Vec<u8> {
     let mut out = Vec::with_capacity(32 + conditions.len() * (1 + 17 * methods));
     out.extend_from_slice(STATS_MAGIC);
@@ -159,8 +160,9 @@ fn encode_stats(conditions: &[Condition], methods: usize) -> Vec<u8> {
             out.push(0);
             for e in method_errors(c) {
                 match e {
-                    None => out.push(0),
-                    Some((ap, lov)) => {
+                    MethodErrors::Failed => out.push(0),
+                    MethodErrors::NotEvaluated => out.push(3),
+                    MethodErrors::Reached(ap, lov) => {
                         out.push(1 + u8::from(lov.is_some()));
                         out.extend_from_slice(&ap.to_le_bytes());
                         lov.inspect(|v| out.extend_from_slice(&v.to_le_bytes()));
@@ -217,9 +219,10 @@ fn decode_stats(
         errors.clear();
         for _ in 0..methods {
             errors.push(match cursor.byte()? {
-                0 => None,
-                1 => Some((cursor.value()?, None)),
-                2 => Some((cursor.value()?, Some(cursor.value()?))),
+                0 => MethodErrors::Failed,
+                1 => MethodErrors::Reached(cursor.value()?, None),
+                2 => MethodErrors::Reached(cursor.value()?, Some(cursor.value()?)),
+                3 => MethodErrors::NotEvaluated,
                 _ => return Err(BAD),
             });
         }
@@ -314,7 +317,7 @@ pub fn reproduce(
     };
     let resumed = open_chunk_dir(&dir, &manifest, options.resume, "configuration or shard")?;
     let names = method_names(config);
-    let header = header_line(&names);
+    let header = header_line(&names, config.grid.is_damped());
     let mut computed = 0;
     for chunk in Shard::slice(options.shard, chunk_count(&study)) {
         if resumed && read_chunk(&dir, &study, chunk, &header, names.len()).is_ok() {
@@ -329,7 +332,7 @@ pub fn reproduce(
             times.insert(format!("method_{name}"), *t);
         }
         let mut csv = header.clone();
-        csv.extend_from_slice(&condition_rows(&conditions));
+        csv.extend_from_slice(&condition_rows(&conditions, config.grid.is_damped()));
         // The conditions last: a chunk counts as done once they are there (and check out).
         write_chunk(
             &timing_path(&dir, chunk),
@@ -417,7 +420,7 @@ fn assemble(
 ) -> Result<Reproduction, SlipError> {
     let study = config.study()?;
     let names = method_names(config);
-    let header = header_line(&names);
+    let header = header_line(&names, config.grid.is_damped());
     let mut builder = SummaryBuilder::new(&config.grid, parameters(config), &names);
     std::fs::create_dir_all(out_dir).map_err(|e| io_error(out_dir, e))?;
     let mut csv = AtomicFile::create(out_dir.join("conditions.csv"))?;
@@ -471,7 +474,10 @@ fn assemble(
         let new_methods: Vec<String> = config
             .methods
             .iter()
-            .filter(|m| matches!(m.spec, crate::stance::MethodSpec::GravityAveraged(_)))
+            .filter(|m| {
+                use crate::stance::MethodSpec;
+                matches!(m.spec, MethodSpec::GravityAveraged(_) | MethodSpec::Damped(_))
+            })
             .map(|m| m.name.clone())
             .collect();
         super::figures::render_all(&summary, example.as_ref(), &new_methods, out_dir)?

@@ -1,5 +1,6 @@
 //! Statistics of a study: per method over all valid conditions (paper Fig. 4), per relative
-//! angle (Figs. 5–6) and per (stiffness, relative angle) cell (Figs. 7–8).
+//! angle (Figs. 5–6), per (stiffness, relative angle) cell (Figs. 7–8) and, in a study that
+//! varies the leg damping, per damping ratio.
 //!
 //! Everything is computed from [`Condition`] records in grid order, so a summary recomputed
 //! from `conditions.csv`, or from merged shards, is the same to the bit.
@@ -89,11 +90,16 @@ impl Sample {
     }
 }
 
-/// One method over all valid conditions.
+/// One method over all valid conditions (or those of one damping ratio).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MethodSummary {
     /// Valid conditions on which the method reached no next apex.
     pub failures: usize,
+    /// Valid conditions on which the method was not evaluated because it does not model
+    /// their leg losses (the damped conditions, for a lossless map; never in a lossless study,
+    /// whose summary leaves the count out).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub not_evaluated: usize,
     /// `PE_ap` (%).
     pub pe_ap: Moments,
     /// `PE_lov` (%).
@@ -144,6 +150,21 @@ pub struct Cell {
     pub methods: BTreeMap<String, BinStats>,
 }
 
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
+/// The valid conditions at one damping ratio.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DampingBin {
+    /// `ζ`.
+    pub damping_ratio: f64,
+    /// Valid conditions in the bin.
+    pub count: usize,
+    /// Per method key.
+    pub methods: BTreeMap<String, MethodSummary>,
+}
+
 /// The study's parameters, as recorded in the summary.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Parameters {
@@ -178,6 +199,9 @@ pub struct Summary {
     pub by_relative_angle: Vec<AngleBin>,
     /// Per (stiffness, relative angle) cell (Figs. 7–8).
     pub by_stiffness_and_angle: Vec<Cell>,
+    /// Per damping ratio, in a study that varies it (otherwise empty and left out).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub by_damping_ratio: Vec<DampingBin>,
     /// Wall-clock seconds per phase.
     pub timing_s: BTreeMap<String, f64>,
 }
@@ -186,11 +210,21 @@ pub struct Summary {
 #[derive(Debug, Clone, Copy, Default)]
 struct MethodSample {
     failures: usize,
+    not_evaluated: usize,
     pe_ap: Sample,
     pe_lov: Sample,
 }
 
 impl MethodSample {
+    fn summary(&self) -> MethodSummary {
+        MethodSummary {
+            failures: self.failures,
+            not_evaluated: self.not_evaluated,
+            pe_ap: self.pe_ap.moments(),
+            pe_lov: self.pe_lov.moments(),
+        }
+    }
+
     fn bin_stats(&self) -> BinStats {
         let (a, l) = (self.pe_ap.moments(), self.pe_lov.moments());
         BinStats {
@@ -210,15 +244,25 @@ struct Bin {
     methods: Vec<MethodSample>,
 }
 
-/// What the statistics need of one method on one valid condition: `PE_ap` and `PE_lov` when the
-/// method reached a next apex, `None` when it failed.
-pub type MethodErrors = Option<(f64, Option<f64>)>;
+/// What the statistics need of one method on one valid condition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MethodErrors {
+    /// The method reached a next apex: `PE_ap` and (when defined) `PE_lov`.
+    Reached(f64, Option<f64>),
+    /// The method reached no next apex.
+    Failed,
+    /// The method does not model the condition's leg losses and was not evaluated.
+    NotEvaluated,
+}
 
-/// The errors of `c`'s methods, in the study's order.
+/// The errors of a valid condition `c`'s methods, in the study's order.
 pub fn method_errors(c: &Condition) -> impl Iterator<Item = MethodErrors> + Clone + '_ {
-    c.methods
-        .iter()
-        .map(|r| r.and_then(|r| r.pe_ap.map(|ap| (ap, r.pe_lov))))
+    c.methods.iter().map(|r| match r {
+        None => MethodErrors::NotEvaluated,
+        Some(r) => r
+            .pe_ap
+            .map_or(MethodErrors::Failed, |ap| MethodErrors::Reached(ap, r.pe_lov)),
+    })
 }
 
 /// Builds a [`Summary`] from conditions streamed twice in grid order (the two passes of the
@@ -235,7 +279,7 @@ pub struct SummaryBuilder {
     total: usize,
     invalid_reasons: BTreeMap<String, usize>,
     /// All valid conditions, then one bin per relative angle, then one per (stiffness,
-    /// relative angle) cell.
+    /// relative angle) cell, then (in a damped study) one per damping ratio.
     bins: Vec<Bin>,
 }
 
@@ -253,15 +297,27 @@ impl SummaryBuilder {
             order: order.to_vec(),
             total: 0,
             invalid_reasons: BTreeMap::new(),
-            bins: vec![bin; 1 + na + nk * na],
+            bins: vec![bin; 1 + na + nk * na + Self::damping_bins(grid)],
+        }
+    }
+
+    /// Number of damping-ratio bins: one per value in a damped study, none otherwise.
+    fn damping_bins(grid: &Grid) -> usize {
+        if grid.is_damped() {
+            grid.damping_ratio.count
+        } else {
+            0
         }
     }
 
     /// The bins of grid condition `index`.
-    fn bins_of(&self, index: usize) -> [usize; 3] {
+    fn bins_of(&self, index: usize) -> impl Iterator<Item = usize> {
         let i = self.grid.index(index);
-        let na = self.grid.relative_angle.count;
+        let (na, nk) = (self.grid.relative_angle.count, self.grid.stiffness.count);
+        let damping = (Self::damping_bins(&self.grid) > 0).then_some(1 + na + nk * na + i.damping);
         [0, 1 + i.angle, 1 + na + i.stiffness * na + i.angle]
+            .into_iter()
+            .chain(damping)
     }
 
     /// First pass: condition `index` of the grid, `None` if valid or why it is not, and (for a
@@ -285,13 +341,14 @@ impl SummaryBuilder {
             bin.count += 1;
             for (m, e) in bin.methods.iter_mut().zip(errors.clone()) {
                 match e {
-                    Some((ap, lov)) => {
+                    MethodErrors::Reached(ap, lov) => {
                         m.pe_ap.add(ap);
                         if let Some(lov) = lov {
                             m.pe_lov.add(lov);
                         }
                     }
-                    None => m.failures += 1,
+                    MethodErrors::Failed => m.failures += 1,
+                    MethodErrors::NotEvaluated => m.not_evaluated += 1,
                 }
             }
         }
@@ -313,7 +370,7 @@ impl SummaryBuilder {
     ) {
         for b in self.bins_of(index) {
             for (m, e) in self.bins[b].methods.iter_mut().zip(errors.clone()) {
-                if let Some((ap, lov)) = e {
+                if let MethodErrors::Reached(ap, lov) = e {
                     m.pe_ap.add_deviation(ap);
                     if let Some(lov) = lov {
                         m.pe_lov.add_deviation(lov);
@@ -327,7 +384,7 @@ impl SummaryBuilder {
     pub fn finish(self, timing_s: BTreeMap<String, f64>) -> Summary {
         let grid = self.grid;
         let order = &self.order;
-        let (na, _) = (grid.relative_angle.count, grid.stiffness.count);
+        let (na, nk) = (grid.relative_angle.count, grid.stiffness.count);
         let per_method = |bin: &Bin| -> BTreeMap<String, BinStats> {
             order
                 .iter()
@@ -336,20 +393,14 @@ impl SummaryBuilder {
                 .collect()
         };
         let all = &self.bins[0];
-        let methods = order
-            .iter()
-            .zip(&all.methods)
-            .map(|(key, m)| {
-                (
-                    key.clone(),
-                    MethodSummary {
-                        failures: m.failures,
-                        pe_ap: m.pe_ap.moments(),
-                        pe_lov: m.pe_lov.moments(),
-                    },
-                )
-            })
-            .collect();
+        let summaries = |bin: &Bin| -> BTreeMap<String, MethodSummary> {
+            order
+                .iter()
+                .zip(&bin.methods)
+                .map(|(key, m)| (key.clone(), m.summary()))
+                .collect()
+        };
+        let methods = summaries(all);
         let by_relative_angle = self.bins[1..1 + na]
             .iter()
             .enumerate()
@@ -359,7 +410,16 @@ impl SummaryBuilder {
                 methods: per_method(bin),
             })
             .collect();
-        let by_stiffness_and_angle = self.bins[1 + na..]
+        let by_damping_ratio = self.bins[1 + na + nk * na..]
+            .iter()
+            .enumerate()
+            .map(|(d, bin)| DampingBin {
+                damping_ratio: grid.damping_ratio.value(d),
+                count: bin.count,
+                methods: summaries(bin),
+            })
+            .collect();
+        let by_stiffness_and_angle = self.bins[1 + na..1 + na + nk * na]
             .iter()
             .enumerate()
             .map(|(cell, bin)| {
@@ -384,6 +444,7 @@ impl SummaryBuilder {
             methods,
             by_relative_angle,
             by_stiffness_and_angle,
+            by_damping_ratio,
             timing_s,
         }
     }

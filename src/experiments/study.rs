@@ -12,7 +12,7 @@ use crate::apex_map::{apex_error, apex_return_map, percentage_error, NextApex, S
 use crate::error::SlipError;
 use crate::model::{ApexState, Outcome, SlipParams};
 use crate::neutral::neutral_angle_seeded;
-use crate::stance::{GravityAveraged, StanceMap};
+use crate::stance::{Damped, GravityAveraged, StanceMap};
 
 /// A stance map under a name of the study's choosing (the method's key in every output).
 pub struct NamedMap {
@@ -128,7 +128,7 @@ impl Truth {
     }
 }
 
-/// One method on one condition.
+/// One method on one condition (see [`Condition::methods`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MethodResult {
     /// The map's outcome.
@@ -152,6 +152,8 @@ pub struct Condition {
     pub stiffness: f64,
     /// `θ_rel` (rad).
     pub relative_angle: f64,
+    /// Leg damping ratio `ζ` (`0` in a lossless study).
+    pub damping_ratio: f64,
     /// True neutral angle `θ_n` (rad), when it exists.
     pub neutral_angle: Option<f64>,
     /// `θ_td = θ_n + θ_rel` (rad), when the neutral angle exists.
@@ -160,7 +162,9 @@ pub struct Condition {
     pub truth: Option<Truth>,
     /// `None` for a valid condition, else why not.
     pub invalid: Option<InvalidReason>,
-    /// Per method (in the study's order), when the touchdown is valid.
+    /// Per method (in the study's order), when the touchdown is valid and the method models
+    /// the condition: a method that does not model leg losses
+    /// ([`StanceMap::models_losses`]) is evaluated on the lossless conditions (`ζ = 0`) only.
     pub methods: Vec<Option<MethodResult>>,
 }
 
@@ -183,31 +187,33 @@ pub struct Timing {
 }
 
 impl Study {
-    /// The parameters of a grid point with stiffness `k`.
-    fn params(&self, stiffness: f64) -> Result<SlipParams, SlipError> {
+    /// The parameters of a grid point with stiffness `k` and damping ratio `ζ`.
+    fn params(&self, stiffness: f64, damping_ratio: f64) -> Result<SlipParams, SlipError> {
         SlipParams::builder(stiffness)
             .mass(self.mass)
             .leg_length(self.leg_length)
             .gravity(self.gravity)
+            .damping_ratio(damping_ratio)
             .build()
     }
 
-    /// The grid values of point `index`: `(y_a, ẋ_a, k, θ_rel)`.
-    fn values(&self, index: usize) -> (f64, f64, f64, f64) {
+    /// The grid values of point `index`: `(y_a, ẋ_a, k, θ_rel, ζ)`.
+    fn values(&self, index: usize) -> (f64, f64, f64, f64, f64) {
         let g = self.grid.index(index);
         (
             self.grid.apex_height.value(g.height),
             self.grid.apex_speed.value(g.speed),
             self.grid.stiffness.value(g.stiffness),
             self.grid.relative_angle.value(g.angle),
+            self.grid.damping_ratio.value(g.damping),
         )
     }
 
     /// The apex and parameters of point `index`, or `None` when its values break a rule of
     /// the model ([`InvalidReason::InvalidInput`]).
     fn point(&self, index: usize) -> Option<(ApexState, SlipParams)> {
-        let (height, speed, k, _) = self.values(index);
-        Some((ApexState::new(height, speed).ok()?, self.params(k).ok()?))
+        let (height, speed, k, _, zeta) = self.values(index);
+        Some((ApexState::new(height, speed).ok()?, self.params(k, zeta).ok()?))
     }
 
     /// Total units of work for `range` (for progress display): one per neutral search and one
@@ -245,14 +251,20 @@ impl Study {
         let triples = self.triples(&range);
         let first_triple = triples.start;
         // The closed-form gravity-averaged map's neutral angle is within about 1e-3 rad of the
-        // truth's: a seed that saves most of the truth's evaluations.
-        let seed = GravityAveraged::default();
+        // truth's: a seed that saves most of the truth's evaluations. It models no losses; the
+        // damped map seeds the damped conditions.
+        let (seed, damped_seed) = (GravityAveraged::default(), Damped::default());
         let neutral: Vec<Option<f64>> = triples
             .into_par_iter()
             .map(|t| {
                 let n = match self.point(t * self.grid.relative_angle.count) {
                     Some((apex, params)) => {
-                        neutral_angle_seeded(&*self.truth, &seed, &params, &apex)?.angle()
+                        let seed: &dyn StanceMap = if params.is_lossless() {
+                            &seed
+                        } else {
+                            &damped_seed
+                        };
+                        neutral_angle_seeded(&*self.truth, seed, &params, &apex)?.angle()
                     }
                     None => None,
                 };
@@ -295,13 +307,15 @@ impl Study {
     }
 
     fn truth_of(&self, index: usize, neutral: Option<f64>) -> Result<Condition, SlipError> {
-        let (apex_height, apex_speed, stiffness, relative_angle) = self.values(index);
+        let (apex_height, apex_speed, stiffness, relative_angle, damping_ratio) =
+            self.values(index);
         let mut c = Condition {
             index,
             apex_height,
             apex_speed,
             stiffness,
             relative_angle,
+            damping_ratio,
             neutral_angle: neutral,
             touchdown_angle: neutral.map(|n| n + relative_angle),
             truth: None,
@@ -360,7 +374,11 @@ impl Study {
             return Ok(None);
         };
         let apex = ApexState::new(c.apex_height, c.apex_speed)?;
-        let step = apex_return_map(map, &self.params(c.stiffness)?, &apex, angle)?;
+        let params = self.params(c.stiffness, c.damping_ratio)?;
+        if !(params.is_lossless() || map.models_losses()) {
+            return Ok(None);
+        }
+        let step = apex_return_map(map, &params, &apex, angle)?;
         let (pe_ap, pe_lov) = truth.errors(&step);
         Ok(Some(MethodResult {
             outcome: step.outcome,

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::exact::{ExactStance, DEFAULT_TOLERANCE};
 use super::gravity_averaged::{GravityAveraged, GravityAveragedOptions};
-use super::{Geyer, GravityCorrected, Schwind, SchwindOptions, StanceMap};
+use super::{Damped, DampedOptions, Geyer, GravityCorrected, Schwind, SchwindOptions, StanceMap};
 use crate::error::SlipError;
 
 fn default_tolerance() -> f64 {
@@ -22,6 +22,7 @@ fn default_tolerance() -> f64 {
 /// | `gravity-corrected` | [`GravityCorrected`] | – |
 /// | `schwind` | [`Schwind`] | `iterations` (10), `bottom` (`quartic` or `geyer`), `mean-point` (`printed` or `turning-point`) |
 /// | `gravity-averaged` | [`GravityAveraged`] | `passes` (1), `momentum-passes` (1), `torque`, `trajectory-momentum`, `angle-momentum`, `angle-rate`, `radial-gravity`, `radial-linearisation`, `liftoff-rate` (see [`GravityAveragedOptions`]) |
+/// | `damped` | [`Damped`] | `passes` (2) |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(
     tag = "method",
@@ -43,16 +44,19 @@ pub enum MethodSpec {
     Schwind(SchwindOptions),
     /// The gravity-averaged map ([`GravityAveraged`]).
     GravityAveraged(GravityAveragedOptions),
+    /// The damped map ([`Damped`]).
+    Damped(DampedOptions),
 }
 
 impl MethodSpec {
     /// The names accepted by [`MethodSpec::from_name`].
-    pub const NAMES: [&'static str; 5] = [
+    pub const NAMES: [&'static str; 6] = [
         "exact",
         "geyer",
         "gravity-corrected",
         "schwind",
         "gravity-averaged",
+        "damped",
     ];
 
     /// The method `name` with default options.
@@ -67,6 +71,7 @@ impl MethodSpec {
             "gravity-averaged" => Ok(MethodSpec::GravityAveraged(
                 GravityAveragedOptions::default(),
             )),
+            "damped" => Ok(MethodSpec::Damped(DampedOptions::default())),
             _ => Err(SlipError::InvalidOption {
                 name: "method",
                 value: name.to_string(),
@@ -83,6 +88,7 @@ impl MethodSpec {
             MethodSpec::GravityCorrected => "gravity-corrected",
             MethodSpec::Schwind(_) => "schwind",
             MethodSpec::GravityAveraged(_) => "gravity-averaged",
+            MethodSpec::Damped(_) => "damped",
         }
     }
 
@@ -94,6 +100,7 @@ impl MethodSpec {
             MethodSpec::GravityCorrected => Box::new(GravityCorrected::new()),
             MethodSpec::Schwind(options) => Box::new(Schwind::new(*options)?),
             MethodSpec::GravityAveraged(options) => Box::new(GravityAveraged::new(*options)?),
+            MethodSpec::Damped(options) => Box::new(Damped::new(*options)?),
         })
     }
 }

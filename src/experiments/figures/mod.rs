@@ -9,6 +9,7 @@
 mod angle;
 mod axes;
 mod best;
+mod damping;
 pub mod gaits;
 mod simulation;
 mod stride;
@@ -30,6 +31,7 @@ use crate::error::SlipError;
 use crate::io::AtomicFile;
 use angle::{angle_log_scale, draw_angle};
 use best::draw_best;
+use damping::draw_damping;
 use stride::{draw_stride, draw_strides, StridePaths};
 use style::{scaled, titled, Palette, Swatch, FAMILY, SVG_SCALE, TRUTH};
 use summary::draw_summary;
@@ -173,6 +175,14 @@ pub fn render_all(
             )?;
         }
     }
+    if !summary.by_damping_ratio.is_empty() {
+        render(
+            "pe_ap_vs_damping".into(),
+            DAMPING.into(),
+            format!("{}: PE_ap and failures by leg damping ratio ζ", everything.name),
+            Fig::Damping(summary, &palette, &everything),
+        )?;
+    }
     if let Some(e) = example {
         let c = &e.condition;
         let title = format!(
@@ -194,6 +204,11 @@ const FIG4: &str = "Errors of each method over all valid conditions: mean (empty
     the apex position error PE_ap (left) and the liftoff velocity error PE_lov (right). The error \
     axis is logarithmic so that means and maxima orders of magnitude apart are both readable; \
     its decades are chosen to hold every value with a margin.";
+const DAMPING: &str = "Left: mean (thick line, hollow markers) and maximum (thin line, filled \
+    markers) of the apex position error PE_ap over the valid conditions at each leg damping ratio \
+    ζ, on a logarithmic axis. Right: the failures (valid conditions on which the method reached \
+    no next apex) as a share of the conditions the method was evaluated on. A method that does \
+    not model leg losses is evaluated at ζ = 0 only and shows a single point.";
 const STRIDE: &str = "One stride from the example's non-symmetric touchdown: the flight from \
     the apex (x = 0) to touchdown, the body path in stance (solid; maps that predict only the \
     liftoff state have none), the leg at touchdown (grey) and at each map's liftoff (thin), the \
@@ -308,6 +323,7 @@ enum Fig<'a> {
     Summary(&'a Summary, &'a Palette, &'a MethodSet<'a>),
     Angle(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric, bool),
     Best(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric),
+    Damping(&'a Summary, &'a Palette, &'a MethodSet<'a>),
     Stride(&'a StrideExample, &'a Palette),
     /// A simulation's strides, each with its map's curve, and the legend's label.
     Strides(&'a [StridePaths<'a>], &'a str, f64, &'a Palette),
@@ -325,6 +341,7 @@ impl Fig<'_> {
                 draw_angle(root, &area, s, p, set.keys, metric, log)
             }
             Fig::Best(s, p, set, metric) => draw_best(&area, s, p, set.keys, metric),
+            Fig::Damping(s, p, set) => draw_damping(root, &area, s, p, set.keys),
             Fig::Stride(e, p) => draw_stride(root, &area, e, p),
             Fig::Strides(strides, label, leg_length, p) => {
                 let entries = [(Swatch::Line(TRUTH, false), label.to_string())];
@@ -435,6 +452,7 @@ mod tests {
         apex_speed: Axis::new(2.0, 4.0, 2),
         stiffness: Axis::new(200.0, 800.0, 5),
         relative_angle: Axis::new(-0.4, 0.4, 9),
+        damping_ratio: Axis::LOSSLESS,
     };
 
     fn parameters() -> Parameters {
@@ -476,6 +494,7 @@ mod tests {
                     apex_speed: GRID.apex_speed.value(g.speed),
                     stiffness: k,
                     relative_angle: a,
+                    damping_ratio: 0.0,
                     neutral_angle: Some(0.2),
                     touchdown_angle: Some(0.2 + a),
                     truth: None,
