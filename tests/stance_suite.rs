@@ -34,7 +34,7 @@ mod suite;
 use suite::EnergyBound;
 
 use slipmap::stance::{
-    BottomRule, ExactStance, Geyer, GravityAveraged, GravityCorrected, MeanPoint, Schwind,
+    BottomRule, Damped, ExactStance, Geyer, GravityAveraged, GravityCorrected, MeanPoint, Schwind,
     SchwindOptions,
 };
 
@@ -58,6 +58,7 @@ stance_suite! {
     geyer => (Geyer, 0.1, EnergyBound { mean: 1.8e-2, worst: 6.7e-2 }),
     gravity_corrected => (GravityCorrected, 0.15, EnergyBound { mean: 7.0e-3, worst: 9.3e-2 }),
     gravity_averaged => (GravityAveraged::default(), 0.015, ROUNDING),
+    damped => (Damped::default(), 0.015, ROUNDING),
     schwind_default => (Schwind::default(), 0.5, ROUNDING),
     schwind_turning_point => (schwind(BottomRule::Quartic, MeanPoint::TurningPoint), 0.25, ROUNDING),
     schwind_geyer_bottom => (schwind(BottomRule::Geyer, MeanPoint::Printed), 0.4, ROUNDING),

@@ -127,18 +127,31 @@ use crate::error::SlipError;
 use crate::math::brent::brent;
 use crate::model::{LiftoffRule, PolarState, SlipParams};
 
+crate::names::named_enum! {
+    /// Where the liftoff radial rate $\dot r_{lo}$ comes from.
+    pub enum LiftoffRate as "liftoff_rate" {
+        /// The energy balance with the damper's work of the linear segments.
+        Energy = "energy",
+        /// The decompression oscillator's own rate at the release, $l_0 \dot\rho(s_{lo})$.
+        Oscillator = "oscillator",
+    }
+}
+
 /// The options of [`Damped`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(default, rename_all = "kebab-case", deny_unknown_fields)]
 pub struct DampedOptions {
     /// Passes after pass 0 (1 to [`Damped::MAX_PASSES`]; default 2).
     pub passes: usize,
+    /// The liftoff radial rate (default `energy`).
+    pub liftoff_rate: LiftoffRate,
 }
 
 impl Default for DampedOptions {
     fn default() -> Self {
         DampedOptions {
             passes: Damped::DEFAULT_PASSES,
+            liftoff_rate: LiftoffRate::Energy,
         }
     }
 }
@@ -392,11 +405,14 @@ impl Damped {
                 rule: format!("must be 1 to {}", Self::MAX_PASSES),
             });
         }
-        let name = if options == DampedOptions::default() {
-            "damped".to_string()
-        } else {
-            format!("damped-p{}", options.passes)
-        };
+        let d = DampedOptions::default();
+        let mut name = "damped".to_string();
+        if options.passes != d.passes {
+            name += &format!("-p{}", options.passes);
+        }
+        if options.liftoff_rate != d.liftoff_rate {
+            name = name + "-" + options.liftoff_rate.as_str();
+        }
         Ok(Damped { options, name })
     }
 
@@ -532,33 +548,41 @@ impl Damped {
         let sweep = &pass.sweep;
         let r_lo = l0 * (1.0 + sweep.release);
         let angle_rate = pass.momentum.at(sweep.duration) / (m * r_lo * r_lo);
-        // W = I Σ [e(0) − e(end)]: the work of the damper on the linear segments.
-        let dissipated = m
-            * l0
-            * l0
-            * (pass.compression.energy((0.0, td.length_rate / l0))
-                - pass.compression.energy(pass.compression.state(sweep.bottom_time))
-                + pass.decompression.energy((sweep.bottom, 0.0))
-                - pass
-                    .decompression
-                    .energy(pass.decompression.state(sweep.duration - sweep.bottom_time)));
-        let energy_td = 0.5 * m * (td.length_rate.powi(2) + (l0 * td.angle_rate).powi(2))
-            + m * g * l0 * td.angle.cos();
-        let stretch = l0 - r_lo;
-        let sq = 2.0 / m
-            * (energy_td + params.energy_input()
-                - dissipated
-                - 0.5 * pass.decompression_stiffness * stretch * stretch
-                - m * g * r_lo * sweep.liftoff_angle.cos())
-            - (r_lo * angle_rate).powi(2);
-        if !(sq >= 0.0) {
-            return Err(Outcome::No(NoLiftoff::NoSolution));
-        }
-        let radial_rate = l0 * pass.decompression.state(sweep.duration - sweep.bottom_time).1;
+        let release_state = pass
+            .decompression
+            .state(sweep.duration - sweep.bottom_time);
+        let length_rate = match self.options.liftoff_rate {
+            LiftoffRate::Energy => {
+                // W = I Σ [e(0) − e(end)]: the work of the damper on the linear segments.
+                let dissipated = m
+                    * l0
+                    * l0
+                    * (pass.compression.energy((0.0, td.length_rate / l0))
+                        - pass
+                            .compression
+                            .energy(pass.compression.state(sweep.bottom_time))
+                        + pass.decompression.energy((sweep.bottom, 0.0))
+                        - pass.decompression.energy(release_state));
+                let energy_td = 0.5 * m * (td.length_rate.powi(2) + (l0 * td.angle_rate).powi(2))
+                    + m * g * l0 * td.angle.cos();
+                let stretch = l0 - r_lo;
+                let sq = 2.0 / m
+                    * (energy_td + params.energy_input()
+                        - dissipated
+                        - 0.5 * pass.decompression_stiffness * stretch * stretch
+                        - m * g * r_lo * sweep.liftoff_angle.cos())
+                    - (r_lo * angle_rate).powi(2);
+                if !(sq >= 0.0) {
+                    return Err(Outcome::No(NoLiftoff::NoSolution));
+                }
+                sq.sqrt()
+            }
+            LiftoffRate::Oscillator => l0 * release_state.1,
+        };
         let liftoff = PolarState {
             length: r_lo,
             angle: sweep.liftoff_angle,
-            length_rate: if std::env::var("RADIAL").is_ok() { radial_rate } else { sq.sqrt() },
+            length_rate,
             angle_rate,
         };
         Ok((pass, liftoff))

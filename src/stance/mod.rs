@@ -36,11 +36,13 @@ pub use method::MethodSpec;
 
 use crate::model::{CartesianState, Outcome, PolarState, SlipParams};
 
+pub mod damped;
 pub mod geyer;
 pub mod gravity_averaged;
 pub mod gravity_corrected;
 pub mod schwind;
 
+pub use damped::{Damped, DampedOptions};
 pub use geyer::{Geyer, GeyerTrajectory};
 pub use gravity_averaged::{GravityAveraged, GravityAveragedOptions};
 pub use gravity_corrected::{GravityCorrected, GravityCorrection};

@@ -273,10 +273,20 @@ fn heavy_damping_falls_and_too_little_spring_is_an_error() {
 fn options_are_validated_and_named() {
     assert_eq!(Damped::default().name(), "damped");
     assert_eq!(
-        Damped::new(DampedOptions { passes: 3 }).unwrap().name(),
-        "damped-p3"
+        Damped::new(DampedOptions {
+            passes: 3,
+            liftoff_rate: LiftoffRate::Oscillator
+        })
+        .unwrap()
+        .name(),
+        "damped-p3-oscillator"
     );
-    let e = Damped::new(DampedOptions { passes: 0 }).unwrap_err().to_string();
+    let e = Damped::new(DampedOptions {
+        passes: 0,
+        ..Default::default()
+    })
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("passes") && e.contains("\"0\""), "{e}");
     assert!(Damped::default().models_losses());
 }
@@ -321,8 +331,9 @@ fn scan() {
                 let td = PolarState { length: 1.0, angle, length_rate: rd, angle_rate: w };
                 let (truth, _, _) = integrated(&params, &td);
                 let mut line = format!("z={zeta} k={k} th={angle} rd={rd} w={w} |");
-                for passes in 2..=2 {
-                    let map = Damped::new(DampedOptions { passes }).unwrap();
+                for liftoff_rate in LiftoffRate::ALL {
+                    let passes = 2;
+                    let map = Damped::new(DampedOptions { passes, liftoff_rate }).unwrap();
                     let r = stance(&map, &params, &td).unwrap();
                     let Some(lo) = r.liftoff() else { line += " none"; continue; };
                     let (a, b) = (lo.to_cartesian(), truth.to_cartesian());
