@@ -55,6 +55,22 @@ method = \"exact\"
 tolerance = 1e-5
 ";
 
+/// A small damped study: 2 × 8 × 2 points at each of 3 damping ratios, 96 neutral angles in
+/// two chunks, with a map that models the damping and one evaluated at `ζ = 0` only.
+const DAMPED_STUDY: &str = "[grid]
+apex_height = { min = 1.1, max = 1.5, count = 2 }
+apex_speed = { min = 1.0, max = 6.0, count = 8 }
+stiffness = { min = 300.0, max = 900.0, count = 2 }
+relative_angle = { min = -0.2, max = 0.2, count = 3 }
+damping_ratio = { min = 0.0, max = 0.3, count = 3 }
+
+[[methods]]
+method = \"damped\"
+
+[[methods]]
+method = \"geyer\"
+";
+
 /// Every file of a finished study but `summary.json` (compared without its timings): the
 /// tables, the report and all figures.
 fn files(dir: &Path) -> Vec<String> {
@@ -116,9 +132,14 @@ fn assert_same_study(a: &Path, b: &Path) {
 
 /// A temporary directory holding the study file, and the uninterrupted run of it.
 fn study() -> (tempfile::TempDir, PathBuf, PathBuf) {
+    study_of(STUDY)
+}
+
+/// [`study`] for the study file `toml`.
+fn study_of(toml: &str) -> (tempfile::TempDir, PathBuf, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("study.toml");
-    std::fs::write(&config, STUDY).unwrap();
+    std::fs::write(&config, toml).unwrap();
     let full = dir.path().join("full");
     assert!(reproduce(&config, &full, &[]).status.success());
     (dir, config, full)
@@ -185,6 +206,32 @@ fn three_shards_merge_to_the_same_files() {
         "missing: no shard directory holds this chunk",
     );
     assert!(merge(&shards.iter().collect::<Vec<_>>()).status.success());
+    assert_same_study(&full, &merged);
+}
+
+#[test]
+fn a_damped_study_resumes_and_merges_to_the_same_files() {
+    let (dir, config, full) = study_of(DAMPED_STUDY);
+    let csv = String::from_utf8(read(&full.join("conditions.csv"))).unwrap();
+    assert!(csv.starts_with("index,apex_height,apex_speed,stiffness,relative_angle,damping_ratio,"));
+    assert!(full.join("pe_ap_vs_damping.png").exists());
+    let cut = dir.path().join("cut");
+    interrupted_study(DAMPED_STUDY, &cut, 1);
+    assert_eq!(chunk_files(&cut.join("chunks")).len(), 1);
+    assert!(reproduce(&config, &cut, &["--resume"]).status.success());
+    assert_same_study(&full, &cut);
+    let shards: Vec<PathBuf> = (0..2)
+        .map(|i| dir.path().join(format!("shard-{i}")))
+        .collect();
+    for (i, s) in shards.iter().enumerate() {
+        let shard = format!("{i}/2");
+        assert!(reproduce(&config, s, &["--shard", &shard]).status.success());
+    }
+    let merged = dir.path().join("merged");
+    let mut args = vec!["merge"];
+    args.extend(shards.iter().map(|s| s.to_str().unwrap()));
+    args.extend(["--out", merged.to_str().unwrap()]);
+    assert!(slipmap(&args).status.success());
     assert_same_study(&full, &merged);
 }
 

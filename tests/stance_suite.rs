@@ -12,6 +12,7 @@
 //! | `schwind-turning-point` | 0.149, 0.010, 0.033 | 0.25 |
 //! | `schwind-geyer` | 0.274, 0.009, 0.211 (one condition has no solution) | 0.4 |
 //! | `gravity-averaged` | 0.0099, 0.0016, 0.0014 | 0.015 |
+//! | `damped` | 0.0068, 0.0028, 0.0072 | 0.011 |
 //! | `exact` | 9.5e-13, 4.7e-12, 4.3e-13 (integration and the suite's own RK4 neutral angles) | 1e-11 |
 //!
 //! The energy bound of each map is its liftoff energy error `|ΔE/E|` on the suite's moderate
@@ -25,6 +26,7 @@
 //! | `geyer` | 1.39e-2, 5.33e-2 | 1.8e-2, 6.7e-2 |
 //! | `gravity-corrected` | 5.58e-3, 7.43e-2 | 7.0e-3, 9.3e-2 |
 //! | `gravity-averaged` | 5.9e-17, 3.1e-16 | 4ε, 16ε |
+//! | `damped` | 4.2e-17, 2.6e-16 | 4ε, 16ε |
 //! | `schwind`, `schwind-turning-point`, `schwind-geyer` | ≤ 1.2e-17, 1.8e-16 | 4ε, 16ε |
 //! | `exact` | 7.06e-13, 2.92e-12 (integrator tolerance 1e-12) | 8.9e-13, 3.7e-12 |
 
@@ -58,7 +60,7 @@ stance_suite! {
     geyer => (Geyer, 0.1, EnergyBound { mean: 1.8e-2, worst: 6.7e-2 }),
     gravity_corrected => (GravityCorrected, 0.15, EnergyBound { mean: 7.0e-3, worst: 9.3e-2 }),
     gravity_averaged => (GravityAveraged::default(), 0.015, ROUNDING),
-    damped => (Damped::default(), 0.015, ROUNDING),
+    damped => (Damped::default(), 0.011, ROUNDING),
     schwind_default => (Schwind::default(), 0.5, ROUNDING),
     schwind_turning_point => (schwind(BottomRule::Quartic, MeanPoint::TurningPoint), 0.25, ROUNDING),
     schwind_geyer_bottom => (schwind(BottomRule::Geyer, MeanPoint::Printed), 0.4, ROUNDING),

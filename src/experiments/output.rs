@@ -464,6 +464,48 @@ mod tests {
     }
 
     #[test]
+    fn conditions_read_back_with_and_without_the_damping_column() {
+        let c = |index: usize, zeta: f64, evaluated: bool| Condition {
+            index,
+            apex_height: 1.2,
+            apex_speed: 3.0,
+            stiffness: 500.0,
+            relative_angle: -0.1,
+            damping_ratio: zeta,
+            neutral_angle: Some(0.25),
+            touchdown_angle: Some(0.15),
+            truth: Some(Truth {
+                outcome: Outcome::Ok,
+                next_apex: Some(NextApex {
+                    x: 1.5,
+                    height: 1.1,
+                    speed: 2.9,
+                }),
+                liftoff_velocity: Some((2.8, 1.4)),
+                max_compression: Some(0.1),
+            }),
+            invalid: None,
+            methods: vec![evaluated.then_some(MethodResult {
+                outcome: Outcome::Ok,
+                pe_ap: Some(0.3),
+                pe_lov: Some(0.2),
+            })],
+        };
+        let methods = vec!["geyer".to_string()];
+        for (damped, rows) in [
+            (false, vec![c(0, 0.0, true)]),
+            (true, vec![c(0, 0.0, true), c(1, 0.15, false)]),
+        ] {
+            let mut bytes = Vec::new();
+            write_conditions(&mut bytes, &methods, &rows, true, damped).unwrap();
+            let text = String::from_utf8(bytes.clone()).unwrap();
+            assert_eq!(text.contains("relative_angle,damping_ratio,"), damped, "{text}");
+            let (read_methods, read_rows) = read_conditions(bytes.as_slice()).unwrap();
+            assert_eq!((read_methods, read_rows), (methods.clone(), rows));
+        }
+    }
+
+    #[test]
     fn the_paper_count_is_quoted_only_for_the_paper_study() {
         let paper = summary(Grid::PAPER, 9.81);
         assert_eq!(paper_valid(&paper), Some((10264, 25500)));

@@ -599,6 +599,62 @@ mod tests {
     }
 
     #[test]
+    fn a_damped_summary_adds_the_figure_against_the_damping_ratio() {
+        let grid = Grid {
+            damping_ratio: Axis::new(0.0, 0.3, 4),
+            ..GRID
+        };
+        let conditions: Vec<Condition> = (0..grid.len())
+            .map(|index| {
+                let g = grid.index(index);
+                let zeta = grid.damping_ratio.value(g.damping);
+                let result = |pe: f64| {
+                    Some(MethodResult {
+                        outcome: Outcome::Ok,
+                        pe_ap: Some(pe),
+                        pe_lov: Some(pe),
+                    })
+                };
+                Condition {
+                    index,
+                    apex_height: 1.2,
+                    apex_speed: 3.0,
+                    stiffness: 500.0,
+                    relative_angle: grid.relative_angle.value(g.angle),
+                    damping_ratio: zeta,
+                    neutral_angle: Some(0.2),
+                    touchdown_angle: Some(0.2),
+                    truth: None,
+                    invalid: None,
+                    // The second method does not model losses: evaluated at ζ = 0 only.
+                    methods: vec![
+                        result(0.1 + zeta),
+                        if zeta == 0.0 { result(2.0) } else { None },
+                    ],
+                }
+            })
+            .collect();
+        let order: Vec<String> = METHODS[..2].iter().map(|m| m.to_string()).collect();
+        let summary =
+            Summary::from_conditions(&grid, parameters(), &order, &conditions, BTreeMap::new());
+        assert_eq!(summary.by_damping_ratio.len(), 4);
+        let last = &summary.by_damping_ratio[3].methods;
+        assert_eq!(last[METHODS[1]].not_evaluated, grid.len() / 4);
+        assert_eq!(last[METHODS[0]].pe_ap.count, grid.len() / 4);
+        assert_eq!(summary.methods[METHODS[1]].not_evaluated, 3 * grid.len() / 4);
+        let dir = tempfile::tempdir().unwrap();
+        let figures = render_all(&summary, None, &[], dir.path()).unwrap();
+        assert!(figures.iter().any(|f| f.0 == "pe_ap_vs_damping"));
+        let svg = svg_text(dir.path(), "pe_ap_vs_damping");
+        for label in ["damping ratio ζ", "PE_ap (%)", "failures (% of evaluated)", METHODS[1]] {
+            assert!(svg.contains(label), "lacks {label:?}");
+        }
+        let report = crate::experiments::output::report_markdown(&summary, &figures, "x");
+        assert!(report.contains("## PE_ap by leg damping ratio"), "{report}");
+        assert!(report.contains("| 0.300 | 90 | 0.400 / 0.400 | 0 | – | – |"), "{report}");
+    }
+
+    #[test]
     fn a_missing_directory_is_an_io_error_naming_the_file() {
         let dir = tempfile::tempdir().unwrap();
         let missing = dir.path().join("missing");
