@@ -39,7 +39,8 @@
 //!    linearised leg is underdamped whenever $\zeta < 1$ (unless $\Delta E < 0$ softens the
 //!    decompression).
 //! 4. The liftoff radial rate follows from the energy balance, with the energy the damper
-//!    dissipates taken from the linear oscillators.
+//!    dissipates taken from the linear oscillators, and from the decompression oscillator
+//!    itself, weighted by how much of the radial energy the damper takes.
 //!
 //! # Equations
 //!
@@ -96,11 +97,21 @@
 //! follow.
 //!
 //! **Liftoff.** $r_{lo} = l_0(1 + \rho_{lo})$ ($= l_0$ exactly with `rest-length`), $\theta_{lo}$
-//! of the last pass, $p_{lo} = p(T)$, $\dot\theta_{lo} = p_{lo}/(m r_{lo}^2)$, and $\dot r_{lo}$
-//! from the energy balance $E_{lo} = E_{td} + \Delta E - W$, with
+//! of the last pass, $p_{lo} = p(T)$, $\dot\theta_{lo} = p_{lo}/(m r_{lo}^2)$. The radial rate has
+//! two estimates. The energy balance $E_{lo} = E_{td} + \Delta E - W$, with
 //! $E = \frac m2(\dot r^2 + r^2\dot\theta^2) + \frac{k_d}{2}(l_0 - r)^2 + m g r\cos\theta$ and the
-//! dissipated work $W = I \sum_{\text{segments}} [e(0) - e(s_{end})]$:
-//! $$\dot r_{lo} = \sqrt{\frac 2m\Big(E_{td} + \Delta E - W - \frac{k_d}{2}(l_0 - r_{lo})^2 - m g r_{lo}\cos\theta_{lo}\Big) - r_{lo}^2\dot\theta_{lo}^2}.$$
+//! damper's work on the linear segments $W = I \sum_{\text{segments}} [e(0) - e(s_{end})]$, gives
+//! $$\dot r_E^2 = \frac 2m\Big(E_{td} + \Delta E - W - \frac{k_d}{2}(l_0 - r_{lo})^2 - m g r_{lo}\cos\theta_{lo}\Big) - r_{lo}^2\dot\theta_{lo}^2,$$
+//! exact in its conservative part (without damping it is the gravity-averaged map's liftoff
+//! rate), but any error of $W$ is an absolute error of $\dot r_E^2$, which dominates once the
+//! damper has taken most of the radial energy and $\dot r_{lo}$ is small. The decompression
+//! oscillator's own rate $\dot r_O = l_0\dot\rho(s_{lo})$ has an error relative to $\dot r_{lo}$
+//! instead. The map (`liftoff-rate = "blend"`) weights them by the share of the radial
+//! touchdown energy the damper takes:
+//! $$\dot r_{lo}^2 = (1 - w)\,\dot r_E^2 + w\,\dot r_O^2, \qquad w = \min\Big(1, \frac{W}{\frac m2 \dot r_{td}^2}\Big),$$
+//! so $\dot r_{lo} = \dot r_E$ without damping. `energy` and `oscillator` use one estimate
+//! alone; the README's damped study compares the three (the blend is the most accurate at every
+//! damping ratio of it).
 //!
 //! # Known cases
 //!
@@ -113,7 +124,7 @@
 //! # Outcomes
 //!
 //! - `no_solution`: a linearised segment is not underdamped ($K \le \beta^2$) or not finite,
-//!   or $\dot r_{lo}^2 < 0$.
+//!   or the predicted $\dot r_{lo}^2 < 0$.
 //! - `falls`: the leg passes through zero length ($\rho_b \le -1$), the decompression
 //!   equilibrium lies at or below the bottom (the leg does not extend), the release condition
 //!   is never met ($f(s^*) < 0$: too much damping or too little energy), or the body is below
@@ -134,6 +145,9 @@ crate::names::named_enum! {
         Energy = "energy",
         /// The decompression oscillator's own rate at the release, $l_0 \dot\rho(s_{lo})$.
         Oscillator = "oscillator",
+        /// The two squared rates weighted by the share of the radial touchdown energy the
+        /// damper takes (see the [module docs](self)).
+        Blend = "blend",
     }
 }
 
@@ -143,7 +157,7 @@ crate::names::named_enum! {
 pub struct DampedOptions {
     /// Passes after pass 0 (1 to [`Damped::MAX_PASSES`]; default 2).
     pub passes: usize,
-    /// The liftoff radial rate (default `energy`).
+    /// The liftoff radial rate (default `blend`).
     pub liftoff_rate: LiftoffRate,
 }
 
@@ -151,7 +165,7 @@ impl Default for DampedOptions {
     fn default() -> Self {
         DampedOptions {
             passes: Damped::DEFAULT_PASSES,
-            liftoff_rate: LiftoffRate::Energy,
+            liftoff_rate: LiftoffRate::Blend,
         }
     }
 }
@@ -551,33 +565,45 @@ impl Damped {
         let release_state = pass
             .decompression
             .state(sweep.duration - sweep.bottom_time);
-        let length_rate = match self.options.liftoff_rate {
-            LiftoffRate::Energy => {
-                // W = I Σ [e(0) − e(end)]: the work of the damper on the linear segments.
-                let dissipated = m
-                    * l0
-                    * l0
-                    * (pass.compression.energy((0.0, td.length_rate / l0))
-                        - pass
-                            .compression
-                            .energy(pass.compression.state(sweep.bottom_time))
-                        + pass.decompression.energy((sweep.bottom, 0.0))
-                        - pass.decompression.energy(release_state));
-                let energy_td = 0.5 * m * (td.length_rate.powi(2) + (l0 * td.angle_rate).powi(2))
-                    + m * g * l0 * td.angle.cos();
-                let stretch = l0 - r_lo;
-                let sq = 2.0 / m
-                    * (energy_td + params.energy_input()
-                        - dissipated
-                        - 0.5 * pass.decompression_stiffness * stretch * stretch
-                        - m * g * r_lo * sweep.liftoff_angle.cos())
-                    - (r_lo * angle_rate).powi(2);
-                if !(sq >= 0.0) {
-                    return Err(Outcome::No(NoLiftoff::NoSolution));
-                }
-                sq.sqrt()
+        // W = I Σ [e(0) − e(end)]: the work of the damper on the linear segments (without
+        // damping exactly 0, not the rounding of a conserved e).
+        let dissipated = if params.damping() == 0.0 {
+            0.0
+        } else {
+            m * l0
+                * l0
+                * (pass.compression.energy((0.0, td.length_rate / l0))
+                    - pass
+                        .compression
+                        .energy(pass.compression.state(sweep.bottom_time))
+                    + pass.decompression.energy((sweep.bottom, 0.0))
+                    - pass.decompression.energy(release_state))
+        };
+        let energy_td = 0.5 * m * (td.length_rate.powi(2) + (l0 * td.angle_rate).powi(2))
+            + m * g * l0 * td.angle.cos();
+        let stretch = l0 - r_lo;
+        let energy_sq = 2.0 / m
+            * (energy_td + params.energy_input()
+                - dissipated
+                - 0.5 * pass.decompression_stiffness * stretch * stretch
+                - m * g * r_lo * sweep.liftoff_angle.cos())
+            - (r_lo * angle_rate).powi(2);
+        let oscillator_rate = l0 * release_state.1;
+        let sq = match self.options.liftoff_rate {
+            LiftoffRate::Energy => energy_sq,
+            LiftoffRate::Oscillator => oscillator_rate * oscillator_rate,
+            LiftoffRate::Blend => {
+                // The share of the touchdown radial kinetic energy the damper takes.
+                let w = (dissipated / (0.5 * m * td.length_rate * td.length_rate)).min(1.0);
+                (1.0 - w) * energy_sq + w * oscillator_rate * oscillator_rate
             }
-            LiftoffRate::Oscillator => l0 * release_state.1,
+        };
+        if !(sq >= 0.0) {
+            return Err(Outcome::No(NoLiftoff::NoSolution));
+        }
+        let length_rate = match self.options.liftoff_rate {
+            LiftoffRate::Oscillator => oscillator_rate,
+            _ => sq.sqrt(),
         };
         let liftoff = PolarState {
             length: r_lo,

@@ -231,7 +231,7 @@ fn hopping_in_place_is_exact() {
 #[test]
 fn running_is_close_to_the_integrated_stance() {
     // Moderate running on the paper's body (k = 500, ζ = 0.2, 1 J added): the angle within
-    // 1 mrad and the rates within 0.3 % (measured 0.26 mrad, 0.08 %, 0.05 %).
+    // 1 mrad and the rates within 0.3 % (measured 0.51 mrad, 0.18 %, 0.013 %).
     let params = SlipParams::builder(500.0)
         .damping_ratio(0.2)
         .energy_input(1.0)
@@ -320,43 +320,3 @@ fn paths_run_from_touchdown_to_liftoff() {
     assert!(path[1..29].iter().all(|(_, s)| s.length < 1.0));
 }
 
-#[test]
-#[ignore]
-fn scan() {
-    let mut rows = Vec::new();
-    for zeta in [0.0, 0.1, 0.2, 0.3] {
-        for k in [200.0, 500.0, 900.0] {
-            for (angle, rd, w) in [(0.35, -1.2, -2.8), (0.2, -0.8, -4.0), (0.45, -2.0, -1.5), (0.1, -1.5, -1.0), (0.3, -0.5, -5.0)] {
-                let params = SlipParams::builder(k).damping_ratio(zeta).build().unwrap();
-                let td = PolarState { length: 1.0, angle, length_rate: rd, angle_rate: w };
-                let (truth, _, _) = integrated(&params, &td);
-                let mut line = format!("z={zeta} k={k} th={angle} rd={rd} w={w} |");
-                for liftoff_rate in LiftoffRate::ALL {
-                    let passes = 2;
-                    let map = Damped::new(DampedOptions { passes, liftoff_rate }).unwrap();
-                    let r = stance(&map, &params, &td).unwrap();
-                    let Some(lo) = r.liftoff() else { line += " none"; continue; };
-                    let (a, b) = (lo.to_cartesian(), truth.to_cartesian());
-                    let dv = ((a.vx - b.vx).powi(2) + (a.vy - b.vy).powi(2)).sqrt() / (b.vx.hypot(b.vy));
-                    line += &format!(" p{passes}: dth={:.2e} dv={:.2e} drd={:.2e} dthd={:.2e}", lo.angle - truth.angle, dv, lo.length_rate/truth.length_rate-1.0, lo.angle_rate/truth.angle_rate-1.0);
-                }
-                rows.push(line);
-            }
-        }
-    }
-    for r in rows { println!("{r}"); }
-}
-
-#[test]
-#[ignore]
-fn debug_w() {
-    let params = SlipParams::builder(900.0).damping_ratio(0.3).build().unwrap();
-    let td = PolarState { length: 1.0, angle: 0.1, length_rate: -1.5, angle_rate: -1.0 };
-    let (truth, t, rb) = integrated(&params, &td);
-    let m = Damped::default();
-    let (pass, lo) = m.predict(&params, &td).unwrap();
-    let e = |s: &PolarState| 0.5 * (s.length_rate.powi(2) + (s.length * s.angle_rate).powi(2)) + 9.81 * s.length * s.angle.cos();
-    println!("truth {truth:?} t={t} rb={rb}\nmap {lo:?} t={} rb={}", pass.sweep.duration, 1.0 + pass.sweep.bottom);
-    println!("E_td {} E_lo true {} map {}", e(&td), e(&truth), e(&lo));
-    println!("{:?}", pass);
-}
