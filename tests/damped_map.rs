@@ -43,9 +43,14 @@ fn worst_liftoff_errors(params: &SlipParams) -> (f64, f64) {
         let truth = stance(&exact, params, &td).unwrap();
         let predicted = stance(&map, params, &td).unwrap();
         let (Some(t), Some(p)) = (truth.liftoff_cartesian(), predicted.liftoff_cartesian()) else {
-            panic!("{td:?}: {:?} against {:?}", predicted.outcome(), truth.outcome());
+            panic!(
+                "{td:?}: {:?} against {:?}",
+                predicted.outcome(),
+                truth.outcome()
+            );
         };
-        let angle_error = (predicted.liftoff().unwrap().angle - truth.liftoff().unwrap().angle).abs();
+        let angle_error =
+            (predicted.liftoff().unwrap().angle - truth.liftoff().unwrap().angle).abs();
         let speed_error = (p.vx - t.vx).hypot(p.vy - t.vy) / t.vx.hypot(t.vy);
         worst = (worst.0.max(angle_error), worst.1.max(speed_error));
     }
@@ -68,7 +73,10 @@ fn damped_liftoffs_follow_the_exact_stance() {
     for (zeta, energy, rule, angle_bound, speed_bound) in cases {
         let (angle, speed) = worst_liftoff_errors(&params(500.0, zeta, energy, rule));
         println!("ζ = {zeta}, ΔE = {energy} J, {rule}: worst angle {angle:.2e} rad, velocity {speed:.2e}");
-        assert!(angle < angle_bound && speed < speed_bound, "{angle} {speed}");
+        assert!(
+            angle < angle_bound && speed < speed_bound,
+            "{angle} {speed}"
+        );
     }
 }
 

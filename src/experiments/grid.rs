@@ -218,7 +218,13 @@ mod tests {
         assert_eq!(g.relative_angle.value(19), 0.4);
         let last = g.index(g.len() - 1);
         assert_eq!(
-            (last.height, last.speed, last.stiffness, last.angle, last.damping),
+            (
+                last.height,
+                last.speed,
+                last.stiffness,
+                last.angle,
+                last.damping
+            ),
             (4, 16, 14, 19, 0)
         );
         let i = g.index(20 * 15 + 20 + 3);
@@ -232,7 +238,9 @@ mod tests {
         assert!(Axis::new(0.0, 1.0, 0).check("a").is_err());
         assert!(Axis::new(f64::NAN, 1.0, 2).check("a").is_err());
         assert_eq!(Axis::new(2.0, 2.0, 1).values(), [2.0]);
-        let e = Axis::new(-0.1, 0.3, 4).check("grid.damping_ratio").unwrap_err();
+        let e = Axis::new(-0.1, 0.3, 4)
+            .check("grid.damping_ratio")
+            .unwrap_err();
         assert!(e.to_string().contains("grid.damping_ratio = -0.1"), "{e}");
     }
 

@@ -329,7 +329,11 @@ pub fn report_markdown(summary: &Summary, figures: &[(String, String)], command:
         let m = &summary.methods[key];
         // A map that does not model leg losses is measured on the lossless conditions only.
         let only = if m.not_evaluated > 0 {
-            format!(" (ζ = 0 only: {} of {})", m.pe_ap.count + m.failures, summary.valid)
+            format!(
+                " (ζ = 0 only: {} of {})",
+                m.pe_ap.count + m.failures,
+                summary.valid
+            )
         } else {
             String::new()
         };
@@ -499,7 +503,11 @@ mod tests {
             let mut bytes = Vec::new();
             write_conditions(&mut bytes, &methods, &rows, true, damped).unwrap();
             let text = String::from_utf8(bytes.clone()).unwrap();
-            assert_eq!(text.contains("relative_angle,damping_ratio,"), damped, "{text}");
+            assert_eq!(
+                text.contains("relative_angle,damping_ratio,"),
+                damped,
+                "{text}"
+            );
             let (read_methods, read_rows) = read_conditions(bytes.as_slice()).unwrap();
             assert_eq!((read_methods, read_rows), (methods.clone(), rows));
         }

@@ -476,7 +476,10 @@ fn assemble(
             .iter()
             .filter(|m| {
                 use crate::stance::MethodSpec;
-                matches!(m.spec, MethodSpec::GravityAveraged(_) | MethodSpec::Damped(_))
+                matches!(
+                    m.spec,
+                    MethodSpec::GravityAveraged(_) | MethodSpec::Damped(_)
+                )
             })
             .map(|m| m.name.clone())
             .collect();

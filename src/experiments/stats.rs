@@ -259,9 +259,9 @@ pub enum MethodErrors {
 pub fn method_errors(c: &Condition) -> impl Iterator<Item = MethodErrors> + Clone + '_ {
     c.methods.iter().map(|r| match r {
         None => MethodErrors::NotEvaluated,
-        Some(r) => r
-            .pe_ap
-            .map_or(MethodErrors::Failed, |ap| MethodErrors::Reached(ap, r.pe_lov)),
+        Some(r) => r.pe_ap.map_or(MethodErrors::Failed, |ap| {
+            MethodErrors::Reached(ap, r.pe_lov)
+        }),
     })
 }
 

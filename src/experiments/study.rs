@@ -213,7 +213,10 @@ impl Study {
     /// the model ([`InvalidReason::InvalidInput`]).
     fn point(&self, index: usize) -> Option<(ApexState, SlipParams)> {
         let (height, speed, k, _, zeta) = self.values(index);
-        Some((ApexState::new(height, speed).ok()?, self.params(k, zeta).ok()?))
+        Some((
+            ApexState::new(height, speed).ok()?,
+            self.params(k, zeta).ok()?,
+        ))
     }
 
     /// Total units of work for `range` (for progress display): one per neutral search and one

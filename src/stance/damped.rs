@@ -243,7 +243,13 @@ pub(crate) struct Oscillator {
 
 impl Oscillator {
     /// `None` unless $\omega^2 = K - \beta^2 > 0$ and everything is finite.
-    pub(crate) fn new(stiffness: f64, beta: f64, offset: f64, rho0: f64, rho_dot0: f64) -> Option<Self> {
+    pub(crate) fn new(
+        stiffness: f64,
+        beta: f64,
+        offset: f64,
+        rho0: f64,
+        rho_dot0: f64,
+    ) -> Option<Self> {
         let omega_sq = stiffness - beta * beta;
         let oscillator = Oscillator {
             stiffness,
@@ -287,8 +293,7 @@ impl Oscillator {
     /// The first turning point ($\dot\rho = 0$) from $\dot\rho_0 < 0$.
     pub(crate) fn turning_time(&self) -> f64 {
         let x0 = self.rho0 - self.offset;
-        (-self.omega * self.rho_dot0)
-            .atan2(-self.stiffness * x0 - self.beta * self.rho_dot0)
+        (-self.omega * self.rho_dot0).atan2(-self.stiffness * x0 - self.beta * self.rho_dot0)
             / self.omega
     }
 
@@ -476,10 +481,8 @@ impl Damped {
         let release_state = second.state(release_time);
         // Step (iv): θ̇ = p/(I (1+ρ)²) over each segment.
         let rate = |p: f64, rho: f64| p / (inertia * (1.0 + rho) * (1.0 + rho));
-        let bottom_angle = td.angle
-            + gauss(bottom_time, |s| {
-                rate(momentum.at(s), first.state(s).0)
-            });
+        let bottom_angle =
+            td.angle + gauss(bottom_time, |s| rate(momentum.at(s), first.state(s).0));
         let liftoff_angle = bottom_angle
             + gauss(release_time, |s| {
                 rate(momentum.at(bottom_time + s), second.state(s).0)
@@ -562,9 +565,7 @@ impl Damped {
         let sweep = &pass.sweep;
         let r_lo = l0 * (1.0 + sweep.release);
         let angle_rate = pass.momentum.at(sweep.duration) / (m * r_lo * r_lo);
-        let release_state = pass
-            .decompression
-            .state(sweep.duration - sweep.bottom_time);
+        let release_state = pass.decompression.state(sweep.duration - sweep.bottom_time);
         // W = I Σ [e(0) − e(end)]: the work of the damper on the linear segments (without
         // damping exactly 0, not the rounding of a conserved e).
         let dissipated = if params.damping() == 0.0 {
@@ -695,7 +696,9 @@ impl StanceMap for Damped {
             let s = sweep.duration * i as f64 / (samples - 1).max(1) as f64;
             let ((rho, rho_dot), angle) = if s <= sweep.bottom_time {
                 let angle = touchdown.angle
-                    + gauss(s, |u| rate(pass.momentum.at(u), pass.compression.state(u).0));
+                    + gauss(s, |u| {
+                        rate(pass.momentum.at(u), pass.compression.state(u).0)
+                    });
                 (pass.compression.state(s), angle)
             } else {
                 let u = s - sweep.bottom_time;

@@ -10,7 +10,11 @@ use super::{Chart, Drawn, Root};
 use crate::experiments::stats::{MethodSummary, Summary};
 
 /// `(ζ, value)` of one method in every damping bin where `value` has one.
-fn points(s: &Summary, key: &str, value: impl Fn(&MethodSummary) -> Option<f64>) -> Vec<(f64, f64)> {
+fn points(
+    s: &Summary,
+    key: &str,
+    value: impl Fn(&MethodSummary) -> Option<f64>,
+) -> Vec<(f64, f64)> {
     s.by_damping_ratio
         .iter()
         .filter_map(|b| Some((b.damping_ratio, value(b.methods.get(key)?)?)))
@@ -61,10 +65,7 @@ pub(super) fn draw_damping<DB: DrawingBackend>(
         .iter()
         .map(|k| points(s, k, |m| m.pe_ap.mean))
         .collect();
-    let maxima: Vec<Vec<(f64, f64)>> = keys
-        .iter()
-        .map(|k| points(s, k, |m| m.pe_ap.max))
-        .collect();
+    let maxima: Vec<Vec<(f64, f64)>> = keys.iter().map(|k| points(s, k, |m| m.pe_ap.max)).collect();
     let range = decades(means.iter().chain(&maxima).flatten().map(|p| p.1));
     let y = log_axis(range.unwrap_or((0.1, 1.0)));
     let mut errors = chart(&left, x0..x1, y.range, upx(Y_LABEL_AREA))?;

@@ -179,7 +179,10 @@ pub fn render_all(
         render(
             "pe_ap_vs_damping".into(),
             DAMPING.into(),
-            format!("{}: PE_ap and failures by leg damping ratio ζ", everything.name),
+            format!(
+                "{}: PE_ap and failures by leg damping ratio ζ",
+                everything.name
+            ),
             Fig::Damping(summary, &palette, &everything),
         )?;
     }
@@ -641,17 +644,28 @@ mod tests {
         let last = &summary.by_damping_ratio[3].methods;
         assert_eq!(last[METHODS[1]].not_evaluated, grid.len() / 4);
         assert_eq!(last[METHODS[0]].pe_ap.count, grid.len() / 4);
-        assert_eq!(summary.methods[METHODS[1]].not_evaluated, 3 * grid.len() / 4);
+        assert_eq!(
+            summary.methods[METHODS[1]].not_evaluated,
+            3 * grid.len() / 4
+        );
         let dir = tempfile::tempdir().unwrap();
         let figures = render_all(&summary, None, &[], dir.path()).unwrap();
         assert!(figures.iter().any(|f| f.0 == "pe_ap_vs_damping"));
         let svg = svg_text(dir.path(), "pe_ap_vs_damping");
-        for label in ["damping ratio ζ", "PE_ap (%)", "failures (% of evaluated)", METHODS[1]] {
+        for label in [
+            "damping ratio ζ",
+            "PE_ap (%)",
+            "failures (% of evaluated)",
+            METHODS[1],
+        ] {
             assert!(svg.contains(label), "lacks {label:?}");
         }
         let report = crate::experiments::output::report_markdown(&summary, &figures, "x");
         assert!(report.contains("## PE_ap by leg damping ratio"), "{report}");
-        assert!(report.contains("| 0.300 | 90 | 0.400 / 0.400 | 0 | – | – |"), "{report}");
+        assert!(
+            report.contains("| 0.300 | 90 | 0.400 / 0.400 | 0 | – | – |"),
+            "{report}"
+        );
     }
 
     #[test]

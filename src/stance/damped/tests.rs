@@ -16,7 +16,11 @@ fn without_damping_the_segment_is_the_harmonic_oscillator() {
     for s in [0.0, 0.01, 0.07, 0.2] {
         let (rho, rho_dot) = o.state(s);
         let (sin, cos) = (w * s).sin_cos();
-        assert_relative_eq!(rho, a + (rho0 - a) * cos + rho_dot0 * sin / w, epsilon = 1e-15);
+        assert_relative_eq!(
+            rho,
+            a + (rho0 - a) * cos + rho_dot0 * sin / w,
+            epsilon = 1e-15
+        );
         assert_relative_eq!(
             rho_dot,
             -(rho0 - a) * w * sin + rho_dot0 * cos,
@@ -52,7 +56,11 @@ fn the_mean_and_the_dissipated_energy_match_their_quadratures() {
     let o = segment();
     let s = o.turning_time();
     let end = o.state(s);
-    assert_relative_eq!(o.integral(s, end), gauss(s, |u| o.state(u).0), max_relative = 1e-12);
+    assert_relative_eq!(
+        o.integral(s, end),
+        gauss(s, |u| o.state(u).0),
+        max_relative = 1e-12
+    );
     let dissipated = gauss(s, |u| 2.0 * o.beta * o.state(u).1.powi(2));
     assert_relative_eq!(
         o.energy((0.0, -1.5)) - o.energy(end),
@@ -261,11 +269,19 @@ fn heavy_damping_falls_and_too_little_spring_is_an_error() {
         length_rate: -0.5,
         angle_rate: 0.0,
     };
-    let damped = SlipParams::builder(200.0).damping_ratio(0.9).build().unwrap();
+    let damped = SlipParams::builder(200.0)
+        .damping_ratio(0.9)
+        .build()
+        .unwrap();
     let result = stance(&Damped::default(), &damped, &td).unwrap();
     assert_eq!(result.outcome(), crate::Outcome::Falls);
-    let drained = SlipParams::builder(200.0).energy_input(-50.0).build().unwrap();
-    let e = stance(&Damped::default(), &drained, &td).unwrap_err().to_string();
+    let drained = SlipParams::builder(200.0)
+        .energy_input(-50.0)
+        .build()
+        .unwrap();
+    let e = stance(&Damped::default(), &drained, &td)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("energy_input = -50"), "{e}");
 }
 
@@ -319,4 +335,3 @@ fn paths_run_from_touchdown_to_liftoff() {
     assert!((path[28].1.angle - lo.angle).abs() < 0.05);
     assert!(path[1..29].iter().all(|(_, s)| s.length < 1.0));
 }
-
