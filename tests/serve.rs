@@ -154,6 +154,7 @@ fn a_run_equals_the_library_simulation() {
     let controls = [Controls {
         touchdown_angle: 0.3,
         stiffness: None,
+        energy_input: None,
     }; 6];
     let sim = simulate(&ExactStance::default(), &params, &apex, &controls, None).unwrap();
     let exact = &answer["runs"][0];
@@ -532,6 +533,7 @@ fn the_leg_losses_reach_the_maps_and_a_map_that_refuses_them_says_why_in_its_row
     let controls = [Controls {
         touchdown_angle: angle,
         stiffness: None,
+        energy_input: None,
     }; 3];
     let sim = simulate(&ExactStance::default(), &params, &apex, &controls, None).unwrap();
     assert_eq!(run["runs"][0]["outcome"], sim.outcome().as_str());

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::grid::Grid;
 use crate::apex_map::{apex_error, apex_return_map, percentage_error, NextApex, Step};
 use crate::error::SlipError;
-use crate::model::{ApexState, Outcome, SlipParams};
+use crate::model::{ApexState, Losses, Outcome, SlipParams};
 use crate::neutral::neutral_angle_seeded;
 use crate::stance::{Damped, GravityAveraged, StanceMap};
 
@@ -54,6 +54,8 @@ pub struct Study {
     pub leg_length: f64,
     /// Gravity `g` (m/s²).
     pub gravity: f64,
+    /// The leg's losses and actuation (SPEC §7), the same at every grid point.
+    pub losses: Losses,
     /// Validity limits.
     pub validity: Validity,
     /// Ground truth (the exact stance).
@@ -187,14 +189,23 @@ pub struct Timing {
 }
 
 impl Study {
-    /// The parameters of a grid point with stiffness `k` and damping ratio `ζ`.
-    fn params(&self, stiffness: f64, damping_ratio: f64) -> Result<SlipParams, SlipError> {
-        SlipParams::builder(stiffness)
+    /// The parameters of a grid point with stiffness `k` and damping ratio `ζ`: the study's
+    /// losses, with the grid's damping ratio when the grid varies it.
+    pub(super) fn params(
+        &self,
+        stiffness: f64,
+        damping_ratio: f64,
+    ) -> Result<SlipParams, SlipError> {
+        let builder = SlipParams::builder(stiffness)
             .mass(self.mass)
             .leg_length(self.leg_length)
-            .gravity(self.gravity)
-            .damping_ratio(damping_ratio)
-            .build()
+            .gravity(self.gravity);
+        let builder = self.losses.apply(builder)?;
+        if self.grid.is_damped() {
+            builder.damping_ratio(damping_ratio).build()
+        } else {
+            builder.build()
+        }
     }
 
     /// The grid values of point `index`: `(y_a, ẋ_a, k, θ_rel, ζ)`.
@@ -242,6 +253,15 @@ impl Study {
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<(Vec<Condition>, Timing), SlipError> {
         self.grid.check()?;
+        if self.grid.is_damped()
+            && (self.losses.damping.is_some() || self.losses.damping_ratio.is_some())
+        {
+            return Err(SlipError::invalid(
+                "grid.damping_ratio",
+                self.grid.damping_ratio.max,
+                "give the leg damping in the grid or in the parameters, not both",
+            ));
+        }
         if range.end > self.grid.len() {
             return Err(SlipError::invalid(
                 "range.end",

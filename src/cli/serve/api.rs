@@ -701,6 +701,7 @@ fn simulate_of(req: SimulateRequest, _: Deadline) -> Result<SimulateAnswer, ApiE
         Controls {
             touchdown_angle: angle,
             stiffness: None,
+            energy_input: None,
         };
         req.strides
     ];
