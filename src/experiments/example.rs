@@ -188,7 +188,7 @@ impl Study {
         condition: &ExampleCondition,
     ) -> Result<Option<StrideExample>, SlipError> {
         let apex = ApexState::new(condition.apex_height, condition.apex_speed)?;
-        let params = self.params(condition.stiffness)?;
+        let params = self.params(condition.stiffness, self.grid.damping_ratio.min)?;
         let Some(neutral) = neutral_angle(&*self.truth, &params, &apex)?.angle() else {
             return Ok(None);
         };

@@ -9,6 +9,7 @@
 mod angle;
 mod axes;
 mod best;
+mod damping;
 pub(crate) mod gaits;
 mod simulation;
 mod stride;
@@ -30,6 +31,7 @@ use crate::error::SlipError;
 use crate::io::AtomicFile;
 use angle::{angle_log_scale, draw_angle};
 use best::draw_best;
+use damping::draw_damping;
 use stride::{draw_stride, draw_strides, StridePaths};
 use style::{scaled, titled, Palette, Swatch, FAMILY, SVG_SCALE, TRUTH};
 use summary::draw_summary;
@@ -173,6 +175,17 @@ pub(crate) fn render_all(
             )?;
         }
     }
+    if !summary.by_damping_ratio.is_empty() {
+        render(
+            "pe_ap_vs_damping".into(),
+            DAMPING.into(),
+            format!(
+                "{}: PE_ap and failures by leg damping ratio ζ",
+                everything.name
+            ),
+            Fig::Damping(summary, &palette, &everything),
+        )?;
+    }
     if let Some(e) = example {
         let c = &e.condition;
         let title = format!(
@@ -194,6 +207,11 @@ const FIG4: &str = "Errors of each method over all valid conditions: mean (empty
     the apex position error PE_ap (left) and the liftoff velocity error PE_lov (right). The error \
     axis is logarithmic so that means and maxima orders of magnitude apart are both readable; \
     its decades are chosen to hold every value with a margin.";
+const DAMPING: &str = "Left: mean (thick line, hollow markers) and maximum (thin line, filled \
+    markers) of the apex position error PE_ap over the valid conditions at each leg damping ratio \
+    ζ, on a logarithmic axis. Right: the failures (valid conditions on which the method reached \
+    no next apex) as a share of the conditions the method was evaluated on. A method that does \
+    not model leg losses is evaluated at ζ = 0 only and shows a single point.";
 const STRIDE: &str = "One stride from the example's non-symmetric touchdown: the flight from \
     the apex (x = 0) to touchdown, the body path in stance (solid; maps that predict only the \
     liftoff state have none), the leg at touchdown (grey) and at each map's liftoff (thin), the \
@@ -308,6 +326,7 @@ enum Fig<'a> {
     Summary(&'a Summary, &'a Palette, &'a MethodSet<'a>),
     Angle(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric, bool),
     Best(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric),
+    Damping(&'a Summary, &'a Palette, &'a MethodSet<'a>),
     Stride(&'a StrideExample, &'a Palette),
     /// A simulation's strides, each with its map's curve, and the legend's label.
     Strides(&'a [StridePaths<'a>], &'a str, f64, &'a Palette),
@@ -325,6 +344,7 @@ impl Fig<'_> {
                 draw_angle(root, &area, s, p, set.keys, metric, log)
             }
             Fig::Best(s, p, set, metric) => draw_best(&area, s, p, set.keys, metric),
+            Fig::Damping(s, p, set) => draw_damping(root, &area, s, p, set.keys),
             Fig::Stride(e, p) => draw_stride(root, &area, e, p),
             Fig::Strides(strides, label, leg_length, p) => {
                 let entries = [(Swatch::Line(TRUTH, false), label.to_string())];
@@ -435,6 +455,7 @@ mod tests {
         apex_speed: Axis::new(2.0, 4.0, 2),
         stiffness: Axis::new(200.0, 800.0, 5),
         relative_angle: Axis::new(-0.4, 0.4, 9),
+        damping_ratio: Axis::LOSSLESS,
     };
 
     fn parameters() -> Parameters {
@@ -476,6 +497,7 @@ mod tests {
                     apex_speed: GRID.apex_speed.value(g.speed),
                     stiffness: k,
                     relative_angle: a,
+                    damping_ratio: 0.0,
                     neutral_angle: Some(0.2),
                     touchdown_angle: Some(0.2 + a),
                     truth: None,
@@ -578,6 +600,73 @@ mod tests {
             assert!(svg.contains("θ_rel (rad)") || svg.contains("PE_ap (%)"));
         }
         assert!(!written.contains_key("stride_example.png"));
+    }
+
+    #[test]
+    fn a_damped_summary_adds_the_figure_against_the_damping_ratio() {
+        let grid = Grid {
+            damping_ratio: Axis::new(0.0, 0.3, 4),
+            ..GRID
+        };
+        let conditions: Vec<Condition> = (0..grid.len())
+            .map(|index| {
+                let g = grid.index(index);
+                let zeta = grid.damping_ratio.value(g.damping);
+                let result = |pe: f64| {
+                    Some(MethodResult {
+                        outcome: Outcome::Ok,
+                        pe_ap: Some(pe),
+                        pe_lov: Some(pe),
+                    })
+                };
+                Condition {
+                    index,
+                    apex_height: 1.2,
+                    apex_speed: 3.0,
+                    stiffness: 500.0,
+                    relative_angle: grid.relative_angle.value(g.angle),
+                    damping_ratio: zeta,
+                    neutral_angle: Some(0.2),
+                    touchdown_angle: Some(0.2),
+                    truth: None,
+                    invalid: None,
+                    // The second method does not model losses: evaluated at ζ = 0 only.
+                    methods: vec![
+                        result(0.1 + zeta),
+                        if zeta == 0.0 { result(2.0) } else { None },
+                    ],
+                }
+            })
+            .collect();
+        let order: Vec<String> = METHODS[..2].iter().map(|m| m.to_string()).collect();
+        let summary =
+            Summary::from_conditions(&grid, parameters(), &order, &conditions, BTreeMap::new());
+        assert_eq!(summary.by_damping_ratio.len(), 4);
+        let last = &summary.by_damping_ratio[3].methods;
+        assert_eq!(last[METHODS[1]].not_evaluated, grid.len() / 4);
+        assert_eq!(last[METHODS[0]].pe_ap.count, grid.len() / 4);
+        assert_eq!(
+            summary.methods[METHODS[1]].not_evaluated,
+            3 * grid.len() / 4
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let figures = render_all(&summary, None, &[], dir.path()).unwrap();
+        assert!(figures.iter().any(|f| f.0 == "pe_ap_vs_damping"));
+        let svg = svg_text(dir.path(), "pe_ap_vs_damping");
+        for label in [
+            "damping ratio ζ",
+            "PE_ap (%)",
+            "failures (% of evaluated)",
+            METHODS[1],
+        ] {
+            assert!(svg.contains(label), "lacks {label:?}");
+        }
+        let report = crate::experiments::output::report_markdown(&summary, &figures, "x");
+        assert!(report.contains("## PE_ap by leg damping ratio"), "{report}");
+        assert!(
+            report.contains("| 0.300 | 90 | 0.400 / 0.400 | 0 | – | – |"),
+            "{report}"
+        );
     }
 
     #[test]
