@@ -8,6 +8,7 @@ mod progress;
 mod reproduce;
 mod serve;
 mod simulate;
+mod speed_control;
 mod terrain;
 
 use anyhow::{Context, Result};
@@ -62,6 +63,10 @@ enum Command {
     /// Closed-loop running over rough terrain: every controller against the exact plant.
     #[command(after_help = terrain::EXAMPLE)]
     Terrain(terrain::TerrainArgs),
+    /// Speed control with energy regulation on a damped leg: a schedule of commanded apex
+    /// speeds against the exact plant.
+    #[command(after_help = speed_control::EXAMPLE)]
+    SpeedControl(speed_control::SpeedControlArgs),
     /// Serve the browser explorer on loopback: one stride through the maps, their errors and a
     /// multi-stride run.
     #[command(after_help = serve::EXAMPLE)]
@@ -238,6 +243,7 @@ pub fn run(cli: Cli) -> Result<Status> {
         Command::Gaits(args) => gaits::run_gaits_command(args).map(success),
         Command::Viability(args) => gaits::run_viability_command(args).map(success),
         Command::Terrain(args) => terrain::run_terrain(args).map(success),
+        Command::SpeedControl(args) => speed_control::run_speed_control(args).map(success),
         Command::Serve(args) => serve::run(args).map(success),
     }
 }

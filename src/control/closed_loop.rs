@@ -106,6 +106,12 @@ impl Trial {
 /// apex-height error is measured against `target_height` (above the ground under each next
 /// apex) whatever the controller aims at. With `record`, every stride is kept in
 /// [`Trial::strides`].
+///
+/// The plant's stance in each stride has the command's energy input
+/// ([`Command::energy_input`]; passive unless the controller actuates the leg), so `params`
+/// must have none of its own: an `energy_input` other than 0 is an error, as is a command
+/// whose energy input the plant's leg cannot give (a removal beyond its spring energy at the
+/// bottom).
 #[allow(clippy::too_many_arguments)]
 pub fn run_trial<P: StanceMap + ?Sized>(
     plant: &P,
@@ -128,6 +134,14 @@ pub fn run_trial<P: StanceMap + ?Sized>(
         model_evaluations: 0,
         strides: Vec::new(),
     };
+    if params.energy_input() != 0.0 {
+        return Err(SlipError::invalid(
+            "energy_input",
+            params.energy_input(),
+            "must be 0 in the body of a closed-loop run: the controller commands each \
+             stride's energy input",
+        ));
+    }
     let mut apex = *start;
     for index in 0..strides {
         let situation = Situation {
@@ -143,7 +157,8 @@ pub fn run_trial<P: StanceMap + ?Sized>(
         trial.model_evaluations += u64::from(command.model_evaluations);
         let unreachable = matches!(command.aim, Aim::Unreachable { .. });
         trial.unreachable += usize::from(unreachable);
-        let step = terrain_stride(plant, params, terrain, &apex, &command.leg)?;
+        let stride_params = params.with_energy_input(command.energy_input)?;
+        let step = terrain_stride(plant, &stride_params, terrain, &apex, &command.leg)?;
         if record {
             trial.strides.push(StrideRecord {
                 start: apex,

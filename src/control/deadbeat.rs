@@ -26,8 +26,9 @@ use super::{Aim, Command, Controller, Situation};
 use crate::error::{finite, SlipError};
 use crate::flight::check_touchdown_angle;
 use crate::math::brent::brent;
+use crate::model::SlipParams;
 use crate::stance::StanceMap;
-use crate::terrain::{terrain_stride, LegPlacement, StrideEnd};
+use crate::terrain::{terrain_stride, LegPlacement, StrideEnd, TerrainApex};
 
 /// What the deadbeat controller commands for the next apex.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -77,7 +78,7 @@ impl Default for DeadbeatOptions {
 }
 
 impl DeadbeatOptions {
-    fn validate(&self) -> Result<(), SlipError> {
+    pub(crate) fn validate(&self) -> Result<(), SlipError> {
         check_touchdown_angle(self.min_angle)?;
         check_touchdown_angle(self.max_angle)?;
         if !(self.max_angle > self.min_angle) {
@@ -147,15 +148,7 @@ impl<M: StanceMap> Deadbeat<M> {
     /// The model's predicted miss at touchdown angle `angle`; `None` when the model predicts
     /// no next apex (or cannot evaluate this angle).
     fn miss(&self, s: &Situation, angle: f64) -> Option<f64> {
-        let step = terrain_stride(
-            &self.model,
-            s.params,
-            s.terrain,
-            &s.apex,
-            &LegPlacement::Fixed(angle),
-        )
-        .ok()?;
-        let next = step.next.filter(|_| step.end == StrideEnd::Apex)?;
+        let next = predicted_apex(&self.model, s.params, s, angle)?;
         let value = match self.target {
             Target::ApexHeight(_) => next.height_above(s.terrain),
             Target::Speed(_) => next.speed,
@@ -166,101 +159,187 @@ impl<M: StanceMap> Deadbeat<M> {
     /// The angle for the stride from `s.apex`, searched from `seed`, with its aim and the
     /// number of model evaluations.
     pub fn solve(&self, s: &Situation, seed: f64) -> (f64, Aim, u32) {
-        let o = &self.options;
         let calls = Cell::new(0u32);
-        let best = Cell::new((f64::NAN, f64::INFINITY));
-        let f = |angle: f64| {
-            calls.set(calls.get() + 1);
-            let m = self.miss(s, angle);
-            if let Some(m) = m {
-                if m.abs() < best.get().1.abs() {
-                    best.set((angle, m));
-                }
-            }
-            m
-        };
-        let start = seed.clamp(o.min_angle, o.max_angle);
-        let f0 = f(start);
-        if f0 == Some(0.0) {
-            return (
-                start,
-                Aim::Reached {
-                    predicted_miss: 0.0,
-                },
-                calls.get(),
-            );
+        let (angle, aim) = nearest_root(
+            |angle| {
+                calls.set(calls.get() + 1);
+                self.miss(s, angle)
+            },
+            seed,
+            &self.options.scan(),
+        );
+        (angle, aim, calls.get())
+    }
+}
+
+/// The next apex that `model` predicts for the stride from `s.apex` over `s.terrain` with
+/// the leg held at `angle`, on the body `params`; `None` when it predicts none (or cannot
+/// evaluate this command).
+pub(crate) fn predicted_apex<M: StanceMap + ?Sized>(
+    model: &M,
+    params: &SlipParams,
+    s: &Situation,
+    angle: f64,
+) -> Option<TerrainApex> {
+    let step = terrain_stride(
+        model,
+        params,
+        s.terrain,
+        &s.apex,
+        &LegPlacement::Fixed(angle),
+    )
+    .ok()?;
+    step.next.filter(|_| step.end == StrideEnd::Apex)
+}
+
+/// Refuses a model that does not model leg damping and energy input where `what` needs them
+/// (its predictions would all be refused, and the controller would steer blind).
+pub(crate) fn require_losses<M: StanceMap + ?Sized>(
+    model: &M,
+    what: &str,
+) -> Result<(), SlipError> {
+    if model.models_losses() {
+        return Ok(());
+    }
+    Err(SlipError::InvalidOption {
+        name: "model",
+        value: model.name().to_string(),
+        rule: format!(
+            "a controller's model for {what} must model the leg's losses and energy input \
+             (e.g. exact)"
+        ),
+    })
+}
+
+/// A one-dimensional search of [`nearest_root`]: the admissible interval, the step of the
+/// outward scan, Brent's tolerance and the residual that counts as a root.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Scan {
+    /// Smallest admissible value.
+    pub min: f64,
+    /// Largest admissible value.
+    pub max: f64,
+    /// Step of the outward scan.
+    pub step: f64,
+    /// Root tolerance in the variable.
+    pub tolerance: f64,
+    /// Largest residual that counts as meeting the target.
+    pub accept: f64,
+    /// Scan steps per side at most (bounds the scan of an unbounded variable).
+    pub max_steps: usize,
+    /// Whether a side of the scan ends at its first value without a prediction: set for a
+    /// variable beyond whose failures every further value fails too (an energy input that
+    /// removes more than the spring holds).
+    pub ends_at_failure: bool,
+}
+
+impl DeadbeatOptions {
+    /// The angle search these options describe.
+    pub(crate) fn scan(&self) -> Scan {
+        Scan {
+            min: self.min_angle,
+            max: self.max_angle,
+            step: self.scan_step,
+            tolerance: self.angle_tolerance,
+            accept: self.accept,
+            max_steps: usize::MAX,
+            ends_at_failure: false,
         }
-        let mut sides = [(start, f0), (start, f0)];
-        for k in 1.. {
-            let mut inside = false;
-            for (side, dir) in sides.iter_mut().zip([1.0, -1.0]) {
-                let angle = start + dir * k as f64 * o.scan_step;
-                if !(o.min_angle..=o.max_angle).contains(&angle) {
-                    continue;
-                }
-                inside = true;
-                let value = f(angle);
-                if let (Some(a), Some(b)) = (side.1, value) {
-                    if a.signum() != b.signum() || b == 0.0 {
-                        let root = brent(
-                            |x| f(x).unwrap_or(f64::NAN),
-                            (side.0, a),
-                            (angle, b),
-                            o.angle_tolerance,
-                            BRENT_ITERATIONS,
-                        );
-                        if let Ok(root) = root {
-                            if let Some(m) = f(root).filter(|m| m.abs() <= o.accept) {
-                                return (root, Aim::Reached { predicted_miss: m }, calls.get());
-                            }
+    }
+}
+
+/// The root of the miss `f` nearest `seed` within `scan`'s interval, as the module describes:
+/// the outward scan for a sign change, Brent's polish, and the smallest miss (golden-section
+/// search about the best scanned value) reported as [`Aim::Unreachable`] when no root meets
+/// `scan.accept`. `f` is `None` where the model has no prediction.
+pub(crate) fn nearest_root(f: impl Fn(f64) -> Option<f64>, seed: f64, scan: &Scan) -> (f64, Aim) {
+    let o = scan;
+    let best = Cell::new((f64::NAN, f64::INFINITY));
+    let f = |x: f64| {
+        let m = f(x);
+        if let Some(m) = m {
+            if m.abs() < best.get().1.abs() {
+                best.set((x, m));
+            }
+        }
+        m
+    };
+    let start = seed.clamp(o.min, o.max);
+    let f0 = f(start);
+    if f0 == Some(0.0) {
+        return (
+            start,
+            Aim::Reached {
+                predicted_miss: 0.0,
+            },
+        );
+    }
+    let mut sides = [(start, f0, true), (start, f0, true)];
+    for k in 1..=o.max_steps {
+        let mut inside = false;
+        for (side, dir) in sides.iter_mut().zip([1.0, -1.0]) {
+            let x = start + dir * k as f64 * o.step;
+            if !side.2 || !(o.min..=o.max).contains(&x) {
+                continue;
+            }
+            inside = true;
+            let value = f(x);
+            if let (Some(a), Some(b)) = (side.1, value) {
+                if a.signum() != b.signum() || b == 0.0 {
+                    let root = brent(
+                        |x| f(x).unwrap_or(f64::NAN),
+                        (side.0, a),
+                        (x, b),
+                        o.tolerance,
+                        BRENT_ITERATIONS,
+                    );
+                    if let Ok(root) = root {
+                        if let Some(m) = f(root).filter(|m| m.abs() <= o.accept) {
+                            return (root, Aim::Reached { predicted_miss: m });
                         }
                     }
                 }
-                *side = (angle, value);
             }
-            if !inside {
-                break;
-            }
+            *side = (x, value, !(o.ends_at_failure && value.is_none()));
         }
-        let (angle, _) = best.get();
-        if angle.is_nan() {
-            // No angle gives a next apex by the model: keep the seed.
-            return (
-                start,
-                Aim::Unreachable {
-                    predicted_miss: f64::NAN,
-                },
-                calls.get(),
-            );
+        if !inside {
+            break;
         }
-        // The smallest |miss| near the best scanned angle.
-        let cost = |x: f64| f(x).map_or(f64::INFINITY, f64::abs);
-        let (mut a, mut b) = (
-            (angle - o.scan_step).max(o.min_angle),
-            (angle + o.scan_step).min(o.max_angle),
-        );
-        let r = 0.5 * (5f64.sqrt() - 1.0);
-        let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-        let (mut fc, mut fd) = (cost(c), cost(d));
-        for _ in 0..GOLDEN_ITERATIONS {
-            if fc < fd {
-                (b, d, fd) = (d, c, fc);
-                c = b - r * (b - a);
-                fc = cost(c);
-            } else {
-                (a, c, fc) = (c, d, fd);
-                d = a + r * (b - a);
-                fd = cost(d);
-            }
-        }
-        let (angle, m) = best.get();
-        let aim = if m.abs() <= o.accept {
-            Aim::Reached { predicted_miss: m }
-        } else {
-            Aim::Unreachable { predicted_miss: m }
-        };
-        (angle, aim, calls.get())
     }
+    let (x, _) = best.get();
+    if x.is_nan() {
+        // No value gives a prediction: keep the seed.
+        return (
+            start,
+            Aim::Unreachable {
+                predicted_miss: f64::NAN,
+            },
+        );
+    }
+    // The smallest |miss| near the best scanned value.
+    let cost = |x: f64| f(x).map_or(f64::INFINITY, f64::abs);
+    let (mut a, mut b) = ((x - o.step).max(o.min), (x + o.step).min(o.max));
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+    let (mut fc, mut fd) = (cost(c), cost(d));
+    for _ in 0..GOLDEN_ITERATIONS {
+        if fc < fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - r * (b - a);
+            fc = cost(c);
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + r * (b - a);
+            fd = cost(d);
+        }
+    }
+    let (x, m) = best.get();
+    let aim = if m.abs() <= o.accept {
+        Aim::Reached { predicted_miss: m }
+    } else {
+        Aim::Unreachable { predicted_miss: m }
+    };
+    (x, aim)
 }
 
 impl<M: StanceMap> Controller for Deadbeat<M> {
@@ -269,6 +348,9 @@ impl<M: StanceMap> Controller for Deadbeat<M> {
     }
 
     fn decide(&mut self, s: &Situation) -> Result<Command, SlipError> {
+        if !s.params.is_lossless() {
+            require_losses(&self.model, "a plant with leg damping")?;
+        }
         let (angle, aim, calls) = self.solve(s, self.previous);
         self.previous = angle;
         Ok(Command::place(LegPlacement::Fixed(angle)).aiming(aim, calls))

@@ -2,9 +2,11 @@
 //!
 //! A [`Controller`] sees the apex the runner has reached, the body and the terrain, and
 //! returns a [`Command`]: how to place the leg for the coming touchdown. The built-in ones are
-//! a fixed angle ([`FixedAngle`]), swing-leg retraction ([`SwingLegRetraction`]) and deadbeat
-//! control on any stance map ([`Deadbeat`]); [`closed_loop::run_trial`] runs any of them
-//! against the exact plant over a terrain. Your own controller is one `impl`:
+//! a fixed angle ([`FixedAngle`]), swing-leg retraction ([`SwingLegRetraction`]), deadbeat
+//! control on any stance map ([`Deadbeat`]) and deadbeat control of apex height and speed
+//! through the touchdown angle and the stance's energy input ([`SpeedControl`]);
+//! [`closed_loop::run_trial`] runs any of them against the exact plant over a terrain. Your own
+//! controller is one `impl`:
 //!
 //! ```
 //! use slipmap::control::{closed_loop::run_trial, Command, Controller, Situation};
@@ -35,11 +37,13 @@ pub mod deadbeat;
 pub mod fixed;
 pub mod retraction;
 pub mod spec;
+pub mod speed;
 
 pub use deadbeat::{Deadbeat, DeadbeatOptions, Target};
 pub use fixed::FixedAngle;
 pub use retraction::SwingLegRetraction;
 pub use spec::ControllerSpec;
+pub use speed::{ApexTarget, SpeedControl, SpeedOptions, SpeedSchedule};
 
 use crate::error::SlipError;
 use crate::model::SlipParams;
@@ -78,14 +82,18 @@ pub enum Aim {
 
 /// A controller's decision for one stride.
 ///
-/// Built with [`Command::place`]; `#[non_exhaustive]` so that commands for the stance
-/// (an energy input of an actuated leg, a stiffness change) can be added later as fields whose
-/// default leaves the passive leg unchanged, without breaking existing controllers.
+/// Built with [`Command::place`] (a passive leg) and [`Command::with_energy_input`];
+/// `#[non_exhaustive]` so that further commands for the stance (a stiffness change) can be
+/// added as fields whose default leaves the passive leg unchanged, without breaking existing
+/// controllers.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[non_exhaustive]
 pub struct Command {
     /// How the leg is placed for the coming touchdown.
     pub leg: LegPlacement,
+    /// Energy the leg actuator adds in the coming stance (J; negative removes it; 0, the
+    /// passive leg, by default): the stride's [`SlipParams::energy_input`].
+    pub energy_input: f64,
     /// What the controller expects of its target.
     pub aim: Aim,
     /// Stance-map evaluations the decision took (a machine-independent cost).
@@ -93,12 +101,22 @@ pub struct Command {
 }
 
 impl Command {
-    /// Place the leg as `leg`, with no target and no model evaluations.
+    /// Place the leg as `leg`, passive (no energy input), with no target and no model
+    /// evaluations.
     pub fn place(leg: LegPlacement) -> Self {
         Command {
             leg,
+            energy_input: 0.0,
             aim: Aim::None,
             model_evaluations: 0,
+        }
+    }
+
+    /// The same command with the actuator adding `energy_input` (J) in the stance.
+    pub fn with_energy_input(self, energy_input: f64) -> Self {
+        Command {
+            energy_input,
+            ..self
         }
     }
 

@@ -1,6 +1,6 @@
 //! Studies: the paper's accuracy study (Section IV: grid, simulation, statistics, outputs), the
-//! gaits and viability studies of the apex map, and the closed-loop terrain experiment
-//! ([`terrain`]).
+//! gaits and viability studies of the apex map, and the closed-loop runs: the terrain
+//! experiment ([`terrain`]) and speed control with energy regulation ([`speed_control`]).
 
 mod chunks;
 pub mod config;
@@ -11,6 +11,7 @@ pub mod gaits;
 pub mod grid;
 pub mod output;
 pub mod reproduce;
+pub mod speed_control;
 pub mod stats;
 pub mod study;
 pub mod terrain;

@@ -11,6 +11,7 @@ mod axes;
 mod best;
 pub mod gaits;
 mod simulation;
+pub mod speed_control;
 mod stride;
 mod style;
 mod summary;
@@ -313,6 +314,8 @@ enum Fig<'a> {
     Strides(&'a [StridePaths<'a>], &'a str, f64, &'a Palette),
     /// A figure of the terrain experiment.
     Terrain(terrain::TerrainFig<'a>),
+    /// The speed-control run.
+    SpeedControl(&'a speed_control::SpeedControlFig),
 }
 
 impl Fig<'_> {
@@ -331,6 +334,7 @@ impl Fig<'_> {
                 draw_strides(root, &area, strides, &entries, leg_length, p, false)
             }
             Fig::Terrain(ref t) => t.draw(root, &area),
+            Fig::SpeedControl(f) => f.draw(&area),
         }
     }
 }
