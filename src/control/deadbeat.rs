@@ -227,10 +227,14 @@ pub(crate) struct Scan {
     pub accept: f64,
     /// Scan steps per side at most (bounds the scan of an unbounded variable).
     pub max_steps: usize,
-    /// Whether a side of the scan ends at its first value without a prediction: set for a
-    /// variable beyond whose failures every further value fails too (an energy input that
-    /// removes more than the spring holds).
-    pub ends_at_failure: bool,
+    /// Whether the miss is monotone in the variable and fails for good beyond its first
+    /// failure (an energy input: more input, more energy; a removal beyond what the spring
+    /// holds fails, and so does any larger one). The scan's steps then double (`step`,
+    /// `2 step`, `4 step`, …, the last onto the bound), and a side ends where its miss grows
+    /// (it moves away from the root) or where a prediction is followed by a failure (after
+    /// bisecting for the edge to within a step); a side that starts without predictions goes
+    /// on until it finds one.
+    pub monotone: bool,
 }
 
 impl DeadbeatOptions {
@@ -243,7 +247,7 @@ impl DeadbeatOptions {
             tolerance: self.angle_tolerance,
             accept: self.accept,
             max_steps: usize::MAX,
-            ends_at_failure: false,
+            monotone: false,
         }
     }
 }
@@ -278,8 +282,13 @@ pub(crate) fn nearest_root(f: impl Fn(f64) -> Option<f64>, seed: f64, scan: &Sca
     for k in 1..=o.max_steps {
         let mut inside = false;
         for (side, dir) in sides.iter_mut().zip([1.0, -1.0]) {
-            let x = start + dir * k as f64 * o.step;
-            if !side.2 || !(o.min..=o.max).contains(&x) {
+            let x = if o.monotone {
+                // Doubling steps, the last one onto the bound: one root, so none is jumped.
+                (start + dir * (2f64.powi(k as i32) - 1.0) * o.step).clamp(o.min, o.max)
+            } else {
+                start + dir * k as f64 * o.step
+            };
+            if !side.2 || !(o.min..=o.max).contains(&x) || x == side.0 {
                 continue;
             }
             inside = true;
@@ -300,7 +309,26 @@ pub(crate) fn nearest_root(f: impl Fn(f64) -> Option<f64>, seed: f64, scan: &Sca
                     }
                 }
             }
-            *side = (x, value, !(o.ends_at_failure && value.is_none()));
+            let done = o.monotone
+                && match (side.1, value) {
+                    (Some(a), Some(b)) => b.abs() > a.abs(),
+                    (Some(_), None) => {
+                        // The edge of the predictions, to within a step (the best miss
+                        // may lie there).
+                        let (mut good, mut bad) = (side.0, x);
+                        while (bad - good).abs() > o.step {
+                            let mid = 0.5 * (good + bad);
+                            if f(mid).is_some() {
+                                good = mid;
+                            } else {
+                                bad = mid;
+                            }
+                        }
+                        true
+                    }
+                    (None, _) => false,
+                };
+            *side = (x, value, !done);
         }
         if !inside {
             break;

@@ -16,21 +16,24 @@
 //! - **inner, energy**: for a candidate $\theta$, the $\Delta E(\theta)$ with
 //!   $e'(\theta, \Delta E) = e^*$ by the model. The energy reaching the apex is nearly the
 //!   energy put in, so the scan starts one unit-slope Newton step from the previous solution,
-//!   $\Delta E_0 - m g\,(e'(\theta, \Delta E_0) - e^*)$, and steps by
-//!   [`ENERGY_SCAN_STEP`] $m g l_0$;
-//! - **outer, split**: the $\theta$ with $y_a'(\theta, \Delta E(\theta)) = y^*$. With the
-//!   energy met, the height met is the speed met.
+//!   $\Delta E_0 - m g\,(e'(\theta, \Delta E_0) - e^*)$, in steps that double from
+//!   [`ENERGY_SCAN_STEP`] $m g l_0$ (the energy is monotone in the input: one root);
+//! - **outer, split**: the $\theta$ with $y_a'(\theta, \Delta E(\theta)) = y^*$ among the
+//!   angles whose $\Delta E(\theta)$ meets the energy (elsewhere the miss is undefined, as
+//!   where the model predicts no apex). With the energy met, the height met is the speed met.
 //!
 //! # Admissible commands and unreachable targets
 //! $\theta \in$ [`DeadbeatOptions`]' `[min_angle, max_angle]`, and
 //! $\Delta E \in$ `[min_energy_input, max_energy_input]` ([`SpeedOptions`]; by default
 //! unbounded, i.e. limited by the leg alone: a removal beyond the spring energy at the bottom
-//! is inadmissible, [`crate::SlipParams::energy_input`]). When the energy target is out of
-//! reach the energy input stays at its nearest admissible value and the angle still holds the
-//! commanded height, so the speed takes the shortfall (holding the height first keeps the
-//! runner off the ground while it speeds up or slows down over several strides). The decision
-//! is then [`Aim::Unreachable`]; its predicted miss is always the speed's,
-//! $\dot x_a' - \dot x^*$.
+//! is inadmissible, [`crate::SlipParams::energy_input`]). When no angle's energy input meets
+//! the energy, the energy input stays at its nearest admissible value and a second outer
+//! search finds the angle that still holds the commanded height, so the speed takes the shortfall (holding the height first keeps the
+//! runner off the ground while it speeds up or slows down over several strides). When the
+//! energy is met but no admissible angle splits it as commanded (a large change of speed in
+//! one stance), the angle that comes closest to the height is taken. Either way the decision
+//! is [`Aim::Unreachable`]; its predicted miss is always the speed's, $\dot x_a' - \dot x^*$,
+//! and the next stride aims again from where this one lands.
 //!
 //! Ankaralı & Saranlı, "Stride-to-stride energy regulation for robust self-stability of a
 //! torque-actuated dissipative spring-mass hopper", Chaos 20 (2010), replace the damping
@@ -38,7 +41,7 @@
 //! Balance* (MIT Press, 1986), controls speed through foot placement. Here one deadbeat solve
 //! does both.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 
 use serde::{Deserialize, Serialize};
 
@@ -49,11 +52,11 @@ use crate::flight::check_touchdown_angle;
 use crate::stance::StanceMap;
 use crate::terrain::{LegPlacement, TerrainApex};
 
-/// Step of the energy scan, in units of the body's `m g l0`.
+/// First step of the energy scan (the steps double), in units of the body's `m g l0`.
 pub const ENERGY_SCAN_STEP: f64 = 0.01;
-/// Energy scan steps per side at most: with [`ENERGY_SCAN_STEP`], `±2 m g l0` about the
+/// Energy scan steps per side at most: the last of them is `2^39` first steps from the
 /// Newton start (only an unbounded side gets that far).
-const ENERGY_SCAN_STEPS: usize = 200;
+const ENERGY_SCAN_STEPS: usize = 40;
 /// Brent's tolerance in the energy input, in units of `m g l0`.
 const ENERGY_TOLERANCE: f64 = 1e-12;
 
@@ -330,24 +333,37 @@ impl<M: StanceMap> SpeedControl<M> {
     pub fn solve(&self, s: &Situation, target: ApexTarget) -> SpeedDecision {
         let calls = Cell::new(0u32);
         let energy_seed = Cell::new(self.previous_energy);
-        let last: Cell<Option<(f64, EnergySolution)>> = Cell::new(None);
-        let at = |angle: f64| match last.get() {
-            Some((a, solution)) if a == angle => solution,
-            _ => {
-                let solution = self.energy_for(s, angle, target, &energy_seed, &calls);
-                last.set(Some((angle, solution)));
-                solution
+        // Each angle's inner solution, kept: the inner search starts from the latest solution,
+        // so a second solve at an angle could differ from the one the outer search saw.
+        let solved = RefCell::new(Vec::<(f64, EnergySolution)>::new());
+        let at = |angle: f64| {
+            if let Some(&(_, solution)) = solved.borrow().iter().find(|(a, _)| *a == angle) {
+                return solution;
+            }
+            let solution = self.energy_for(s, angle, target, &energy_seed, &calls);
+            solved.borrow_mut().push((angle, solution));
+            solution
+        };
+        let height_miss = |energy_met_only: bool| {
+            move |angle: f64| {
+                at(angle)
+                    .filter(|&(_, met, _)| met || !energy_met_only)
+                    .map(|(_, _, next)| next.height_above(s.terrain) - target.height)
             }
         };
-        let (angle, height_aim) = nearest_root(
-            |angle| at(angle).map(|(_, _, next)| next.height_above(s.terrain) - target.height),
-            self.previous_angle,
-            &self.options.search.scan(),
-        );
+        let scan = self.options.search.scan();
+        // The split among the angles that meet the energy; where none does, the height with
+        // the energy input nearest its target.
+        let (mut angle, mut height_aim) =
+            nearest_root(height_miss(true), self.previous_angle, &scan);
+        if matches!(height_aim, Aim::Unreachable { predicted_miss } if predicted_miss.is_nan()) {
+            (angle, height_aim) = nearest_root(height_miss(false), self.previous_angle, &scan);
+        }
         let solution = at(angle);
         let (energy_input, aim, predicted) = match solution {
+            // No admissible command has a prediction: the passive leg.
             None => (
-                energy_seed.get(),
+                0.0,
                 Aim::Unreachable {
                     predicted_miss: f64::NAN,
                 },
@@ -408,12 +424,13 @@ impl<M: StanceMap> SpeedControl<M> {
             tolerance: ENERGY_TOLERANCE * scale,
             accept: self.options.search.accept,
             max_steps: ENERGY_SCAN_STEPS,
-            ends_at_failure: true,
+            monotone: true,
         };
         // The energy that reaches the apex is nearly the energy put in: one Newton step of
-        // unit slope from the seed starts the scan next to the root.
+        // unit slope from the seed starts the scan next to the root. A seed this angle's leg
+        // cannot give (more removed than its spring holds) is replaced by the passive leg.
         let from = seed.get();
-        let start = miss(from).map_or(from, |m| from - m * weight);
+        let start = miss(from).map_or(0.0, |m| from - m * weight);
         let (energy, aim) = nearest_root(miss, start, &scan);
         if let Aim::Unreachable { predicted_miss } = aim {
             if predicted_miss.is_nan() {
