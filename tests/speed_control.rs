@@ -117,8 +117,9 @@ fn energy_regulation_holds_the_apex_against_the_damping_loss() {
         assert!((s.command.energy_input - first.energy_input).abs() < 1e-6 * first.energy_input);
     }
     let input = trial.strides[0].command.energy_input;
-    // Without the input the same leg placement loses about that energy per stride: the passive
-    // run's apex energy falls by `ΔE` (to the change of the loss with the smaller bounce).
+    // The passive leg placed alike loses energy every stride: the loss the input replaces.
+    // The actuated stance loses more than the passive one: its stiffer decompression
+    // (k_d > k) extends the leg faster, and the damper dissipates c ṙ².
     let angle = trial.strides[0].touchdown_angle().unwrap();
     let passive = run_trial(
         &ExactStance::default(),
@@ -134,36 +135,42 @@ fn energy_regulation_holds_the_apex_against_the_damping_loss() {
     let next = passive.strides[0].step.next.unwrap();
     let lost = 80.0 * 9.81 * (energy_height(&from) - energy_height(&next));
     eprintln!("energy input {input} J, passive loss {lost} J");
-    assert!(input > 0.0 && lost > 0.0);
-    assert!((input - lost).abs() < 0.1 * lost, "{input} against {lost}");
+    assert!(lost > 0.0 && input > lost, "{input} against {lost}");
 }
 
 #[test]
 fn unreachable_targets_are_reported_and_approached() {
-    // At most 50 J per stance cannot add the 640 J from 3 to 5 m/s in one stride: each stride
-    // is reported unreachable, takes the most it may, holds the height, and speeds up.
+    // At most 150 J per stance (the damping takes some 60–115 J of it between 3 and 5 m/s)
+    // cannot add the 640 J from 3 to 5 m/s at once: for five strides each stride is reported
+    // unreachable, takes the most it may and speeds up, at the commanded height where an
+    // admissible angle can hold it (θ ≥ 0 bounds the split of a hard acceleration: within
+    // 2 cm here); the sixth stride reaches the target with less.
     let schedule = SpeedSchedule::at_height(1.0, &[(6, 5.0)]).unwrap();
     let options = SpeedOptions {
-        max_energy_input: 50.0,
+        max_energy_input: 150.0,
         ..SpeedOptions::default()
     };
     let mut c = control(schedule, options);
     let trial = fly(&mut c, start(1.0, 3.0), 6);
     assert_eq!(trial.outcome, TrialOutcome::Completed);
-    assert_eq!(trial.unreachable, 6);
+    assert_eq!(trial.unreachable, 5);
     let mut speed = 3.0;
-    for s in &trial.strides {
+    for s in &trial.strides[..5] {
         let Aim::Unreachable { predicted_miss } = s.command.aim else {
             panic!("{s:?}")
         };
         let next = s.step.next.unwrap();
-        assert!((s.command.energy_input - 50.0).abs() < 1e-6, "{s:?}");
-        assert!((next.height - 1.0).abs() < 1e-8, "{next:?}");
+        assert!((s.command.energy_input - 150.0).abs() < 1e-6, "{s:?}");
+        assert!((next.height - 1.0).abs() < 0.02, "{next:?}");
         assert!(next.speed > speed && next.speed < 5.0, "{next:?}");
         // The predicted miss is the speed's, as the plant (the model) then shows.
         assert!((next.speed - 5.0 - predicted_miss).abs() < 1e-8);
         speed = next.speed;
     }
+    let last = &trial.strides[5];
+    assert!(matches!(last.command.aim, Aim::Reached { .. }));
+    assert!(last.command.energy_input < 150.0);
+    assert!((last.step.next.unwrap().speed - 5.0).abs() < 1e-8);
     // A target no angle can meet in height is reported too, with the model's best.
     let schedule = SpeedSchedule::at_height(3.0, &[(1, 3.0)]).unwrap();
     let options = SpeedOptions {
