@@ -334,7 +334,7 @@ impl Fig<'_> {
                 draw_strides(root, &area, strides, &entries, leg_length, p, false)
             }
             Fig::Terrain(ref t) => t.draw(root, &area),
-            Fig::SpeedControl(f) => f.draw(&area),
+            Fig::SpeedControl(f) => f.draw(root, &area),
         }
     }
 }

@@ -60,7 +60,8 @@ impl SpeedControlFig {
         }
     }
 
-    pub(super) fn draw<DB: DrawingBackend>(&self, area: &Root<DB>) -> Drawn<DB> {
+    /// Draws on `area`, the figure below its title on `root`.
+    pub(super) fn draw<DB: DrawingBackend>(&self, root: &Root<DB>, area: &Root<DB>) -> Drawn<DB> {
         let look = Look {
             color: COLORS[0],
             ..TRUTH
@@ -74,8 +75,8 @@ impl SpeedControlFig {
         ];
         let area = legend(area, &entries)?;
         let (_, h) = area.dim_in_pixel();
-        let (top, rest) = area.split_vertically(h * 2 / 5);
-        let (middle, bottom) = rest.split_vertically(h * 3 / 10);
+        let (top, rest) = area.split_vertically(h / 3);
+        let (middle, bottom) = rest.split_vertically(h / 3);
         let x = -0.5..self.targets.len() as f64 + 0.5;
         // The commanded value of each apex, held over the apex's width.
         let steps = |pick: fn(&(f64, f64, f64)) -> f64| -> Vec<(f64, f64)> {
@@ -119,9 +120,12 @@ impl SpeedControlFig {
     }
 }
 
-/// One panel over the apex index: `values` (line and markers) against the dashed `commanded`
-/// steps; the bottom panel labels the index axis and keeps 0 in view.
+/// One panel on `area` over the apex index: `values` (line and markers, drawn on `root` in
+/// its pixels) against the dashed `commanded` steps; the bottom panel labels the index axis
+/// and keeps 0 in view.
+#[allow(clippy::too_many_arguments)]
 fn panel<DB: DrawingBackend>(
+    root: &Root<DB>,
     area: &Root<DB>,
     x: &std::ops::Range<f64>,
     label: &str,
@@ -160,9 +164,9 @@ fn panel<DB: DrawingBackend>(
         )))?;
     }
     let points: Vec<(i32, i32)> = values.iter().map(|p| c.backend_coord(p)).collect();
-    area.draw(&PathElement::new(points.clone(), stroke(look.color, LINE)))?;
+    root.draw(&PathElement::new(points.clone(), stroke(look.color, LINE)))?;
     for at in points {
-        marker(area, at, look, true)?;
+        marker(root, at, look, true)?;
     }
     Ok(())
 }
