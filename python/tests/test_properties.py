@@ -4,7 +4,7 @@ and the results keep their invariants."""
 import math
 
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 import slipmap
 from slipmap._maps import FIELDS
@@ -98,3 +98,113 @@ def test_neutral_angle_of_any_floats_is_an_angle_nan_or_a_value_error(values):
     except ValueError:
         return
     assert math.isnan(angle) or 0.0 <= angle < math.pi / 2
+
+
+# Gaits, viability and terrain: any floats give a result or a ValueError. Each value is mostly
+# physical for its role (so that the invariants are exercised) with any float mixed in; small
+# searches keep each example fast, and the invariants hold for any search.
+def mostly(lo, hi):
+    return st.one_of(st.floats(lo, hi), st.floats(lo, hi), st.floats(lo, hi), anything)
+
+
+angle, stiffness_ = mostly(-0.3, 0.8), mostly(100.0, 5e4)
+mass_, leg, gravity_ = mostly(1.0, 100.0), mostly(0.5, 2.0), mostly(1.0, 20.0)
+@settings(max_examples=60, deadline=None)
+@given(st.tuples(angle, stiffness_, mostly(10.0, 3000.0), mass_, leg, gravity_), st.booleans(),
+       st.sampled_from(METHODS))
+# Seyfarth's runner at 0.4 rad: two gaits at its energy (one self-stable), one at its speed.
+@example((0.4, 20000.0, 1784.8, 80.0, 1.0, 9.81), False, "exact")
+@example((0.4, 20000.0, 5.0, 80.0, 1.0, 9.81), True, "geyer")
+def test_fixed_points_of_any_floats_are_gaits_or_a_value_error(values, at_speed, method):
+    angle, stiffness, level, mass, leg_length, gravity = values
+    level_args = dict(apex_speed=level, max_height=2.0 * leg_length) if at_speed else dict(
+        energy=level)
+    try:
+        g = slipmap.fixed_points(angle, stiffness, mass=mass, leg_length=leg_length,
+                                 gravity=gravity, method=method, scan_points=8, **level_args)
+    except ValueError as e:
+        assert str(e)
+        return
+    assert int(g.count) == len(g)
+    assert np.all(g.apex_height > leg_length * np.cos(angle))
+    assert np.all(np.isfinite(g.apex_height)) and np.all(g.apex_speed > 0)
+    assert np.array_equal(g.stable, np.abs(g.multiplier) < 1)
+    assert np.array_equal(np.isnan(g.multiplier), np.isnan(g.multiplier_error))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.tuples(stiffness_, mostly(40.0, 89.0), mostly(0.8, 1.5), mostly(0.0, 8.0), mass_,
+                 gravity_), st.integers(1, 4))
+@example((20000.0, 68.0, 1.0, 5.0, 80.0, 9.81), 4)
+def test_stability_grids_of_any_floats_are_grids_or_a_value_error(values, limit):
+    stiffness, angle_of_attack, height, speed, mass, gravity = values
+    try:
+        grid = slipmap.stability_grid([stiffness], [angle_of_attack, 70.0], height, speed,
+                                      mass=mass, gravity=gravity, survival_limit=limit,
+                                      scan_points=8)
+    except ValueError as e:
+        assert str(e)
+        return
+    assert grid.shape == (1, 2)
+    assert np.all((0 <= grid.survived_strides) & (grid.survived_strides <= limit))
+    assert np.array_equal(grid.stable, np.isfinite(grid.stable_multiplier))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.tuples(mostly(10.0, 3000.0), stiffness_, mass_, leg, gravity_),
+       st.lists(angle, min_size=1, max_size=3))
+@example((1877.08, 8200.0, 80.0, 1.0, 9.81), [0.0, 0.35, 0.6])  # vibly's demo energy
+def test_viability_of_any_floats_is_a_kernel_or_a_value_error(values, actions):
+    energy, stiffness, mass, leg_length, gravity = values
+    states = [0.2, 0.5, 0.9]
+    try:
+        v = slipmap.viability(states, actions, energy, stiffness, mass=mass,
+                              leg_length=leg_length, gravity=gravity)
+    except ValueError as e:
+        assert str(e)
+        return
+    assert v.failed.shape == (3, len(actions))
+    assert np.array_equal(np.isnan(v.next_state), v.failed)
+    assert np.all(v.viable <= ~v.failed)
+    assert np.array_equal(v.viable_states, v.viable.any(axis=1))
+    assert np.all((0 <= v.measure) & (v.measure <= 1))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.tuples(mostly(0.8, 1.5), mostly(0.0, 8.0), stiffness_, mass_, gravity_,
+                 mostly(0.8, 1.5)),
+       st.lists(st.tuples(mostly(0.5, 10.0), mostly(-0.1, 0.1)), max_size=3),
+       st.sampled_from(["fixed-angle", "retraction", "deadbeat-geyer"]))
+@example((1.0, 5.0, 20000.0, 80.0, 9.81, 1.0), [(2.0, 0.05), (4.0, 0.0)], "deadbeat-geyer")
+def test_trials_of_any_floats_are_data_or_a_value_error(values, steps, controller):
+    height, speed, stiffness, mass, gravity, target = values
+    try:
+        terrain = slipmap.Terrain(0.0, steps)
+        trial = slipmap.run_trial(height, speed, stiffness, mass=mass, gravity=gravity,
+                                  terrain=terrain, controller=controller, strides=3,
+                                  target_height=target)
+    except ValueError as e:
+        assert str(e)
+        return
+    assert trial.survived <= len(trial) <= 3
+    assert trial.outcome in ("completed",) + tuple(str(e) for e in slipmap.StrideEnd)
+    reached = trial.end == slipmap.StrideEnd.APEX
+    assert np.all(np.isfinite(trial.next_apex_height[reached]))
+    assert np.all(np.isnan(trial.next_apex_height[~reached]))
+
+
+@settings(max_examples=80, deadline=None)
+@given(mostly(0.0, 0.5), mostly(0.1, 1.0), mostly(1.0, 2.0), mostly(0.0, 2.0),
+       mostly(1.0, 50.0), leg)
+def test_random_terrain_of_any_floats_is_ground_or_a_value_error(roughness, shortest, longest,
+                                                                 run_up, length, leg_length):
+    try:
+        t = slipmap.Terrain.random(roughness, step_length=(shortest, longest), run_up=run_up,
+                                   length=length, leg_length=leg_length)
+    except ValueError as e:
+        assert str(e)
+        return
+    assert np.all(np.diff(t.step_x) > 0) and np.all(np.isfinite(t.step_height))
+    assert np.all(np.abs(t.step_height) <= 0.5 * roughness * leg_length)
+    if len(t.step_x):
+        assert t.step_x[0] == run_up and t.step_x[-1] < length
