@@ -90,33 +90,15 @@ impl SpeedControlFig {
         };
         let speed = |p: &(f64, f64, f64)| p.1;
         let height = |p: &(f64, f64, f64)| p.2;
-        panel(
-            &top,
-            &x,
-            "apex speed (m/s)",
-            &reached(speed),
-            &steps(speed),
-            look,
-            false,
-        )?;
-        panel(
-            &middle,
-            &x,
-            "apex height (m)",
-            &reached(height),
-            &steps(height),
-            look,
-            false,
-        )?;
-        panel(
-            &bottom,
-            &x,
-            "energy input (J)",
-            &self.energy,
-            &[],
-            look,
-            true,
-        )
+        let panels = [
+            (top, "apex speed (m/s)", reached(speed), steps(speed)),
+            (middle, "apex height (m)", reached(height), steps(height)),
+            (bottom, "energy input (J)", self.energy.clone(), Vec::new()),
+        ];
+        for (i, (area, label, values, commanded)) in panels.iter().enumerate() {
+            panel(root, area, &x, label, values, commanded, look, i == 2)?;
+        }
+        Ok(())
     }
 }
 
