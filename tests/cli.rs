@@ -13,7 +13,10 @@ fn slipmap(args: &[&str], stdin: Option<&[u8]>) -> Output {
         .unwrap();
     if let Some(bytes) = stdin {
         use std::io::Write;
-        child.stdin.take().unwrap().write_all(bytes).unwrap();
+        // A command may refuse its arguments and exit before it reads its input.
+        if let Err(e) = child.stdin.take().unwrap().write_all(bytes) {
+            assert_eq!(e.kind(), std::io::ErrorKind::BrokenPipe, "{e}");
+        }
     }
     drop(child.stdin.take());
     child.wait_with_output().unwrap()
