@@ -83,8 +83,11 @@ fn commanded_speed_changes_settle_within_three_strides() {
             .strides_to_within
             .expect("reached within its segment");
         assert!(n <= 3, "segment {segment}: {n} strides");
-        // Once settled, the speed is held to the model's accuracy (the model is the plant).
-        assert!(response.settled_speed_error < 1e-6, "{response:?}");
+        // Once settled, the speed stays within the 1 % band: the shipped controller's
+        // model is the damped map, whose prediction error (a few tenths of a percent here)
+        // is what remains (with the exact map as the model the hold is at rounding level, as
+        // energy_regulation_holds_the_apex_against_the_damping_loss shows).
+        assert!(response.settled_speed_error < 0.01, "{response:?}");
     }
     // The first segment holds the start's speed; the changes are 3 → 5 and 5 → 2 m/s.
     assert_eq!(r[0].strides_to_within, Some(1));

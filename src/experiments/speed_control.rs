@@ -26,7 +26,7 @@
 //! # apex_height = 1.0       # default: the start's apex height
 //!
 //! [controller]
-//! model = { method = "exact" }   # any map that models losses
+//! model = { method = "damped" }   # any map that models losses
 //! [controller.options]           # slipmap::control::SpeedOptions
 //! min_energy_input = -inf        # J
 //! max_energy_input = inf
@@ -122,7 +122,7 @@ pub struct ControllerConfig {
 impl Default for ControllerConfig {
     fn default() -> Self {
         ControllerConfig {
-            model: MethodSpec::from_name("exact").expect("a registered name"),
+            model: MethodSpec::from_name("damped").expect("a registered name"),
             options: SpeedOptions::default(),
         }
     }
