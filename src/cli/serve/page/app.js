@@ -17,7 +17,7 @@ const FIELDS = [
 const LIFTOFF_RULES = ["rest-length", "zero-force"];
 const COLORS = {
   exact: "#000000", geyer: "#1f77b4", "gravity-corrected": "#ff7f0e",
-  schwind: "#2ca02c", "gravity-averaged": "#d62728",
+  schwind: "#2ca02c", "gravity-averaged": "#d62728", damped: "#9467bd",
 };
 const DEBOUNCE_MS = 30;
 const SVG_NS = "http://www.w3.org/2000/svg";
