@@ -115,6 +115,7 @@ mass_, leg, gravity_ = mostly(1.0, 100.0), mostly(0.5, 2.0), mostly(1.0, 20.0)
 # Seyfarth's runner at 0.4 rad: two gaits at its energy (one self-stable), one at its speed.
 @example((0.4, 20000.0, 1784.8, 80.0, 1.0, 9.81), False, "exact")
 @example((0.4, 20000.0, 5.0, 80.0, 1.0, 9.81), True, "geyer")
+@example((0.0, 100.0, 1.47e-213, 1.0, 1.0, 9.81), True, "exact")  # hopping in place
 def test_fixed_points_of_any_floats_are_gaits_or_a_value_error(values, at_speed, method):
     angle, stiffness, level, mass, leg_length, gravity = values
     level_args = dict(apex_speed=level, max_height=2.0 * leg_length) if at_speed else dict(
@@ -127,7 +128,9 @@ def test_fixed_points_of_any_floats_are_gaits_or_a_value_error(values, at_speed,
         return
     assert int(g.count) == len(g)
     assert np.all(g.apex_height > leg_length * np.cos(angle))
-    assert np.all(np.isfinite(g.apex_height)) and np.all(g.apex_speed > 0)
+    # Apex speeds are >= 0 (a gait may hop in place: a vanishing speed rounds to 0 through
+    # the energy).
+    assert np.all(np.isfinite(g.apex_height)) and np.all(g.apex_speed >= 0)
     assert np.array_equal(g.stable, np.abs(g.multiplier) < 1)
     assert np.array_equal(np.isnan(g.multiplier), np.isnan(g.multiplier_error))
 
