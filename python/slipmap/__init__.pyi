@@ -2,7 +2,7 @@
 # positive when the toe is ahead of the hip.
 import enum
 import os
-from typing import Any, Mapping, Optional, Sequence, Union
+from typing import Any, Literal, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -11,6 +11,8 @@ from . import vibly as vibly
 
 _Floats = Union[float, npt.ArrayLike]
 _FloatArray = Union[np.float64, npt.NDArray[np.float64]]
+_PerStride = Union[float, Sequence[float], npt.NDArray[np.float64]]
+_Liftoff = Literal["rest-length", "zero-force"]
 
 class Outcome(enum.IntEnum):
     OK = 0
@@ -78,6 +80,7 @@ class Simulation:
     apex_speed: npt.NDArray[np.float64]
     touchdown_angle: npt.NDArray[np.float64]
     stiffness: npt.NDArray[np.float64]
+    energy_input: npt.NDArray[np.float64]
     outcome: npt.NDArray[np.uint8]
     final_apex: bool
     ended_with: Outcome
@@ -107,6 +110,10 @@ def apex_map(
     mass: _Floats = 1.0,
     leg_length: _Floats = 1.0,
     gravity: _Floats = 9.81,
+    damping: Optional[_Floats] = None,
+    damping_ratio: Optional[_Floats] = None,
+    energy_input: _Floats = 0.0,
+    liftoff: _Liftoff = "rest-length",
     method: str = "exact",
     invalid: str = "raise",
     **method_options: Any,
@@ -119,19 +126,27 @@ def neutral_angle(
     mass: _Floats = 1.0,
     leg_length: _Floats = 1.0,
     gravity: _Floats = 9.81,
+    damping: Optional[_Floats] = None,
+    damping_ratio: Optional[_Floats] = None,
+    energy_input: _Floats = 0.0,
+    liftoff: _Liftoff = "rest-length",
     method: str = "exact",
     **method_options: Any,
 ) -> _FloatArray: ...
 def simulate(
     apex_height: float,
     apex_speed: float,
-    touchdown_angle: Union[float, Sequence[float], npt.NDArray[np.float64]],
-    stiffness: Union[float, Sequence[float], npt.NDArray[np.float64]],
+    touchdown_angle: _PerStride,
+    stiffness: _PerStride,
     *,
     strides: Optional[int] = None,
     mass: float = 1.0,
     leg_length: float = 1.0,
     gravity: float = 9.81,
+    damping: Optional[float] = None,
+    damping_ratio: Optional[float] = None,
+    energy_input: _PerStride = 0.0,
+    liftoff: _Liftoff = "rest-length",
     method: str = "exact",
     trajectory: bool = False,
     sample_dt: float = 0.005,
@@ -147,6 +162,10 @@ def stance_path(
     mass: float = 1.0,
     leg_length: float = 1.0,
     gravity: float = 9.81,
+    damping: Optional[float] = None,
+    damping_ratio: Optional[float] = None,
+    energy_input: float = 0.0,
+    liftoff: _Liftoff = "rest-length",
     method: str = "exact",
     **method_options: Any,
 ) -> Optional[StancePath]: ...

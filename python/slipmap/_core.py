@@ -49,10 +49,75 @@ CONVENTIONS = """Conventions (SI units): ``x`` forward, ``y`` up, flat ground at
     ahead of the hip (a symmetric stance has ``liftoff_angle == -touchdown_angle``)."""
 
 
+LOSSES = """Leg losses and actuation (SPEC section 7), all lossless by default:
+    ``damping`` c (N s/m, >= 0; the leg force is ``k (l0 - r) - c dr/dt``) or, instead,
+    ``damping_ratio`` zeta = c / (2 sqrt(k m)) (>= 0; giving both is a ``ValueError``);
+    ``energy_input`` dE (J) that the leg actuator adds in each stance (negative: removes), by a
+    stiffness switch at maximum compression; ``liftoff``, when the stance ends:
+    ``"rest-length"`` (r = l0, the default) or ``"zero-force"`` (the leg force falls to zero,
+    before r = l0 with damping). Only ``method="exact"`` models damping and an energy input;
+    the approximate maps refuse them with a ``ValueError`` naming the method and the value."""
+
+#: The liftoff rules (the ``liftoff=`` argument).
+LIFTOFF_RULES = ("rest-length", "zero-force")
+
+
 def documented(function):
-    """Puts the conventions into ``function``'s docstring (at ``{conventions}``)."""
-    function.__doc__ = function.__doc__.replace("{conventions}", CONVENTIONS)
+    """Puts the conventions and the losses into ``function``'s docstring (at
+    ``{conventions}`` and ``{losses}``)."""
+    doc = function.__doc__.replace("{conventions}", CONVENTIONS)
+    function.__doc__ = doc.replace("{losses}", LOSSES)
     return function
+
+
+def as_scalar(name: str, value: Any) -> float:
+    """``value`` as one float; ``TypeError`` or ``ValueError`` naming it otherwise."""
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        raise type(e)(f"{name} must be a number: {e}") from None
+    if array.ndim != 0:
+        raise ValueError(f"{name} must be a number, not an array of shape {array.shape}")
+    return float(array)
+
+
+def _liftoff_name(liftoff: Any) -> str:
+    if not isinstance(liftoff, str):
+        raise TypeError(f"liftoff must be a string ({' or '.join(LIFTOFF_RULES)}), "
+                        f"not {type(liftoff).__name__}")
+    return liftoff
+
+
+def loss_args(damping: Any, damping_ratio: Any, energy_input: Any, liftoff: Any) -> dict:
+    """The leg's losses as the native functions take them: one number each (``None`` for a
+    damping not given); the library checks the values and names the first bad one."""
+    return {
+        "damping": None if damping is None else as_scalar("damping", damping),
+        "damping_ratio": None if damping_ratio is None else as_scalar("damping_ratio",
+                                                                      damping_ratio),
+        "energy_input": as_scalar("energy_input", energy_input),
+        "liftoff": _liftoff_name(liftoff),
+    }
+
+
+def loss_columns(damping: Any, damping_ratio: Any, energy_input: Any,
+                 liftoff: Any) -> Tuple[dict, dict]:
+    """The leg's losses of the row-wise functions: the named values to broadcast with the
+    other columns (``damping``, ``damping_ratio``, ``energy_input``; a damping not given is a
+    column of zeros the library does not read), and the native functions' ``losses`` argument,
+    which says which damping is given and the liftoff rule."""
+    columns = {
+        "damping": 0.0 if damping is None else damping,
+        "damping_ratio": 0.0 if damping_ratio is None else damping_ratio,
+        "energy_input": energy_input,
+    }
+    given = {
+        "damping": None if damping is None else 0.0,
+        "damping_ratio": None if damping_ratio is None else 0.0,
+        "energy_input": 0.0,
+        "liftoff": _liftoff_name(liftoff),
+    }
+    return columns, given
 
 
 def outcome_names(codes: Any) -> np.ndarray:

@@ -11,6 +11,7 @@ from ._core import (
     Outcome,
     documented,
     as_float_arrays,
+    loss_columns,
     method_args,
     outcome_names,
     raise_row_error,
@@ -83,6 +84,10 @@ def apex_map(
     mass=_native.PAPER_MASS,
     leg_length=_native.PAPER_LEG_LENGTH,
     gravity=_native.PAPER_GRAVITY,
+    damping=None,
+    damping_ratio=None,
+    energy_input=0.0,
+    liftoff="rest-length",
     method="exact",
     invalid="raise",
     **method_options,
@@ -94,9 +99,16 @@ def apex_map(
     stiffness ``stiffness`` (N/m) through the stance map ``method``, and rises to the next apex.
     Arguments are scalars or arrays that broadcast together (NumPy rules); any real dtype is
     converted to float64. ``mass`` (kg), ``leg_length`` (the rest length l0, m) and ``gravity``
-    (m/s^2) broadcast too.
+    (m/s^2) broadcast too, and so do ``damping``, ``damping_ratio`` and ``energy_input`` (one
+    value per element, as the loss columns of a ``slipmap map`` input file; ``liftoff`` is one
+    rule for all).
 
     {conventions}
+
+    {losses}
+
+    With ``invalid="mark"`` such a refusal, as any broken rule, is an ``Outcome.INVALID_INPUT``
+    element with its message, as in ``slipmap map``'s output.
 
     Parameters
     ----------
@@ -134,6 +146,7 @@ def apex_map(
     """
     if invalid not in ("raise", "mark"):
         raise ValueError(f"invalid = {invalid!r}: must be 'raise' or 'mark'")
+    loss_values, losses = loss_columns(damping, damping_ratio, energy_input, liftoff)
     shape, columns = as_float_arrays(
         apex_height=apex_height,
         apex_speed=apex_speed,
@@ -142,9 +155,10 @@ def apex_map(
         mass=mass,
         leg_length=leg_length,
         gravity=gravity,
+        **loss_values,
     )
     name, options = method_args(method, method_options)
-    codes, values, first_error = _native.apex_map(name, options, columns)
+    codes, values, first_error = _native.apex_map(name, options, columns, losses)
     if invalid == "raise":
         raise_row_error(first_error, shape)
     return ApexMapResult(shape, codes, values)
@@ -159,6 +173,10 @@ def neutral_angle(
     mass=_native.PAPER_MASS,
     leg_length=_native.PAPER_LEG_LENGTH,
     gravity=_native.PAPER_GRAVITY,
+    damping=None,
+    damping_ratio=None,
+    energy_input=0.0,
+    liftoff="rest-length",
     method="exact",
     **method_options,
 ):
@@ -169,7 +187,8 @@ def neutral_angle(
     sign, then polishes the root with Brent's method (to about 1e-13 rad with the exact map).
     With an approximate ``method`` it is the angle at which *that* map predicts a symmetric
     stance. NaN where no neutral angle exists in ``[0, pi/2)``; 0 for ``apex_speed == 0``.
-    Units and options as in :func:`apex_map`; invalid values raise ``ValueError``.
+    Units, options and the leg's losses (which broadcast) as in :func:`apex_map`; invalid
+    values raise ``ValueError``. With damping the symmetric stance is that of the damped leg.
 
     {conventions}
 
@@ -178,6 +197,7 @@ def neutral_angle(
     >>> round(float(slipmap.neutral_angle(1.2, 4.0, 500.0)), 6)
     0.261658
     """
+    loss_values, losses = loss_columns(damping, damping_ratio, energy_input, liftoff)
     shape, columns = as_float_arrays(
         apex_height=apex_height,
         apex_speed=apex_speed,
@@ -185,8 +205,9 @@ def neutral_angle(
         mass=mass,
         leg_length=leg_length,
         gravity=gravity,
+        **loss_values,
     )
     name, options = method_args(method, method_options)
-    angles, first_error = _native.neutral_angle(name, options, columns)
+    angles, first_error = _native.neutral_angle(name, options, columns, losses)
     raise_row_error(first_error, shape)
     return scalar_or_array(angles, shape)

@@ -1,6 +1,6 @@
 # The native module (python/src): flat float64 columns in, NumPy arrays out. Use the
 # documented functions of the package instead; these are their engines.
-from typing import Optional, Sequence
+from typing import Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -18,13 +18,16 @@ DERIVATIVE_STEP: float
 SURVIVAL_LIMIT: int
 
 _RowError = Optional[tuple[int, str]]
+# The leg's losses: damping, damping_ratio (None when not given; for the row-wise functions
+# only whether each is given), energy_input and liftoff.
+_Losses = dict[str, Union[None, float, str]]
 
 def methods() -> list[tuple[str, str, str]]: ...
 def apex_map(
-    method: str, options: str, columns7: Sequence[npt.NDArray[np.float64]]
+    method: str, options: str, columns10: Sequence[npt.NDArray[np.float64]], losses: _Losses
 ) -> tuple[npt.NDArray[np.uint8], npt.NDArray[np.float64], _RowError]: ...
 def neutral_angle(
-    method: str, options: str, columns6: Sequence[npt.NDArray[np.float64]]
+    method: str, options: str, columns9: Sequence[npt.NDArray[np.float64]], losses: _Losses
 ) -> tuple[npt.NDArray[np.float64], _RowError]: ...
 def simulate(
     method: str,
@@ -33,9 +36,11 @@ def simulate(
     apex_speed: float,
     touchdown_angles: Sequence[float],
     stiffnesses: Sequence[float],
+    energy_inputs: Sequence[float],
     mass: float,
     leg_length: float,
     gravity: float,
+    losses: _Losses,
     sample_dt: Optional[float] = None,
 ) -> dict: ...
 def stance_path(
@@ -48,6 +53,7 @@ def stance_path(
     mass: float,
     leg_length: float,
     gravity: float,
+    losses: _Losses,
     samples: int,
 ) -> dict: ...
 def apex_energy(

@@ -8,7 +8,7 @@ from typing import Optional
 import numpy as np
 
 from . import _native
-from ._core import Outcome, as_count, documented, method_args
+from ._core import Outcome, as_count, documented, loss_args, method_args
 
 
 class Phase(enum.IntEnum):
@@ -47,8 +47,8 @@ class Simulation:
     t, x, apex_height, apex_speed : float arrays (s, m, m, m/s)
         The apexes reached, in world coordinates: the start of every stride and, when
         ``final_apex`` is true, the apex after the last one.
-    touchdown_angle, stiffness, outcome : arrays, one element per stride taken
-        Its controls (rad, N/m) and its :class:`Outcome` code.
+    touchdown_angle, stiffness, energy_input, outcome : arrays, one element per stride taken
+        Its controls (rad, N/m, J) and its :class:`Outcome` code.
     ended_with : Outcome
         The outcome of the last stride: ``OK`` when every stride reached its next apex;
         otherwise the run ended at the first stride that did not (``FALLS`` also for a stride
@@ -59,12 +59,12 @@ class Simulation:
     """
 
     __slots__ = (
-        "t", "x", "apex_height", "apex_speed", "touchdown_angle", "stiffness", "outcome",
-        "final_apex", "ended_with", "trajectory",
+        "t", "x", "apex_height", "apex_speed", "touchdown_angle", "stiffness", "energy_input",
+        "outcome", "final_apex", "ended_with", "trajectory",
     )
 
     def __init__(self, arrays: dict, trajectory: bool):
-        for name in self.__slots__[:8]:
+        for name in self.__slots__[:9]:
             setattr(self, name, arrays[name])
         self.ended_with = Outcome(int(self.outcome[-1])) if len(self.outcome) else Outcome.OK
         self.trajectory = Trajectory(arrays) if trajectory else None
@@ -95,6 +95,10 @@ def simulate(
     mass=_native.PAPER_MASS,
     leg_length=_native.PAPER_LEG_LENGTH,
     gravity=_native.PAPER_GRAVITY,
+    damping=None,
+    damping_ratio=None,
+    energy_input=0.0,
+    liftoff="rest-length",
     method="exact",
     trajectory: bool = False,
     sample_dt: float = 0.005,
@@ -103,14 +107,18 @@ def simulate(
     """Strides of the apex return map from one apex (``apex_height`` m, ``apex_speed`` m/s),
     stopping at the first stride whose outcome is not ``OK``.
 
-    ``touchdown_angle`` (rad) and ``stiffness`` (N/m) are one value for every stride or a
-    sequence with one value per stride (then ``strides`` defaults to its length; with a single
-    value ``strides`` is required). With ``trajectory=True`` the body is also sampled every
+    ``touchdown_angle`` (rad), ``stiffness`` (N/m) and ``energy_input`` (J) are one value for
+    every stride or a sequence with one value per stride (then ``strides`` defaults to the
+    longest; with single values ``strides`` is required), as ``slipmap simulate`` takes them. With ``trajectory=True`` the body is also sampled every
     ``sample_dt`` seconds in flight and along the map's predicted stance path (maps without a
     path contribute only flight). ``mass`` (kg), ``leg_length`` (m), ``gravity`` (m/s^2),
     ``method`` and its options as in :func:`apex_map`; invalid values raise ``ValueError``.
 
     {conventions}
+
+    {losses}
+
+    A damped leg loses energy every stride; an ``energy_input`` per stride can give it back.
 
     Examples
     --------
@@ -118,18 +126,24 @@ def simulate(
     >>> sim.ended_with, len(sim.apex_height)
     (Outcome.OK, 6)
     """
-    listed = max(np.size(touchdown_angle), np.size(stiffness))
+    listed = max(np.size(touchdown_angle), np.size(stiffness), np.size(energy_input))
     if strides is None:
         if listed <= 1:
-            raise ValueError("strides is required when a single angle and stiffness are given")
+            raise ValueError(
+                "strides is required when a single angle, stiffness and energy input are given"
+            )
         strides = listed
     strides = as_count("strides", strides, 1)
     angles = _per_stride("touchdown_angle", touchdown_angle, strides)
     stiffnesses = _per_stride("stiffness", stiffness, strides)
+    energy_inputs = _per_stride("energy_input", energy_input, strides)
+    # The body's energy input is the first stride's; each stride then uses its own.
+    losses = loss_args(damping, damping_ratio, energy_inputs[0], liftoff)
     name, options = method_args(method, method_options)
     arrays = _native.simulate(
-        name, options, float(apex_height), float(apex_speed), angles, stiffnesses,
-        float(mass), float(leg_length), float(gravity), float(sample_dt) if trajectory else None,
+        name, options, float(apex_height), float(apex_speed), angles, stiffnesses, energy_inputs,
+        float(mass), float(leg_length), float(gravity), losses,
+        float(sample_dt) if trajectory else None,
     )
     return Simulation(arrays, trajectory)
 
@@ -180,6 +194,10 @@ def stance_path(
     mass=_native.PAPER_MASS,
     leg_length=_native.PAPER_LEG_LENGTH,
     gravity=_native.PAPER_GRAVITY,
+    damping=None,
+    damping_ratio=None,
+    energy_input=0.0,
+    liftoff="rest-length",
     method="exact",
     **method_options,
 ) -> Optional[StancePath]:
@@ -194,6 +212,11 @@ def stance_path(
 
     {conventions}
 
+    {losses}
+
+    With ``liftoff="zero-force"`` and damping the path ends before the leg is back at its
+    rest length.
+
     Examples
     --------
     >>> p = slipmap.stance_path(1.2, 3.0, 0.25, 500.0, samples=50)
@@ -204,6 +227,7 @@ def stance_path(
     name, options = method_args(method, method_options)
     arrays = _native.stance_path(
         name, options, float(apex_height), float(apex_speed), float(touchdown_angle),
-        float(stiffness), float(mass), float(leg_length), float(gravity), samples,
+        float(stiffness), float(mass), float(leg_length), float(gravity),
+        loss_args(damping, damping_ratio, energy_input, liftoff), samples,
     )
     return StancePath(arrays) if arrays["path"] else None

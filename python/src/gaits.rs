@@ -15,7 +15,7 @@ use slipmap::experiments::gaits::GaitsConfig;
 use slipmap::{ApexState, Outcome, SlipError, SlipParams};
 
 use crate::maps::columns;
-use crate::{body, build_map, put, slip_params, value_error, RowError};
+use crate::{body, build_map, put, slip_params, value_error, RowError, LOSSLESS};
 
 /// The total energy `m g y_a + m ẋ_a² / 2` (J) per row of `apex_height, apex_speed, mass,
 /// gravity`, computed as the studies compute it from their `[energy]` apex.
@@ -114,7 +114,7 @@ fn fixed_points<'py>(
             .map(|i| {
                 let [angle, stiffness, level, max_height, mass, leg_length, gravity] =
                     cols.map(|c| c[i]);
-                let params = slip_params(stiffness, mass, leg_length, gravity)?;
+                let params = slip_params(stiffness, mass, leg_length, gravity, &LOSSLESS)?;
                 if at_speed {
                     fixed_points_at_speed(&*map, &params, level, max_height, angle, &search_options)
                 } else {
@@ -158,7 +158,7 @@ fn stability_grid<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let map = build_map(method, options)?;
     let first = stiffness.first().copied().unwrap_or(f64::NAN);
-    let params = body(first, mass, leg_length, gravity)?;
+    let params = body(first, mass, leg_length, gravity, &LOSSLESS)?;
     // Every value checked before the grid runs, so that an error names the first bad one.
     for &k in &stiffness {
         params.with_stiffness(k).map_err(value_error)?;
@@ -233,7 +233,7 @@ fn viability<'py>(
     backwards_is_failure: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let map = build_map(method, options)?;
-    let params = body(stiffness, mass, leg_length, gravity)?;
+    let params = body(stiffness, mass, leg_length, gravity, &LOSSLESS)?;
     let grid = ViabilityGrid {
         level: EnergyLevel::new(params, energy).map_err(value_error)?,
         states,

@@ -12,8 +12,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 use slipmap::io::batch::{FAILED, INVALID_INPUT, OUTPUT_COLUMNS};
+use slipmap::model::Losses;
 use slipmap::stance::{MethodSpec, StanceMap};
-use slipmap::{Outcome, SlipParams};
+use slipmap::{LiftoffRule, Outcome, SlipParams};
 
 mod gaits;
 mod maps;
@@ -25,23 +26,94 @@ fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
-/// The body's parameters.
+/// The leg's losses as the Python keywords give them (SPEC §7): `damping` and `damping_ratio`
+/// (`None` when not given), `energy_input` (J) and the `liftoff` rule's name.
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct LossArgs {
+    damping: Option<f64>,
+    damping_ratio: Option<f64>,
+    energy_input: f64,
+    liftoff: String,
+}
+
+impl LossArgs {
+    /// The losses, with the library's message for an unknown liftoff rule.
+    fn losses(&self) -> PyResult<Losses> {
+        Ok(Losses {
+            damping: self.damping,
+            damping_ratio: self.damping_ratio,
+            energy_input: self.energy_input,
+            liftoff: self.liftoff.parse().map_err(value_error)?,
+        })
+    }
+}
+
+/// The losses of the row-wise functions: the columns `damping`, `damping_ratio` and
+/// `energy_input` (the first two only where given), as a CSV row's loss cells for `slipmap map`.
+struct RowLosses<'a> {
+    columns: [&'a [f64]; 3],
+    given: (bool, bool),
+    liftoff: LiftoffRule,
+}
+
+impl<'a> RowLosses<'a> {
+    /// The loss columns of `columns` and the rest of the arguments' `losses` (whose
+    /// `damping` and `damping_ratio` say only whether each is given).
+    fn new(columns: [&'a [f64]; 3], losses: &LossArgs) -> PyResult<Self> {
+        Ok(RowLosses {
+            columns,
+            given: (losses.damping.is_some(), losses.damping_ratio.is_some()),
+            liftoff: losses.liftoff.parse().map_err(value_error)?,
+        })
+    }
+
+    /// The losses of row `i`.
+    fn row(&self, i: usize) -> Losses {
+        let [damping, ratio, energy] = self.columns;
+        Losses {
+            damping: self.given.0.then(|| damping[i]),
+            damping_ratio: self.given.1.then(|| ratio[i]),
+            energy_input: energy[i],
+            liftoff: self.liftoff,
+        }
+    }
+}
+
+/// The lossless leg of the areas built on it: the gaits and viability at an energy level (which
+/// a damped or actuated stance does not keep) and the terrain's controllers, as in `slipmap
+/// gaits` and `slipmap terrain`.
+const LOSSLESS: Losses = Losses {
+    damping: None,
+    damping_ratio: None,
+    energy_input: 0.0,
+    liftoff: LiftoffRule::RestLength,
+};
+
+/// The body's parameters: the one place where a body is built from the Python arguments.
 fn slip_params(
     stiffness: f64,
     mass: f64,
     leg_length: f64,
     gravity: f64,
+    losses: &Losses,
 ) -> Result<SlipParams, slipmap::SlipError> {
-    SlipParams::builder(stiffness)
+    let builder = SlipParams::builder(stiffness)
         .mass(mass)
         .leg_length(leg_length)
-        .gravity(gravity)
-        .build()
+        .gravity(gravity);
+    losses.apply(builder)?.build()
 }
 
 /// The body's parameters, checked: a `ValueError` with the library's message.
-fn body(stiffness: f64, mass: f64, leg_length: f64, gravity: f64) -> PyResult<SlipParams> {
-    slip_params(stiffness, mass, leg_length, gravity).map_err(value_error)
+fn body(
+    stiffness: f64,
+    mass: f64,
+    leg_length: f64,
+    gravity: f64,
+    losses: &Losses,
+) -> PyResult<SlipParams> {
+    slip_params(stiffness, mass, leg_length, gravity, losses).map_err(value_error)
 }
 
 /// Puts `values` into `dict` under `key` as a NumPy array.

@@ -7,7 +7,10 @@ use slipmap::io::batch::{evaluate, Inputs};
 use slipmap::neutral::neutral_angle as neutral_search;
 use slipmap::ApexState;
 
-use crate::{build_map, outcome_code, par_rows, slip_params, value_error, RowError, FIELD_COUNT};
+use crate::{
+    build_map, outcome_code, par_rows, slip_params, value_error, LossArgs, RowError, RowLosses,
+    FIELD_COUNT,
+};
 
 /// The columns of one condition, as flat slices of equal length.
 pub(crate) fn columns<'a, const N: usize>(
@@ -31,22 +34,25 @@ type ApexMapOutput<'py> = (
 );
 
 /// One apex return map per row of `apex_height, apex_speed, touchdown_angle, stiffness, mass,
-/// leg_length, gravity` (the batch format's row, evaluated by the same function as `slipmap
-/// map`). Returns the outcome codes, the batch format's result columns per row (NaN where
+/// leg_length, gravity, damping, damping_ratio, energy_input` (the batch format's row with its
+/// loss cells, evaluated by the same function as `slipmap map`; `losses` says which damping is
+/// given and the liftoff rule). Returns the outcome codes, the batch format's result columns per row (NaN where
 /// undefined) and the first row that is invalid or failed, with its message.
 #[pyfunction]
 fn apex_map<'py>(
     py: Python<'py>,
     method: &str,
     options: &str,
-    columns7: [PyReadonlyArray1<'py, f64>; 7],
+    columns10: [PyReadonlyArray1<'py, f64>; 10],
+    losses: LossArgs,
 ) -> PyResult<ApexMapOutput<'py>> {
     let map = build_map(method, options)?;
-    let (cols, rows) = columns(&columns7)?;
+    let (cols, rows) = columns(&columns10)?;
+    let losses = RowLosses::new([cols[7], cols[8], cols[9]], &losses)?;
     let (codes, values, first_error) = py.detach(|| {
         par_rows(rows, FIELD_COUNT, crate::ROWS_PER_TASK, |i, out| {
             let inputs: Inputs = std::array::from_fn(|c| cols[c][i]);
-            let result = evaluate(&*map, &inputs, &slipmap::model::Losses::default());
+            let result = evaluate(&*map, &inputs, &losses.row(i));
             let values: [Option<f64>; FIELD_COUNT] = result.values;
             for (o, v) in out.iter_mut().zip(values) {
                 *o = v.unwrap_or(f64::NAN);
@@ -63,20 +69,23 @@ fn apex_map<'py>(
 const SEARCHES_PER_TASK: usize = 4;
 
 /// The neutral touchdown angle per row of `apex_height, apex_speed, stiffness, mass,
-/// leg_length, gravity` (NaN where none exists), and the first invalid row with its message.
+/// leg_length, gravity, damping, damping_ratio, energy_input` (losses as in [`apex_map`]; NaN where none exists), and the first invalid row with its message.
 #[pyfunction]
 fn neutral_angle<'py>(
     py: Python<'py>,
     method: &str,
     options: &str,
-    columns6: [PyReadonlyArray1<'py, f64>; 6],
+    columns9: [PyReadonlyArray1<'py, f64>; 9],
+    losses: LossArgs,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, RowError)> {
     let map = build_map(method, options)?;
-    let (cols, rows) = columns(&columns6)?;
+    let (cols, rows) = columns(&columns9)?;
+    let losses = RowLosses::new([cols[6], cols[7], cols[8]], &losses)?;
     let (_, angles, first_error) = py.detach(|| {
         par_rows(rows, 1, SEARCHES_PER_TASK, |i, out| {
-            let [height, speed, stiffness, mass, leg_length, gravity] = cols.map(|c| c[i]);
-            let search = slip_params(stiffness, mass, leg_length, gravity).and_then(|p| {
+            let [height, speed, stiffness, mass, leg_length, gravity, ..] = cols.map(|c| c[i]);
+            let body = slip_params(stiffness, mass, leg_length, gravity, &losses.row(i));
+            let search = body.and_then(|p| {
                 let apex = ApexState::new(height, speed)?;
                 neutral_search(&*map, &p, &apex)
             });

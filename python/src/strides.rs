@@ -7,16 +7,16 @@ use slipmap::simulate::{simulate as run_strides, Controls, Phase};
 use slipmap::stance::{stance, stance_path as predicted_path};
 use slipmap::ApexState;
 
-use crate::{body, build_map, outcome_code, put, value_error};
+use crate::{body, build_map, outcome_code, put, value_error, LossArgs};
 
-/// Strides of the apex return map from one apex; `touchdown_angles` and `stiffnesses` give
-/// one value per stride. Returns a dict of arrays: the apexes reached (`t`, `x`,
-/// `apex_height`, `apex_speed`; the last is the final apex when `final_apex` is true), the
-/// strides' controls and outcome codes and, with `sample_dt`, the sampled
-/// trajectory (`trajectory_*`).
+/// Strides of the apex return map from one apex; `touchdown_angles`, `stiffnesses` and
+/// `energy_inputs` give one value per stride (each replaces the body's `losses.energy_input`).
+/// Returns a dict of arrays: the apexes reached (`t`, `x`, `apex_height`, `apex_speed`; the
+/// last is the final apex when `final_apex` is true), the strides' controls and outcome codes
+/// and, with `sample_dt`, the sampled trajectory (`trajectory_*`).
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (method, options, apex_height, apex_speed, touchdown_angles, stiffnesses, mass, leg_length, gravity, sample_dt=None))]
+#[pyo3(signature = (method, options, apex_height, apex_speed, touchdown_angles, stiffnesses, energy_inputs, mass, leg_length, gravity, losses, sample_dt=None))]
 fn simulate<'py>(
     py: Python<'py>,
     method: &str,
@@ -25,21 +25,26 @@ fn simulate<'py>(
     apex_speed: f64,
     touchdown_angles: Vec<f64>,
     stiffnesses: Vec<f64>,
+    energy_inputs: Vec<f64>,
     mass: f64,
     leg_length: f64,
     gravity: f64,
+    losses: LossArgs,
     sample_dt: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let map = build_map(method, options)?;
-    if touchdown_angles.len() != stiffnesses.len() {
+    let count = touchdown_angles.len();
+    if stiffnesses.len() != count || energy_inputs.len() != count {
         return Err(value_error(
-            "touchdown_angles and stiffnesses must have one value per stride",
+            "touchdown_angles, stiffnesses and energy_inputs must have one value per stride",
         ));
     }
     let first_stiffness = stiffnesses.first().copied().unwrap_or(f64::NAN);
-    let params = body(first_stiffness, mass, leg_length, gravity)?;
+    let losses = losses.losses()?;
+    let params = body(first_stiffness, mass, leg_length, gravity, &losses)?;
     let apex = ApexState::new(apex_height, apex_speed).map_err(value_error)?;
     let controls = Controls::per_stride(&touchdown_angles, &stiffnesses);
+    let controls = Controls::with_energy_inputs(&controls, &energy_inputs);
     let sim = py
         .detach(|| run_strides(&*map, &params, &apex, &controls, sample_dt))
         .map_err(value_error)?;
@@ -69,6 +74,10 @@ fn simulate<'py>(
             .map(|s| s.controls.stiffness.unwrap_or(params.stiffness()))
             .collect(),
     )?;
+    let energy = strides
+        .iter()
+        .map(|s| s.controls.energy_input.unwrap_or(params.energy_input()));
+    put(&out, "energy_input", energy.collect())?;
     let codes = strides.iter().map(|s| outcome_code(s.outcome.as_str()));
     put(&out, "outcome", codes.collect())?;
     out.set_item("final_apex", sim.final_apex.is_some())?;
@@ -129,10 +138,11 @@ fn stance_path<'py>(
     mass: f64,
     leg_length: f64,
     gravity: f64,
+    losses: LossArgs,
     samples: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let map = build_map(method, options)?;
-    let params = body(stiffness, mass, leg_length, gravity)?;
+    let params = body(stiffness, mass, leg_length, gravity, &losses.losses()?)?;
     let apex = ApexState::new(apex_height, apex_speed).map_err(value_error)?;
     let touchdown = apex_to_touchdown(&params, &apex, touchdown_angle).map_err(value_error)?;
     let (result, path) = py

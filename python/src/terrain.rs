@@ -10,7 +10,7 @@ use slipmap::error::{finite, positive};
 use slipmap::terrain::{Landing, RandomTerrain, SplitMix64, StrideEnd, Terrain, TerrainApex};
 use slipmap::ApexState;
 
-use crate::{body, build_map, put, value_error};
+use crate::{body, build_map, put, value_error, LOSSLESS};
 
 /// The ground at `first_level` before the first edge, then at `levels[i]` from `edges[i]` on.
 fn ground(first_level: f64, edges: &[f64], levels: &[f64]) -> PyResult<Terrain> {
@@ -110,7 +110,7 @@ fn run_trial<'py>(
     let plant = build_map(method, options)?;
     let spec: ControllerSpec =
         serde_json::from_str(controller).map_err(|e| value_error(format!("controller: {e}")))?;
-    let params = body(stiffness, mass, leg_length, gravity)?;
+    let params = body(stiffness, mass, leg_length, gravity, &LOSSLESS)?;
     let terrain = ground(first_level, &edges, &levels)?;
     let start_apex = ApexState::new(apex_height, apex_speed).map_err(value_error)?;
     // Checked as the deadbeat controller checks it: every controller's errors are measured

@@ -38,11 +38,11 @@ def shared_set():
     return rows
 
 
-def through_cli(cli, rows, tmp_path, method, options=()):
+def through_cli(cli, rows, tmp_path, method, options=(), columns=COLUMNS):
     source, target = tmp_path / "in.csv", tmp_path / "out.csv"
     with open(source, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(COLUMNS)
+        w.writerow(columns)
         w.writerows([[repr(float(v)) for v in row] for row in rows])  # repr round-trips
     subprocess.run([cli, "map", "--method", method, *options, "--input", str(source),
                     "--output", str(target)], check=True, capture_output=True)
