@@ -58,8 +58,8 @@ LOSSES = """Leg losses and actuation (SPEC section 7), all lossless by default:
     before r = l0 with damping). Only ``method="exact"`` models damping and an energy input;
     the approximate maps refuse them with a ``ValueError`` naming the method and the value."""
 
-#: The liftoff rules (the ``liftoff=`` argument).
-LIFTOFF_RULES = ("rest-length", "zero-force")
+#: The liftoff rules (the ``liftoff=`` argument), from the library.
+LIFTOFF_RULES = tuple(_native.LIFTOFF_RULES)
 
 
 def documented(function):

@@ -10,6 +10,7 @@ FIELDS: list[str]
 PAPER_MASS: float
 PAPER_LEG_LENGTH: float
 PAPER_GRAVITY: float
+LIFTOFF_RULES: list[str]
 FAILURES: list[str]
 STRIDE_ENDS: list[str]
 SCAN_POINTS: int

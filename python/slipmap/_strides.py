@@ -109,9 +109,9 @@ def simulate(
 
     ``touchdown_angle`` (rad), ``stiffness`` (N/m) and ``energy_input`` (J) are one value for
     every stride or a sequence with one value per stride (then ``strides`` defaults to the
-    longest; with single values ``strides`` is required), as ``slipmap simulate`` takes them. With ``trajectory=True`` the body is also sampled every
-    ``sample_dt`` seconds in flight and along the map's predicted stance path (maps without a
-    path contribute only flight). ``mass`` (kg), ``leg_length`` (m), ``gravity`` (m/s^2),
+    longest; with single values ``strides`` is required), as ``slipmap simulate`` takes them.
+    With ``trajectory=True`` the body is also sampled every ``sample_dt`` seconds in flight
+    and along the map's predicted stance path (maps without a path contribute only flight). ``mass`` (kg), ``leg_length`` (m), ``gravity`` (m/s^2),
     ``method`` and its options as in :func:`apex_map`; invalid values raise ``ValueError``.
 
     {conventions}

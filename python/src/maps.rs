@@ -36,8 +36,8 @@ type ApexMapOutput<'py> = (
 /// One apex return map per row of `apex_height, apex_speed, touchdown_angle, stiffness, mass,
 /// leg_length, gravity, damping, damping_ratio, energy_input` (the batch format's row with its
 /// loss cells, evaluated by the same function as `slipmap map`; `losses` says which damping is
-/// given and the liftoff rule). Returns the outcome codes, the batch format's result columns per row (NaN where
-/// undefined) and the first row that is invalid or failed, with its message.
+/// given and the liftoff rule). Returns the outcome codes, the batch format's result columns
+/// per row (NaN where undefined) and the first row that is invalid or failed, with its message.
 #[pyfunction]
 fn apex_map<'py>(
     py: Python<'py>,
@@ -69,7 +69,8 @@ fn apex_map<'py>(
 const SEARCHES_PER_TASK: usize = 4;
 
 /// The neutral touchdown angle per row of `apex_height, apex_speed, stiffness, mass,
-/// leg_length, gravity, damping, damping_ratio, energy_input` (losses as in [`apex_map`]; NaN where none exists), and the first invalid row with its message.
+/// leg_length, gravity, damping, damping_ratio, energy_input` (losses as in [`apex_map`]; NaN
+/// where none exists), and the first invalid row with its message.
 #[pyfunction]
 fn neutral_angle<'py>(
     py: Python<'py>,
