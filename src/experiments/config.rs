@@ -498,7 +498,7 @@ mod tests {
         assert_eq!(StudyConfig::from_toml(&c.to_toml()).unwrap(), c);
         let study = c.study().unwrap();
         // The same ratio at every stiffness: c = 2 ζ sqrt(k m).
-        let p = study.params(400.0).unwrap();
+        let p = study.params(400.0, 0.0).unwrap();
         assert_eq!((p.damping(), p.energy_input()), (4.0, 0.5));
         // The lossless defaults are not written.
         assert!(!StudyConfig::default().to_toml().contains("damping"));

@@ -8,11 +8,17 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::grid::Grid;
-use crate::apex_map::{apex_error, apex_return_map, percentage_error, NextApex, Step};
+use crate::apex_map::{
+    apex_error, apex_return_map, apex_return_maps, percentage_error, NextApex, Step,
+};
 use crate::error::SlipError;
 use crate::model::{ApexState, Losses, Outcome, SlipParams};
 use crate::neutral::neutral_angle_seeded;
-use crate::stance::{GravityAveraged, StanceMap};
+use crate::stance::{Damped, GravityAveraged, StanceMap};
+
+/// Conditions whose true steps are computed together (a few lockstep batches; small enough
+/// to spread over the cores).
+const TRUTH_BLOCK: usize = 64;
 
 /// A stance map under a name of the study's choosing (the method's key in every output).
 pub struct NamedMap {
@@ -130,7 +136,7 @@ impl Truth {
     }
 }
 
-/// One method on one condition.
+/// One method on one condition (see [`Condition::methods`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MethodResult {
     /// The map's outcome.
@@ -154,6 +160,8 @@ pub struct Condition {
     pub stiffness: f64,
     /// `θ_rel` (rad).
     pub relative_angle: f64,
+    /// Leg damping ratio `ζ` (`0` in a lossless study).
+    pub damping_ratio: f64,
     /// True neutral angle `θ_n` (rad), when it exists.
     pub neutral_angle: Option<f64>,
     /// `θ_td = θ_n + θ_rel` (rad), when the neutral angle exists.
@@ -162,7 +170,9 @@ pub struct Condition {
     pub truth: Option<Truth>,
     /// `None` for a valid condition, else why not.
     pub invalid: Option<InvalidReason>,
-    /// Per method (in the study's order), when the touchdown is valid.
+    /// Per method (in the study's order), when the touchdown is valid and the method models
+    /// the condition: a method that does not model leg losses
+    /// ([`StanceMap::models_losses`]) is evaluated on the lossless conditions (`ζ = 0`) only.
     pub methods: Vec<Option<MethodResult>>,
 }
 
@@ -185,31 +195,45 @@ pub struct Timing {
 }
 
 impl Study {
-    /// The parameters of a grid point with stiffness `k`.
-    pub(super) fn params(&self, stiffness: f64) -> Result<SlipParams, SlipError> {
+    /// The parameters of a grid point with stiffness `k` and damping ratio `ζ`: the study's
+    /// losses, with the grid's damping ratio when the grid varies it.
+    pub(super) fn params(
+        &self,
+        stiffness: f64,
+        damping_ratio: f64,
+    ) -> Result<SlipParams, SlipError> {
         let builder = SlipParams::builder(stiffness)
             .mass(self.mass)
             .leg_length(self.leg_length)
             .gravity(self.gravity);
-        self.losses.apply(builder)?.build()
+        let builder = self.losses.apply(builder)?;
+        if self.grid.is_damped() {
+            builder.damping_ratio(damping_ratio).build()
+        } else {
+            builder.build()
+        }
     }
 
-    /// The grid values of point `index`: `(y_a, ẋ_a, k, θ_rel)`.
-    fn values(&self, index: usize) -> (f64, f64, f64, f64) {
+    /// The grid values of point `index`: `(y_a, ẋ_a, k, θ_rel, ζ)`.
+    fn values(&self, index: usize) -> (f64, f64, f64, f64, f64) {
         let g = self.grid.index(index);
         (
             self.grid.apex_height.value(g.height),
             self.grid.apex_speed.value(g.speed),
             self.grid.stiffness.value(g.stiffness),
             self.grid.relative_angle.value(g.angle),
+            self.grid.damping_ratio.value(g.damping),
         )
     }
 
     /// The apex and parameters of point `index`, or `None` when its values break a rule of
     /// the model ([`InvalidReason::InvalidInput`]).
     fn point(&self, index: usize) -> Option<(ApexState, SlipParams)> {
-        let (height, speed, k, _) = self.values(index);
-        Some((ApexState::new(height, speed).ok()?, self.params(k).ok()?))
+        let (height, speed, k, _, zeta) = self.values(index);
+        Some((
+            ApexState::new(height, speed).ok()?,
+            self.params(k, zeta).ok()?,
+        ))
     }
 
     /// Total units of work for `range` (for progress display): one per neutral search and one
@@ -235,6 +259,15 @@ impl Study {
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<(Vec<Condition>, Timing), SlipError> {
         self.grid.check()?;
+        if self.grid.is_damped()
+            && (self.losses.damping.is_some() || self.losses.damping_ratio.is_some())
+        {
+            return Err(SlipError::invalid(
+                "grid.damping_ratio",
+                self.grid.damping_ratio.max,
+                "give the leg damping in the grid or in the parameters, not both",
+            ));
+        }
         if range.end > self.grid.len() {
             return Err(SlipError::invalid(
                 "range.end",
@@ -247,14 +280,20 @@ impl Study {
         let triples = self.triples(&range);
         let first_triple = triples.start;
         // The closed-form gravity-averaged map's neutral angle is within about 1e-3 rad of the
-        // truth's: a seed that saves most of the truth's evaluations.
-        let seed = GravityAveraged::default();
+        // truth's: a seed that saves most of the truth's evaluations. It models no losses; the
+        // damped map seeds the damped conditions.
+        let (seed, damped_seed) = (GravityAveraged::default(), Damped::default());
         let neutral: Vec<Option<f64>> = triples
             .into_par_iter()
             .map(|t| {
                 let n = match self.point(t * self.grid.relative_angle.count) {
                     Some((apex, params)) => {
-                        neutral_angle_seeded(&*self.truth, &seed, &params, &apex)?.angle()
+                        let seed: &dyn StanceMap = if params.is_lossless() {
+                            &seed
+                        } else {
+                            &damped_seed
+                        };
+                        neutral_angle_seeded(&*self.truth, seed, &params, &apex)?.angle()
                     }
                     None => None,
                 };
@@ -265,16 +304,23 @@ impl Study {
         timing.neutral = clock.elapsed().as_secs_f64();
 
         let clock = Instant::now();
-        let mut conditions: Vec<Condition> = range
-            .clone()
+        // In blocks, whose true steps are integrated together (in lockstep for the exact map).
+        let blocks: Vec<Range<usize>> = (range.start..range.end)
+            .step_by(TRUTH_BLOCK)
+            .map(|start| start..(start + TRUTH_BLOCK).min(range.end))
+            .collect();
+        let blocks: Vec<Vec<Condition>> = blocks
             .into_par_iter()
-            .with_min_len(16)
-            .map(|i| {
-                let c = self.truth_of(i, neutral[self.grid.neutral_index(i) - first_triple]);
-                progress(1);
-                c
+            .map(|block| {
+                let len = block.len() as u64;
+                let conditions = self.truths_of(block, &|i| {
+                    neutral[self.grid.neutral_index(i) - first_triple]
+                });
+                progress(len);
+                conditions
             })
             .collect::<Result<_, SlipError>>()?;
+        let mut conditions: Vec<Condition> = blocks.into_iter().flatten().collect();
         timing.truth = clock.elapsed().as_secs_f64();
 
         for method in &self.methods {
@@ -296,14 +342,46 @@ impl Study {
         Ok((conditions, timing))
     }
 
-    fn truth_of(&self, index: usize, neutral: Option<f64>) -> Result<Condition, SlipError> {
-        let (apex_height, apex_speed, stiffness, relative_angle) = self.values(index);
+    /// The conditions of `block` with their true steps; `neutral` gives each one's true
+    /// neutral angle.
+    fn truths_of(
+        &self,
+        block: Range<usize>,
+        neutral: &dyn Fn(usize) -> Option<f64>,
+    ) -> Result<Vec<Condition>, SlipError> {
+        let mut conditions = Vec::with_capacity(block.len());
+        let mut steps = Vec::with_capacity(block.len());
+        for index in block {
+            let (c, step) = self.condition(index, neutral(index));
+            conditions.push(c);
+            steps.extend(step);
+        }
+        let mut steps = apex_return_maps(&*self.truth, &steps).into_iter();
+        for c in &mut conditions {
+            if c.invalid.is_none() {
+                let step = steps.next().expect("one step per condition to run");
+                self.judge(c, step)?;
+            }
+        }
+        Ok(conditions)
+    }
+
+    /// Condition `index` before its true step, and what that step needs unless the
+    /// condition is already invalid.
+    fn condition(
+        &self,
+        index: usize,
+        neutral: Option<f64>,
+    ) -> (Condition, Option<(SlipParams, ApexState, f64)>) {
+        let (apex_height, apex_speed, stiffness, relative_angle, damping_ratio) =
+            self.values(index);
         let mut c = Condition {
             index,
             apex_height,
             apex_speed,
             stiffness,
             relative_angle,
+            damping_ratio,
             neutral_angle: neutral,
             touchdown_angle: neutral.map(|n| n + relative_angle),
             truth: None,
@@ -312,17 +390,22 @@ impl Study {
         };
         let Some((apex, params)) = self.point(index) else {
             c.invalid = Some(InvalidReason::InvalidInput);
-            return Ok(c);
+            return (c, None);
         };
         let Some(angle) = c.touchdown_angle else {
             c.invalid = Some(InvalidReason::NoNeutralAngle);
-            return Ok(c);
+            return (c, None);
         };
-        let step = match apex_return_map(&*self.truth, &params, &apex, angle) {
+        (c, Some((params, apex, angle)))
+    }
+
+    /// Records the true `step` of `c` and whether it is valid.
+    fn judge(&self, c: &mut Condition, step: Result<Step, SlipError>) -> Result<(), SlipError> {
+        let step = match step {
             Ok(step) => step,
             Err(SlipError::InvalidValue { .. }) => {
                 c.invalid = Some(InvalidReason::TouchdownOutOfRange);
-                return Ok(c);
+                return Ok(());
             }
             Err(e) => return Err(e),
         };
@@ -350,7 +433,7 @@ impl Study {
             (Outcome::Falls, _) => Some(InvalidReason::Falls),
             (Outcome::NoSolution, _) => Some(InvalidReason::NoSolution),
         };
-        Ok(c)
+        Ok(())
     }
 
     fn method_on(
@@ -362,7 +445,11 @@ impl Study {
             return Ok(None);
         };
         let apex = ApexState::new(c.apex_height, c.apex_speed)?;
-        let step = apex_return_map(map, &self.params(c.stiffness)?, &apex, angle)?;
+        let params = self.params(c.stiffness, c.damping_ratio)?;
+        if !(params.is_lossless() || map.models_losses()) {
+            return Ok(None);
+        }
+        let step = apex_return_map(map, &params, &apex, angle)?;
         let (pe_ap, pe_lov) = truth.errors(&step);
         Ok(Some(MethodResult {
             outcome: step.outcome,

@@ -57,8 +57,8 @@
 use crate::error::SlipError;
 use crate::model::{CartesianState, LiftoffRule, PolarState, SlipParams};
 use crate::ode::{
-    integrate, DenseOutput, Direction, Event, EventFunctions, EventHit, Observer, OdeSystem,
-    Options,
+    integrate, integrate_lanes, Arithmetic, DenseOutput, Direction, Event, EventFunctions,
+    EventHit, LaneProblem, LaneSystem, Lanes, Observer, OdeError, OdeSystem, Options, Solution,
 };
 use crate::stance::{NoLiftoff, StanceMap, StanceResult};
 
@@ -97,6 +97,10 @@ pub struct ExactRun {
     pub evaluations: usize,
 }
 
+/// Stances integrated side by side by [`ExactStance::liftoffs`] (four: one AVX register, two
+/// SSE2 registers per operation).
+pub const LANES: usize = 4;
+
 /// Dimensionless stance dynamics about the toe; state `[x, y, ẋ, ẏ]`; scaled stiffness
 /// `kappa` and damping `beta` (see the module documentation).
 #[derive(Clone, Copy)]
@@ -105,15 +109,29 @@ struct Dynamics {
     beta: f64,
 }
 
+/// The spring's force over `m g R`, `κ (1/R − 1)`, which multiplies `X`.
+#[inline(always)]
+fn spring_per_length<T: Arithmetic>(kappa: T, z: &[T; 4]) -> T {
+    let one = T::splat(1.0);
+    let r2 = z[0] * z[0] + z[1] * z[1];
+    kappa * (one / r2.sqrt() - one)
+}
+
+/// `[ẋ, ẏ, ẍ, ÿ]` under the leg force over `m g R`, `force`.
+#[inline(always)]
+fn derivative_under<T: Arithmetic>(force: T, z: &[T; 4]) -> [T; 4] {
+    [z[2], z[3], force * z[0], force * z[1] - T::splat(1.0)]
+}
+
 impl Dynamics {
     /// The leg force over `m g R`, `κ (1/R − 1) − β Ṙ/R`, which multiplies `X`.
     #[inline]
     fn force_per_length(&self, z: &[f64; 4]) -> f64 {
-        let r2 = z[0] * z[0] + z[1] * z[1];
-        let spring = self.kappa * (1.0 / r2.sqrt() - 1.0);
+        let spring = spring_per_length(self.kappa, z);
         if self.beta == 0.0 {
             spring
         } else {
+            let r2 = z[0] * z[0] + z[1] * z[1];
             spring - self.beta * (z[0] * z[2] + z[1] * z[3]) / r2
         }
     }
@@ -122,8 +140,34 @@ impl Dynamics {
 impl OdeSystem<4> for Dynamics {
     #[inline]
     fn derivative(&self, _t: f64, z: &[f64; 4]) -> [f64; 4] {
-        let force = self.force_per_length(z);
-        [z[2], z[3], force * z[0], force * z[1] - 1.0]
+        derivative_under(self.force_per_length(z), z)
+    }
+}
+
+/// The lossless dynamics (`β = 0`, the same operations as [`Dynamics`] then), for stances of
+/// different stiffness integrated in lockstep: `T` = [`Lanes`] holds one `κ` per lane.
+struct Spring<T> {
+    kappa: T,
+}
+
+impl<T: Arithmetic> OdeSystem<4, T> for Spring<T> {
+    #[inline(always)]
+    fn derivative(&self, _t: T, z: &[T; 4]) -> [T; 4] {
+        derivative_under(spring_per_length(self.kappa, z), z)
+    }
+}
+
+impl<const L: usize> LaneSystem<4, L> for Spring<f64> {
+    type Lanes = Spring<Lanes<L>>;
+
+    fn splat(&self) -> Self::Lanes {
+        Spring {
+            kappa: Lanes::splat(self.kappa),
+        }
+    }
+
+    fn put(&self, lanes: &mut Self::Lanes, lane: usize) {
+        lanes.kappa.0[lane] = self.kappa;
     }
 }
 
@@ -135,6 +179,7 @@ const BOTTOM: usize = 1;
 /// the rest-length liftoff guard is exactly zero at touchdown (see [`crate::ode`] on guards
 /// that start at zero). With `zero_force` the liftoff guard is the leg force of `dynamics`
 /// instead; `stop_at_bottom` makes the bottom terminal (for the stiffness switch).
+#[derive(Clone, Copy)]
 struct Guards {
     r0: f64,
     dynamics: Dynamics,
@@ -246,12 +291,165 @@ impl ExactStance {
         touchdown: &PolarState,
         sample_dt: Option<f64>,
     ) -> Result<ExactRun, SlipError> {
-        let l0 = params.leg_length();
-        let time_unit = (l0 / params.gravity()).sqrt();
-        let speed_unit = (params.gravity() * l0).sqrt();
         if let Some(dt) = sample_dt {
             crate::error::positive("sample_dt", dt)?;
         }
+        match Stance::start(params, touchdown, sample_dt)? {
+            Start::Done(run) => Ok(run),
+            Start::Integrate(mut stance) => {
+                let solution = integrate(
+                    &stance.dynamics,
+                    &stance.guards,
+                    0.0,
+                    stance.z0,
+                    stance.t_max,
+                    self.options,
+                    &mut stance.recorder,
+                )?;
+                let solution = stance.decompress(solution, self.options)?;
+                Ok(stance.finish(solution))
+            }
+        }
+    }
+
+    /// The liftoff of every stance of `stances`, in order: the results of
+    /// [`StanceMap::liftoff`] on each, to the last bit. Lossless stances
+    /// ([`SlipParams::is_lossless`]) are integrated [`LANES`] at a time in lockstep
+    /// ([`crate::ode::integrate_lanes`]); the others one at a time.
+    pub fn liftoffs(
+        &self,
+        stances: &[(SlipParams, PolarState)],
+    ) -> Vec<Result<StanceResult, SlipError>> {
+        let mut out: Vec<Option<Result<StanceResult, SlipError>>> = std::iter::repeat_with(|| None)
+            .take(stances.len())
+            .collect();
+        let mut queue = Vec::with_capacity(stances.len());
+        for (index, (params, touchdown)) in stances.iter().enumerate() {
+            if !params.is_lossless() {
+                out[index] = Some(self.run(params, touchdown, None).map(|run| run.result));
+                continue;
+            }
+            match Stance::start(params, touchdown, None) {
+                Ok(Start::Done(run)) => out[index] = Some(Ok(run.result)),
+                Ok(Start::Integrate(stance)) => queue.push((index, stance)),
+                Err(e) => out[index] = Some(Err(e)),
+            }
+        }
+        let problems = queue.into_iter().map(|(index, stance)| LaneProblem {
+            t0: 0.0,
+            y0: stance.z0,
+            t_end: stance.t_max,
+            system: Spring {
+                kappa: stance.dynamics.kappa,
+            },
+            guards: stance.guards,
+            observer: (index, stance),
+        });
+        in_lockstep(problems, self.options, &mut |problem, solution| {
+            let (index, mut stance) = problem.observer;
+            out[index] = Some(
+                solution
+                    .map(|solution| stance.finish(solution).result)
+                    .map_err(SlipError::from),
+            );
+        });
+        out.into_iter()
+            .map(|r| r.expect("every stance has its result"))
+            .collect()
+    }
+}
+
+/// A stance as a problem for the lockstep integrator, with its position in the batch.
+type LaneStance = LaneProblem<Spring<f64>, Guards, (usize, Stance), 4>;
+
+/// What [`in_lockstep`] hands back for each stance.
+type Finished<'a> = dyn FnMut(LaneStance, Result<Solution<4>, OdeError>) + 'a;
+
+/// Integrates `stances` [`LANES`] at a time ([`integrate_lanes`]). On x86-64 processors with
+/// AVX the integrator is compiled for AVX too and chosen at run time: one 256-bit register
+/// holds four lanes where SSE2, the baseline, holds two. The operations are the same IEEE
+/// ones (no fused multiply-adds), so are the results.
+fn in_lockstep(
+    stances: impl Iterator<Item = LaneStance>,
+    options: Options,
+    done: &mut Finished<'_>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the processor has AVX.
+        return unsafe { in_lockstep_avx(stances, options, done) };
+    }
+    integrate_lanes::<_, _, _, 4, 3, LANES>(stances, options, done)
+}
+
+/// [`integrate_lanes`] compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn in_lockstep_avx(
+    stances: impl Iterator<Item = LaneStance>,
+    options: Options,
+    done: &mut Finished<'_>,
+) {
+    integrate_lanes::<_, _, _, 4, 3, LANES>(stances, options, done)
+}
+
+/// What one stance needs from its start to its result: its units, dynamics, guards and
+/// recorder.
+struct Stance {
+    params: SlipParams,
+    sample_dt: Option<f64>,
+    dynamics: Dynamics,
+    guards: Guards,
+    recorder: Recorder,
+    /// Initial state and time bound, dimensionless.
+    z0: [f64; 4],
+    t_max: f64,
+    /// The energy input in units of `m g l0`.
+    energy_input: f64,
+}
+
+/// A stance's start: finished without integration, or to be integrated.
+enum Start {
+    Done(ExactRun),
+    Integrate(Stance),
+}
+
+/// The recorder of one lane: the stance's own, whose events the lane reports.
+impl Observer<4> for (usize, Stance) {
+    fn event(&mut self, hit: &EventHit<4>) {
+        self.1.recorder.event(hit);
+    }
+
+    fn wants_steps(&self) -> bool {
+        self.1.recorder.wants_steps()
+    }
+
+    fn step(&mut self, dense: &DenseOutput<4>, until: f64) {
+        self.1.recorder.step(dense, until);
+    }
+}
+
+/// The dimensionless state `z` in physical units about the toe.
+fn physical(l0: f64, speed_unit: f64) -> impl Fn(&[f64; 4]) -> CartesianState {
+    move |z| CartesianState {
+        x: z[0] * l0,
+        y: z[1] * l0,
+        vx: z[2] * speed_unit,
+        vy: z[3] * speed_unit,
+    }
+}
+
+impl Stance {
+    /// The integration's set-up, or the stance when it needs none (see the module
+    /// documentation).
+    fn start(
+        params: &SlipParams,
+        touchdown: &PolarState,
+        sample_dt: Option<f64>,
+    ) -> Result<Start, SlipError> {
+        let l0 = params.leg_length();
+        let time_unit = (l0 / params.gravity()).sqrt();
+        let speed_unit = (params.gravity() * l0).sqrt();
         let c = touchdown.to_cartesian();
         let z0 = [c.x / l0, c.y / l0, c.vx / speed_unit, c.vy / speed_unit];
         // Finite inputs can still overflow here (a huge θ̇ times l0, or a tiny √(g l0)).
@@ -260,18 +458,7 @@ impl ExactStance {
                 quantity: "the touchdown state in the exact map's units",
             });
         }
-        let to_physical = |z: &[f64; 4]| CartesianState {
-            x: z[0] * l0,
-            y: z[1] * l0,
-            vx: z[2] * speed_unit,
-            vy: z[3] * speed_unit,
-        };
-        let mut recorder = Recorder {
-            bottom: None,
-            sample_dt: sample_dt.map(|dt| dt / time_unit),
-            next_sample: 0,
-            samples: Vec::new(),
-        };
+        let to_physical = physical(l0, speed_unit);
         let dynamics = Dynamics {
             kappa: params.dimensionless_stiffness(),
             beta: params.damping() * time_unit / params.mass(),
@@ -319,7 +506,7 @@ impl ExactStance {
             if !zero_force {
                 liftoff.length = l0;
             }
-            return Ok(ExactRun {
+            return Ok(Start::Done(ExactRun {
                 result: StanceResult::lifted_off(liftoff, Some(tau * time_unit), Some(compression)),
                 bottom: None,
                 samples: if sample_dt.is_some() {
@@ -329,59 +516,86 @@ impl ExactStance {
                 },
                 steps: 0,
                 evaluations: 1,
-            });
+            }));
         }
-        let t_max = Self::max_stance_time(params) / time_unit;
+        let t_max = ExactStance::max_stance_time(params) / time_unit;
         // Finite parameters can overflow here too (a dimensionless stiffness that underflows).
         if !t_max.is_finite() {
             return Err(SlipError::Overflow {
                 quantity: "the stance time bound in the exact map's units",
             });
         }
-        let mut guards = Guards {
+        let guards = Guards {
             r0: (z0[0] * z0[0] + z0[1] * z0[1]).sqrt(),
             dynamics,
             zero_force,
             stop_at_bottom: energy_input != 0.0,
         };
-        let mut solution = integrate(
-            &dynamics,
-            &guards,
-            0.0,
+        Ok(Start::Integrate(Stance {
+            params: *params,
+            sample_dt,
+            dynamics,
+            guards,
+            recorder: Recorder {
+                bottom: None,
+                sample_dt: sample_dt.map(|dt| dt / time_unit),
+                next_sample: 0,
+                samples: Vec::new(),
+            },
             z0,
             t_max,
-            self.options,
-            &mut recorder,
-        )?;
-        let (mut steps, mut evaluations) = (solution.steps, solution.evaluations);
-        if solution.terminal_event.is_some_and(|e| e.index == BOTTOM) {
-            // The energy input: decompress from the located bottom with the stiffness k_d.
-            let z = solution.y;
-            let compression = 1.0 - (z[0] * z[0] + z[1] * z[1]).sqrt();
-            let decompression = Dynamics {
-                kappa: switch_stiffness(dynamics.kappa, compression, energy_input, params)?,
-                ..dynamics
-            };
-            guards.dynamics = decompression;
-            guards.stop_at_bottom = false;
-            solution = integrate(
-                &decompression,
-                &guards,
-                solution.t,
-                z,
-                t_max,
-                self.options,
-                &mut recorder,
-            )?;
-            steps += solution.steps;
-            evaluations += solution.evaluations;
+            energy_input,
+        }))
+    }
+
+    /// The energy input: when the integration's `solution` stopped at the bottom, the
+    /// decompression from there with the stiffness `k_d`; steps and evaluations count both.
+    fn decompress(
+        &mut self,
+        solution: Solution<4>,
+        options: Options,
+    ) -> Result<Solution<4>, SlipError> {
+        if solution.terminal_event.is_none_or(|e| e.index != BOTTOM) {
+            return Ok(solution);
         }
+        let z = solution.y;
+        let compression = 1.0 - (z[0] * z[0] + z[1] * z[1]).sqrt();
+        let kappa = self.dynamics.kappa;
+        let decompression = Dynamics {
+            kappa: switch_stiffness(kappa, compression, self.energy_input, &self.params)?,
+            ..self.dynamics
+        };
+        self.guards.dynamics = decompression;
+        self.guards.stop_at_bottom = false;
+        let second = integrate(
+            &decompression,
+            &self.guards,
+            solution.t,
+            z,
+            self.t_max,
+            options,
+            &mut self.recorder,
+        )?;
+        Ok(Solution {
+            steps: solution.steps + second.steps,
+            evaluations: solution.evaluations + second.evaluations,
+            ..second
+        })
+    }
+
+    /// The run from the integration's `solution` and what the recorder saw.
+    fn finish(&mut self, solution: Solution<4>) -> ExactRun {
+        let l0 = self.params.leg_length();
+        let time_unit = (l0 / self.params.gravity()).sqrt();
+        let to_physical = physical(l0, (self.params.gravity() * l0).sqrt());
+        let zero_force = self.guards.zero_force;
+        let recorder = &mut self.recorder;
         let mut samples: Vec<(f64, CartesianState)> = recorder
             .samples
             .iter()
             .map(|(t, z)| (t * time_unit, to_physical(z)))
             .collect();
-        if sample_dt.is_some() {
+        if self.sample_dt.is_some() {
             samples.push((solution.t * time_unit, to_physical(&solution.y)));
         }
         let bottom = recorder
@@ -403,13 +617,13 @@ impl ExactStance {
             // The ground (GROUND), or still in stance at t_max.
             _ => StanceResult::without_liftoff(NoLiftoff::Falls),
         };
-        Ok(ExactRun {
+        ExactRun {
             result,
             bottom,
             samples,
-            steps,
-            evaluations,
-        })
+            steps: solution.steps,
+            evaluations: solution.evaluations,
+        }
     }
 }
 
@@ -487,6 +701,13 @@ impl StanceMap for ExactStance {
 
     fn models_losses(&self) -> bool {
         true
+    }
+
+    fn liftoffs(
+        &self,
+        stances: &[(SlipParams, PolarState)],
+    ) -> Vec<Result<StanceResult, SlipError>> {
+        ExactStance::liftoffs(self, stances)
     }
 
     fn liftoff(
