@@ -55,8 +55,9 @@ LOSSES = """Leg losses and actuation (SPEC section 7), all lossless by default:
     ``energy_input`` dE (J) that the leg actuator adds in each stance (negative: removes), by a
     stiffness switch at maximum compression; ``liftoff``, when the stance ends:
     ``"rest-length"`` (r = l0, the default) or ``"zero-force"`` (the leg force falls to zero,
-    before r = l0 with damping). Only ``method="exact"`` models damping and an energy input;
-    the approximate maps refuse them with a ``ValueError`` naming the method and the value."""
+    before r = l0 with damping). The ``"exact"`` and ``"damped"`` maps model damping and an
+    energy input; the other maps refuse them with a ``ValueError`` naming the method and the
+    value."""
 
 #: The liftoff rules (the ``liftoff=`` argument), from the library.
 LIFTOFF_RULES = tuple(_native.LIFTOFF_RULES)

@@ -114,7 +114,8 @@ def apex_map(
     ----------
     method : str
         The stance map: ``"exact"`` (DOP853 ground truth), ``"geyer"``,
-        ``"gravity-corrected"``, ``"schwind"`` or ``"gravity-averaged"``; see
+        ``"gravity-corrected"``, ``"schwind"``, ``"gravity-averaged"`` or ``"damped"`` (the
+        damped, actuated stance); see
         :func:`slipmap.methods` for references and options.
     invalid : ``"raise"`` or ``"mark"``
         What to do with a condition that breaks a rule (a negative stiffness, an apex below

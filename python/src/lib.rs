@@ -226,7 +226,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PAPER_MASS", slipmap::SlipParams::PAPER_MASS)?;
     m.add("PAPER_LEG_LENGTH", slipmap::SlipParams::PAPER_LEG_LENGTH)?;
     m.add("PAPER_GRAVITY", slipmap::SlipParams::PAPER_GRAVITY)?;
-    m.add("LIFTOFF_RULES", LiftoffRule::ALL.map(LiftoffRule::as_str).to_vec())?;
+    m.add(
+        "LIFTOFF_RULES",
+        LiftoffRule::ALL.map(LiftoffRule::as_str).to_vec(),
+    )?;
     m.add_function(wrap_pyfunction!(methods, m)?)?;
     maps::register(m)?;
     strides::register(m)?;

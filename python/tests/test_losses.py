@@ -30,13 +30,15 @@ def energy(height, speed, mass=1.0, gravity=9.81):
     return mass * gravity * height + 0.5 * mass * speed ** 2
 
 
+@pytest.mark.parametrize("method", ["exact", "damped"])
 @pytest.mark.parametrize("liftoff", ["rest-length", "zero-force"])
-def test_a_damped_set_matches_the_command_line_bit_for_bit(cli, tmp_path, liftoff):
+def test_a_damped_set_matches_the_command_line_bit_for_bit(cli, tmp_path, method, liftoff):
     rows = damped_set()
-    outcomes, values, _ = through_cli(cli, rows, tmp_path, "exact", ["--liftoff", liftoff],
+    outcomes, values, _ = through_cli(cli, rows, tmp_path, method, ["--liftoff", liftoff],
                                       columns=COLUMNS + LOSS_COLUMNS)
     python = slipmap.apex_map(**keywords(rows[:, :7]), damping=rows[:, 7],
-                              energy_input=rows[:, 8], liftoff=liftoff, invalid="mark")
+                              energy_input=rows[:, 8], liftoff=liftoff, method=method,
+                              invalid="mark")
     assert_bit_identical(python, outcomes, values)
     assert {"ok", "falls", "invalid_input"} <= set(outcomes)
 
@@ -164,11 +166,12 @@ optional = st.one_of(st.none(), plausible)
 
 
 @settings(max_examples=60, deadline=None)
-@given(optional, optional, plausible, st.sampled_from(["rest-length", "zero-force"]))
+@given(optional, optional, plausible, st.sampled_from(["rest-length", "zero-force"]),
+       st.sampled_from([m.name for m in slipmap.methods()]))
 def test_any_float_losses_give_a_result_or_a_value_error(damping, damping_ratio, energy_input,
-                                                        liftoff):
+                                                        liftoff, method):
     losses = dict(damping=damping, damping_ratio=damping_ratio, energy_input=energy_input,
-                  liftoff=liftoff)
+                  liftoff=liftoff, method=method)
     calls = [
         lambda: slipmap.apex_map(1.2, 3.0, 0.25, 500.0, **losses),
         lambda: slipmap.neutral_angle(1.2, 3.0, 500.0, **losses),

@@ -78,6 +78,7 @@ def assert_bit_identical(python, cli_outcomes, cli_values):
     ("gravity-corrected", {}, []),
     ("schwind", {"mean_point": "turning-point"}, ["--mean-point", "turning-point"]),
     ("gravity-averaged", {}, []),
+    ("damped", {}, []),
 ])
 def test_the_shared_set_matches_the_command_line_bit_for_bit(cli, tmp_path, method, options,
                                                             cli_options):
