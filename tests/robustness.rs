@@ -150,8 +150,20 @@ proptest! {
             let options = BatchOptions { chunk_rows: 8, on_malformed, ..BatchOptions::default() };
             match map_csv(&*maps()[0], &input[..], &mut out, &options, |_| {}) {
                 Ok(_) => {
-                    let text = String::from_utf8(out).unwrap();
-                    prop_assert!(!text.contains("NaN"));
+                    // No computed value is NaN (input fields are copied through as given, so
+                    // only the eight value columns between the outcome and the message count).
+                    let mut rows = csv::ReaderBuilder::new()
+                        .has_headers(false)
+                        .flexible(true)
+                        .from_reader(&out[..]);
+                    for row in rows.records() {
+                        let row = row.unwrap();
+                        let n = row.len();
+                        prop_assert!(n >= 10, "{row:?}");
+                        for v in row.iter().skip(n - 9).take(8) {
+                            prop_assert!(!v.contains("NaN"), "{row:?}");
+                        }
+                    }
                 }
                 Err(SlipError::MalformedInput { line, .. }) => {
                     // Leniently, only the header can stop the batch.
