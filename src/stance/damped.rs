@@ -461,7 +461,16 @@ impl Damped {
             return Err(Outcome::No(NoLiftoff::Falls));
         }
         let depth = -rho_b * l0;
-        let k_d = params.stiffness() + 2.0 * params.energy_input() / (depth * depth);
+        // Without an energy input there is no switch (and no 0/0 at a vanishing depth).
+        let k_d = if params.energy_input() == 0.0 {
+            params.stiffness()
+        } else {
+            params.stiffness() + 2.0 * params.energy_input() / (depth * depth)
+        };
+        if k_d.is_nan() {
+            // The predicted bottom itself is not a number: no prediction, not a bad command.
+            return Err(Outcome::No(NoLiftoff::NoSolution));
+        }
         if !(k_d > 0.0) {
             return Err(Outcome::Error(k_d));
         }
