@@ -466,27 +466,22 @@ fn assemble(
     let mut summary = builder.finish(BTreeMap::new());
     timing_s.insert("statistics".into(), clock.elapsed().as_secs_f64());
     let clock = Instant::now();
-    // Without the `figures` feature the study writes its tables and report only.
-    #[cfg(feature = "figures")]
-    let figures = {
-        let example = study.stride_example(&config.example)?;
-        // The maps that are not the paper's get figures of their own beside the paper's.
-        let new_methods: Vec<String> = config
-            .methods
-            .iter()
-            .filter(|m| {
-                use crate::stance::MethodSpec;
-                matches!(
-                    m.spec,
-                    MethodSpec::GravityAveraged(_) | MethodSpec::Damped(_)
-                )
-            })
-            .map(|m| m.name.clone())
-            .collect();
-        super::figures::render_all(&summary, example.as_ref(), &new_methods, out_dir)?
-    };
-    #[cfg(not(feature = "figures"))]
-    let figures: Vec<(String, String)> = Vec::new();
+    let csv_path = csv.destination().to_path_buf();
+    // conditions.csv is complete: its sync (the longest, the file is large) waits for the disk
+    // on a thread of its own while the figures are drawn.
+    let (committed, figures) = std::thread::scope(|scope| {
+        let committed = scope.spawn(move || {
+            csv.flush().map_err(|e| io_error(csv.destination(), e))?;
+            csv.commit()
+        });
+        let figures = render_figures(config, &study, &summary, out_dir);
+        (
+            committed.join().expect("the commit does not panic"),
+            figures,
+        )
+    });
+    let figures = figures?;
+    committed?;
     timing_s.insert("figures".into(), clock.elapsed().as_secs_f64());
     let computed: f64 = timing_s.values().sum();
     timing_s.insert("total".into(), computed);
@@ -502,23 +497,67 @@ fn assemble(
         .iter()
         .flat_map(|(stem, _)| ["png", "svg"].map(|ext| out_dir.join(format!("{stem}.{ext}"))))
         .collect();
-    csv.flush().map_err(|e| io_error(csv.destination(), e))?;
-    files.push(csv.destination().to_path_buf());
-    csv.commit()?;
-    files.extend([
-        write_file(
-            out_dir.join("summary.json"),
-            summary_json(&summary).as_bytes(),
-        )?,
-        write_file(out_dir.join("study.toml"), config.to_toml().as_bytes())?,
-        write_file(
-            out_dir.join("report.md"),
-            report_markdown(&summary, &figures, command).as_bytes(),
-        )?,
-    ]);
+    files.push(csv_path);
+    let texts = [
+        ("summary.json", summary_json(&summary)),
+        ("study.toml", config.to_toml()),
+        ("report.md", report_markdown(&summary, &figures, command)),
+    ];
+    // Written and synced at once, so that the disk waits overlap.
+    let written: Vec<Result<PathBuf, SlipError>> = std::thread::scope(|scope| {
+        let writers: Vec<_> = texts
+            .iter()
+            .map(|(name, text)| {
+                scope.spawn(move || write_file(out_dir.join(name), text.as_bytes()))
+            })
+            .collect();
+        writers
+            .into_iter()
+            .map(|w| w.join().expect("writing a file does not panic"))
+            .collect()
+    });
+    for path in written {
+        files.push(path?);
+    }
     Ok(Reproduction {
         summary: Some(summary),
         files,
         computed_chunks: 0,
     })
+}
+
+/// Draws the study's figures into `out_dir` and returns their `(stem, caption)` pairs; none
+/// without the `figures` feature (the study writes its tables and report only).
+#[cfg(feature = "figures")]
+fn render_figures(
+    config: &StudyConfig,
+    study: &Study,
+    summary: &Summary,
+    out_dir: &Path,
+) -> Result<Vec<(String, String)>, SlipError> {
+    use crate::stance::MethodSpec;
+    let example = study.stride_example(&config.example)?;
+    // The maps that are not the paper's get figures of their own beside the paper's.
+    let new_methods: Vec<String> = config
+        .methods
+        .iter()
+        .filter(|m| {
+            matches!(
+                m.spec,
+                MethodSpec::GravityAveraged(_) | MethodSpec::Damped(_)
+            )
+        })
+        .map(|m| m.name.clone())
+        .collect();
+    super::figures::render_all(summary, example.as_ref(), &new_methods, out_dir)
+}
+
+#[cfg(not(feature = "figures"))]
+fn render_figures(
+    _: &StudyConfig,
+    _: &Study,
+    _: &Summary,
+    _: &Path,
+) -> Result<Vec<(String, String)>, SlipError> {
+    Ok(Vec::new())
 }

@@ -19,12 +19,13 @@ mod summary;
 pub(crate) mod terrain;
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::register_font;
+use rayon::prelude::*;
 
 use super::example::StrideExample;
 use super::stats::{best_method, BinStats, Cell, MethodSummary, Moments, Summary};
@@ -126,17 +127,13 @@ pub(crate) fn render_all(
             ),
         ]
     };
-    let mut done = Vec::new();
-    let mut render = |stem: String, caption: String, title: String, figure: Fig| {
-        write_figure(out_dir, &stem, &title, &figure)?;
-        done.push((stem, caption));
-        Ok::<_, SlipError>(())
-    };
+    // Collected first, then drawn and encoded in parallel: each figure is independent.
+    let mut jobs: Vec<(String, String, String, Fig)> = Vec::new();
     let everything = MethodSet {
         keys: all,
         name: all_name,
     };
-    render(
+    jobs.push((
         "fig4_summary".into(),
         FIG4.into(),
         format!(
@@ -144,11 +141,11 @@ pub(crate) fn render_all(
             everything.name
         ),
         Fig::Summary(summary, &palette, &everything),
-    )?;
+    ));
     for metric in [Metric::Ap, Metric::Lov] {
         for (suffix, set) in &sets {
             let log = angle_log_scale(summary, set.keys, metric);
-            render(
+            jobs.push((
                 format!("{}{suffix}", metric.angle_stem()),
                 format!("{} {}", set.heading(), metric.angle_caption(log)),
                 format!(
@@ -158,12 +155,12 @@ pub(crate) fn render_all(
                     metric.name()
                 ),
                 Fig::Angle(summary, &palette, set, metric, log),
-            )?;
+            ));
         }
     }
     for metric in [Metric::Ap, Metric::Lov] {
         for (suffix, set) in &sets {
-            render(
+            jobs.push((
                 format!("{}{suffix}", metric.best_stem()),
                 format!("{} {}", set.heading(), metric.best_caption()),
                 format!(
@@ -173,11 +170,11 @@ pub(crate) fn render_all(
                     metric.name()
                 ),
                 Fig::Best(summary, &palette, set, metric),
-            )?;
+            ));
         }
     }
     if !summary.by_damping_ratio.is_empty() {
-        render(
+        jobs.push((
             "pe_ap_vs_damping".into(),
             DAMPING.into(),
             format!(
@@ -185,7 +182,7 @@ pub(crate) fn render_all(
                 everything.name
             ),
             Fig::Damping(summary, &palette, &everything),
-        )?;
+        ));
     }
     if let Some(e) = example {
         let c = &e.condition;
@@ -193,14 +190,20 @@ pub(crate) fn render_all(
             "Stride example · y_a = {} m, ẋ_a = {} m/s, k = {} N/m, θ_rel = {} rad (θ_td = {:.3} rad)",
             c.apex_height, c.apex_speed, c.stiffness, c.relative_angle, e.stride.touchdown_angle
         );
-        render(
+        jobs.push((
             "stride_example".into(),
             STRIDE.into(),
             title,
             Fig::Stride(e, &palette),
-        )?;
+        ));
     }
-    Ok(done)
+    jobs.par_iter()
+        .map(|(stem, _, title, figure)| write_figure(out_dir, stem, title, figure))
+        .collect::<Result<(), SlipError>>()?;
+    Ok(jobs
+        .into_iter()
+        .map(|(stem, caption, _, _)| (stem, caption))
+        .collect())
 }
 
 const FIG4: &str = "Errors of each method over all valid conditions: mean (empty marker), \
@@ -359,8 +362,9 @@ impl Fig<'_> {
     }
 }
 
-/// Something drawn the same way on every backend, under a title.
-trait Draw {
+/// Something drawn the same way on every backend, under a title (from any thread: the PNG
+/// and the SVG of a figure, and the figures themselves, are drawn in parallel).
+trait Draw: Sync {
     fn draw<DB: DrawingBackend>(&self, root: &Root<DB>, title: &str) -> Drawn<DB>;
 }
 
@@ -388,10 +392,14 @@ fn io_error(path: &Path, message: impl std::fmt::Display) -> SlipError {
     SlipError::file(path.display(), message)
 }
 
-/// Writes `<stem>.svg` and `<stem>.png`, each under a temporary name renamed when complete.
+/// Writes `<stem>.svg` and `<stem>.png` (in parallel), each under a temporary name renamed
+/// when complete.
 fn write_figure(out_dir: &Path, stem: &str, title: &str, fig: &impl Draw) -> Result<(), SlipError> {
-    write_svg(&out_dir.join(format!("{stem}.svg")), SIZE, title, fig)?;
-    write_png(&out_dir.join(format!("{stem}.png")), SIZE, title, fig)
+    let (svg, png) = rayon::join(
+        || write_svg(&out_dir.join(format!("{stem}.svg")), SIZE, title, fig),
+        || write_png(&out_dir.join(format!("{stem}.png")), SIZE, title, fig),
+    );
+    svg.and(png)
 }
 
 fn write_svg(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Result<(), SlipError> {
@@ -419,23 +427,32 @@ fn write_svg(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Res
     file.commit()
 }
 
+/// Draws into memory and encodes the PNG with the encoder's fast deflate and one fixed filter
+/// (`Paeth`) for every row: plotters' own file output tries all five filters on each row,
+/// which costs twice as much in encoding for files only about 4 % smaller on these plots.
+/// Renamed into place when complete, without a sync (as plotters' own output was).
 fn write_png(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Result<(), SlipError> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
-    // The encoder picks the format from the extension, so the temporary name ends in `.png`.
-    let partial: PathBuf = dir.join(format!(".{stem}.partial-{}.png", std::process::id()));
-    let drawn = {
-        let root = BitMapBackend::new(&partial, size).into_drawing_area();
-        fig.draw(&root, title).and_then(|()| root.present())
-    };
-    match drawn {
-        Ok(()) => std::fs::rename(&partial, path).map_err(|e| io_error(path, e)),
-        Err(e) => {
-            // The backend saves what it has when dropped; that file is incomplete.
-            let _ = std::fs::remove_file(&partial);
-            Err(io_error(path, e))
-        }
+    let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+        fig.draw(&root, title)
+            .and_then(|()| root.present())
+            .map_err(|e| io_error(path, e))?;
     }
+    let mut file = AtomicFile::create(path)?;
+    let mut encoder = png::Encoder::new(&mut file, size.0, size.1);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    encoder.set_filter(png::FilterType::Paeth);
+    encoder
+        .write_header()
+        .and_then(|mut w| {
+            w.write_image_data(&pixels)?;
+            w.finish()
+        })
+        .map_err(|e| io_error(path, e))?;
+    file.commit_without_sync()
 }
 
 #[cfg(test)]
