@@ -3,7 +3,7 @@
 //! The grid is cut into chunks of whole neutral-angle triples (so no neutral search is shared
 //! between chunks). Each finished chunk is written to `OUT/chunks/` at once, as its rows of
 //! `conditions.csv` (`chunk-NNNNN.csv`) and the few numbers the statistics need
-//! (`chunk-NNNNN.stats`), so an interrupted run loses at most the chunk in progress:
+//! (`chunk-NNNNN.stats`), so an interrupted run loses at most the chunks in progress:
 //! `--resume` checks the chunks there and redoes only the missing or incomplete ones. A shard
 //! (`--shard I/N`) computes a contiguous slice of the chunks and stops there; [`merge`]
 //! assembles shards. A complete run assembles its chunks into the final files and removes the
@@ -17,8 +17,13 @@
 
 use std::collections::BTreeMap;
 use std::io::Write;
+use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Mutex, PoisonError};
 use std::time::Instant;
+
+use rayon::prelude::*;
 
 use serde::{Deserialize, Serialize};
 
@@ -300,13 +305,14 @@ pub fn summarize(
 /// Runs the study of `config` into `out_dir`: its chunks, and then (unless a shard) the final
 /// `conditions.csv`, `summary.json`, figures, `report.md` and `study.toml` (the configuration,
 /// which `slipmap reproduce --config study.toml` reruns). `progress` receives units of
-/// [`Study::work`]; `on_chunk` is called after each chunk is safely on disk.
+/// [`Study::work`]; `on_chunk` is called after each chunk is safely on disk, one call at a
+/// time, in the order the chunks finish (they run in parallel).
 pub fn reproduce(
     config: &StudyConfig,
     out_dir: &Path,
     options: RunOptions,
     progress: &(dyn Fn(u64) + Sync),
-    on_chunk: &mut dyn FnMut(usize),
+    on_chunk: &mut (dyn FnMut(usize) + Send),
 ) -> Result<Reproduction, SlipError> {
     let study = config.study()?;
     let dir = out_dir.join(CHUNK_DIR);
@@ -318,11 +324,20 @@ pub fn reproduce(
     let resumed = open_chunk_dir(&dir, &manifest, options.resume, "configuration or shard")?;
     let names = method_names(config);
     let header = header_line(&names, config.grid.is_damped());
-    let mut computed = 0;
-    for chunk in Shard::slice(options.shard, chunk_count(&study)) {
+    // Chunks run in parallel as well as within themselves, so that no core waits at the end
+    // of a chunk's phases or while it is written. A chunk is written and reported under the
+    // lock, and none after `on_chunk` panics: what is on disk then is what a kill at that
+    // moment would leave (the chunks reported so far, each complete).
+    let stopped = AtomicBool::new(false);
+    let reported = Mutex::new((on_chunk, 0usize));
+    let slice: Vec<usize> = Shard::slice(options.shard, chunk_count(&study)).collect();
+    slice.into_par_iter().try_for_each(|chunk| {
+        if stopped.load(Ordering::Relaxed) {
+            return Ok(());
+        }
         if resumed && read_chunk(&dir, &study, chunk, &header, names.len()).is_ok() {
             progress(study.work(&chunk_range(&study, chunk)));
-            continue;
+            return Ok(());
         }
         let (conditions, timing) = study.run(chunk_range(&study, chunk), progress)?;
         let mut times = PhaseTimes::new();
@@ -331,23 +346,30 @@ pub fn reproduce(
         for (name, t) in names.iter().zip(&timing.methods) {
             times.insert(format!("method_{name}"), *t);
         }
+        let timing = serde_json::to_string(&times).expect("timings serialize");
+        let stats = encode_stats(&conditions, names.len());
         let mut csv = header.clone();
         csv.extend_from_slice(&condition_rows(&conditions, config.grid.is_damped()));
+        let mut reported = reported.lock().unwrap_or_else(PoisonError::into_inner);
+        if stopped.load(Ordering::Relaxed) {
+            return Ok(());
+        }
         // The conditions last: a chunk counts as done once they are there (and check out).
-        write_chunk(
-            &timing_path(&dir, chunk),
-            serde_json::to_string(&times)
-                .expect("timings serialize")
-                .as_bytes(),
-        )?;
-        write_chunk(
-            &stats_path(&dir, chunk),
-            &encode_stats(&conditions, names.len()),
-        )?;
+        write_chunk(&timing_path(&dir, chunk), timing.as_bytes())?;
+        write_chunk(&stats_path(&dir, chunk), &stats)?;
         write_chunk(&chunk_path(&dir, chunk), &csv)?;
-        computed += 1;
-        on_chunk(chunk);
-    }
+        let (on_chunk, computed) = &mut *reported;
+        *computed += 1;
+        if let Err(panic) = catch_unwind(AssertUnwindSafe(|| on_chunk(chunk))) {
+            stopped.store(true, Ordering::Relaxed);
+            resume_unwind(panic);
+        }
+        Ok::<(), SlipError>(())
+    })?;
+    let computed = reported
+        .into_inner()
+        .unwrap_or_else(PoisonError::into_inner)
+        .1;
     if options.shard.is_some() {
         return Ok(Reproduction {
             summary: None,
