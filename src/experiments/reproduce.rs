@@ -244,32 +244,43 @@ fn read(path: &Path) -> Result<Vec<u8>, SlipError> {
     std::fs::read(path).map_err(|e| io_error(path, e))
 }
 
-/// The rows (after `header`) of chunk `chunk` in `dir`, checked: the `.stats` file holds
-/// exactly this chunk's conditions and the CSV starts with `header` and has one line per
-/// condition. Chunks are written without a sync, so this is what tells a chunk cut short by a
-/// crash of the machine from a finished one.
+/// Chunk `chunk` in `dir`, checked: its CSV (from `header` on) and its `.stats` file. The
+/// `.stats` file must hold exactly this chunk's conditions and the CSV start with `header` and
+/// have one line per condition. Chunks are written without a sync, so this is what tells a
+/// chunk cut short by a crash of the machine from a finished one.
 fn read_chunk(
     dir: &Path,
     study: &Study,
     chunk: usize,
     header: &[u8],
     methods: usize,
-) -> Result<Vec<u8>, SlipError> {
+) -> Result<(Vec<u8>, Vec<u8>), SlipError> {
     let range = chunk_range(study, chunk);
-    let stats = stats_path(dir, chunk);
-    decode_stats(&read(&stats)?, range.clone(), methods, |_, _, _| {})
-        .map_err(|e| io_error(&stats, e))?;
+    let stats_file = stats_path(dir, chunk);
+    let stats = read(&stats_file)?;
+    decode_stats(&stats, range.clone(), methods, |_, _, _| {})
+        .map_err(|e| io_error(&stats_file, e))?;
     let path = chunk_path(dir, chunk);
-    let mut csv = read(&path)?;
-    let lines = csv.iter().filter(|&&b| b == b'\n').count();
-    if !csv.starts_with(header) || lines != range.len() + 1 || csv.last() != Some(&b'\n') {
+    let csv = read(&path)?;
+    if !csv.starts_with(header)
+        || count_lines(&csv) != range.len() + 1
+        || csv.last() != Some(&b'\n')
+    {
         return Err(io_error(
             &path,
             "does not hold this chunk of this study, or is incomplete",
         ));
     }
-    csv.drain(..header.len());
-    Ok(csv)
+    Ok((csv, stats))
+}
+
+/// The number of line ends in `bytes`, counted in blocks whose count fits in a byte (which the
+/// compiler vectorises).
+fn count_lines(bytes: &[u8]) -> usize {
+    bytes
+        .chunks(255)
+        .map(|block| block.iter().map(|&b| u8::from(b == b'\n')).sum::<u8>() as usize)
+        .sum()
 }
 
 fn method_names(config: &StudyConfig) -> Vec<String> {
@@ -450,31 +461,47 @@ fn assemble(
         .map_err(|e| io_error(csv.destination(), e))?;
     let clock = Instant::now();
     let mut timing_s = BTreeMap::new();
-    // First pass: the rows into conditions.csv, the sums into the statistics.
-    let mut sources = Vec::with_capacity(chunk_count(&study));
-    for chunk in 0..chunk_count(&study) {
-        let found = dirs.iter().find(|d| chunk_path(d, chunk).exists());
-        let dir = found.ok_or_else(|| {
-            io_error(
-                &chunk_path(Path::new("<shards>"), chunk),
-                "missing: no shard directory holds this chunk",
+    // First pass: the rows into conditions.csv, the sums into the statistics, in grid order;
+    // the chunks are read and checked a few at a time in parallel.
+    let chunks = chunk_count(&study);
+    let mut sources = Vec::with_capacity(chunks);
+    let window = 2 * rayon::current_num_threads();
+    for first in (0..chunks).step_by(window) {
+        let read: Vec<Result<_, SlipError>> = (first..(first + window).min(chunks))
+            .into_par_iter()
+            .map(|chunk| {
+                let found = dirs.iter().find(|d| chunk_path(d, chunk).exists());
+                let dir = found.ok_or_else(|| {
+                    io_error(
+                        &chunk_path(Path::new("<shards>"), chunk),
+                        "missing: no shard directory holds this chunk",
+                    )
+                })?;
+                let (csv, stats) = read_chunk(dir, &study, chunk, &header, names.len())?;
+                let times: PhaseTimes = std::fs::read_to_string(timing_path(dir, chunk))
+                    .ok()
+                    .and_then(|t| serde_json::from_str(&t).ok())
+                    .unwrap_or_default();
+                Ok((dir, csv, stats, times))
+            })
+            .collect();
+        // The first error in grid order, whichever thread met it first.
+        for (chunk, read) in (first..).zip(read) {
+            let (dir, rows, stats, times) = read?;
+            csv.write_all(&rows[header.len()..])
+                .map_err(|e| io_error(csv.destination(), e))?;
+            decode_stats(
+                &stats,
+                chunk_range(&study, chunk),
+                names.len(),
+                |i, invalid, errors| builder.add(i, invalid, errors.iter().copied()),
             )
-        })?;
-        let rows = read_chunk(dir, &study, chunk, &header, names.len())?;
-        csv.write_all(&rows)
-            .map_err(|e| io_error(csv.destination(), e))?;
-        for_each_stat(dir, &study, chunk, names.len(), |i, invalid, errors| {
-            builder.add(i, invalid, errors.iter().copied())
-        })?;
-        let tpath = timing_path(dir, chunk);
-        let times: PhaseTimes = std::fs::read_to_string(&tpath)
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .unwrap_or_default();
-        for (phase, t) in times {
-            *timing_s.entry(phase).or_insert(0.0) += t;
+            .map_err(|e| io_error(&stats_path(dir, chunk), e))?;
+            for (phase, t) in times {
+                *timing_s.entry(phase).or_insert(0.0) += t;
+            }
+            sources.push(dir);
         }
-        sources.push(dir);
     }
     // Second pass: the squared deviations from the means.
     builder.end_first_pass();
