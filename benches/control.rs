@@ -2,7 +2,7 @@
 //! runner of the terrain experiment (m = 80 kg, l0 = 1 m, k = 20 kN/m, 5 m/s, apex 1 m) at
 //! the apexes of one recorded trial, on flat ground and on 10 % random terrain.
 //!
-//! `cargo bench --bench control -- --warm-up-time 1 --measurement-time 3`; criterion reports
+//! `cargo bench -p slipmap-benches --bench control -- --warm-up-time 1 --measurement-time 3`; criterion reports
 //! decisions per second (`elem/s`) on one core: the time per stride is its inverse.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};

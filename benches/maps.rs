@@ -2,7 +2,7 @@
 //! of the paper's grid (SPEC §4): m = l0 = 1, g = 9.81, y_a 1.1–1.5 m, ẋ_a 0–8 m/s,
 //! k 125–1000 N/m, θ_td 0.1–0.6 rad.
 //!
-//! `cargo bench --bench maps`; criterion reports apex return maps per second (`elem/s`), on
+//! `cargo bench -p slipmap-benches --bench maps`; criterion reports apex return maps per second (`elem/s`), on
 //! one core. The `exact (lockstep)` row maps the same conditions through
 //! [`apex_return_maps`], whose exact stances are integrated four at a time in lockstep, against
 //! the `exact` row's one at a time. Targets: exact (tolerance 1e-12) ≥ 50 000/s; geyer and gravity-corrected

@@ -2,7 +2,7 @@
 //! independent polar RK4 integration and the energy balance
 //! `E_lo = E_td + ΔE − ∫ c ṙ² dt`.
 
-mod common;
+use crate::common;
 
 use common::reference::{self, Reference};
 use common::Rng;

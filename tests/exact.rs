@@ -1,6 +1,6 @@
 //! The exact stance and apex return map against invariants and an independent integrator.
 
-mod common;
+use crate::common;
 
 use common::reference::{self, Reference};
 use common::Rng;

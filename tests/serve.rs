@@ -15,7 +15,7 @@ use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, Geyer};
 use slipmap::{ApexState, LiftoffRule, SlipParams};
 
-mod http_client;
+use crate::http_client;
 
 use http_client::Server;
 

@@ -30,8 +30,7 @@
 //! | `schwind`, `schwind-turning-point`, `schwind-geyer` | ≤ 1.2e-17, 1.8e-16 | 4ε, 16ε |
 //! | `exact` | 7.06e-13, 2.92e-12 (integrator tolerance 1e-12) | 8.9e-13, 3.7e-12 |
 
-mod common;
-mod suite;
+use crate::suite;
 
 use suite::EnergyBound;
 

@@ -1,7 +1,6 @@
 //! Shared test helpers: a deterministic random source and an independent reference
 //! integrator.
 
-#![allow(dead_code)]
 
 pub mod reference;
 

@@ -6,7 +6,6 @@
 //! The symmetric touchdowns come from an independent fixed-step RK4 integration of the
 //! exact stance dynamics (SPEC §1), backwards from a bottom with the leg vertical.
 
-#![allow(dead_code)] // each test binary uses the part it needs
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
@@ -177,13 +176,6 @@ pub fn neutral_conditions() -> &'static [(SlipParams, ApexState, f64)] {
         }
         out
     })
-}
-
-/// The apex a touchdown is reached from (ballistic flight backwards), for an apex return
-/// map at that touchdown angle.
-pub fn apex_of(params: &SlipParams, touchdown: &PolarState) -> ApexState {
-    let c = touchdown.to_cartesian();
-    ApexState::new(c.y + c.vy * c.vy / (2.0 * params.gravity()), c.vx).unwrap()
 }
 
 /// `(E_lo − E_td)/E_td` on moderate steps: the [`neutral_conditions`] with touchdown angles

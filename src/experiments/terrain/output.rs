@@ -394,7 +394,7 @@ pub fn report_markdown(
     let _ = writeln!(
         s,
         "\nThe wall-clock time per decision of this run is in `summary.csv` and `runs.csv` (it \
-         varies between runs and machines: the one column that does); `cargo bench --bench \
+         varies between runs and machines: the one column that does); `cargo bench -p slipmap-benches --bench \
          control` measures it on one core.\n"
     );
     let _ = writeln!(s, "## Figures\n");

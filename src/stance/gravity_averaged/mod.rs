@@ -115,7 +115,7 @@
 //! One Geyer evaluation; per full pass one harmonic (with its arctangent), the kernel's
 //! arctangent, and the sines and (for `mean-cos`) cosines of the previous bottom and liftoff
 //! angles; per momentum pass their two sines; and one `sin_cos` of the liftoff angle, shared
-//! by the energy and the Cartesian liftoff state. With the defaults, `cargo bench --bench
+//! by the energy and the Cartesian liftoff state. With the defaults, `cargo bench -p slipmap-benches --bench
 //! maps` measures it at 1.4–1.8 times the cost of the gravity-corrected map
 //! (`docs/improved-map.md`).
 

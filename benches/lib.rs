@@ -1,0 +1,2 @@
+//! The criterion benchmarks of slipmap, `maps.rs` and `control.rs` beside this file; the package
+//! has no library code of its own (Cargo asks every package for a library or binary target).
