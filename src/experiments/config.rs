@@ -38,14 +38,14 @@ use serde::{Deserialize, Serialize};
 use super::example::ExampleCondition;
 use super::grid::Grid;
 use super::study::{NamedMap, Study, Validity};
-use crate::error::{non_negative, positive, SlipError};
+use crate::error::{positive, SlipError};
 use crate::model::{LiftoffRule, Losses};
 use crate::stance::exact::DEFAULT_TOLERANCE;
 use crate::stance::{ExactStance, GravityAveragedOptions, MeanPoint, MethodSpec, SchwindOptions};
 
 /// Deserializes an `f64` that `rule` accepts, so that a study file's bad value is reported
 /// at its own line (the TOML reader adds the value's position to the error).
-fn checked<'de, D: serde::Deserializer<'de>>(
+pub(crate) fn checked<'de, D: serde::Deserializer<'de>>(
     deserializer: D,
     rule: impl FnOnce(f64) -> Result<f64, SlipError>,
 ) -> Result<f64, D::Error> {
@@ -56,34 +56,46 @@ fn checked<'de, D: serde::Deserializer<'de>>(
 macro_rules! checked_field {
     ($vis:vis $fn_name:ident, $rule:expr) => {
         $vis fn $fn_name<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
-            checked(deserializer, $rule)
+            $crate::experiments::config::checked(deserializer, $rule)
         }
     };
 }
-checked_field!(mass, |v| positive("parameters.mass", v));
-checked_field!(leg_length, |v| positive("parameters.leg_length", v));
-checked_field!(gravity, |v| positive("parameters.gravity", v));
-checked_field!(truth_tolerance, |v| ExactStance::new(v).map(|_| v));
-checked_field!(energy_input, |v| crate::error::finite(
-    "parameters.energy_input",
-    v
-));
 
 /// A `deserialize_with` function for an optional key checked by `rule` when given.
 macro_rules! checked_option {
-    ($fn_name:ident, $rule:expr) => {
-        fn $fn_name<'de, D: serde::Deserializer<'de>>(
+    ($vis:vis $fn_name:ident, $rule:expr) => {
+        $vis fn $fn_name<'de, D: serde::Deserializer<'de>>(
             deserializer: D,
         ) -> Result<Option<f64>, D::Error> {
-            checked(deserializer, $rule).map(Some)
+            $crate::experiments::config::checked(deserializer, $rule).map(Some)
         }
     };
 }
-checked_option!(damping, |v| non_negative("parameters.damping", v));
-checked_option!(damping_ratio, |v| non_negative(
-    "parameters.damping_ratio",
-    v
-));
+pub(super) use checked_option;
+
+/// The `deserialize_with` functions of the body's and the leg's keys in the section
+/// `$section` (`[parameters]` of a study, `[body]` of the other experiments), so that a bad
+/// value is named with its section and reported at its own line.
+macro_rules! body_keys {
+    ($module:ident, $section:literal) => {
+        pub(super) mod $module {
+            use $crate::error::{finite, non_negative, positive};
+            checked_field!(pub(crate) mass, |v| positive(concat!($section, ".mass"), v));
+            checked_field!(pub(crate) leg_length, |v| positive(concat!($section, ".leg_length"), v));
+            checked_field!(pub(crate) gravity, |v| positive(concat!($section, ".gravity"), v));
+            checked_option!(pub(crate) damping, |v| non_negative(concat!($section, ".damping"), v));
+            checked_option!(pub(crate) damping_ratio, |v| non_negative(
+                concat!($section, ".damping_ratio"),
+                v
+            ));
+            checked_field!(pub(crate) energy_input, |v| finite(concat!($section, ".energy_input"), v));
+        }
+    };
+}
+body_keys!(parameters_keys, "parameters");
+body_keys!(body_keys, "body");
+
+checked_field!(truth_tolerance, |v| ExactStance::new(v).map(|_| v));
 checked_field!(pub(super) max_compression, |v| positive("validity.max_compression", v));
 checked_field!(pub(super) min_next_apex, |v| crate::error::finite("validity.min_next_apex", v));
 
@@ -93,29 +105,35 @@ checked_field!(pub(super) min_next_apex, |v| crate::error::finite("validity.min_
 #[serde(deny_unknown_fields, default)]
 pub struct StudyParameters {
     /// `m` (kg).
-    #[serde(deserialize_with = "mass")]
+    #[serde(deserialize_with = "parameters_keys::mass")]
     pub mass: f64,
     /// `l0` (m).
-    #[serde(deserialize_with = "leg_length")]
+    #[serde(deserialize_with = "parameters_keys::leg_length")]
     pub leg_length: f64,
     /// `g` (m/s²).
-    #[serde(deserialize_with = "gravity")]
+    #[serde(deserialize_with = "parameters_keys::gravity")]
     pub gravity: f64,
     /// Integration tolerance of the exact stance.
     #[serde(deserialize_with = "truth_tolerance")]
     pub truth_tolerance: f64,
     /// Leg damping `c` (N·s/m), if given (SPEC §7).
-    #[serde(deserialize_with = "damping", skip_serializing_if = "Option::is_none")]
+    #[serde(
+        deserialize_with = "parameters_keys::damping",
+        skip_serializing_if = "Option::is_none"
+    )]
     pub damping: Option<f64>,
     /// Leg damping as the damping ratio `ζ = c / (2 sqrt(k m))`, if given instead of
     /// `damping`: the same `ζ` at every stiffness of the grid.
     #[serde(
-        deserialize_with = "damping_ratio",
+        deserialize_with = "parameters_keys::damping_ratio",
         skip_serializing_if = "Option::is_none"
     )]
     pub damping_ratio: Option<f64>,
     /// Energy input per stance `ΔE` (J).
-    #[serde(deserialize_with = "energy_input", skip_serializing_if = "is_zero")]
+    #[serde(
+        deserialize_with = "parameters_keys::energy_input",
+        skip_serializing_if = "is_zero"
+    )]
     pub energy_input: f64,
     /// The liftoff rule.
     #[serde(skip_serializing_if = "is_rest_length")]
@@ -123,11 +141,11 @@ pub struct StudyParameters {
 }
 
 // Lossless parameters are written to study.toml as before losses were modelled.
-fn is_zero(value: &f64) -> bool {
+pub(super) fn is_zero(value: &f64) -> bool {
     *value == 0.0
 }
 
-fn is_rest_length(rule: &LiftoffRule) -> bool {
+pub(super) fn is_rest_length(rule: &LiftoffRule) -> bool {
     *rule == LiftoffRule::RestLength
 }
 
@@ -388,6 +406,18 @@ mod tests {
     use super::super::grid::Axis;
     use super::*;
 
+    /// Asserts that each `(text, line, message)` is refused at `line` with `message`.
+    fn assert_reported_at(cases: &[(&str, usize, &str)]) {
+        for &(text, line, message) in cases {
+            let e = StudyConfig::from_toml(text).unwrap_err().to_string();
+            assert!(
+                e.starts_with(&format!("study configuration, line {line}: "))
+                    && e.contains(message),
+                "{text:?}: {e}"
+            );
+        }
+    }
+
     #[test]
     fn an_empty_file_is_the_default_study() {
         assert_eq!(StudyConfig::from_toml("").unwrap(), StudyConfig::default());
@@ -473,14 +503,7 @@ mod tests {
                 "iterations = 0",
             ),
         ];
-        for (text, line, message) in cases {
-            let e = StudyConfig::from_toml(text).unwrap_err().to_string();
-            assert!(
-                e.starts_with(&format!("study configuration, line {line}: "))
-                    && e.contains(message),
-                "{text:?}: {e}"
-            );
-        }
+        assert_reported_at(&cases);
     }
 
     #[test]
@@ -524,14 +547,7 @@ mod tests {
                 "unknown variant `early`",
             ),
         ];
-        for (text, line, message) in cases {
-            let e = StudyConfig::from_toml(text).unwrap_err().to_string();
-            assert!(
-                e.starts_with(&format!("study configuration, line {line}: "))
-                    && e.contains(message),
-                "{text:?}: {e}"
-            );
-        }
+        assert_reported_at(&cases);
         let e = StudyConfig::from_toml("[parameters]\ndamping = 1.0\ndamping_ratio = 0.1\n")
             .unwrap_err()
             .to_string();

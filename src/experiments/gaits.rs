@@ -42,6 +42,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::body::{lossless_body, Body, BodyKeys};
 use super::chunks::{build_maps, check_compared_methods, merge_chunks, run_chunks, write_outputs};
 use super::config::{default_methods, parse_toml, MethodConfig};
 use super::grid::Axis;
@@ -49,39 +50,9 @@ use super::reproduce::RunOptions;
 use crate::analysis::{FailureRule, FixedPointOptions, StabilityGrid};
 use crate::error::SlipError;
 use crate::io::io_error;
-use crate::model::{ApexState, SlipParams};
+use crate::model::ApexState;
 use crate::stance::exact::DEFAULT_TOLERANCE;
 use crate::stance::MethodSpec;
-
-/// The body without its leg stiffness.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Body {
-    /// `m` (kg).
-    pub mass: f64,
-    /// `l0` (m).
-    pub leg_length: f64,
-    /// `g` (m/s²).
-    pub gravity: f64,
-}
-
-impl Body {
-    /// Seyfarth et al.'s runner (and vibly's): 80 kg, 1 m leg, g = 9.81 m/s².
-    pub const RUNNER: Body = Body {
-        mass: 80.0,
-        leg_length: 1.0,
-        gravity: 9.81,
-    };
-
-    /// The parameters with leg stiffness `stiffness`.
-    pub fn params(&self, stiffness: f64) -> Result<SlipParams, SlipError> {
-        SlipParams::builder(stiffness)
-            .mass(self.mass)
-            .leg_length(self.leg_length)
-            .gravity(self.gravity)
-            .build()
-    }
-}
 
 /// An apex given by height and speed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -114,7 +85,8 @@ pub struct GaitsGrid {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GaitsConfig {
-    /// The body.
+    /// The body (its leg stiffness is the grid's, its leg lossless).
+    #[serde(deserialize_with = "lossless_body")]
     pub body: Body,
     /// The apex that fixes the energy and starts the survival count.
     pub energy: ApexConfig,
@@ -184,8 +156,9 @@ impl GaitsConfig {
         for aoa in self.grid.angle_of_attack_deg.values() {
             crate::flight::check_touchdown_angle(crate::analysis::touchdown_angle(aoa))?;
         }
+        self.body.check_keys(BodyKeys::Lossless)?;
         for k in self.grid.stiffness.values() {
-            self.body.params(k)?;
+            self.body.params_with(k)?;
         }
         self.energy.apex()?;
         self.search.check()?;
@@ -203,7 +176,7 @@ impl GaitsConfig {
     pub fn grid(&self) -> Result<StabilityGrid, SlipError> {
         self.check()?;
         Ok(StabilityGrid {
-            params: self.body.params(self.grid.stiffness.min)?,
+            params: self.body.params_with(self.grid.stiffness.min)?,
             start: self.energy.apex()?,
             stiffness: self.grid.stiffness.values(),
             angle_of_attack_deg: self.grid.angle_of_attack_deg.values(),
@@ -218,7 +191,7 @@ impl GaitsConfig {
     /// The total energy `E` (J).
     pub fn energy(&self) -> Result<f64, SlipError> {
         let level = crate::analysis::EnergyLevel::of_apex(
-            self.body.params(self.grid.stiffness.min)?,
+            self.body.params_with(self.grid.stiffness.min)?,
             &self.energy.apex()?,
         )?;
         Ok(level.energy())
@@ -661,5 +634,31 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("survival_limt") && e.contains("line 1"), "{e}");
+        // The grid sets the stiffness, and the energy is fixed: a lossless leg.
+        for (extra, leg_length, wanted) in [
+            (
+                "stiffness = 1e4\n",
+                1.0,
+                "line 2: invalid body.stiffness = 10000",
+            ),
+            (
+                "damping_ratio = 0.1\n",
+                1.0,
+                "line 2: invalid body.damping_ratio = 0.1",
+            ),
+            (
+                "energy_input = 1.0\n",
+                1.0,
+                "line 2: invalid body.energy_input = 1",
+            ),
+            ("", -1.0, "line 4: invalid body.leg_length = -1"),
+        ] {
+            let text = format!(
+                "survival_limit = 3\n[body]\n{extra}mass = 80.0\nleg_length = {leg_length:?}\n\
+                 gravity = 9.81\n"
+            );
+            let e = GaitsConfig::from_toml(&text).unwrap_err().to_string();
+            assert!(e.contains(wanted), "{text:?}: {e}");
+        }
     }
 }

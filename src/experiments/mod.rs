@@ -2,6 +2,7 @@
 //! gaits and viability studies of the apex map, and the closed-loop runs: the terrain
 //! experiment ([`terrain`]) and speed control with energy regulation ([`speed_control`]).
 
+pub mod body;
 mod chunks;
 pub mod config;
 pub mod example;

@@ -41,6 +41,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::body::{damped_body, Body, BodyKeys};
 use super::config::parse_toml;
 use super::terrain::config::Start;
 use crate::control::closed_loop::{run_trial, Trial, TrialOutcome};
@@ -50,51 +51,9 @@ use crate::control::Aim;
 use crate::error::{positive, SlipError};
 use crate::io::checkpoint::write_atomic;
 use crate::io::io_error;
-use crate::model::{LiftoffRule, SlipParams};
+use crate::model::SlipParams;
 use crate::stance::{ExactStance, MethodSpec};
 use crate::terrain::{Terrain, TerrainApex};
-
-/// The runner: its body and its leg's damping and liftoff rule.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Runner {
-    /// `m` (kg).
-    pub mass: f64,
-    /// `l0` (m).
-    pub leg_length: f64,
-    /// `k` (N/m).
-    pub stiffness: f64,
-    /// `g` (m/s²).
-    pub gravity: f64,
-    /// `ζ = c / (2 sqrt(k m))`.
-    #[serde(default)]
-    pub damping_ratio: f64,
-    /// When the stance ends.
-    #[serde(default)]
-    pub liftoff: LiftoffRule,
-}
-
-impl Runner {
-    /// The parameters, validated (no energy input: the controller commands it).
-    pub fn params(&self) -> Result<SlipParams, SlipError> {
-        SlipParams::builder(self.stiffness)
-            .mass(self.mass)
-            .leg_length(self.leg_length)
-            .gravity(self.gravity)
-            .damping_ratio(self.damping_ratio)
-            .liftoff(self.liftoff)
-            .build()
-    }
-
-    /// The same body without losses (its neutral angle starts the controller's search).
-    fn lossless(&self) -> Result<SlipParams, SlipError> {
-        Runner {
-            damping_ratio: 0.0,
-            ..*self
-        }
-        .params()
-    }
-}
 
 /// One segment of the schedule.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -137,8 +96,10 @@ const MAX_STRIDES: usize = 100_000;
 pub struct SpeedControlConfig {
     /// A speed counts as reached within this fraction of its target.
     pub within: f64,
-    /// The runner.
-    pub body: Runner,
+    /// The runner: its body and its leg's damping and liftoff rule (no energy input: the
+    /// controller commands it).
+    #[serde(deserialize_with = "damped_body")]
+    pub body: Body,
     /// The first apex.
     pub start: Start,
     /// The commanded apexes.
@@ -153,13 +114,10 @@ impl Default for SpeedControlConfig {
     fn default() -> Self {
         SpeedControlConfig {
             within: 0.01,
-            body: Runner {
-                mass: 80.0,
-                leg_length: 1.0,
-                stiffness: 20_000.0,
-                gravity: 9.81,
-                damping_ratio: 0.1,
-                liftoff: LiftoffRule::RestLength,
+            body: Body {
+                stiffness: Some(20_000.0),
+                damping_ratio: Some(0.1),
+                ..Body::RUNNER
             },
             start: Start {
                 apex_height: 1.0,
@@ -200,6 +158,7 @@ impl SpeedControlConfig {
                 "must be below 1 (a fraction)",
             ));
         }
+        self.body.check_keys(BodyKeys::Damped)?;
         self.body.params()?;
         self.start.apex()?;
         let schedule = self.schedule()?;
@@ -340,10 +299,17 @@ impl Experiment {
     /// Validates `config` and finds the start's (lossless) neutral angle.
     pub fn new(config: &SpeedControlConfig) -> Result<Self, SlipError> {
         config.validate()?;
+        // The lossless body's neutral angle starts the controller's search.
+        let lossless = Body {
+            damping: None,
+            damping_ratio: None,
+            ..config.body
+        }
+        .params()?;
         Ok(Experiment {
             params: config.body.params()?,
             schedule: config.schedule()?,
-            nominal: Nominal::of(&config.body.lossless()?, &config.start.apex()?)?,
+            nominal: Nominal::of(&lossless, &config.start.apex()?)?,
             config: config.clone(),
         })
     }
@@ -356,6 +322,14 @@ impl Experiment {
     /// The body's parameters.
     pub fn params(&self) -> &SlipParams {
         &self.params
+    }
+
+    /// The leg's damping ratio `ζ`, as given (or from the given damping coefficient).
+    pub fn damping_ratio(&self) -> f64 {
+        self.config
+            .body
+            .damping_ratio
+            .unwrap_or_else(|| self.params.damping_ratio())
     }
 
     /// The schedule.
@@ -552,9 +526,9 @@ pub fn report_markdown(
          A speed counts as reached within {} % of its target.\n",
         b.mass,
         b.leg_length,
-        b.stiffness,
+        p.stiffness(),
         b.gravity,
-        b.damping_ratio,
+        experiment.damping_ratio(),
         p.damping(),
         b.liftoff,
         c.start.apex_height,
@@ -642,7 +616,7 @@ mod tests {
             (
                 "[body]\nmass = 80.0\nleg_length = 1.0\nstiffness = 2e4\ngravity = 9.81\n\
                  damping_ratio = -0.1\n",
-                "invalid damping_ratio = -0.1",
+                "line 6: invalid body.damping_ratio = -0.1",
             ),
             ("schedule = []\n", "invalid schedule"),
             (
@@ -668,6 +642,12 @@ mod tests {
             (
                 "[[schedule]]\nstrides = 4\nspeed = 3.0\ngait = 1\n",
                 "line 4",
+            ),
+            // The controller commands the energy input.
+            (
+                "[body]\nmass = 80.0\nleg_length = 1.0\nstiffness = 2e4\ngravity = 9.81\n\
+                 energy_input = 1.0\n",
+                "line 1: invalid body.energy_input = 1: the controller commands",
             ),
         ] {
             let e = SpeedControlConfig::from_toml(text).unwrap_err().to_string();

@@ -40,9 +40,10 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::body::{lossless_body, Body, BodyKeys};
 use super::chunks::{build_maps, check_compared_methods, merge_chunks, run_chunks, write_outputs};
 use super::config::{parse_toml, MethodConfig};
-use super::gaits::{methods_with_exact, ApexConfig, Body};
+use super::gaits::{methods_with_exact, ApexConfig};
 use super::grid::Axis;
 use super::reproduce::RunOptions;
 use crate::analysis::viability::{kernel, Kernel, Transition, ViabilityGrid};
@@ -71,7 +72,8 @@ pub struct ViabilityConfig {
     pub stiffness: f64,
     /// Running backwards is a failure.
     pub backwards_is_failure: bool,
-    /// The body.
+    /// The body (its leg stiffness is `stiffness`, its leg lossless).
+    #[serde(deserialize_with = "lossless_body")]
     pub body: Body,
     /// The apex that fixes the energy.
     pub energy: ApexConfig,
@@ -120,7 +122,8 @@ impl ViabilityConfig {
             .touchdown_angle_deg
             .check("grid.touchdown_angle_deg")?;
         check_compared_methods(&self.methods)?;
-        let params = self.body.params(self.stiffness)?;
+        self.body.check_keys(BodyKeys::Lossless)?;
+        let params = self.body.params_with(self.stiffness)?;
         let grid = ViabilityGrid {
             level: EnergyLevel::of_apex(params, &self.energy.apex()?)?,
             states: self.grid.state.values(),

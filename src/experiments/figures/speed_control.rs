@@ -165,8 +165,8 @@ pub fn render_speed_control(
     let title = format!(
         "Speed control · m = {} kg, k = {} N/m, ζ = {}: {}",
         c.body.mass,
-        c.body.stiffness,
-        c.body.damping_ratio,
+        experiment.params().stiffness(),
+        experiment.damping_ratio(),
         c.schedule
             .iter()
             .map(|s| format!("{} m/s", s.speed))

@@ -45,34 +45,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::{ControllerSpec, Target};
 use crate::error::{finite, positive, SlipError};
-use crate::model::{ApexState, SlipParams};
+use crate::experiments::body::{lossless_body_with_stiffness, Body, BodyKeys};
+use crate::experiments::config::parse_toml;
+use crate::model::ApexState;
 use crate::stance::MethodSpec;
 use crate::terrain::{RandomTerrain, Terrain};
-
-/// The runner's body.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Body {
-    /// `m` (kg).
-    pub mass: f64,
-    /// `l0` (m).
-    pub leg_length: f64,
-    /// `k` (N/m).
-    pub stiffness: f64,
-    /// `g` (m/s²).
-    pub gravity: f64,
-}
-
-impl Body {
-    /// The parameters, validated.
-    pub fn params(&self) -> Result<SlipParams, SlipError> {
-        SlipParams::builder(self.stiffness)
-            .mass(self.mass)
-            .leg_length(self.leg_length)
-            .gravity(self.gravity)
-            .build()
-    }
-}
 
 /// The first apex, above the (flat) ground at `x = 0`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -140,7 +117,8 @@ pub struct TerrainConfig {
     pub trials: usize,
     /// Strides per trial.
     pub strides: usize,
-    /// The body.
+    /// The body (with its leg stiffness; a lossless leg).
+    #[serde(deserialize_with = "lossless_body_with_stiffness")]
     pub body: Body,
     /// The first apex.
     pub start: Start,
@@ -161,10 +139,8 @@ impl Default for TerrainConfig {
             trials: 100,
             strides: 100,
             body: Body {
-                mass: 80.0,
-                leg_length: 1.0,
-                stiffness: 20_000.0,
-                gravity: 9.81,
+                stiffness: Some(20_000.0),
+                ..Body::RUNNER
             },
             start: Start {
                 apex_height: 1.0,
@@ -222,15 +198,7 @@ const MAX_STRIDES_TOTAL: f64 = 1e10;
 impl TerrainConfig {
     /// Reads a TOML experiment; errors name the line.
     pub fn from_toml(text: &str) -> Result<Self, SlipError> {
-        let config: TerrainConfig = toml::from_str(text).map_err(|e| {
-            let line = e.span().map_or(0, |s| {
-                text[..s.start.min(text.len())].lines().count().max(1)
-            });
-            SlipError::Config {
-                line,
-                message: e.message().to_string(),
-            }
-        })?;
+        let config: TerrainConfig = parse_toml(text)?;
         config.validate()?;
         Ok(config)
     }
@@ -242,6 +210,7 @@ impl TerrainConfig {
 
     /// Checks every value.
     pub fn validate(&self) -> Result<(), SlipError> {
+        self.body.check_keys(BodyKeys::LosslessWithStiffness)?;
         self.body.params()?;
         self.start.apex()?;
         for (name, n) in [("trials", self.trials), ("strides", self.strides)] {

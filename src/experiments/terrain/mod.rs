@@ -84,6 +84,11 @@ impl Experiment {
         &self.config
     }
 
+    /// The body's parameters.
+    pub fn params(&self) -> &SlipParams {
+        &self.params
+    }
+
     /// The nominal gait the controllers' defaults refer to.
     pub fn nominal(&self) -> Nominal {
         self.nominal

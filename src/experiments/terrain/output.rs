@@ -324,7 +324,7 @@ pub fn report_markdown(
          point, seed {}.\n",
         b.mass,
         b.leg_length,
-        b.stiffness,
+        experiment.params().stiffness(),
         b.gravity,
         c.start.apex_height,
         c.start.apex_speed,
