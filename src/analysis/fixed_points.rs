@@ -299,18 +299,9 @@ pub fn multiplier<M: StanceMap + ?Sized>(
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::seyfarth;
     use super::*;
     use crate::stance::{ExactStance, Geyer};
-
-    fn seyfarth(k: f64) -> EnergyLevel {
-        let p = SlipParams::builder(k)
-            .mass(80.0)
-            .leg_length(1.0)
-            .gravity(9.81)
-            .build()
-            .unwrap();
-        EnergyLevel::of_apex(p, &ApexState::new(1.0, 5.0).unwrap()).unwrap()
-    }
 
     #[test]
     fn exact_fixed_points_are_fixed_to_1e_9_l0() {

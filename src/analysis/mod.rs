@@ -220,8 +220,10 @@ mod tests {
     use super::*;
     use crate::stance::ExactStance;
 
-    fn seyfarth() -> EnergyLevel {
-        let p = SlipParams::builder(20_000.0)
+    /// Seyfarth et al.'s runner (80 kg, l0 = 1 m, g = 9.81 m/s²) with leg stiffness `k`, at
+    /// the energy of an apex at 1 m and 5 m/s.
+    pub(super) fn seyfarth(k: f64) -> EnergyLevel {
+        let p = SlipParams::builder(k)
             .mass(80.0)
             .leg_length(1.0)
             .gravity(9.81)
@@ -232,7 +234,7 @@ mod tests {
 
     #[test]
     fn the_seyfarth_energy_and_its_apexes() {
-        let level = seyfarth();
+        let level = seyfarth(20_000.0);
         assert!((level.energy() - 1784.8).abs() < 1e-9);
         let apex = level.apex(1.0).unwrap();
         assert!((apex.speed() - 5.0).abs() < 1e-12);
@@ -249,7 +251,7 @@ mod tests {
 
     #[test]
     fn failures_are_classified_in_one_place() {
-        let level = seyfarth();
+        let level = seyfarth(20_000.0);
         let exact = ExactStance::default();
         let p = level.params();
         // The toe in the ground at apex.

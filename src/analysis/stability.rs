@@ -140,18 +140,14 @@ impl StabilityGrid {
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::seyfarth;
     use super::*;
     use crate::stance::ExactStance;
 
     #[test]
     fn a_stable_gait_survives_and_a_steep_leg_does_not() {
         let grid = StabilityGrid {
-            params: SlipParams::builder(20_000.0)
-                .mass(80.0)
-                .leg_length(1.0)
-                .gravity(9.81)
-                .build()
-                .unwrap(),
+            params: *seyfarth(20_000.0).params(),
             start: ApexState::new(1.0, 5.0).unwrap(),
             stiffness: vec![20_000.0],
             angle_of_attack_deg: vec![68.0, 85.0],

@@ -80,6 +80,27 @@ pub enum Aim {
     },
 }
 
+impl Aim {
+    /// The aim's name in files: `none`, `reached` or `unreachable`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Aim::None => "none",
+            Aim::Reached { .. } => "reached",
+            Aim::Unreachable { .. } => "unreachable",
+        }
+    }
+
+    /// The model's predicted miss, when the controller aims at a target.
+    pub fn predicted_miss(self) -> Option<f64> {
+        match self {
+            Aim::None => None,
+            Aim::Reached { predicted_miss } | Aim::Unreachable { predicted_miss } => {
+                Some(predicted_miss)
+            }
+        }
+    }
+}
+
 /// A controller's decision for one stride.
 ///
 /// Built with [`Command::place`] (a passive leg) and [`Command::with_energy_input`];

@@ -88,15 +88,9 @@ where
     C: DeserializeOwned + PartialEq,
     T: DeserializeOwned,
 {
-    let mut first: Option<(C, usize)> = None;
-    let mut chunk_dirs = Vec::new();
-    for d in dirs {
-        let d = if d.join("manifest.json").exists() {
-            d.clone()
-        } else {
-            d.join(CHUNK_DIR)
-        };
-        let m: Manifest<C> = read_manifest(&d)?
+    let chunk_dirs: Vec<PathBuf> = dirs.iter().map(|d| chunk_dir_of(d)).collect();
+    let (config, chunks) = common_config(&chunk_dirs, "configuration", |d| {
+        let m: Manifest<C> = read_manifest(d)?
             .filter(|m: &Manifest<C>| m.study == study)
             .ok_or_else(|| {
                 SlipError::file(
@@ -104,21 +98,45 @@ where
                     format!("not a shard of `slipmap {study} --shard`"),
                 )
             })?;
+        Ok((m.config, m.chunks))
+    })?;
+    Ok((config, read_chunks(chunks, &chunk_dirs)?))
+}
+
+/// The chunk directory of a shard given as its output directory or as the chunk directory
+/// itself (the one with the manifest).
+pub(crate) fn chunk_dir_of(dir: &Path) -> PathBuf {
+    if dir.join("manifest.json").exists() {
+        dir.to_path_buf()
+    } else {
+        dir.join(CHUNK_DIR)
+    }
+}
+
+/// The one configuration of the shards `dirs`, each read by `config_of`: an error naming the
+/// first shard of a different `what`, or when `dirs` is empty.
+pub(crate) fn common_config<C: PartialEq>(
+    dirs: &[PathBuf],
+    what: &str,
+    mut config_of: impl FnMut(&Path) -> Result<C, SlipError>,
+) -> Result<C, SlipError> {
+    let mut first: Option<C> = None;
+    for d in dirs {
+        let config = config_of(d)?;
         match &first {
-            Some((c, n)) if *c != m.config || *n != m.chunks => {
-                return Err(io_error(&d, "is a shard of a different configuration"))
+            Some(c) if *c != config => {
+                let message = format!("is a shard of a different {what}");
+                return Err(io_error(d, message.as_str()));
             }
             Some(_) => {}
-            None => first = Some((m.config, m.chunks)),
+            None => first = Some(config),
         }
-        chunk_dirs.push(d);
     }
-    let (config, chunks) = first.ok_or_else(|| SlipError::InvalidOption {
+    first.ok_or_else(|| SlipError::InvalidOption {
         name: "merge",
         value: String::new(),
         rule: "needs at least one shard directory".into(),
-    })?;
-    Ok((config, read_chunks(chunks, &chunk_dirs)?))
+    })
 }
 
 fn read_chunks<T: DeserializeOwned>(chunks: usize, dirs: &[PathBuf]) -> Result<Vec<T>, SlipError> {
@@ -158,20 +176,28 @@ pub(crate) fn build_maps(methods: &[MethodConfig]) -> Result<Vec<Box<dyn StanceM
     methods.iter().map(|m| m.spec.build()).collect()
 }
 
-/// Writes the text files `files` into `out_dir` (atomically) and returns their paths after
-/// those of the figures `stems` (PNG and SVG each).
-pub(crate) fn write_outputs<S: AsRef<str>>(
+/// The paths of the figures `stems` in `out_dir`, PNG and SVG each.
+pub(crate) fn figure_paths<S: AsRef<str>>(
     out_dir: &Path,
     stems: impl IntoIterator<Item = S>,
-    files: &[(&str, String)],
-) -> Result<Vec<PathBuf>, SlipError> {
-    let mut paths: Vec<PathBuf> = stems
+) -> Vec<PathBuf> {
+    stems
         .into_iter()
         .flat_map(|stem| ["png", "svg"].map(|ext| out_dir.join(format!("{}.{ext}", stem.as_ref()))))
-        .collect();
+        .collect()
+}
+
+/// Writes the files `files` into `out_dir` (atomically) and returns their paths after those
+/// of the figures `stems` (PNG and SVG each).
+pub(crate) fn write_outputs<S: AsRef<str>, T: AsRef<[u8]>>(
+    out_dir: &Path,
+    stems: impl IntoIterator<Item = S>,
+    files: &[(&str, T)],
+) -> Result<Vec<PathBuf>, SlipError> {
+    let mut paths = figure_paths(out_dir, stems);
     for (name, text) in files {
         let path = out_dir.join(name);
-        write_atomic(&path, text.as_bytes())?;
+        write_atomic(&path, text.as_ref())?;
         paths.push(path);
     }
     Ok(paths)

@@ -458,7 +458,7 @@ pub const GAITS_COLUMNS: [&str; 11] = [
 /// `gaits.csv`: one row per (method, stiffness, angle of attack, gait), and one with empty
 /// gait columns for a cell without a gait.
 pub fn gaits_csv(records: &[GaitRecord]) -> String {
-    let num = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
+    let num = crate::io::optional_cell;
     let mut s = GAITS_COLUMNS.join(",");
     s.push('\n');
     for r in records {

@@ -98,14 +98,11 @@ pub fn push_condition_row(out: &mut Vec<u8>, c: &Condition, damped: bool) {
         out.push(b',');
         out.extend_from_slice(name.as_bytes());
     }
-    for x in [
-        next.map(|a| a.x),
-        next.map(|a| a.height),
-        next.map(|a| a.speed),
-        v.map(|v| v.0),
-        v.map(|v| v.1),
-        t.and_then(|t| t.max_compression),
-    ] {
+    let compression = t.and_then(|t| t.max_compression);
+    for x in crate::io::next_apex_cells(next, v)
+        .into_iter()
+        .chain([compression])
+    {
         out.push(b',');
         push_opt(out, x);
     }

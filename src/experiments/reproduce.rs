@@ -22,6 +22,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use super::chunks::{chunk_dir_of, common_config, figure_paths};
 use super::config::StudyConfig;
 use super::output::{condition_rows, header_line, report_markdown, summary_json};
 use super::stats::{method_errors, MethodErrors, Parameters, Summary, SummaryBuilder};
@@ -365,36 +366,15 @@ pub fn reproduce(
 /// themselves) into the final files in `out_dir`, exactly as a single run would have written
 /// them. Errors when the shards are of different studies or chunks are missing.
 pub fn merge(dirs: &[PathBuf], out_dir: &Path) -> Result<Reproduction, SlipError> {
-    let chunk_dirs: Vec<PathBuf> = dirs
-        .iter()
-        .map(|d| {
-            if d.join("manifest.json").exists() {
-                d.clone()
-            } else {
-                d.join(CHUNK_DIR)
-            }
-        })
-        .collect();
-    let mut config: Option<StudyConfig> = None;
-    for d in &chunk_dirs {
+    let chunk_dirs: Vec<PathBuf> = dirs.iter().map(|d| chunk_dir_of(d)).collect();
+    let config = common_config(&chunk_dirs, "study configuration", |d| {
         let m: Manifest = read_manifest(d)?.ok_or_else(|| {
             io_error(d, "no manifest.json: not the output of `reproduce --shard`")
         })?;
         if m.chunk_triples != CHUNK_TRIPLES {
             return Err(io_error(d, "written by a version with another chunk size"));
         }
-        match &config {
-            Some(c) if *c != m.config => {
-                return Err(io_error(d, "is a shard of a different study configuration"))
-            }
-            Some(_) => {}
-            None => config = Some(m.config),
-        }
-    }
-    let config = config.ok_or_else(|| SlipError::InvalidOption {
-        name: "merge",
-        value: String::new(),
-        rule: "needs at least one shard directory".into(),
+        Ok(m.config)
     })?;
     assemble(&config, &chunk_dirs, out_dir)
 }
@@ -498,10 +478,7 @@ fn assemble(
     } else {
         "slipmap reproduce --config study.toml"
     };
-    let mut files: Vec<PathBuf> = figures
-        .iter()
-        .flat_map(|(stem, _)| ["png", "svg"].map(|ext| out_dir.join(format!("{stem}.{ext}"))))
-        .collect();
+    let mut files = figure_paths(out_dir, figures.iter().map(|(stem, _)| stem));
     csv.flush().map_err(|e| io_error(csv.destination(), e))?;
     files.push(csv.destination().to_path_buf());
     csv.commit()?;

@@ -42,6 +42,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::body::{damped_body, Body, BodyKeys};
+use super::chunks::write_outputs;
 use super::config::parse_toml;
 use super::terrain::config::Start;
 use crate::control::closed_loop::{run_trial, Trial, TrialOutcome};
@@ -49,8 +50,7 @@ use crate::control::spec::Nominal;
 use crate::control::speed::{ApexTarget, SpeedControl, SpeedOptions, SpeedSchedule};
 use crate::control::Aim;
 use crate::error::{positive, SlipError};
-use crate::io::checkpoint::write_atomic;
-use crate::io::io_error;
+use crate::io::{csv_text, io_error, optional_cell};
 use crate::model::SlipParams;
 use crate::stance::{ExactStance, MethodSpec};
 use crate::terrain::{Terrain, TerrainApex};
@@ -413,22 +413,18 @@ pub fn run(config: &SpeedControlConfig, out_dir: &Path) -> Result<SpeedControlRu
     } else {
         "slipmap speed-control --config speed-control.toml"
     };
-    let mut files: Vec<PathBuf> = figures
-        .iter()
-        .flat_map(|(stem, _)| ["png", "svg"].map(|ext| out_dir.join(format!("{stem}.{ext}"))))
-        .collect();
-    for (name, text) in [
-        ("strides.csv", strides_csv(&experiment, &trial)?),
-        ("speed-control.toml", config.to_toml()),
-        (
-            "report.md",
-            report_markdown(&experiment, &trial, &responses, &figures, command),
-        ),
-    ] {
-        let path = out_dir.join(name);
-        write_atomic(&path, text.as_bytes())?;
-        files.push(path);
-    }
+    let files = write_outputs(
+        out_dir,
+        figures.iter().map(|(stem, _)| stem),
+        &[
+            ("strides.csv", strides_csv(&experiment, &trial)?),
+            ("speed-control.toml", config.to_toml()),
+            (
+                "report.md",
+                report_markdown(&experiment, &trial, &responses, &figures, command),
+            ),
+        ],
+    )?;
     Ok(SpeedControlRun {
         trial,
         responses,
@@ -436,14 +432,9 @@ pub fn run(config: &SpeedControlConfig, out_dir: &Path) -> Result<SpeedControlRu
     })
 }
 
-fn csv_error(e: impl std::fmt::Display) -> SlipError {
-    SlipError::file("strides.csv", e)
-}
-
 /// `strides.csv`: one row per stride, with the commanded and reached apex.
 pub fn strides_csv(experiment: &Experiment, trial: &Trial) -> Result<String, SlipError> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
+    let header = [
         "stride",
         "t",
         "x",
@@ -461,18 +452,11 @@ pub fn strides_csv(experiment: &Experiment, trial: &Trial) -> Result<String, Sli
         "next_apex_speed",
         "speed_error",
         "height_error",
-    ])
-    .map_err(csv_error)?;
-    let num = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
-    for (i, s) in trial.strides.iter().enumerate() {
+    ];
+    let rows = trial.strides.iter().enumerate().map(|(i, s)| {
         let target = experiment.schedule.target(i);
-        let (aim, miss) = match s.command.aim {
-            Aim::None => ("none", None),
-            Aim::Reached { predicted_miss } => ("reached", Some(predicted_miss)),
-            Aim::Unreachable { predicted_miss } => ("unreachable", Some(predicted_miss)),
-        };
         let next = s.step.next;
-        w.write_record([
+        [
             i.to_string(),
             s.start.t.to_string(),
             s.start.x.to_string(),
@@ -480,20 +464,19 @@ pub fn strides_csv(experiment: &Experiment, trial: &Trial) -> Result<String, Sli
             s.start.speed.to_string(),
             target.height.to_string(),
             target.speed.to_string(),
-            num(s.touchdown_angle()),
+            optional_cell(s.touchdown_angle()),
             s.command.energy_input.to_string(),
-            aim.to_string(),
-            num(miss),
+            s.command.aim.name().to_string(),
+            optional_cell(s.command.aim.predicted_miss()),
             s.command.model_evaluations.to_string(),
             s.step.end.to_string(),
-            num(next.map(|n| n.height)),
-            num(next.map(|n| n.speed)),
-            num(next.map(|n| n.speed - target.speed)),
-            num(next.map(|n| n.height - target.height)),
-        ])
-        .map_err(csv_error)?;
-    }
-    String::from_utf8(w.into_inner().map_err(csv_error)?).map_err(csv_error)
+            optional_cell(next.map(|n| n.height)),
+            optional_cell(next.map(|n| n.speed)),
+            optional_cell(next.map(|n| n.speed - target.speed)),
+            optional_cell(next.map(|n| n.height - target.height)),
+        ]
+    });
+    csv_text("strides.csv", &header, rows)
 }
 
 /// `report.md`: the run, each change's response and the figure.

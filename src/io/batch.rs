@@ -171,18 +171,17 @@ fn step_inputs(
 fn row_result(step: Result<Step, SlipError>) -> RowResult {
     match step {
         Ok(step) => {
-            let lo = step.stance.liftoff();
-            let v = step.liftoff_velocity;
-            let next = step.next_apex;
+            let [x, height, speed, vx, vy] =
+                super::next_apex_cells(step.next_apex, step.liftoff_velocity);
             RowResult {
                 outcome: step.outcome.as_str(),
                 values: [
-                    next.map(|a| a.x),
-                    next.map(|a| a.height),
-                    next.map(|a| a.speed),
-                    v.map(|v| v.0),
-                    v.map(|v| v.1),
-                    lo.map(|lo| lo.angle),
+                    x,
+                    height,
+                    speed,
+                    vx,
+                    vy,
+                    step.stance.liftoff().map(|lo| lo.angle),
                     step.stance.stance_time(),
                     step.stance.max_compression(),
                 ],

@@ -36,6 +36,7 @@ use serde::{Deserialize, Serialize};
 use slipmap::apex_map::{apex_return_map, NextApex};
 use slipmap::experiments::example::{stride_paths, Curve, Path};
 use slipmap::experiments::study::{NamedMap, Truth};
+use slipmap::model::Losses;
 use slipmap::neutral::{neutral_angle, Neutral};
 use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, MethodSpec, StanceMap};
@@ -233,24 +234,18 @@ struct Setup {
 
 impl Setup {
     fn check(&self) -> Result<(SlipParams, ApexState), ApiError> {
-        let builder = SlipParams::builder(self.stiffness)
-            .mass(self.mass)
-            .leg_length(self.leg_length)
-            .gravity(self.gravity)
-            .energy_input(self.energy_input)
-            .liftoff(self.liftoff);
-        let builder = match (self.damping, self.damping_ratio) {
-            (Some(_), Some(zeta)) => {
-                return Err(ApiError::invalid(
-                    "damping_ratio",
-                    zeta,
-                    "give the leg damping as damping or as damping_ratio, not both",
-                ))
-            }
-            (Some(c), None) => builder.damping(c),
-            (None, Some(zeta)) => builder.damping_ratio(zeta),
-            (None, None) => builder,
+        let losses = Losses {
+            damping: self.damping,
+            damping_ratio: self.damping_ratio,
+            energy_input: self.energy_input,
+            liftoff: self.liftoff,
         };
+        let builder = losses.apply(
+            SlipParams::builder(self.stiffness)
+                .mass(self.mass)
+                .leg_length(self.leg_length)
+                .gravity(self.gravity),
+        )?;
         Ok((
             builder.build()?,
             ApexState::new(self.apex_height, self.apex_speed)?,

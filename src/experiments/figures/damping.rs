@@ -5,7 +5,7 @@ use plotters::prelude::*;
 
 use super::angle::method_entries;
 use super::axes::{axis_range, chart, decades, linear_labels, log_axis, mesh, note, Y_LABEL_AREA};
-use super::style::{legend, marker, stroke, upx, Look, Palette, Shape, Swatch, LINE, THIN};
+use super::style::{legend, marker, stroke, upx, Look, Palette, Swatch, LINE, STATISTIC, THIN};
 use super::{Chart, Drawn, Root};
 use crate::experiments::stats::{MethodSummary, Summary};
 
@@ -50,13 +50,9 @@ pub(super) fn draw_damping<DB: DrawingBackend>(
     palette: &Palette,
     keys: &[String],
 ) -> Drawn<DB> {
-    let grey = Look {
-        color: RGBColor(90, 90, 90),
-        shape: Shape::Circle,
-    };
     let mut entries = method_entries(keys, palette);
-    entries.push((Swatch::Marker(grey, false), "mean (thick)".into()));
-    entries.push((Swatch::Marker(grey, true), "maximum (thin)".into()));
+    entries.push((Swatch::Marker(STATISTIC, false), "mean (thick)".into()));
+    entries.push((Swatch::Marker(STATISTIC, true), "maximum (thin)".into()));
     let area = legend(area, &entries)?;
     let (x0, x1) = axis_range(&s.grid.damping_ratio);
     let (width, _) = area.dim_in_pixel();

@@ -81,6 +81,12 @@ pub(super) struct Look {
     pub(super) shape: Shape,
 }
 
+/// The grey marker of the legend entries that name a statistic (mean, maximum), not a map.
+pub(super) const STATISTIC: Look = Look {
+    color: RGBColor(90, 90, 90),
+    shape: Shape::Circle,
+};
+
 pub(super) const TRUTH: Look = Look {
     color: BLACK,
     shape: Shape::Circle,

@@ -4,9 +4,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
 use super::axes::{chart, decades, log_axis, mesh, note, MARGIN};
-use super::style::{
-    anchored, fpx, legend, marker, px, upx, Look, Palette, Shape, Swatch, TICK_TEXT,
-};
+use super::style::{anchored, fpx, legend, marker, px, upx, Palette, Swatch, STATISTIC, TICK_TEXT};
 use super::{Drawn, Metric, Root};
 use crate::experiments::stats::{Moments, Summary};
 
@@ -17,19 +15,15 @@ pub(super) fn draw_summary<DB: DrawingBackend>(
     palette: &Palette,
     keys: &[String],
 ) -> Drawn<DB> {
-    let grey = Look {
-        color: RGBColor(90, 90, 90),
-        shape: Shape::Circle,
-    };
     let area = legend(
         area,
         &[
-            (Swatch::Marker(grey, false), "mean".into()),
+            (Swatch::Marker(STATISTIC, false), "mean".into()),
             (
-                Swatch::Block(grey.color.mix(0.4)),
+                Swatch::Block(STATISTIC.color.mix(0.4)),
                 "standard deviation".into(),
             ),
-            (Swatch::Marker(grey, true), "maximum".into()),
+            (Swatch::Marker(STATISTIC, true), "maximum".into()),
         ],
     )?;
     // Each row is labelled with the method's key and, below it, its failure count.

@@ -51,10 +51,18 @@ fn is_oracle(key: &str) -> bool {
     key == "deadbeat-exact"
 }
 
+/// What a figure over the roughness shows per controller.
+#[derive(Clone, Copy)]
+pub(super) enum Quantity {
+    /// The share of trials that completed every stride.
+    Success,
+    /// The RMS apex-height error.
+    Error,
+}
+
 /// A figure of the terrain experiment and what it reads.
 pub(super) enum TerrainFig<'a> {
-    Success(&'a [PointSummary], &'a Looks),
-    Error(&'a [PointSummary], &'a Looks),
+    OverRoughness(&'a [PointSummary], &'a Looks, Quantity),
     Example(&'a TerrainExample, &'a Looks),
 }
 
@@ -62,8 +70,7 @@ impl TerrainFig<'_> {
     /// Draws on `area`, the figure below its title on `root`.
     pub(super) fn draw<DB: DrawingBackend>(&self, root: &Root<DB>, area: &Root<DB>) -> Drawn<DB> {
         match *self {
-            TerrainFig::Success(s, l) => draw_success(root, area, s, l),
-            TerrainFig::Error(s, l) => draw_error(root, area, s, l),
+            TerrainFig::OverRoughness(s, l, q) => draw_over_roughness(root, area, s, l, q),
             TerrainFig::Example(e, l) => draw_example(root, area, e, l),
         }
     }
@@ -83,13 +90,13 @@ pub(crate) fn render_terrain(
             "terrain_success",
             "Success rate against roughness",
             SUCCESS,
-            TerrainFig::Success(summary, &looks),
+            TerrainFig::OverRoughness(summary, &looks, Quantity::Success),
         ),
         (
             "terrain_apex_error",
             "Apex-height error against roughness",
             ERROR,
-            TerrainFig::Error(summary, &looks),
+            TerrainFig::OverRoughness(summary, &looks, Quantity::Error),
         ),
         (
             "terrain_example",
@@ -164,56 +171,46 @@ fn draw_lines<DB: DrawingBackend, Y: Ranged<ValueType = f64>>(
     Ok(())
 }
 
-fn draw_success<DB: DrawingBackend>(
+fn draw_over_roughness<DB: DrawingBackend>(
     root: &Root<DB>,
     area: &Root<DB>,
     s: &[PointSummary],
     looks: &Looks,
+    quantity: Quantity,
 ) -> Drawn<DB> {
     let area = legend(area, &entries(s, looks))?;
     let x = roughness_range(s);
-    let y = -2.0..102.0;
-    let mut chart = chart(&area, x.clone(), y.clone(), Y_LABEL_AREA)?;
-    mesh(&mut chart)
-        .x_desc("roughness (% of l0)")
-        .y_desc("trials completed (%)")
-        .x_label_formatter(&linear_labels(&x))
-        .y_label_formatter(&linear_labels(&(0.0..100.0)))
-        .draw()?;
-    draw_lines(
-        root,
-        &chart,
-        s,
-        looks,
-        |p| Some(100.0 * p.success_rate),
-        (0.0, 100.0),
-    )
-}
-
-fn draw_error<DB: DrawingBackend>(
-    root: &Root<DB>,
-    area: &Root<DB>,
-    s: &[PointSummary],
-    looks: &Looks,
-) -> Drawn<DB> {
-    let area = legend(area, &entries(s, looks))?;
-    let x = roughness_range(s);
-    let mm = |p: &PointSummary| p.rms_apex_error.map(|e| 1e3 * e);
-    let (lo, hi) = decades(s.iter().filter_map(mm)).unwrap_or((0.1, 1.0));
-    let y = log_axis((lo, hi));
-    let mut chart = chart(&area, x.clone(), y.range, Y_LABEL_AREA)?;
-    mesh(&mut chart)
-        .x_desc("roughness (% of l0)")
-        .y_desc("RMS apex-height error (mm)")
-        .x_label_formatter(&linear_labels(&x))
-        .y_labels(y.labels)
-        .y_max_light_lines(y.minor)
-        .y_label_formatter(&y.label)
-        .draw()?;
-    if s.iter().all(|p| p.rms_apex_error.is_none()) {
-        note(root, &chart, "no apex reached")?;
+    match quantity {
+        Quantity::Success => {
+            let mut chart = chart(&area, x.clone(), -2.0..102.0, Y_LABEL_AREA)?;
+            mesh(&mut chart)
+                .x_desc("roughness (% of l0)")
+                .y_desc("trials completed (%)")
+                .x_label_formatter(&linear_labels(&x))
+                .y_label_formatter(&linear_labels(&(0.0..100.0)))
+                .draw()?;
+            let percent = |p: &PointSummary| Some(100.0 * p.success_rate);
+            draw_lines(root, &chart, s, looks, percent, (0.0, 100.0))
+        }
+        Quantity::Error => {
+            let mm = |p: &PointSummary| p.rms_apex_error.map(|e| 1e3 * e);
+            let (lo, hi) = decades(s.iter().filter_map(mm)).unwrap_or((0.1, 1.0));
+            let y = log_axis((lo, hi));
+            let mut chart = chart(&area, x.clone(), y.range, Y_LABEL_AREA)?;
+            mesh(&mut chart)
+                .x_desc("roughness (% of l0)")
+                .y_desc("RMS apex-height error (mm)")
+                .x_label_formatter(&linear_labels(&x))
+                .y_labels(y.labels)
+                .y_max_light_lines(y.minor)
+                .y_label_formatter(&y.label)
+                .draw()?;
+            if s.iter().all(|p| p.rms_apex_error.is_none()) {
+                note(root, &chart, "no apex reached")?;
+            }
+            draw_lines(root, &chart, s, looks, mm, (lo, hi))
+        }
     }
-    draw_lines(root, &chart, s, looks, mm, (lo, hi))
 }
 
 fn draw_example<DB: DrawingBackend>(

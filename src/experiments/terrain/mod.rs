@@ -26,6 +26,7 @@ use self::output::{
     read_runs, report_markdown, strides_csv, summarize, summary_csv, write_runs, PointSummary,
     RunRow,
 };
+use super::chunks::{common_config, write_outputs};
 use super::reproduce::{RunOptions, Shard};
 use crate::control::closed_loop::{run_trial, Trial};
 use crate::control::spec::Nominal;
@@ -214,11 +215,6 @@ fn chunk_path(dir: &Path, chunk: usize) -> PathBuf {
     dir.join(format!("point-{chunk:05}.csv"))
 }
 
-fn write_file(path: PathBuf, bytes: &[u8]) -> Result<PathBuf, SlipError> {
-    write_atomic(&path, bytes)?;
-    Ok(path)
-}
-
 /// What a finished call produced.
 pub struct TerrainRun {
     /// Per point (`None` for a shard).
@@ -256,7 +252,7 @@ pub fn run(
         let rows = experiment.run_chunk(chunk, progress)?;
         let mut csv = Vec::new();
         write_runs(&mut csv, &rows)?;
-        write_file(chunk_path(&dir, chunk), &csv)?;
+        write_atomic(&chunk_path(&dir, chunk), &csv)?;
         computed += 1;
         on_chunk(chunk);
     }
@@ -294,22 +290,10 @@ fn shard_dir(dir: &Path) -> PathBuf {
 /// into the final files in `out_dir`, as a single run would have written them.
 pub fn merge(dirs: &[PathBuf], out_dir: &Path) -> Result<TerrainRun, SlipError> {
     let chunk_dirs: Vec<PathBuf> = dirs.iter().map(|d| shard_dir(d)).collect();
-    let mut config: Option<TerrainConfig> = None;
-    for d in &chunk_dirs {
+    let config = common_config(&chunk_dirs, "terrain experiment", |d| {
         let m: Manifest = read_manifest(d)?
             .ok_or_else(|| io_error(d, "no manifest.json: not the output of `terrain --shard`"))?;
-        match &config {
-            Some(c) if *c != m.terrain_experiment => {
-                return Err(io_error(d, "is a shard of a different terrain experiment"))
-            }
-            Some(_) => {}
-            None => config = Some(m.terrain_experiment),
-        }
-    }
-    let config = config.ok_or_else(|| SlipError::InvalidOption {
-        name: "merge",
-        value: String::new(),
-        rule: "needs at least one shard directory".into(),
+        Ok(m.terrain_experiment)
     })?;
     assemble(&Experiment::new(&config)?, &chunk_dirs, out_dir)
 }
@@ -368,26 +352,23 @@ fn assemble(
     } else {
         "slipmap terrain --config terrain.toml"
     };
-    let mut files: Vec<PathBuf> = figures
-        .iter()
-        .flat_map(|(stem, _)| ["png", "svg"].map(|ext| out_dir.join(format!("{stem}.{ext}"))))
-        .collect();
-    files.extend([
-        write_file(out_dir.join("runs.csv"), &runs)?,
-        write_file(
-            out_dir.join("summary.csv"),
-            summary_csv(&summary)?.as_bytes(),
-        )?,
-        write_file(
-            out_dir.join("strides.csv"),
-            strides_csv(experiment, &trial, &terrain)?.as_bytes(),
-        )?,
-        write_file(out_dir.join("terrain.toml"), config.to_toml().as_bytes())?,
-        write_file(
-            out_dir.join("report.md"),
-            report_markdown(experiment, &summary, &figures, command).as_bytes(),
-        )?,
-    ]);
+    let files = write_outputs(
+        out_dir,
+        figures.iter().map(|(stem, _)| stem),
+        &[
+            ("runs.csv", runs),
+            ("summary.csv", summary_csv(&summary)?.into_bytes()),
+            (
+                "strides.csv",
+                strides_csv(experiment, &trial, &terrain)?.into_bytes(),
+            ),
+            ("terrain.toml", config.to_toml().into_bytes()),
+            (
+                "report.md",
+                report_markdown(experiment, &summary, &figures, command).into_bytes(),
+            ),
+        ],
+    )?;
     Ok(TerrainRun {
         summary: Some(summary),
         files,

@@ -8,8 +8,9 @@ use serde::{Deserialize, Serialize};
 
 use super::Experiment;
 use crate::control::closed_loop::{Trial, TrialOutcome};
-use crate::control::{Aim, ControllerSpec};
+use crate::control::ControllerSpec;
 use crate::error::SlipError;
+use crate::io::{csv_text, optional_cell};
 use crate::terrain::{Landing, Terrain};
 
 /// One row of `runs.csv`: one trial.
@@ -239,8 +240,7 @@ pub fn strides_csv(
     trial: &Trial,
     terrain: &Terrain,
 ) -> Result<String, SlipError> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
+    let header = [
         "stride",
         "t",
         "x",
@@ -256,41 +256,33 @@ pub fn strides_csv(
         "end",
         "next_apex_height",
         "apex_height_error",
-    ])
-    .map_err(csv_error)?;
-    let num = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
-    for (i, s) in trial.strides.iter().enumerate() {
-        let (aim, miss) = match s.command.aim {
-            Aim::None => ("none", None),
-            Aim::Reached { predicted_miss } => ("reached", Some(predicted_miss)),
-            Aim::Unreachable { predicted_miss } => ("unreachable", Some(predicted_miss)),
-        };
+    ];
+    let rows = trial.strides.iter().enumerate().map(|(i, s)| {
         let level = match s.step.landing {
             Landing::On { level, .. } => Some(level),
             _ => None,
         };
         let toe_x = s.step.step.map(|st| s.start.x + st.touchdown.toe_x);
         let next = s.step.next.map(|n| n.height_above(terrain));
-        w.write_record([
+        [
             i.to_string(),
             s.start.t.to_string(),
             s.start.x.to_string(),
             s.start.height_above(terrain).to_string(),
             terrain.height_at(s.start.x).to_string(),
             s.start.speed.to_string(),
-            num(s.touchdown_angle()),
-            num(level),
-            num(toe_x),
-            aim.to_string(),
-            num(miss),
+            optional_cell(s.touchdown_angle()),
+            optional_cell(level),
+            optional_cell(toe_x),
+            s.command.aim.name().to_string(),
+            optional_cell(s.command.aim.predicted_miss()),
             s.command.model_evaluations.to_string(),
             s.step.end.to_string(),
-            num(next),
-            num(next.map(|h| h - experiment.target_height())),
-        ])
-        .map_err(csv_error)?;
-    }
-    String::from_utf8(w.into_inner().map_err(csv_error)?).map_err(csv_error)
+            optional_cell(next),
+            optional_cell(next.map(|h| h - experiment.target_height())),
+        ]
+    });
+    csv_text("strides.csv", &header, rows)
 }
 
 /// The summary at the roughness nearest `r`.
