@@ -568,7 +568,7 @@ fn the_leg_losses_reach_the_maps_and_a_map_that_refuses_them_says_why_in_its_row
     let (status, answer) = post(&server, "/api/neutral", &json!({"setup": both}));
     assert_eq!(status, 422);
     assert!(
-        error_of(&answer).contains("invalid damping_ratio = 0.1: give the leg damping as"),
+        error_of(&answer).contains("invalid damping_ratio = 0.1: give the damping as"),
         "{answer}"
     );
     let mut negative = setup();
