@@ -133,7 +133,7 @@
 //!   ($k_d \le 0$) is an error naming `energy_input`, as for the exact stance.
 
 use super::geyer::approximate_stance_result;
-use super::{NoLiftoff, StanceMap, StanceResult};
+use super::{NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::brent::brent;
 use crate::model::{LiftoffRule, PolarState, SlipParams};
@@ -683,12 +683,7 @@ impl StanceMap for Damped {
     /// Samples of the last pass, evenly in time: $r$, $\dot r$ of its oscillators, $\theta$ by
     /// the quadrature of step (iv) up to each sample, $\dot\theta = p/(m r^2)$; the last sample
     /// is the predicted liftoff state (with the energy's $\dot r_{lo}$).
-    fn path(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-        samples: usize,
-    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    fn path(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {
         let Ok((pass, liftoff)) = self.predict(params, touchdown) else {
             return Ok(None);
         };

@@ -60,7 +60,7 @@ use crate::ode::{
     integrate, integrate_lanes, Arithmetic, DenseOutput, Direction, Event, EventFunctions,
     EventHit, LaneProblem, LaneSystem, Lanes, Observer, OdeError, OdeSystem, Options, Solution,
 };
-use crate::stance::{NoLiftoff, StanceMap, StanceResult};
+use crate::stance::{NoLiftoff, PathResult, StanceMap, StanceResult};
 
 /// Smallest compression (in leg lengths) that a stance is integrated for; shallower dips are
 /// expanded in a Taylor series (see the module documentation).
@@ -718,12 +718,7 @@ impl StanceMap for ExactStance {
         Ok(self.run(params, touchdown, None)?.result)
     }
 
-    fn path(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-        samples: usize,
-    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    fn path(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {
         let first = self.run(params, touchdown, None)?;
         let Some(duration) = first.result.stance_time else {
             return Ok(None);

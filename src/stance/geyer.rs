@@ -61,7 +61,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use super::{check_touchdown, NoLiftoff, StanceMap, StanceResult};
+use super::{check_touchdown, NoLiftoff, PathResult, StanceMap, StancePath, StanceResult};
 use crate::error::SlipError;
 use crate::model::{PolarState, SlipParams};
 
@@ -132,12 +132,7 @@ impl StanceMap for Geyer {
         )
     }
 
-    fn path(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-        samples: usize,
-    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    fn path(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {
         Ok(
             GeyerTrajectory::with_angular_rate(params, touchdown, touchdown.angle_rate)
                 .and_then(|trajectory| trajectory.path(samples)),
@@ -450,7 +445,7 @@ impl GeyerTrajectory {
 
     /// `samples` pairs (time since touchdown, state), evenly spaced in time from touchdown
     /// to liftoff (both included when `samples ≥ 2`).
-    pub fn samples(&self, samples: usize) -> Vec<(f64, PolarState)> {
+    pub fn samples(&self, samples: usize) -> StancePath {
         let duration = self.stance_time();
         (0..samples)
             .map(|i| {
@@ -480,7 +475,7 @@ impl GeyerTrajectory {
     }
 
     /// [`StanceMap::path`]: [`samples`](Self::samples) when the stance lifts off.
-    pub(crate) fn path(&self, samples: usize) -> Option<Vec<(f64, PolarState)>> {
+    pub(crate) fn path(&self, samples: usize) -> Option<StancePath> {
         self.stance_result().liftoff.map(|_| self.samples(samples))
     }
 

@@ -43,7 +43,7 @@
 //! [`super::geyer`], judged on the second evaluation.
 
 use super::geyer::{GeyerTrajectory, TouchdownConstants};
-use super::{check_touchdown, NoLiftoff, StanceMap, StanceResult};
+use super::{check_touchdown, NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::model::{PolarState, SlipParams};
 
@@ -190,12 +190,7 @@ impl StanceMap for GravityCorrected {
         })
     }
 
-    fn path(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-        samples: usize,
-    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    fn path(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {
         Ok(corrected(params, touchdown).and_then(|(_, trajectory)| trajectory.path(samples)))
     }
 }

@@ -173,6 +173,15 @@ impl StanceResult {
     }
 }
 
+/// A predicted stance trajectory: pairs `(time since touchdown, state)` from touchdown to
+/// liftoff.
+pub type StancePath = Vec<(f64, PolarState)>;
+
+/// What [`StanceMap::path`] and [`stance_path`] return: the predicted trajectory, `None` when
+/// there is none to give (the map predicts only the liftoff state, or the stance does not lift
+/// off), or an error on invalid input.
+pub type PathResult = Result<Option<StancePath>, SlipError>;
+
 /// A map from the touchdown state to the liftoff state of one stance.
 ///
 /// Implementations receive a touchdown state that [`stance`] has validated: finite, leg at
@@ -221,12 +230,7 @@ pub trait StanceMap: Send + Sync {
     ///
     /// Implementations receive a touchdown state that [`stance_path`] has validated as
     /// [`stance`] does and whose stance lifts off; call maps through [`stance_path`].
-    fn path(
-        &self,
-        _params: &SlipParams,
-        _touchdown: &PolarState,
-        _samples: usize,
-    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    fn path(&self, _params: &SlipParams, _touchdown: &PolarState, _samples: usize) -> PathResult {
         Ok(None)
     }
 }
@@ -261,12 +265,7 @@ impl<T: StanceMap + ?Sized> StanceMap for Box<T> {
         (**self).liftoffs(stances)
     }
 
-    fn path(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-        samples: usize,
-    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    fn path(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {
         (**self).path(params, touchdown, samples)
     }
 }
@@ -357,7 +356,7 @@ pub fn stance_path<M: StanceMap + ?Sized>(
     params: &SlipParams,
     touchdown: &PolarState,
     samples: usize,
-) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+) -> PathResult {
     if stance(map, params, touchdown)?.liftoff.is_none() {
         return Ok(None);
     }

@@ -67,7 +67,7 @@
 //!   ($|\theta| \ge \pi/2$) at the bottom or at liftoff.
 
 use super::geyer::{approximate_stance_result, GeyerTrajectory};
-use super::{check_touchdown, NoLiftoff, StanceMap, StanceResult};
+use super::{check_touchdown, NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::quartic_real_roots;
 use crate::model::{PolarState, SlipParams};
@@ -218,12 +218,7 @@ impl Schwind {
     /// (`2⌊(samples − 1)/2⌋ + 1` states, at least 3). At the bottom, where the halves meet,
     /// `ṙ = 0`; elsewhere `ṙ = ∓H†/m` at the sample's iterates, and samples where that is
     /// imaginary (near the bottom, when the iterates' energy balance is off) are left out.
-    fn samples(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-        samples: usize,
-    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    fn samples(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {
         let Ok(prediction) = self.predict(params, touchdown) else {
             return Ok(None);
         };
@@ -480,12 +475,7 @@ impl StanceMap for Schwind {
         })
     }
 
-    fn path(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-        samples: usize,
-    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    fn path(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {
         self.samples(params, touchdown, samples)
     }
 }

@@ -121,7 +121,7 @@
 
 use super::geyer::{approximate_stance_result, GeyerTrajectory};
 use super::gravity_corrected::paper_correction;
-use super::{NoLiftoff, StanceMap, StanceResult};
+use super::{NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::model::{PolarState, SlipParams};
 
@@ -613,12 +613,7 @@ impl StanceMap for GravityAveraged {
     /// Samples of the last pass, evenly in time: $r$, $\dot r$ of its harmonic, $\theta$ and
     /// $\dot\theta = p/(m r^2)$ of steps (i) and (iv); the last sample is the predicted liftoff
     /// state (with the energy's $\dot r_{lo}$).
-    fn path(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-        samples: usize,
-    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    fn path(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {
         let Ok((pass, liftoff, _)) = self.predict(params, touchdown) else {
             return Ok(None);
         };
