@@ -10,6 +10,19 @@ impl OdeSystem<2> for Harmonic {
     }
 }
 
+/// [`Harmonic`] from `y = (1, 0)` at `t = 0` to `t_end`, without events: `y = (cos t, −sin t)`.
+fn harmonic_until(t_end: f64, options: Options) -> Result<Solution<2>, OdeError> {
+    integrate(
+        &Harmonic,
+        &Crossings::<0>([]),
+        0.0,
+        [1.0, 0.0],
+        t_end,
+        options,
+        &mut (),
+    )
+}
+
 /// Free fall `y'' = −g` from height `h0` with upward speed `v0`.
 struct Ballistic {
     g: f64,
@@ -23,6 +36,22 @@ impl OdeSystem<2> for Ballistic {
 
 /// Guards on the first component: zero crossings in the given directions.
 struct Crossings<const M: usize>([Event; M]);
+
+impl Crossings<2> {
+    /// Every falling crossing recorded, the first rising one terminal.
+    fn falling_then_rising() -> Self {
+        Crossings([
+            Event {
+                direction: Direction::Falling,
+                terminal: false,
+            },
+            Event {
+                direction: Direction::Rising,
+                terminal: true,
+            },
+        ])
+    }
+}
 
 impl<const N: usize, const M: usize> EventFunctions<N, M> for Crossings<M> {
     fn events(&self) -> [Event; M] {
@@ -115,16 +144,7 @@ fn dense_output_is_exact_at_both_ends_of_a_step() {
 #[test]
 fn global_error_follows_the_tolerance() {
     for tol in [1e-6, 1e-9, 1e-12] {
-        let sol = integrate(
-            &Harmonic,
-            &Crossings::<0>([]),
-            0.0,
-            [1.0, 0.0],
-            20.0,
-            Options::with_tolerance(tol).unwrap(),
-            &mut (),
-        )
-        .unwrap();
+        let sol = harmonic_until(20.0, Options::with_tolerance(tol).unwrap()).unwrap();
         let err = (sol.y[0] - 20f64.cos())
             .abs()
             .max((sol.y[1] + 20f64.sin()).abs());
@@ -136,16 +156,7 @@ fn global_error_follows_the_tolerance() {
 
 #[test]
 fn events_of_the_harmonic_oscillator_are_located_to_machine_precision() {
-    let events = Crossings([
-        Event {
-            direction: Direction::Falling,
-            terminal: false,
-        },
-        Event {
-            direction: Direction::Rising,
-            terminal: true,
-        },
-    ]);
+    let events = Crossings::falling_then_rising();
     let mut rec = Recorder::default();
     let sol = integrate(
         &Harmonic,
@@ -239,16 +250,7 @@ fn a_guard_starting_at_zero_is_not_an_event_at_the_start() {
 fn step_limit_and_bad_input_are_errors() {
     let mut opts = Options::with_tolerance(1e-12).unwrap();
     opts.max_steps = 3;
-    let err = integrate(
-        &Harmonic,
-        &Crossings::<0>([]),
-        0.0,
-        [1.0, 0.0],
-        100.0,
-        opts,
-        &mut (),
-    )
-    .unwrap_err();
+    let err = harmonic_until(100.0, opts).unwrap_err();
     assert!(
         matches!(err, OdeError::StepLimit { max_steps: 3, .. }),
         "{err}"
@@ -445,16 +447,7 @@ fn problems_in_lockstep_end_with_the_bits_they_end_with_alone() {
     // Springs of different stiffness with a recorded and a terminal crossing, some ending at
     // t_end first, one with t_end before t0 (an error) and one hitting the step limit: more
     // problems than lanes, so lanes are refilled; and fewer, so lanes idle.
-    let guards = Crossings([
-        Event {
-            direction: Direction::Falling,
-            terminal: false,
-        },
-        Event {
-            direction: Direction::Rising,
-            terminal: true,
-        },
-    ]);
+    let guards = Crossings::falling_then_rising();
     let mut problems: Vec<(f64, [f64; 2], f64)> = (0..11)
         .map(|i| {
             let omega2 = 0.3 + 0.7 * i as f64;

@@ -133,6 +133,7 @@
 //!   ($k_d \le 0$) is an error naming `energy_input`, as for the exact stance.
 
 use super::geyer::approximate_stance_result;
+use super::method::{check_count, variant_name};
 use super::{NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::brent::brent;
@@ -417,21 +418,15 @@ impl Damped {
     /// The map with `options`; errors on a number of passes outside 1 to
     /// [`MAX_PASSES`](Self::MAX_PASSES).
     pub fn new(options: DampedOptions) -> Result<Self, SlipError> {
-        if !(1..=Self::MAX_PASSES).contains(&options.passes) {
-            return Err(SlipError::InvalidOption {
-                name: "passes",
-                value: options.passes.to_string(),
-                rule: format!("must be 1 to {}", Self::MAX_PASSES),
-            });
-        }
+        check_count("passes", options.passes, 1, Self::MAX_PASSES)?;
         let d = DampedOptions::default();
-        let mut name = "damped".to_string();
-        if options.passes != d.passes {
-            name += &format!("-p{}", options.passes);
-        }
-        if options.liftoff_rate != d.liftoff_rate {
-            name = name + "-" + options.liftoff_rate.as_str();
-        }
+        let name = variant_name(
+            "damped",
+            [
+                (options.passes != d.passes).then(|| format!("p{}", options.passes)),
+                (options.liftoff_rate != d.liftoff_rate).then(|| options.liftoff_rate.to_string()),
+            ],
+        );
         Ok(Damped { options, name })
     }
 

@@ -98,13 +98,26 @@ impl Geyer {
         params: &SlipParams,
         touchdown: &PolarState,
     ) -> Result<Option<GeyerTrajectory>, SlipError> {
-        check_touchdown(params, touchdown)?;
-        Ok(if touchdown.length_rate < 0.0 {
+        checked_trajectory(params, touchdown, || {
             GeyerTrajectory::with_angular_rate(params, touchdown, touchdown.angle_rate)
-        } else {
-            None
         })
     }
+}
+
+/// The `trajectory` of Geyer's map and of the gravity correction, for plotting and analysis:
+/// errors on an invalid touchdown state (as [`super::stance`]); `None` when the leg does not
+/// compress at touchdown (`ṙ_td ≥ 0`), else what `evaluate` gives.
+pub(super) fn checked_trajectory<T>(
+    params: &SlipParams,
+    touchdown: &PolarState,
+    evaluate: impl FnOnce() -> Option<T>,
+) -> Result<Option<T>, SlipError> {
+    check_touchdown(params, touchdown)?;
+    Ok(if touchdown.length_rate < 0.0 {
+        evaluate()
+    } else {
+        None
+    })
 }
 
 impl StanceMap for Geyer {
@@ -124,12 +137,9 @@ impl StanceMap for Geyer {
         params: &SlipParams,
         touchdown: &PolarState,
     ) -> Result<StanceResult, SlipError> {
-        Ok(
-            match GeyerTrajectory::with_angular_rate(params, touchdown, touchdown.angle_rate) {
-                Some(trajectory) => trajectory.stance_result(),
-                None => StanceResult::without_liftoff(NoLiftoff::NoSolution),
-            },
-        )
+        Ok(GeyerTrajectory::prediction(
+            GeyerTrajectory::with_angular_rate(params, touchdown, touchdown.angle_rate).as_ref(),
+        ))
     }
 
     fn path(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {
@@ -474,6 +484,17 @@ impl GeyerTrajectory {
         )
     }
 
+    /// The prediction of a map whose evaluation of the formulas is `trajectory`:
+    /// [`stance_result`](Self::stance_result), or `no_solution` when they have no real
+    /// solution.
+    #[inline]
+    pub(super) fn prediction(trajectory: Option<&Self>) -> StanceResult {
+        trajectory.map_or(
+            StanceResult::without_liftoff(NoLiftoff::NoSolution),
+            Self::stance_result,
+        )
+    }
+
     /// [`StanceMap::path`]: [`samples`](Self::samples) when the stance lifts off.
     pub(crate) fn path(&self, samples: usize) -> Option<StancePath> {
         self.stance_result().liftoff.map(|_| self.samples(samples))
@@ -551,6 +572,7 @@ mod tests {
     use super::*;
     use crate::model::Outcome;
     use crate::stance::stance_path;
+    use crate::stance::test_support::touchdown;
     use approx::assert_relative_eq;
 
     fn running() -> (SlipParams, PolarState) {
@@ -644,12 +666,7 @@ mod tests {
         // ṙ_td = 0 and ω² = g/l0 exactly (g = 4, l0 = 1, ω = 2): a = 0 and b = 0, so −a/b
         // is undefined.
         let params = SlipParams::builder(500.0).gravity(4.0).build().unwrap();
-        let td = PolarState {
-            length: 1.0,
-            angle: 0.1,
-            length_rate: 0.0,
-            angle_rate: 2.0,
-        };
+        let td = touchdown(0.1, 0.0, 2.0);
         assert!(GeyerTrajectory::with_angular_rate(&params, &td, td.angle_rate).is_none());
         // Overflow of ω² is no solution either.
         assert!(GeyerTrajectory::with_angular_rate(&params, &td, 1e200).is_none());
@@ -676,12 +693,7 @@ mod tests {
     fn a_collapsing_leg_falls() {
         // A very soft leg: r_b = l0 (1 + a − b) < 0.
         let params = SlipParams::paper(1.0).unwrap();
-        let td = PolarState {
-            length: 1.0,
-            angle: 0.1,
-            length_rate: -2.0,
-            angle_rate: -0.5,
-        };
+        let td = touchdown(0.1, -2.0, -0.5);
         let tr = GeyerTrajectory::with_angular_rate(&params, &td, td.angle_rate).unwrap();
         assert!(tr.bottom_length() < 0.0);
         assert_eq!(Geyer.liftoff(&params, &td).unwrap().outcome, Outcome::Falls);

@@ -42,8 +42,8 @@
 //! `no_solution` when either evaluation has no real solution; `falls` as for
 //! [`super::geyer`], judged on the second evaluation.
 
-use super::geyer::{GeyerTrajectory, TouchdownConstants};
-use super::{check_touchdown, NoLiftoff, PathResult, StanceMap, StanceResult};
+use super::geyer::{checked_trajectory, GeyerTrajectory, TouchdownConstants};
+use super::{PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::model::{PolarState, SlipParams};
 
@@ -145,12 +145,7 @@ impl GravityCorrected {
         params: &SlipParams,
         touchdown: &PolarState,
     ) -> Result<Option<(GravityCorrection, GeyerTrajectory)>, SlipError> {
-        check_touchdown(params, touchdown)?;
-        Ok(if touchdown.length_rate < 0.0 {
-            corrected(params, touchdown)
-        } else {
-            None
-        })
+        checked_trajectory(params, touchdown, || corrected(params, touchdown))
     }
 }
 
@@ -184,10 +179,11 @@ impl StanceMap for GravityCorrected {
         params: &SlipParams,
         touchdown: &PolarState,
     ) -> Result<StanceResult, SlipError> {
-        Ok(match corrected(params, touchdown) {
-            Some((_, trajectory)) => trajectory.stance_result(),
-            None => StanceResult::without_liftoff(NoLiftoff::NoSolution),
-        })
+        Ok(GeyerTrajectory::prediction(
+            corrected(params, touchdown)
+                .as_ref()
+                .map(|(_, trajectory)| trajectory),
+        ))
     }
 
     fn path(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {
@@ -199,6 +195,7 @@ impl StanceMap for GravityCorrected {
 mod tests {
     use super::*;
     use crate::stance::stance_path;
+    use crate::stance::test_support::touchdown;
     use crate::stance::Geyer;
     use approx::assert_relative_eq;
 
@@ -207,12 +204,7 @@ mod tests {
         let params = SlipParams::paper(400.0).unwrap();
         // Leg ahead of the hip at both ends of the uncorrected stance: the torque m g r sin θ
         // is positive throughout and slows the (negative) sweep.
-        let td = PolarState {
-            length: 1.0,
-            angle: 0.6,
-            length_rate: -2.0,
-            angle_rate: -1.0,
-        };
+        let td = touchdown(0.6, -2.0, -1.0);
         let (c, tr) = GravityCorrected.trajectory(&params, &td).unwrap().unwrap();
         assert!(c.uncorrected_liftoff_angle > 0.0);
         assert!(c.angular_momentum_correction > 0.0);
@@ -238,12 +230,7 @@ mod tests {
     #[test]
     fn hopping_in_place_is_not_corrected() {
         let params = SlipParams::paper(700.0).unwrap();
-        let td = PolarState {
-            length: 1.0,
-            angle: 0.0,
-            length_rate: -2.5,
-            angle_rate: 0.0,
-        };
+        let td = touchdown(0.0, -2.5, 0.0);
         let (c, _) = GravityCorrected.trajectory(&params, &td).unwrap().unwrap();
         assert_eq!(c.angular_momentum_correction, 0.0);
         assert_eq!(
@@ -255,12 +242,7 @@ mod tests {
     #[test]
     fn paths_end_at_the_liftoff() {
         let params = SlipParams::paper(400.0).unwrap();
-        let td = PolarState {
-            length: 1.0,
-            angle: 0.3,
-            length_rate: -1.0,
-            angle_rate: -3.0,
-        };
+        let td = touchdown(0.3, -1.0, -3.0);
         let path = stance_path(&GravityCorrected, &params, &td, 9)
             .unwrap()
             .unwrap();

@@ -105,6 +105,35 @@ impl MethodSpec {
     }
 }
 
+/// Checks a count option (passes, iterations) against its range `least..=most`.
+pub(super) fn check_count(
+    name: &'static str,
+    value: usize,
+    least: usize,
+    most: usize,
+) -> Result<(), SlipError> {
+    if (least..=most).contains(&value) {
+        return Ok(());
+    }
+    Err(SlipError::InvalidOption {
+        name,
+        value: value.to_string(),
+        rule: format!("must be {least} to {most}"),
+    })
+}
+
+/// The name of a map with options: `base`, then `-` and the tag of each option that is not
+/// at its default (`None` for one that is), in order, so that each variant has its own name
+/// in output files.
+pub(super) fn variant_name(base: &str, tags: impl IntoIterator<Item = Option<String>>) -> String {
+    let mut name = base.to_string();
+    for tag in tags.into_iter().flatten() {
+        name.push('-');
+        name += &tag;
+    }
+    name
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -121,6 +150,11 @@ mod tests {
             e.contains("\"rk4\"") && e.contains("gravity-corrected"),
             "{e}"
         );
+    }
+
+    /// The message of the error building `spec` gives.
+    fn build_error(spec: MethodSpec) -> String {
+        spec.build().err().expect("an invalid option").to_string()
     }
 
     #[test]
@@ -146,28 +180,20 @@ mod tests {
             r#"{"method": "gravity-averaged", "torque": "gauss"}"#
         )
         .is_err());
-        let e = MethodSpec::GravityAveraged(GravityAveragedOptions {
+        let e = build_error(MethodSpec::GravityAveraged(GravityAveragedOptions {
             passes: 9,
             ..Default::default()
-        })
-        .build()
-        .err()
-        .unwrap()
-        .to_string();
+        }));
         assert!(e.contains("passes"), "{e}");
         let spec: MethodSpec = serde_json::from_str(r#"{"method": "gravity-corrected"}"#).unwrap();
         assert_eq!(spec, MethodSpec::GravityCorrected);
         assert!(
             serde_json::from_str::<MethodSpec>(r#"{"method": "schwind", "iteration": 3}"#).is_err()
         );
-        let e = MethodSpec::Schwind(SchwindOptions {
+        let e = build_error(MethodSpec::Schwind(SchwindOptions {
             iterations: 0,
             ..Default::default()
-        })
-        .build()
-        .err()
-        .unwrap()
-        .to_string();
+        }));
         assert!(e.contains("iterations = 0"), "{e}");
     }
 }

@@ -41,6 +41,8 @@ pub mod geyer;
 pub mod gravity_averaged;
 pub mod gravity_corrected;
 pub mod schwind;
+#[cfg(test)]
+mod test_support;
 
 pub use damped::{Damped, DampedOptions};
 pub use geyer::{Geyer, GeyerTrajectory};

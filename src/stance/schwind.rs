@@ -67,6 +67,7 @@
 //!   ($|\theta| \ge \pi/2$) at the bottom or at liftoff.
 
 use super::geyer::{approximate_stance_result, GeyerTrajectory};
+use super::method::variant_name;
 use super::{check_touchdown, NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::quartic_real_roots;
@@ -178,16 +179,16 @@ impl Schwind {
                 "must be at least 1 (iterate 0 is the constant start)",
             ));
         }
-        let mut name = String::from("schwind");
-        if options.iterations != Self::DEFAULT_ITERATIONS {
-            name += &format!("-n{}", options.iterations);
-        }
-        if options.bottom != BottomRule::default() {
-            name += &format!("-{}", options.bottom);
-        }
-        if options.mean_point != MeanPoint::default() {
-            name += &format!("-{}", options.mean_point);
-        }
+        let name = variant_name(
+            "schwind",
+            [
+                (options.iterations != Self::DEFAULT_ITERATIONS)
+                    .then(|| format!("n{}", options.iterations)),
+                (options.bottom != BottomRule::default()).then(|| options.bottom.to_string()),
+                (options.mean_point != MeanPoint::default())
+                    .then(|| options.mean_point.to_string()),
+            ],
+        );
         Ok(Schwind { options, name })
     }
 
@@ -484,6 +485,7 @@ impl StanceMap for Schwind {
 mod tests {
     use super::*;
     use crate::model::Outcome;
+    use crate::stance::test_support::touchdown;
     use crate::stance::{stance, stance_path};
     use approx::assert_relative_eq;
 
@@ -592,12 +594,7 @@ mod tests {
         // θ_td = 1 rad with a slow compression: m g l0 (1 − cos θ_td) > ½ m ṙ_td², so the
         // energy relation with cos θ = 1 has no solution r ≤ l0.
         let params = SlipParams::paper(500.0).unwrap();
-        let td = PolarState {
-            length: 1.0,
-            angle: 1.0,
-            length_rate: -0.1,
-            angle_rate: 0.0,
-        };
+        let td = touchdown(1.0, -0.1, 0.0);
         assert_eq!(
             Schwind::default().bottom_length(&params, &td).unwrap(),
             None
@@ -640,12 +637,7 @@ mod tests {
     #[test]
     fn samples_join_the_halves_at_the_bottom() {
         let params = SlipParams::paper(500.0).unwrap();
-        let td = PolarState {
-            length: 1.0,
-            angle: 0.2,
-            length_rate: -1.0,
-            angle_rate: -3.0,
-        };
+        let td = touchdown(0.2, -1.0, -3.0);
         let map = Schwind::default();
         let samples = map.samples(&params, &td, 11).unwrap().unwrap();
         let result = stance(&map, &params, &td).unwrap();

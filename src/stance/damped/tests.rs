@@ -1,4 +1,5 @@
 use super::*;
+use crate::stance::test_support::touchdown;
 use crate::stance::{stance, stance_path};
 use approx::assert_relative_eq;
 
@@ -198,12 +199,7 @@ fn integrated(params: &SlipParams, td: &PolarState) -> (PolarState, f64, f64) {
 }
 
 fn hopping(params: &SlipParams) {
-    let td = PolarState {
-        length: 1.0,
-        angle: 0.0,
-        length_rate: -2.2,
-        angle_rate: 0.0,
-    };
+    let td = touchdown(0.0, -2.2, 0.0);
     let result = stance(&Damped::default(), params, &td).unwrap();
     let lo = result.liftoff().unwrap();
     let (truth, time, bottom) = integrated(params, &td);
@@ -245,12 +241,7 @@ fn running_is_close_to_the_integrated_stance() {
         .energy_input(1.0)
         .build()
         .unwrap();
-    let td = PolarState {
-        length: 1.0,
-        angle: 0.35,
-        length_rate: -1.2,
-        angle_rate: -2.8,
-    };
+    let td = touchdown(0.35, -1.2, -2.8);
     let lo = stance(&Damped::default(), &params, &td)
         .unwrap()
         .liftoff()
@@ -263,12 +254,7 @@ fn running_is_close_to_the_integrated_stance() {
 
 #[test]
 fn heavy_damping_falls_and_too_little_spring_is_an_error() {
-    let td = PolarState {
-        length: 1.0,
-        angle: 0.0,
-        length_rate: -0.5,
-        angle_rate: 0.0,
-    };
+    let td = touchdown(0.0, -0.5, 0.0);
     let damped = SlipParams::builder(200.0)
         .damping_ratio(0.9)
         .build()
@@ -314,12 +300,7 @@ fn paths_run_from_touchdown_to_liftoff() {
         .liftoff(LiftoffRule::ZeroForce)
         .build()
         .unwrap();
-    let td = PolarState {
-        length: 1.0,
-        angle: 0.3,
-        length_rate: -1.0,
-        angle_rate: -3.0,
-    };
+    let td = touchdown(0.3, -1.0, -3.0);
     let path = stance_path(&Damped::default(), &params, &td, 30)
         .unwrap()
         .unwrap();

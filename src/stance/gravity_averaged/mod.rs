@@ -121,6 +121,7 @@
 
 use super::geyer::{approximate_stance_result, GeyerTrajectory};
 use super::gravity_corrected::paper_correction;
+use super::method::{check_count, variant_name};
 use super::{NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::model::{PolarState, SlipParams};
@@ -319,27 +320,15 @@ impl GravityAveraged {
     /// The map with `options`; errors on a number of full passes outside 1 to
     /// [`MAX_PASSES`](Self::MAX_PASSES) or of momentum passes above it.
     pub fn new(options: GravityAveragedOptions) -> Result<Self, SlipError> {
-        for (name, value, least) in [
-            ("passes", options.passes, 1),
-            ("momentum-passes", options.momentum_passes, 0),
-        ] {
-            if !(least..=Self::MAX_PASSES).contains(&value) {
-                return Err(SlipError::InvalidOption {
-                    name,
-                    value: value.to_string(),
-                    rule: format!("must be {least} to {}", Self::MAX_PASSES),
-                });
-            }
-        }
+        check_count("passes", options.passes, 1, Self::MAX_PASSES)?;
+        check_count(
+            "momentum-passes",
+            options.momentum_passes,
+            0,
+            Self::MAX_PASSES,
+        )?;
         let d = GravityAveragedOptions::default();
-        let mut name = "gravity-averaged".to_string();
-        if options.passes != d.passes {
-            name += &format!("-p{}", options.passes);
-        }
-        if options.momentum_passes != d.momentum_passes {
-            name += &format!("-m{}", options.momentum_passes);
-        }
-        let values = [
+        let switches = [
             (options.torque.as_str(), d.torque.as_str()),
             (
                 options.trajectory_momentum.as_str(),
@@ -354,11 +343,17 @@ impl GravityAveraged {
             ),
             (options.liftoff_rate.as_str(), d.liftoff_rate.as_str()),
         ];
-        for (value, default) in values {
-            if value != default {
-                name = name + "-" + value;
-            }
-        }
+        let counts = [
+            (options.passes != d.passes).then(|| format!("p{}", options.passes)),
+            (options.momentum_passes != d.momentum_passes)
+                .then(|| format!("m{}", options.momentum_passes)),
+        ];
+        let name = variant_name(
+            "gravity-averaged",
+            counts.into_iter().chain(
+                switches.map(|(value, default)| (value != default).then(|| value.to_string())),
+            ),
+        );
         Ok(GravityAveraged { options, name })
     }
 

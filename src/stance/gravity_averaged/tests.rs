@@ -1,6 +1,7 @@
 use super::*;
 use crate::model::Outcome;
 use crate::stance::stance_path;
+use crate::stance::test_support::touchdown;
 use crate::stance::{stance, ExactStance, Geyer, GravityCorrected};
 use approx::assert_relative_eq;
 
@@ -15,12 +16,7 @@ fn simpson(f: impl Fn(f64) -> f64, lo: f64, hi: f64, n: usize) -> f64 {
 
 fn running() -> (SlipParams, PolarState) {
     let params = SlipParams::paper(400.0).unwrap();
-    let td = PolarState {
-        length: 1.0,
-        angle: 0.45,
-        length_rate: -2.0,
-        angle_rate: -3.5,
-    };
+    let td = touchdown(0.45, -2.0, -3.5);
     (params, td)
 }
 
@@ -76,12 +72,7 @@ fn the_momentum_model_integrates_the_quadratic_torque() {
 #[test]
 fn hopping_in_place_is_geyers_map_and_exact() {
     let params = SlipParams::paper(700.0).unwrap();
-    let td = PolarState {
-        length: 1.0,
-        angle: 0.0,
-        length_rate: -2.5,
-        angle_rate: 0.0,
-    };
+    let td = touchdown(0.0, -2.5, 0.0);
     let map = GravityAveraged::default();
     let ours = stance(&map, &params, &td).unwrap();
     let geyer = stance(&Geyer, &params, &td).unwrap();
@@ -117,12 +108,7 @@ fn the_paper_options_are_the_gravity_correction() {
     let map = GravityAveraged::new(GravityAveragedOptions::paper()).unwrap();
     let params = SlipParams::paper(300.0).unwrap();
     for (angle, rate) in [(0.45, -3.5), (0.1, -1.0), (-0.2, -6.0), (0.6, -0.5)] {
-        let td = PolarState {
-            length: 1.0,
-            angle,
-            length_rate: -1.5,
-            angle_rate: rate,
-        };
+        let td = touchdown(angle, -1.5, rate);
         let ours = stance(&map, &params, &td).unwrap().liftoff.unwrap();
         let paper = stance(&GravityCorrected, &params, &td)
             .unwrap()
@@ -219,12 +205,7 @@ fn formulas_without_a_solution_are_explicit() {
     let map = GravityAveraged::default();
     // A very soft leg: the body passes through the toe.
     let params = SlipParams::paper(1.0).unwrap();
-    let td = PolarState {
-        length: 1.0,
-        angle: 0.1,
-        length_rate: -2.0,
-        angle_rate: -0.5,
-    };
+    let td = touchdown(0.1, -2.0, -0.5);
     assert_eq!(map.liftoff(&params, &td).unwrap().outcome, Outcome::Falls);
     assert_eq!(stance_path(&map, &params, &td, 5).unwrap(), None);
     // The leg behind the hip, barely compressing: the body falls forward over the toe, and
@@ -232,12 +213,7 @@ fn formulas_without_a_solution_are_explicit() {
     // l0 (ṙ_lo² < 0). The truth lifts off while descending; so does the same map with
     // the harmonic's ṙ_lo, which shows that the energy is what has no solution.
     let params = SlipParams::paper(100.0).unwrap();
-    let td = PolarState {
-        length: 1.0,
-        angle: -0.6,
-        length_rate: -0.02,
-        angle_rate: -0.8,
-    };
+    let td = touchdown(-0.6, -0.02, -0.8);
     assert_eq!(
         map.liftoff(&params, &td).unwrap().outcome,
         Outcome::NoSolution
