@@ -138,7 +138,7 @@ impl StanceMap for Geyer {
         touchdown: &PolarState,
     ) -> Result<StanceResult, SlipError> {
         Ok(GeyerTrajectory::prediction(
-            GeyerTrajectory::with_angular_rate(params, touchdown, touchdown.angle_rate).as_ref(),
+            GeyerTrajectory::with_angular_rate(params, touchdown, touchdown.angle_rate),
         ))
     }
 
@@ -488,11 +488,10 @@ impl GeyerTrajectory {
     /// [`stance_result`](Self::stance_result), or `no_solution` when they have no real
     /// solution.
     #[inline]
-    pub(super) fn prediction(trajectory: Option<&Self>) -> StanceResult {
-        trajectory.map_or(
-            StanceResult::without_liftoff(NoLiftoff::NoSolution),
-            Self::stance_result,
-        )
+    pub(super) fn prediction(trajectory: Option<Self>) -> StanceResult {
+        trajectory.map_or(StanceResult::without_liftoff(NoLiftoff::NoSolution), |t| {
+            t.stance_result()
+        })
     }
 
     /// [`StanceMap::path`]: [`samples`](Self::samples) when the stance lifts off.

@@ -180,9 +180,7 @@ impl StanceMap for GravityCorrected {
         touchdown: &PolarState,
     ) -> Result<StanceResult, SlipError> {
         Ok(GeyerTrajectory::prediction(
-            corrected(params, touchdown)
-                .as_ref()
-                .map(|(_, trajectory)| trajectory),
+            corrected(params, touchdown).map(|(_, trajectory)| trajectory),
         ))
     }
 
