@@ -41,6 +41,8 @@ pub mod geyer;
 pub mod gravity_averaged;
 pub mod gravity_corrected;
 pub mod schwind;
+#[cfg(test)]
+mod test_support;
 
 pub use damped::{Damped, DampedOptions};
 pub use geyer::{Geyer, GeyerTrajectory};
@@ -173,6 +175,15 @@ impl StanceResult {
     }
 }
 
+/// A predicted stance trajectory: pairs `(time since touchdown, state)` from touchdown to
+/// liftoff.
+pub type StancePath = Vec<(f64, PolarState)>;
+
+/// What [`StanceMap::path`] and [`stance_path`] return: the predicted trajectory, `None` when
+/// there is none to give (the map predicts only the liftoff state, or the stance does not lift
+/// off), or an error on invalid input.
+pub type PathResult = Result<Option<StancePath>, SlipError>;
+
 /// A map from the touchdown state to the liftoff state of one stance.
 ///
 /// Implementations receive a touchdown state that [`stance`] has validated: finite, leg at
@@ -221,12 +232,7 @@ pub trait StanceMap: Send + Sync {
     ///
     /// Implementations receive a touchdown state that [`stance_path`] has validated as
     /// [`stance`] does and whose stance lifts off; call maps through [`stance_path`].
-    fn path(
-        &self,
-        _params: &SlipParams,
-        _touchdown: &PolarState,
-        _samples: usize,
-    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    fn path(&self, _params: &SlipParams, _touchdown: &PolarState, _samples: usize) -> PathResult {
         Ok(None)
     }
 }
@@ -261,12 +267,7 @@ impl<T: StanceMap + ?Sized> StanceMap for Box<T> {
         (**self).liftoffs(stances)
     }
 
-    fn path(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-        samples: usize,
-    ) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+    fn path(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {
         (**self).path(params, touchdown, samples)
     }
 }
@@ -357,7 +358,7 @@ pub fn stance_path<M: StanceMap + ?Sized>(
     params: &SlipParams,
     touchdown: &PolarState,
     samples: usize,
-) -> Result<Option<Vec<(f64, PolarState)>>, SlipError> {
+) -> PathResult {
     if stance(map, params, touchdown)?.liftoff.is_none() {
         return Ok(None);
     }
