@@ -406,10 +406,15 @@ mod tests {
     use super::super::grid::Axis;
     use super::*;
 
+    /// The error of a study file that must be refused.
+    fn refusal(text: &str) -> String {
+        StudyConfig::from_toml(text).unwrap_err().to_string()
+    }
+
     /// Asserts that each `(text, line, message)` is refused at `line` with `message`.
     fn assert_reported_at(cases: &[(&str, usize, &str)]) {
         for &(text, line, message) in cases {
-            let e = StudyConfig::from_toml(text).unwrap_err().to_string();
+            let e = refusal(text);
             assert!(
                 e.starts_with(&format!("study configuration, line {line}: "))
                     && e.contains(message),
@@ -548,14 +553,10 @@ mod tests {
             ),
         ];
         assert_reported_at(&cases);
-        let e = StudyConfig::from_toml("[parameters]\ndamping = 1.0\ndamping_ratio = 0.1\n")
-            .unwrap_err()
-            .to_string();
+        let e = refusal("[parameters]\ndamping = 1.0\ndamping_ratio = 0.1\n");
         assert!(e.contains("not both"), "{e}");
         // The paper's maps do not model losses: refused before the run, by name.
-        let e = StudyConfig::from_toml("[parameters]\nenergy_input = 0.5\n")
-            .unwrap_err()
-            .to_string();
+        let e = refusal("[parameters]\nenergy_input = 0.5\n");
         assert!(
             e.contains("\"geyer\"") && e.contains("does not model"),
             "{e}"
@@ -564,17 +565,11 @@ mod tests {
 
     #[test]
     fn errors_name_the_problem() {
-        let e = StudyConfig::from_toml("[grid]\nfoo = 1\n")
-            .unwrap_err()
-            .to_string();
+        let e = refusal("[grid]\nfoo = 1\n");
         assert!(e.contains("foo") && e.contains("line 2"), "{e}");
-        let e = StudyConfig::from_toml("[[methods]]\nname = \"a\"\nmethod = \"nope\"\n")
-            .unwrap_err()
-            .to_string();
+        let e = refusal("[[methods]]\nname = \"a\"\nmethod = \"nope\"\n");
         assert!(e.contains("nope"), "{e}");
-        let e = StudyConfig::from_toml("[parameters]\nmass = -1.0\nleg_length = 1.0\ngravity = 9.81\ntruth_tolerance = 1e-12\n")
-            .unwrap_err()
-            .to_string();
+        let e = refusal("[parameters]\nmass = -1.0\nleg_length = 1.0\ngravity = 9.81\ntruth_tolerance = 1e-12\n");
         assert!(e.contains("mass = -1"), "{e}");
     }
 }
