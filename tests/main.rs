@@ -27,3 +27,26 @@ mod studies_cli;
 mod study;
 mod terrain;
 mod validation;
+
+/// A file added to `tests/` but not declared above would never be compiled (the package turns
+/// off Cargo's discovery of test files): each must be a module of this binary.
+#[test]
+fn every_test_file_is_a_module_of_this_binary() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    let declared = include_str!("main.rs");
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let module = path.file_stem().unwrap().to_str().unwrap().to_owned();
+        let is_module =
+            path.extension().is_some_and(|e| e == "rs") || path.join("mod.rs").is_file();
+        if !is_module || module == "main" {
+            continue;
+        }
+        assert!(
+            declared
+                .lines()
+                .any(|l| l.trim() == format!("mod {module};")),
+            "tests/{module} is not declared as `mod {module};` in tests/main.rs"
+        );
+    }
+}

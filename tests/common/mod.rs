@@ -1,7 +1,6 @@
 //! Shared test helpers: a deterministic random source and an independent reference
 //! integrator.
 
-
 pub mod reference;
 
 /// SplitMix64 (Steele, Lea & Flood 2014): a tiny deterministic generator, so tests need no

@@ -6,7 +6,6 @@
 //! The symmetric touchdowns come from an independent fixed-step RK4 integration of the
 //! exact stance dynamics (SPEC §1), backwards from a bottom with the leg vertical.
 
-
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use slipmap::apex_map::apex_return_map;
