@@ -197,9 +197,12 @@ pub(crate) fn render_all(
             Fig::Stride(e, &palette),
         ));
     }
-    jobs.par_iter()
+    let written: Vec<Result<(), SlipError>> = jobs
+        .par_iter()
         .map(|(stem, _, title, figure)| write_figure(out_dir, stem, title, figure))
-        .collect::<Result<(), SlipError>>()?;
+        .collect();
+    // The first error in the figures' order, whichever thread met it first.
+    written.into_iter().collect::<Result<(), SlipError>>()?;
     Ok(jobs
         .into_iter()
         .map(|(stem, caption, _, _)| (stem, caption))
