@@ -65,6 +65,30 @@ pub enum SlipError {
     /// step-size underflow, non-finite state).
     #[error(transparent)]
     Ode(#[from] crate::ode::OdeError),
+    /// The leg's damper is too stiff for the explicit integrator of the exact stance: it holds
+    /// the steps to about its time scale `m / c`, and the integration stopped (at its step
+    /// limit, or with a step size that underflowed) before the stance ended. The integrator's
+    /// error is kept as the source.
+    #[error(
+        "the damper (damping = {damping:e} N s/m, damping_ratio = {damping_ratio:e}) is too stiff \
+         for the explicit integrator: it holds the steps to about its time scale \
+         m/c = {time_scale:.3e} s, and the integration stopped {} at t = {time:.3e} s of the \
+         stance",
+        how_it_stopped(.source)
+    )]
+    StiffDamper {
+        /// The damping coefficient `c` (N·s/m).
+        damping: f64,
+        /// The damping ratio `ζ = c / (2 sqrt(k m))`.
+        damping_ratio: f64,
+        /// The damper's time scale `m / c` (s).
+        time_scale: f64,
+        /// Time from touchdown reached (s).
+        time: f64,
+        /// The integrator's error.
+        #[source]
+        source: crate::ode::OdeError,
+    },
     /// A numerical building block failed (a root finder's bracket).
     #[error(transparent)]
     Math(#[from] crate::math::MathError),
@@ -90,6 +114,19 @@ impl SlipError {
             value,
             rule: rule.into(),
         }
+    }
+}
+
+/// Why an integration stopped, for [`SlipError::StiffDamper`].
+fn how_it_stopped(error: &crate::ode::OdeError) -> String {
+    match error {
+        crate::ode::OdeError::StepLimit { max_steps, .. } => {
+            format!("after its limit of {max_steps} steps")
+        }
+        crate::ode::OdeError::StepSizeUnderflow { .. } => {
+            "with a step size that underflowed".into()
+        }
+        other => format!("({other})"),
     }
 }
 

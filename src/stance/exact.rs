@@ -272,6 +272,14 @@ impl ExactStance {
         &self.options
     }
 
+    /// What the closed forms of a shallow dip may neglect: the smaller of the integrator's
+    /// tolerances (module documentation).
+    fn shallow_tolerance(&self) -> f64 {
+        self.options
+            .absolute_tolerance()
+            .min(self.options.relative_tolerance())
+    }
+
     /// The longest stance simulated before it is called a fall (s): 20 free-fall time units
     /// `sqrt(l0/g)` plus 20 spring periods. A real stance lasts about half a spring period.
     pub fn max_stance_time(params: &SlipParams) -> f64 {
@@ -294,7 +302,7 @@ impl ExactStance {
         if let Some(dt) = sample_dt {
             crate::error::positive("sample_dt", dt)?;
         }
-        match Stance::start(params, touchdown, sample_dt)? {
+        match Stance::start(params, touchdown, sample_dt, self.shallow_tolerance())? {
             Start::Done(run) => Ok(run),
             Start::Integrate(mut stance) => {
                 let solution = integrate(
@@ -305,7 +313,8 @@ impl ExactStance {
                     stance.t_max,
                     self.options,
                     &mut stance.recorder,
-                )?;
+                )
+                .map_err(|e| stance.integration_error(e, 0.0))?;
                 let solution = stance.decompress(solution, self.options)?;
                 Ok(stance.finish(solution))
             }
@@ -329,7 +338,7 @@ impl ExactStance {
                 out[index] = Some(self.run(params, touchdown, None).map(|run| run.result));
                 continue;
             }
-            match Stance::start(params, touchdown, None) {
+            match Stance::start(params, touchdown, None, self.shallow_tolerance()) {
                 Ok(Start::Done(run)) => out[index] = Some(Ok(run.result)),
                 Ok(Start::Integrate(stance)) => queue.push((index, stance)),
                 Err(e) => out[index] = Some(Err(e)),
@@ -442,10 +451,13 @@ fn physical(l0: f64, speed_unit: f64) -> impl Fn(&[f64; 4]) -> CartesianState {
 impl Stance {
     /// The integration's set-up, or the stance when it needs none (see the module
     /// documentation).
+    /// `tolerance` (in units of `l0` and `sqrt(g l0)`) bounds what the closed forms of a
+    /// shallow dip may neglect.
     fn start(
         params: &SlipParams,
         touchdown: &PolarState,
         sample_dt: Option<f64>,
+        tolerance: f64,
     ) -> Result<Start, SlipError> {
         let l0 = params.leg_length();
         let time_unit = (l0 / params.gravity()).sqrt();
@@ -474,49 +486,58 @@ impl Stance {
         let zero_force = params.liftoff() == LiftoffRule::ZeroForce && dynamics.beta > 0.0;
         // At touchdown the spring is slack; when the centrifugal pull (and the damper's push)
         // beats gravity the leg only dips by ṙ²/(2 r̈) for τ = −2ṙ/r̈. Below MIN_COMPRESSION no
-        // integration resolves that dip, but the Taylor expansion at touchdown is exact to
-        // O(τ²) there.
+        // integration resolves that dip: it is taken in closed form (module documentation).
         let r_dot = touchdown.length_rate / speed_unit;
-        let r_ddot = (touchdown.angle_rate * time_unit).powi(2)
-            - touchdown.angle.cos()
-            - dynamics.beta * r_dot;
+        let outward = (touchdown.angle_rate * time_unit).powi(2) - touchdown.angle.cos();
+        let r_ddot = outward - dynamics.beta * r_dot;
         if r_ddot > 0.0 && r_dot * r_dot / (2.0 * r_ddot) < MIN_COMPRESSION {
-            let compression = r_dot * r_dot / (2.0 * r_ddot);
-            let tau = if zero_force {
-                shallow_zero_force_time(dynamics, r_dot, r_ddot)
-            } else {
-                -2.0 * r_dot / r_ddot
+            let scaled = PolarState {
+                length: touchdown.length / l0,
+                length_rate: r_dot,
+                angle_rate: touchdown.angle_rate * time_unit,
+                ..*touchdown
             };
-            let a0 = dynamics.derivative(0.0, &z0);
-            let mut z = std::array::from_fn(|i| {
-                if i < 2 {
-                    z0[i] + tau * (z0[i + 2] + 0.5 * tau * a0[i + 2])
-                } else {
-                    z0[i] + tau * a0[i]
+            let dip = ShallowDip {
+                dynamics,
+                zero_force,
+                touchdown: scaled,
+                outward,
+                r_ddot,
+            };
+            if let Some(DipEnd {
+                tau,
+                mut z,
+                compression,
+                evaluations,
+            }) = dip.end(&z0, tolerance)
+            {
+                if energy_input != 0.0 {
+                    // Only the sign rule applies: the stiffness switch itself is the limit below.
+                    if energy_input < 0.0 {
+                        switch_stiffness(dynamics.kappa, compression, energy_input, params)?;
+                    }
+                    add_radial_energy(&mut z, energy_input);
                 }
-            });
-            if energy_input != 0.0 {
-                // Only the sign rule applies: the stiffness switch itself is the limit below.
-                if energy_input < 0.0 {
-                    switch_stiffness(dynamics.kappa, compression, energy_input, params)?;
+                let mut liftoff = PolarState::from_cartesian(&to_physical(&z));
+                if !zero_force {
+                    liftoff.length = l0;
                 }
-                add_radial_energy(&mut z, energy_input);
+                return Ok(Start::Done(ExactRun {
+                    result: StanceResult::lifted_off(
+                        liftoff,
+                        Some(tau * time_unit),
+                        Some(compression),
+                    ),
+                    bottom: None,
+                    samples: if sample_dt.is_some() {
+                        vec![(0.0, c), (tau * time_unit, to_physical(&z))]
+                    } else {
+                        Vec::new()
+                    },
+                    steps: 0,
+                    evaluations,
+                }));
             }
-            let mut liftoff = PolarState::from_cartesian(&to_physical(&z));
-            if !zero_force {
-                liftoff.length = l0;
-            }
-            return Ok(Start::Done(ExactRun {
-                result: StanceResult::lifted_off(liftoff, Some(tau * time_unit), Some(compression)),
-                bottom: None,
-                samples: if sample_dt.is_some() {
-                    vec![(0.0, c), (tau * time_unit, to_physical(&z))]
-                } else {
-                    Vec::new()
-                },
-                steps: 0,
-                evaluations: 1,
-            }));
         }
         let t_max = ExactStance::max_stance_time(params) / time_unit;
         // Finite parameters can overflow here too (a dimensionless stiffness that underflows).
@@ -575,12 +596,39 @@ impl Stance {
             self.t_max,
             options,
             &mut self.recorder,
-        )?;
+        )
+        .map_err(|e| self.integration_error(e, solution.t))?;
         Ok(Solution {
             steps: solution.steps + second.steps,
             evaluations: solution.evaluations + second.evaluations,
             ..second
         })
+    }
+
+    /// The integrator's `error` in an integration from the dimensionless time `t0`, naming the
+    /// damper where it is the cause. An explicit method is stable only for steps up to a few
+    /// `1/β` (DOP853: about `6/β`): a step limit reached with a mean step of at least `1/β` is
+    /// the damper's doing; so is a step size that underflows when `β` is the fastest rate of
+    /// the stance (`β ≥ 1`, the rate of gravity, and `β ≥ √κ`, the spring's).
+    fn integration_error(&self, error: OdeError, t0: f64) -> SlipError {
+        let Dynamics { kappa, beta } = self.dynamics;
+        let stiff = match error {
+            OdeError::StepLimit { max_steps, t } => beta * (t - t0) >= max_steps as f64,
+            OdeError::StepSizeUnderflow { .. } => beta > 0.0 && beta >= 1f64.max(kappa.sqrt()),
+            _ => false,
+        };
+        let t = match error {
+            OdeError::StepLimit { t, .. } | OdeError::StepSizeUnderflow { t, .. } if stiff => t,
+            _ => return error.into(),
+        };
+        let time_unit = (self.params.leg_length() / self.params.gravity()).sqrt();
+        SlipError::StiffDamper {
+            damping: self.params.damping(),
+            damping_ratio: self.params.damping_ratio(),
+            time_scale: self.params.mass() / self.params.damping(),
+            time: t * time_unit,
+            source: error,
+        }
     }
 
     /// The run from the integration's `solution` and what the recorder saw.
@@ -677,6 +725,145 @@ fn shallow_zero_force_time(dynamics: Dynamics, r_dot: f64, r_ddot: f64) -> f64 {
     }
 }
 
+/// A touchdown whose leg dips by less than [`MIN_COMPRESSION`] (module documentation), in
+/// units of `l0` and `sqrt(l0/g)`.
+struct ShallowDip {
+    dynamics: Dynamics,
+    zero_force: bool,
+    /// The touchdown state `(R, θ, Ṙ, θ̇)`.
+    touchdown: PolarState,
+    /// The outward acceleration net of gravity, `a = R θ̇² − cos θ`.
+    outward: f64,
+    /// `R̈ = a − β Ṙ`, positive.
+    r_ddot: f64,
+}
+
+/// Where a shallow dip ends: its duration `tau`, the dimensionless state `z` there, its depth
+/// `compression` (in `l0`) and the evaluations of the dynamics it took.
+struct DipEnd {
+    tau: f64,
+    z: [f64; 4],
+    compression: f64,
+    evaluations: usize,
+}
+
+impl ShallowDip {
+    /// The dip's end from the dimensionless touchdown state `z0` by the Taylor expansion, or
+    /// by the damped closed form where the expansion's neglected damping exceeds `tolerance`;
+    /// `None` where neither holds to `tolerance` (the stance is then integrated).
+    fn end(&self, z0: &[f64; 4], tolerance: f64) -> Option<DipEnd> {
+        let Dynamics { kappa: _, beta } = self.dynamics;
+        let (r_dot, r_ddot) = (self.touchdown.length_rate, self.r_ddot);
+        let tau = if self.zero_force {
+            shallow_zero_force_time(self.dynamics, r_dot, r_ddot)
+        } else {
+            -2.0 * r_dot / r_ddot
+        };
+        // The damper's push decays with Ṙ (its share of the third derivative is −β R̈), which
+        // moves the expansion's liftoff speed by β R̈ τ²/2.
+        if beta == 0.0 || 0.5 * beta * r_ddot * tau * tau <= tolerance {
+            let a0 = self.dynamics.derivative(0.0, z0);
+            let z = std::array::from_fn(|i| {
+                if i < 2 {
+                    z0[i] + tau * (z0[i + 2] + 0.5 * tau * a0[i + 2])
+                } else {
+                    z0[i] + tau * a0[i]
+                }
+            });
+            return Some(DipEnd {
+                tau,
+                z,
+                compression: r_dot * r_dot / (2.0 * r_ddot),
+                evaluations: 1,
+            });
+        }
+        self.damped_end(tolerance)
+    }
+
+    /// The closed form of a dip the damper dominates, `R̈ = a − β Ṙ` with `a > 0` constant
+    /// (module documentation); `None` when `a ≤ 0` (the leg keeps compressing: no shallow
+    /// dip) or when what it neglects exceeds `tolerance`.
+    fn damped_end(&self, tolerance: f64) -> Option<DipEnd> {
+        let Dynamics { kappa, beta } = self.dynamics;
+        let PolarState {
+            length: r0,
+            angle,
+            length_rate: r_dot,
+            angle_rate,
+        } = self.touchdown;
+        let a = self.outward;
+        let q = -beta * r_dot / a;
+        if !(a > 0.0 && q > 0.0) {
+            return None;
+        }
+        // The terminal (drift) speed a/β and the depth at the bottom Ṙ = 0, βτ = ln(1 + q).
+        let drift = a / beta;
+        let compression = -r_dot / beta * (1.0 - q.ln_1p() / q);
+        let (s, length, length_rate) = if self.zero_force {
+            (q.ln_1p(), r0 - compression, 0.0)
+        } else {
+            let s = rest_length_return(q);
+            (s, r0, r_dot * (-s).exp() - drift * (-s).exp_m1())
+        };
+        let tau = s / beta;
+        // Neglected: the change of a, |ȧ| = |3 θ̇ sin θ − 3 Ṙ θ̇²|, and the spring's force,
+        // at most κ times the depth; each moves Ṙ by at most its integral over the dip.
+        let (sin, _) = angle.sin_cos();
+        let jerk = 3.0 * angle_rate.abs() * (sin.abs() + angle_rate.abs() * r_dot.abs().max(drift));
+        if !(0.5 * jerk * tau * tau + kappa * compression * tau <= tolerance) {
+            return None;
+        }
+        // The angular momentum R² θ̇ grows at R sin θ; the angle to second order in τ.
+        let momentum = r0 * r0 * angle_rate + r0 * sin * tau;
+        let c = PolarState {
+            length,
+            angle: angle + tau * (angle_rate + 0.5 * tau * sin),
+            length_rate,
+            angle_rate: momentum / (length * length),
+        }
+        .to_cartesian();
+        Some(DipEnd {
+            tau,
+            z: [c.x, c.y, c.vx, c.vy],
+            compression,
+            evaluations: 0,
+        })
+    }
+}
+
+/// The scaled time `s = β τ > 0` at which a damped shallow dip is back at its touchdown length:
+/// the root of `s / (1 − e^{−s}) − 1 = q` (module documentation), by Newton's method from
+/// above (the left side is convex and increasing, so the iterates decrease to the root).
+fn rest_length_return(q: f64) -> f64 {
+    // s/(1 − e^{−s}) − 1 and its derivative; for small s by its series (Bernoulli numbers),
+    // which avoids the cancellation.
+    let excess = |s: f64| -> (f64, f64) {
+        if s < 0.1 {
+            let s2 = s * s;
+            (
+                s * (0.5
+                    + s * (1.0 / 12.0
+                        + s2 * (-1.0 / 720.0 + s2 * (1.0 / 30240.0 - s2 / 1_209_600.0)))),
+                0.5 + s * (1.0 / 6.0 + s2 * (-1.0 / 180.0 + s2 * (1.0 / 5040.0 - s2 / 151_200.0))),
+            )
+        } else {
+            let e = -(-s).exp_m1();
+            (s / e - 1.0, (e - s * (-s).exp()) / (e * e))
+        }
+    };
+    // Upper bounds of the root: the left side exceeds both s/2 and s − 1.
+    let mut s = (2.0 * q).min(q + 1.0);
+    for _ in 0..100 {
+        let (h, slope) = excess(s);
+        let next = s - (h - q) / slope;
+        if !(next < s) {
+            break;
+        }
+        s = next;
+    }
+    s
+}
+
 /// Adds the scaled energy `energy` to the radial kinetic energy of `z`:
 /// `Ṙ² → max(Ṙ² + 2 energy, 0)`, keeping the position and the tangential velocity.
 fn add_radial_energy(z: &mut [f64; 4], energy: f64) {
@@ -736,5 +923,228 @@ impl StanceMap for ExactStance {
                 .map(|(t, c)| (*t, PolarState::from_cartesian(c)))
                 .collect(),
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ApexState;
+    use crate::stance::stance;
+
+    /// A body in the integration's own units (`m = g = l0 = 1`): `κ = k`, `β = c`.
+    fn unit_body(kappa: f64, beta: f64, liftoff: LiftoffRule) -> SlipParams {
+        SlipParams::builder(kappa)
+            .mass(1.0)
+            .leg_length(1.0)
+            .gravity(1.0)
+            .damping(beta)
+            .liftoff(liftoff)
+            .build()
+            .unwrap()
+    }
+
+    /// The full stance dynamics in polar coordinates with the leg's deviation `R − 1` as the
+    /// variable, `[R − 1, θ, Ṙ, θ̇]` (so that a dip of `1e-14` is resolved to full precision),
+    /// by fixed-step RK4 with the liftoff located by bisecting one step's length: an
+    /// independent reference for the closed forms of a shallow dip.
+    fn polar_reference(params: &SlipParams, td: &PolarState, h: f64) -> (f64, [f64; 4]) {
+        let (kappa, beta) = (params.stiffness(), params.damping());
+        let zero_force = params.liftoff() == LiftoffRule::ZeroForce;
+        let rhs = |q: &[f64; 4]| {
+            let [d, th, rd, thd] = *q;
+            let r = 1.0 + d;
+            [
+                rd,
+                thd,
+                r * thd * thd - kappa * d - beta * rd - th.cos(),
+                (th.sin() - 2.0 * rd * thd) / r,
+            ]
+        };
+        let rk4 = |q: &[f64; 4], h: f64| {
+            let add = |a: &[f64; 4], b: &[f64; 4], s: f64| -> [f64; 4] {
+                std::array::from_fn(|i| a[i] + s * b[i])
+            };
+            let k1 = rhs(q);
+            let k2 = rhs(&add(q, &k1, h / 2.0));
+            let k3 = rhs(&add(q, &k2, h / 2.0));
+            let k4 = rhs(&add(q, &k3, h));
+            std::array::from_fn(|i| q[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+        };
+        // Positive in stance: the leg force, or the compression 1 − R once the leg has dipped.
+        let guard = |q: &[f64; 4]| {
+            if zero_force {
+                -kappa * q[0] - beta * q[2]
+            } else {
+                -q[0]
+            }
+        };
+        let mut q = [0.0, td.angle, td.length_rate, td.angle_rate];
+        let mut t = 0.0;
+        loop {
+            let next = rk4(&q, h);
+            if t > 0.0 && guard(&next) <= 0.0 {
+                let (mut lo, mut hi) = (0.0, h);
+                for _ in 0..100 {
+                    let mid = 0.5 * (lo + hi);
+                    if guard(&rk4(&q, mid)) > 0.0 {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                return (t + hi, rk4(&q, hi));
+            }
+            (q, t) = (next, t + h);
+        }
+    }
+
+    #[test]
+    fn a_dip_the_damper_dominates_follows_the_full_dynamics() {
+        // ṙ_td = −1e-7 with a = θ̇² − cos θ ≈ 1.6 and β = 1e6: the dip (≈ 3e-15) is below
+        // MIN_COMPRESSION, and the Taylor expansion's neglected damping, β R̈ τ²/2 ≈ 1e-8, is
+        // far above the tolerance; the closed form keeps to 1e-12 of the full dynamics.
+        let td = PolarState {
+            length: 1.0,
+            angle: 0.3,
+            length_rate: -1e-7,
+            angle_rate: 1.6,
+        };
+        for rule in LiftoffRule::ALL {
+            let params = unit_body(100.0, 1e6, rule);
+            let run = ExactStance::default().run(&params, &td, None).unwrap();
+            assert_eq!(run.evaluations, 0, "the closed form, not the expansion");
+            let result = run.result;
+            let lo = result.liftoff().unwrap();
+            let tau = result.stance_time().unwrap();
+            let (t, q) = polar_reference(&params, &td, tau / 4000.0);
+            let worst = [
+                tau - t,
+                lo.angle - q[1],
+                lo.angle_rate - q[3],
+                lo.length_rate - q[2],
+                lo.length - 1.0 - q[0],
+            ]
+            .iter()
+            .fold(0.0f64, |m, d| m.max(d.abs()));
+            println!("{rule}: largest deviation from the reference {worst:.1e}");
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-12;
+            assert!(close(tau, t), "{rule}: τ {tau:e} vs {t:e}");
+            assert!(
+                close(lo.angle, q[1]) && close(lo.angle_rate, q[3]),
+                "{rule}"
+            );
+            assert!(close(lo.length_rate, q[2]), "{rule}: {lo:?} vs {q:?}");
+            assert!(close(lo.length - 1.0, q[0]), "{rule}: {lo:?} vs {q:?}");
+            // The mirror bounce of the expansion, Ṙ_lo = −ṙ_td, is far off.
+            assert!((lo.length_rate + td.length_rate).abs() > 1e-9, "{rule}");
+            let compression = result.max_compression().unwrap();
+            assert!(compression > 1e-15 && compression < MIN_COMPRESSION);
+        }
+    }
+
+    #[test]
+    fn a_huge_damper_absorbs_the_radial_kinetic_energy_at_touchdown() {
+        // ζ = 1e300, zero-force liftoff, a sweep fast enough that the leg pulls outward
+        // (θ̇² l0 > g cos θ): a perfectly inelastic radial impact. The leg stops its radial
+        // motion within m/c and lifts off at once with the tangential motion it had.
+        let params = SlipParams::builder(500.0)
+            .damping_ratio(1e300)
+            .liftoff(LiftoffRule::ZeroForce)
+            .build()
+            .unwrap();
+        let td = PolarState {
+            length: 1.0,
+            angle: 0.3,
+            length_rate: -2.0,
+            angle_rate: 5.0,
+        };
+        let result = stance(&ExactStance::default(), &params, &td).unwrap();
+        let lo = result.liftoff().unwrap();
+        assert!(lo.length_rate.abs() <= 1e-15, "{lo:?}");
+        assert!((lo.angle - td.angle).abs() <= 1e-15, "{lo:?}");
+        assert!((lo.angle_rate - td.angle_rate).abs() <= 1e-14, "{lo:?}");
+        assert!(result.stance_time().unwrap() < 1e-290);
+        let lost = td.stance_energy(&params) - lo.stance_energy(&params);
+        let radial = 0.5 * params.mass() * td.length_rate.powi(2);
+        assert!(
+            (lost - radial).abs() <= 1e-14 * radial,
+            "{lost} vs {radial}"
+        );
+    }
+
+    #[test]
+    fn a_damper_too_stiff_to_integrate_is_an_error_naming_it() {
+        let exact = ExactStance::default();
+        let apex = ApexState::new(1.2, 3.0).unwrap();
+        let body = |zeta: f64| {
+            SlipParams::builder(500.0)
+                .damping_ratio(zeta)
+                .build()
+                .unwrap()
+        };
+        // ζ = 1e6: the stance runs into the step limit at steps of about 2 m/c.
+        let e = crate::apex_map::apex_return_map(&exact, &body(1e6), &apex, 0.25).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                SlipError::StiffDamper {
+                    source: OdeError::StepLimit { .. },
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        let message = e.to_string();
+        assert!(
+            message.starts_with("the damper (damping = 4.47213595")
+                && message.contains("damping_ratio = 1e6) is too stiff for the explicit")
+                && message.contains("after its limit of 100000 steps"),
+            "{message}"
+        );
+        // ζ = 1e300 with gravity beating the sweep: no shallow dip, and the integrator's first
+        // step underflows. With rest-length liftoff and a sweep that pulls outward, the leg
+        // holds the body for about |ṙ_td| / (θ̇² − g cos θ / l0): no shallow dip either.
+        let e = crate::apex_map::apex_return_map(&exact, &body(1e300), &apex, 0.25).unwrap_err();
+        assert!(matches!(e, SlipError::StiffDamper { .. }), "{e:?}");
+        let td = PolarState {
+            length: 1.0,
+            angle: 0.3,
+            length_rate: -2.0,
+            angle_rate: 5.0,
+        };
+        let e = stance(&exact, &body(1e300), &td).unwrap_err();
+        assert!(matches!(e, SlipError::StiffDamper { .. }), "{e:?}");
+        // A light damper is not blamed for a step limit it did not cause.
+        let few = Options::with_tolerance(1e-12)
+            .unwrap()
+            .with_max_steps(3)
+            .unwrap();
+        let e = crate::apex_map::apex_return_map(
+            &ExactStance::with_options(few),
+            &body(0.1),
+            &apex,
+            0.25,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(e, SlipError::Ode(OdeError::StepLimit { .. })),
+            "{e:?}"
+        );
+    }
+
+    #[test]
+    fn the_rest_length_return_solves_its_equation() {
+        for q in [1e-12, 1e-6, 0.01, 0.3, 1.0, 7.0, 1e3, 1e12] {
+            let s = rest_length_return(q);
+            // s = (1 + q)(1 − e^{−s}), to rounding.
+            let residual = (1.0 + q) * -(-s).exp_m1() - s;
+            assert!(residual.abs() <= 4.0 * f64::EPSILON * s, "q = {q}: s = {s}");
+            // For small q the series s = 2q − 2q²/3 + O(q³).
+            if q < 1e-5 {
+                let series = 2.0 * q - 2.0 * q * q / 3.0;
+                assert!((s - series).abs() <= 1e-12 * s, "q = {q}: {s} vs {series}");
+            }
+        }
     }
 }
