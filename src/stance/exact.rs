@@ -43,16 +43,62 @@
 //! - falls: the body reaches the ground $y = 0$ (terminal).
 //!
 //! A stance longer than [`ExactStance::max_stance_time`] is reported as `falls` (the leg never
-//! lifts off: overdamped, or too little energy to return to the liftoff condition). A touchdown
-//! whose outward (centrifugal and damping) acceleration is so large against its compression
-//! rate that the leg compresses by less than [`MIN_COMPRESSION`] `l0` (a dip too shallow for any
-//! integrator to resolve) is not integrated: the leg length follows its second-order Taylor
-//! expansion $R = 1 + \dot R \tau + \tfrac12 \ddot R \tau^2$ at touchdown, exact to
-//! $O(\tau^2)$, to the liftoff condition: $R = 1$ at $\tau = -2\dot R/\ddot R$, or the zero of the
-//! force $\kappa(1 - R) - \beta \dot R$ (a quadratic in $\tau$). An energy input there meets a
-//! spring that stores (almost) nothing: it is delivered as radial kinetic energy,
-//! $\dot R_{lo}^2 \to \dot R_{lo}^2 + 2\,\Delta E/(m g l_0)$, the limit of the stiffness switch
-//! for a vanishing compression.
+//! lifts off: overdamped, or too little energy to return to the liftoff condition).
+//!
+//! # Shallow dips
+//! A touchdown whose outward (centrifugal and damping) acceleration is so large against its
+//! compression rate that the leg compresses by less than [`MIN_COMPRESSION`] `l0` (a dip too
+//! shallow for any integrator to resolve) is not integrated. With the outward acceleration net
+//! of gravity $a = R\dot\theta^2 - \cos\theta$, at touchdown $\ddot R = a - \beta \dot R$, and
+//! the dip is predicted shallow when $\ddot R > 0$ and $\dot R^2 / (2\ddot R)$ is below
+//! [`MIN_COMPRESSION`]. Its end is then taken in closed form, to the integrator's tolerance
+//! $\epsilon$ (the smaller of its two, in units of $l_0$ and $\sqrt{g l_0}$):
+//!
+//! **Taylor expansion.** The leg length follows its second-order expansion
+//! $R = R_{td} + \dot R \tau + \tfrac12 \ddot R \tau^2$ at touchdown to the liftoff condition:
+//! $R = R_{td}$ at $\tau = -2\dot R/\ddot R$, or the zero of the force
+//! $\kappa(1 - R) - \beta \dot R$ (a quadratic in $\tau$). The damper's push decays with
+//! $\dot R$, so the third derivative holds $-\beta \ddot R$, which the expansion leaves out;
+//! that moves the liftoff speed by $\tfrac12 \beta \ddot R \tau^2$ ($= \beta\tau\,|\dot R_{td}|$
+//! at rest length). The expansion is used without damping, and with damping where that term
+//! is at most $\epsilon$.
+//!
+//! **Damped closed form.** Otherwise, where $a > 0$, the radial equation over the dip with
+//! $a$ constant and the spring's force (at most $\kappa$ times the depth) left out,
+//! $\ddot R = a - \beta \dot R$, gives
+//! $$ \dot R = \frac{a}{\beta} + \Bigl(\dot R_{td} - \frac{a}{\beta}\Bigr) e^{-\beta\tau},
+//! \qquad R = R_{td} + \frac{a}{\beta}\,\tau +
+//! \Bigl(\dot R_{td} - \frac{a}{\beta}\Bigr) \frac{1 - e^{-\beta\tau}}{\beta}. $$
+//! With $q = -\beta \dot R_{td} / a$, the leg is deepest ($\dot R = 0$) at
+//! $\beta\tau = \ln(1 + q)$, by $\frac{|\dot R_{td}|}{\beta}\bigl(1 - \ln(1+q)/q\bigr)$. The
+//! zero-force liftoff is there (the force is $-\beta\dot R$); the rest-length liftoff is back
+//! at $R = R_{td}$, at $\beta\tau = s$ with $s / (1 - e^{-s}) - 1 = q$ (solved by Newton's
+//! method). The angular momentum $R^2\dot\theta$ grows at $R\sin\theta$, and the angle is
+//! taken to second order in $\tau$. The form is used where what it leaves out, the change of
+//! $a$ ($|\dot a| = 3\,|\dot\theta\sin\theta - \dot R\dot\theta^2|$) and the spring's force,
+//! moves $\dot R$ by at most $\tfrac12 |\dot a|\,\tau^2 + \kappa\,(1 - R_b)\,\tau \le \epsilon$.
+//! For a huge damper with zero-force liftoff, $\tau \approx \ln(q)/\beta \to 0$ and
+//! $\dot R_{lo} = 0$: a perfectly inelastic radial impact, which dissipates the radial kinetic
+//! energy $\tfrac12 m \dot r_{td}^2$ and keeps the tangential motion. With rest-length liftoff
+//! the leg instead holds the body, in tension, for $\tau \approx |\dot R_{td}|/a$ (the
+//! damper's impulse over a stance back to rest length is zero): a dip that long is not
+//! shallow, and is integrated.
+//!
+//! Where $a \le 0$ the damper only slows a compression that gravity carries on: the dip is
+//! not shallow, and the stance is integrated.
+//!
+//! An energy input in a shallow dip meets a spring that stores (almost) nothing: it is
+//! delivered as radial kinetic energy, $\dot R_{lo}^2 \to \dot R_{lo}^2 + 2\,\Delta E/(m g l_0)$,
+//! the limit of the stiffness switch for a vanishing compression.
+//!
+//! # A damper too stiff to integrate
+//! An explicit integrator is stable only for steps up to a few $1/\beta$ (DOP853: about
+//! $6/\beta$, its stability interval on the negative real axis), so a stiff damper
+//! ($\zeta \gg 1$) costs at least $\beta / 6$ steps per time unit $\sqrt{l_0/g}$. A damped stance
+//! whose integration reaches the step limit with a mean step of at least $1/\beta$, or whose
+//! step size underflows while $\beta$ is its fastest rate ($\beta \ge 1$ and
+//! $\beta \ge \sqrt\kappa$), is the error [`SlipError::StiffDamper`], which names the damping
+//! and its time scale $m/c$.
 
 use crate::error::SlipError;
 use crate::model::{CartesianState, LiftoffRule, PolarState, SlipParams};
