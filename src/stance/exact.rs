@@ -990,16 +990,17 @@ mod tests {
             .unwrap()
     }
 
-    /// The full stance dynamics in polar coordinates with the leg's deviation `R − 1` as the
-    /// variable, `[R − 1, θ, Ṙ, θ̇]` (so that a dip of `1e-14` is resolved to full precision),
-    /// by fixed-step RK4 with the liftoff located by bisecting one step's length: an
-    /// independent reference for the closed forms of a shallow dip.
+    /// The full stance dynamics in polar coordinates, with the deviations from touchdown as
+    /// the variables, `[R − 1, θ − θ_td, Ṙ, θ̇ − θ̇_td]` (so that neither a dip of `1e-14` nor
+    /// thousands of tiny increments lose precision to rounding), by fixed-step RK4 with the
+    /// liftoff located by bisecting one step's length: an independent reference for the closed
+    /// forms of a shallow dip. Returns the time and the state `[R, θ, Ṙ, θ̇]` there.
     fn polar_reference(params: &SlipParams, td: &PolarState, h: f64) -> (f64, [f64; 4]) {
         let (kappa, beta) = (params.stiffness(), params.damping());
         let zero_force = params.liftoff() == LiftoffRule::ZeroForce;
         let rhs = |q: &[f64; 4]| {
-            let [d, th, rd, thd] = *q;
-            let r = 1.0 + d;
+            let [d, dth, rd, dthd] = *q;
+            let (r, th, thd) = (1.0 + d, td.angle + dth, td.angle_rate + dthd);
             [
                 rd,
                 thd,
@@ -1025,7 +1026,7 @@ mod tests {
                 -q[0]
             }
         };
-        let mut q = [0.0, td.angle, td.length_rate, td.angle_rate];
+        let mut q = [0.0, 0.0, td.length_rate, 0.0];
         let mut t = 0.0;
         loop {
             let next = rk4(&q, h);
@@ -1039,7 +1040,8 @@ mod tests {
                         hi = mid;
                     }
                 }
-                return (t + hi, rk4(&q, hi));
+                let [d, dth, rd, dthd] = rk4(&q, hi);
+                return (t + hi, [1.0 + d, td.angle + dth, rd, td.angle_rate + dthd]);
             }
             (q, t) = (next, t + h);
         }
@@ -1049,7 +1051,8 @@ mod tests {
     fn a_dip_the_damper_dominates_follows_the_full_dynamics() {
         // ṙ_td = −1e-7 with a = θ̇² − cos θ ≈ 1.6 and β = 1e6: the dip (≈ 3e-15) is below
         // MIN_COMPRESSION, and the Taylor expansion's neglected damping, β R̈ τ²/2 ≈ 1e-8, is
-        // far above the tolerance; the closed form keeps to 1e-12 of the full dynamics.
+        // far above the tolerance. The closed form keeps to the tolerance, 1e-12, of the full
+        // dynamics; what it leaves out, |ȧ| τ²/2, is about 1e-14 here.
         let td = PolarState {
             length: 1.0,
             angle: 0.3,
@@ -1063,13 +1066,13 @@ mod tests {
             let result = run.result;
             let lo = result.liftoff().unwrap();
             let tau = result.stance_time().unwrap();
-            let (t, q) = polar_reference(&params, &td, tau / 4000.0);
+            let (t, q) = polar_reference(&params, &td, tau / 1000.0);
             let worst = [
                 tau - t,
                 lo.angle - q[1],
                 lo.angle_rate - q[3],
                 lo.length_rate - q[2],
-                lo.length - 1.0 - q[0],
+                lo.length - q[0],
             ]
             .iter()
             .fold(0.0f64, |m, d| m.max(d.abs()));
@@ -1081,7 +1084,7 @@ mod tests {
                 "{rule}"
             );
             assert!(close(lo.length_rate, q[2]), "{rule}: {lo:?} vs {q:?}");
-            assert!(close(lo.length - 1.0, q[0]), "{rule}: {lo:?} vs {q:?}");
+            assert!(close(lo.length, q[0]), "{rule}: {lo:?} vs {q:?}");
             // The mirror bounce of the expansion, Ṙ_lo = −ṙ_td, is far off.
             assert!((lo.length_rate + td.length_rate).abs() > 1e-9, "{rule}");
             let compression = result.max_compression().unwrap();
