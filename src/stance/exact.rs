@@ -854,7 +854,7 @@ impl ShallowDip {
         let tau = s / beta;
         // Neglected: the change of a, |ȧ| = |3 θ̇ sin θ − 3 Ṙ θ̇²|, and the spring's force,
         // at most κ times the depth; each moves Ṙ by at most its integral over the dip.
-        let (sin, _) = angle.sin_cos();
+        let sin = angle.sin();
         let jerk = 3.0 * angle_rate.abs() * (sin.abs() + angle_rate.abs() * r_dot.abs().max(drift));
         if !(0.5 * jerk * tau * tau + kappa * compression * tau <= tolerance) {
             return None;
