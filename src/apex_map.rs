@@ -78,11 +78,13 @@ pub fn apex_return_maps<M: StanceMap + ?Sized>(
         .iter()
         .map(|(params, apex, angle)| apex_to_touchdown(params, apex, *angle))
         .collect();
-    let pending: Vec<(SlipParams, crate::model::PolarState)> = steps
-        .iter()
-        .zip(&touchdowns)
-        .filter_map(|((params, ..), td)| td.as_ref().ok().map(|td| (*params, td.state)))
-        .collect();
+    let mut pending: Vec<(SlipParams, crate::model::PolarState)> = Vec::with_capacity(steps.len());
+    pending.extend(
+        steps
+            .iter()
+            .zip(&touchdowns)
+            .filter_map(|((params, ..), td)| td.as_ref().ok().map(|td| (*params, td.state))),
+    );
     let mut results = stances(map, &pending).into_iter();
     steps
         .iter()

@@ -18,6 +18,7 @@ use rayon::prelude::*;
 
 use crate::apex_map::{apex_return_map, apex_return_maps, Step};
 use crate::error::SlipError;
+use crate::io::rows::{Record, RecordReader};
 use crate::io::IoSource;
 use crate::model::{ApexState, LiftoffRule, Losses, SlipParams};
 use crate::stance::StanceMap;
@@ -142,10 +143,8 @@ pub fn evaluate_all<M: StanceMap + ?Sized>(map: &M, rows: &[(Inputs, Losses)]) -
         .iter()
         .map(|(inputs, losses)| step_inputs(inputs, losses))
         .collect();
-    let valid: Vec<_> = inputs
-        .iter()
-        .filter_map(|i| i.as_ref().ok().copied())
-        .collect();
+    let mut valid = Vec::with_capacity(inputs.len());
+    valid.extend(inputs.iter().filter_map(|i| i.as_ref().ok().copied()));
     let mut steps = apex_return_maps(map, &valid).into_iter();
     inputs
         .into_iter()
@@ -198,6 +197,15 @@ fn row_result(step: Result<Step, SlipError>) -> RowResult {
             values: [None; 8],
             message: e.to_string(),
         },
+    }
+}
+
+/// `cell` without surrounding white space; a cell that starts and ends with a visible ASCII
+/// character, as numbers do, is returned as it is without looking at its characters.
+fn trim(cell: &str) -> &str {
+    match cell.as_bytes() {
+        [first, .., last] if first.is_ascii_graphic() && last.is_ascii_graphic() => cell,
+        _ => cell.trim(),
     }
 }
 
@@ -265,11 +273,12 @@ impl Layout {
     /// The row's inputs and its losses, those it leaves out taken from `defaults`.
     fn parse(
         &self,
-        record: &StringRecord,
-        line: u64,
+        rows: &Chunk,
+        row: usize,
         defaults: &Losses,
     ) -> Result<(Inputs, Losses), SlipError> {
-        let text = |index: Option<usize>| index.map_or("", |i| record.get(i).unwrap_or("").trim());
+        let line = rows.rows[row].line;
+        let text = |index: Option<usize>| index.map_or("", |i| trim(rows.field(row, i)));
         let cell = |index: usize, name: &str| -> Result<Option<f64>, SlipError> {
             let text = text(Some(index));
             if text.is_empty() {
@@ -343,44 +352,139 @@ fn ragged(line: u64, len: u64, expected_len: u64) -> SlipError {
     }
 }
 
-fn csv_error(err: csv::Error, header: Option<&StringRecord>) -> SlipError {
-    let line = err.position().map_or(0, |p| p.line());
-    match err.kind() {
-        csv::ErrorKind::Utf8 { err: utf8, .. } => not_utf8(line, utf8.field() as u64, header),
-        csv::ErrorKind::UnequalLengths {
-            expected_len, len, ..
-        } => ragged(line, *len, *expected_len),
-        csv::ErrorKind::Io(_) => SlipError::io("input", err.into()),
-        _ => SlipError::MalformedInput {
+/// Input rows of one chunk, each of the header's width.
+#[derive(Default)]
+struct Chunk {
+    /// The header's width.
+    width: usize,
+    /// Every row's fields joined by commas.
+    text: String,
+    /// Where each field ends in `text`, `width` per row.
+    ends: Vec<usize>,
+    rows: Vec<ChunkRow>,
+}
+
+struct ChunkRow {
+    line: u64,
+    /// Where the row starts in `text`.
+    start: usize,
+    /// A field holds a comma, quote or line break, so the fields must be quoted on output.
+    quoted: bool,
+    /// What is wrong with the row read leniently.
+    flaw: Option<SlipError>,
+}
+
+impl Chunk {
+    fn clear(&mut self) {
+        self.text.clear();
+        self.ends.clear();
+        self.rows.clear();
+    }
+
+    fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Field `i` of `row`.
+    fn field(&self, row: usize, i: usize) -> &str {
+        let first = row * self.width;
+        let start = if i == 0 {
+            self.rows[row].start
+        } else {
+            self.ends[first + i - 1] + 1
+        };
+        &self.text[start..self.ends[first + i]]
+    }
+
+    /// Appends `record`. Strictly, a ragged row or one that is not UTF-8 is an error; leniently
+    /// it is made a row of the header's width (missing fields empty, extra ones dropped,
+    /// invalid UTF-8 replaced) with what was wrong with it as its flaw.
+    fn push(
+        &mut self,
+        record: &Record,
+        lenient: bool,
+        header: &StringRecord,
+    ) -> Result<(), SlipError> {
+        let (line, fields) = (record.line, record.fields);
+        let field = |i: usize| &record.bytes[fields[i].clone()];
+        let ragged = (fields.len() != self.width)
+            .then(|| ragged(line, fields.len() as u64, self.width as u64));
+        let start = self.text.len();
+        let mut flaw = None;
+        // The common case: a plain line of the right width is the row as written.
+        let plain = (record.plain && ragged.is_none())
+            .then(|| std::str::from_utf8(record.bytes).ok())
+            .flatten();
+        if let Some(text) = plain {
+            self.text.push_str(text);
+            self.ends
+                .extend(fields[1..].iter().map(|f| start + f.start - 1));
+        } else {
+            let not_utf8 = (0..fields.len())
+                .find(|&i| std::str::from_utf8(field(i)).is_err())
+                .map(|i| not_utf8(line, i as u64, Some(header)));
+            // The `csv` crate checks the width before the encoding; the lenient reading looks
+            // at the encoding first.
+            if lenient {
+                flaw = not_utf8.or(ragged);
+            } else if let Some(e) = ragged.or(not_utf8) {
+                return Err(e);
+            }
+            for i in 0..self.width {
+                if i > 0 {
+                    self.ends.push(self.text.len());
+                    self.text.push(',');
+                }
+                if i < fields.len() {
+                    self.text.push_str(&String::from_utf8_lossy(field(i)));
+                }
+            }
+        }
+        self.ends.push(self.text.len());
+        let row = self.rows.len();
+        self.rows.push(ChunkRow {
             line,
-            column: "-".into(),
-            message: err.to_string(),
-        },
+            start,
+            quoted: false,
+            flaw,
+        });
+        self.rows[row].quoted = !record.plain
+            && (0..self.width).any(|i| {
+                self.field(row, i)
+                    .bytes()
+                    .any(|b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
+            });
+        Ok(())
+    }
+
+    /// Appends `row`'s fields as the `csv` crate writes them, each followed by a comma.
+    fn write_fields(&self, row: usize, out: &mut Vec<u8>) {
+        let first = row * self.width;
+        if self.rows[row].quoted {
+            for i in 0..self.width {
+                push_field(out, self.field(row, i).as_bytes());
+                out.push(b',');
+            }
+        } else {
+            let end = self.ends[first + self.width - 1];
+            out.extend_from_slice(&self.text.as_bytes()[self.rows[row].start..end]);
+            out.push(b',');
+        }
     }
 }
 
-/// A row read as bytes, made a record of the header's width, with what was wrong with it
-/// ([`OnMalformed::Invalid`]).
-fn lenient_record(
-    raw: &csv::ByteRecord,
-    header: &StringRecord,
-) -> (StringRecord, Option<SlipError>) {
-    let line = raw.position().map_or(0, |p| p.line());
-    let mut flaw = raw
-        .iter()
-        .position(|f| std::str::from_utf8(f).is_err())
-        .map(|field| not_utf8(line, field as u64, Some(header)));
-    let mut fields: Vec<String> = raw
-        .iter()
-        .map(|f| String::from_utf8_lossy(f).into_owned())
-        .collect();
-    if fields.len() != header.len() {
-        flaw = flaw.or(Some(ragged(line, fields.len() as u64, header.len() as u64)));
-        fields.resize(header.len(), String::new());
+/// Reads the header row.
+fn read_header<R: Read>(reader: &mut RecordReader<R>) -> Result<StringRecord, SlipError> {
+    let Some(record) = reader.next_record()? else {
+        return Ok(StringRecord::new());
+    };
+    let mut header = StringRecord::new();
+    for (i, field) in record.fields.iter().enumerate() {
+        let text = std::str::from_utf8(&record.bytes[field.clone()])
+            .map_err(|_| not_utf8(record.line, i as u64, None))?;
+        header.push_field(text);
     }
-    let mut record = StringRecord::from(fields);
-    record.set_position(raw.position().cloned());
-    (record, flaw)
+    Ok(header)
 }
 
 /// Counts of a finished batch.
@@ -397,15 +501,13 @@ pub struct BatchSummary {
 /// Rows formatted by one parallel task.
 const ROWS_PER_TASK: usize = 256;
 
-/// One task's formatted CSV bytes and the outcome of each of its rows.
-type Piece = (Vec<u8>, Vec<&'static str>);
-
 /// Where [`map_chunks`] puts its output.
 pub trait BatchSink {
     /// The header row (CSV bytes), before any chunk.
     fn header(&mut self, bytes: &[u8]) -> Result<(), SlipError>;
-    /// Chunk `index` (0-based, counting skipped chunks), `rows` rows of CSV bytes.
-    fn chunk(&mut self, index: usize, bytes: &[u8], rows: u64) -> Result<(), SlipError>;
+    /// Chunk `index` (0-based, counting skipped chunks): `rows` rows of CSV bytes, the
+    /// concatenation of `pieces`.
+    fn chunk(&mut self, index: usize, pieces: &[Vec<u8>], rows: u64) -> Result<(), SlipError>;
 }
 
 /// A sink that writes everything to one stream.
@@ -424,8 +526,10 @@ impl<W: Write, P: FnMut(u64)> BatchSink for StreamSink<W, P> {
         self.out.write_all(bytes).map_err(write_error)
     }
 
-    fn chunk(&mut self, _index: usize, bytes: &[u8], rows: u64) -> Result<(), SlipError> {
-        self.out.write_all(bytes).map_err(write_error)?;
+    fn chunk(&mut self, _index: usize, pieces: &[Vec<u8>], rows: u64) -> Result<(), SlipError> {
+        for piece in pieces {
+            self.out.write_all(piece).map_err(write_error)?;
+        }
         self.rows += rows;
         (self.progress)(self.rows);
         Ok(())
@@ -480,11 +584,8 @@ where
     R: Read,
 {
     let lenient = options.on_malformed == OnMalformed::Invalid;
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(lenient)
-        .from_reader(input);
-    let header = reader.headers().map_err(|e| csv_error(e, None))?.clone();
+    let mut reader = RecordReader::new(input);
+    let header = read_header(&mut reader)?;
     if header.is_empty() || header.iter().all(|h| h.trim().is_empty()) {
         return Err(SlipError::MalformedInput {
             line: 1,
@@ -499,52 +600,53 @@ where
     sink.header(&head.into_inner().map_err(write_error)?)?;
     let chunk_rows = options.chunk_rows.max(1);
     let mut summary = BatchSummary::default();
-    let mut records = vec![StringRecord::new(); chunk_rows];
-    // What is wrong with each row read leniently.
-    let mut flaws: Vec<Option<SlipError>> =
-        std::iter::repeat_with(|| None).take(chunk_rows).collect();
-    let mut raw = csv::ByteRecord::new();
-    let read_error = |e| csv_error(e, Some(&header));
+    let mut outcomes = BTreeMap::<&'static str, u64>::new();
+    // Kept from chunk to chunk: reading, evaluating and formatting a chunk allocates nothing
+    // once the first chunk has sized them.
+    let mut rows = Chunk {
+        width: header.len(),
+        ..Chunk::default()
+    };
+    let mut pieces: Vec<Vec<u8>> = Vec::new();
+    let mut piece_outcomes: Vec<Vec<&'static str>> = Vec::new();
     for chunk in 0.. {
-        let mut filled = 0;
-        while filled < chunk_rows {
-            if lenient {
-                if !reader.read_byte_record(&mut raw).map_err(read_error)? {
-                    break;
-                }
-                (records[filled], flaws[filled]) = lenient_record(&raw, &header);
-            } else if !reader
-                .read_record(&mut records[filled])
-                .map_err(read_error)?
-            {
+        rows.clear();
+        while rows.len() < chunk_rows {
+            let Some(record) = reader.next_record()? else {
                 break;
-            }
-            filled += 1;
+            };
+            rows.push(&record, lenient, &header)?;
         }
-        if filled == 0 {
+        if rows.len() == 0 {
             break;
         }
+        let filled = rows.len();
         if chunk < skip_chunks {
             summary.resumed_rows += filled as u64;
             continue;
         }
-        let pieces: Vec<Result<Piece, SlipError>> = records[..filled]
-            .par_chunks(ROWS_PER_TASK)
-            .zip(flaws[..filled].par_chunks(ROWS_PER_TASK))
-            .map(|(task, flaws)| {
-                let mut bytes = Vec::with_capacity(task.len() * 160);
-                let mut outcomes = Vec::with_capacity(task.len());
+        let tasks = filled.div_ceil(ROWS_PER_TASK);
+        pieces.resize_with(tasks, Vec::new);
+        piece_outcomes.resize_with(tasks, Vec::new);
+        let rows = &rows;
+        pieces
+            .par_iter_mut()
+            .zip(piece_outcomes.par_iter_mut())
+            .enumerate()
+            .map(|(task, (bytes, outcomes))| {
+                let task = task * ROWS_PER_TASK..((task + 1) * ROWS_PER_TASK).min(filled);
+                bytes.clear();
+                outcomes.clear();
                 // Each row's result when it is decided before evaluation, and the inputs of
                 // the others, evaluated together.
                 let mut decided = Vec::with_capacity(task.len());
                 let mut inputs = Vec::with_capacity(task.len());
-                for (record, flaw) in task.iter().zip(flaws) {
-                    let line = record.position().map_or(0, |p| p.line());
-                    decided.push(match flaw {
+                for row in task.clone() {
+                    decided.push(match &rows.rows[row].flaw {
                         Some(e) => Some(RowResult::invalid_input(e)),
-                        None => match layout.parse(record, line, &options.losses) {
-                            Ok(row) => {
-                                inputs.push(row);
+                        None => match layout.parse(rows, row, &options.losses) {
+                            Ok(input) => {
+                                inputs.push(input);
                                 None
                             }
                             Err(e) if lenient => Some(RowResult::invalid_input(&e)),
@@ -553,26 +655,29 @@ where
                     });
                 }
                 let mut evaluated = evaluate_all(map, &inputs).into_iter();
-                for (record, result) in task.iter().zip(decided) {
+                for (row, result) in task.zip(decided) {
                     let result =
                         result.unwrap_or_else(|| evaluated.next().expect("one result per row"));
-                    push_row(&mut bytes, record, &result);
+                    rows.write_fields(row, bytes);
+                    push_result(bytes, &result);
                     outcomes.push(result.outcome);
                 }
-                Ok((bytes, outcomes))
+                Ok(())
             })
-            .collect();
-        let mut bytes = Vec::new();
-        for piece in pieces {
-            let (b, outcomes) = piece?;
-            bytes.extend_from_slice(&b);
-            for outcome in outcomes {
-                *summary.outcomes.entry(outcome.to_string()).or_default() += 1;
-            }
+            // The first error in row order, whatever the threads.
+            .collect::<Vec<_>>()
+            .into_iter()
+            .collect::<Result<(), SlipError>>()?;
+        for outcome in piece_outcomes[..tasks].iter().flatten() {
+            *outcomes.entry(outcome).or_default() += 1;
         }
         summary.rows += filled as u64;
-        sink.chunk(chunk, &bytes, filled as u64)?;
+        sink.chunk(chunk, &pieces[..tasks], filled as u64)?;
     }
+    summary.outcomes = outcomes
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
     Ok(summary)
 }
 
@@ -596,13 +701,9 @@ fn push_field(out: &mut Vec<u8>, field: &[u8]) {
     }
 }
 
-/// Appends one output row: the input record, then the result (numbers and outcome names never
-/// need quoting).
-fn push_row(out: &mut Vec<u8>, record: &StringRecord, result: &RowResult) {
-    for field in record {
-        push_field(out, field.as_bytes());
-        out.push(b',');
-    }
+/// Appends the computed part of an output row (numbers and outcome names never need quoting)
+/// and the line break.
+fn push_result(out: &mut Vec<u8>, result: &RowResult) {
     out.extend_from_slice(result.outcome.as_bytes());
     for &v in &result.values {
         out.push(b',');
@@ -626,14 +727,23 @@ mod tests {
             message in "[a-z ,\"\n]{0,8}",
             value in proptest::option::of(-1e3f64..1e3),
         ) {
-            let record = StringRecord::from(fields.clone());
+            let mut bytes = Vec::new();
+            let mut ranges = Vec::new();
+            for field in &fields {
+                ranges.push(bytes.len()..bytes.len() + field.len());
+                bytes.extend_from_slice(field.as_bytes());
+            }
+            let record = Record { line: 2, bytes: &bytes, fields: &ranges, plain: false };
+            let mut chunk = Chunk { width: fields.len(), ..Chunk::default() };
+            chunk.push(&record, false, &StringRecord::from(fields.clone())).unwrap();
             let result = RowResult {
                 outcome: "ok",
                 values: [value, None, Some(1.5), None, None, None, None, value],
                 message: message.clone(),
             };
             let mut ours = Vec::new();
-            push_row(&mut ours, &record, &result);
+            chunk.write_fields(0, &mut ours);
+            push_result(&mut ours, &result);
             let mut w = csv::Writer::from_writer(Vec::new());
             let mut expected: Vec<String> = fields;
             expected.push("ok".into());

@@ -32,13 +32,17 @@ pub fn write_chunk(path: &Path, bytes: &[u8]) -> Result<(), SlipError> {
 
 /// The manifest of the chunk directory `dir`, if it has one.
 pub fn read_manifest<M: DeserializeOwned>(dir: &Path) -> Result<Option<M>, SlipError> {
-    let path = dir.join(MANIFEST);
-    match std::fs::read_to_string(&path) {
+    read_json(&dir.join(MANIFEST))
+}
+
+/// The JSON file `path`, if it exists.
+pub fn read_json<M: DeserializeOwned>(path: &Path) -> Result<Option<M>, SlipError> {
+    match std::fs::read_to_string(path) {
         Ok(text) => serde_json::from_str(&text)
             .map(Some)
-            .map_err(|e| io_error(&path, e)),
+            .map_err(|e| io_error(path, e)),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(io_error(&path, e)),
+        Err(e) => Err(io_error(path, e)),
     }
 }
 

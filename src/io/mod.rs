@@ -6,6 +6,7 @@ pub mod batch;
 pub(crate) mod checkpoint;
 pub(crate) mod number;
 pub mod resumable;
+mod rows;
 
 pub use atomic::AtomicFile;
 pub(crate) use atomic::{io_error, IoSource};

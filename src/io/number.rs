@@ -1,6 +1,7 @@
 //! Numbers into byte buffers without allocating: `f64` exactly as Rust's `{}` prints it (the
 //! shortest decimal that parses back to the same bits, never in exponent form), but computed
-//! with Ryū, which is several times faster than the standard formatter.
+//! with Żmij (a Schubfach variant), which is several times faster than the standard formatter
+//! and about half the instructions of Ryū.
 
 use std::io::Write as _;
 
@@ -24,15 +25,18 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
         let _ = write!(out, "{v}");
         return;
     }
-    let mut buffer = ryu::Buffer::new();
+    let mut buffer = zmij::Buffer::new();
     let full = buffer.format_finite(v).as_bytes();
     // The common case, `iii.fff` or `0.000ddd` with a non-zero last digit, is already what `{}`
-    // prints (tie aside, see below).
-    if !full.contains(&b'e') && full.last() != Some(&b'0') {
+    // prints (tie aside, see below). An exponent (`e-7` to `e+308`) is in the last five bytes.
+    let exponent = full[full.len().saturating_sub(5)..]
+        .iter()
+        .any(|&b| b == b'e');
+    if !exponent && full[full.len() - 1] != b'0' {
         let dot = full
             .iter()
             .position(|&b| b == b'.')
-            .expect("ryu writes a point");
+            .expect("zmij writes a point");
         if fraction_bits(v) > (full.len() - dot) as i32 {
             out.extend_from_slice(full);
             return;
@@ -42,14 +46,14 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
         Some((b'-', rest)) => (true, rest),
         _ => (false, full),
     };
-    // Ryū writes `d.ddde±x`, `de±x`, `iii.fff` or `0.000ddd`; reduce all of them to significant
+    // Żmij writes `d.ddde±x`, `de±x`, `iii.fff`, `iii.0` or `0.000ddd`; reduce all of them to significant
     // digits and the position of the decimal point relative to their start.
     let (mantissa, exponent) = match s.iter().position(|&b| b == b'e') {
         Some(e) => {
             let exp: i32 = std::str::from_utf8(&s[e + 1..])
                 .ok()
                 .and_then(|t| t.parse().ok())
-                .expect("ryu writes a decimal exponent");
+                .expect("zmij writes a decimal exponent");
             (&s[..e], exp + 1)
         }
         None => {
@@ -70,7 +74,8 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
     let digits = &digits[lead..n];
     let digits = &digits[..digits.iter().rposition(|&b| b != b'0').map_or(0, |i| i + 1)];
     let len = digits.len() as i32;
-    // Where two shortest decimals are equally near `v`, Ryū and `{}` break the tie differently.
+    // Where two shortest decimals are equally near `v`, Żmij and `{}` may break the tie
+    // differently.
     // A tie needs the exact value (which has as many fractional decimal digits as binary ones)
     // to end one digit after the shortest decimal; such values (integers among them) are rare
     // in computed data and go through the standard formatter.

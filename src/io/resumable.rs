@@ -1,16 +1,18 @@
-//! `slipmap map` on files, interruptible: every finished chunk of output rows is kept in
-//! `OUTPUT.chunks/` until the whole output is assembled, so `--resume` redoes only the chunks
-//! that were not finished.
+//! `slipmap map` on files, interruptible: the output rows go chunk by chunk to
+//! `OUTPUT.chunks/rows.csv`, and after each chunk `progress.json` records how many chunks and
+//! bytes are finished, so `--resume` cuts the file back to its last finished chunk and goes on
+//! from there. The complete file is renamed to `OUTPUT`: the rows are written once, never
+//! copied.
 
-use std::fs::File;
-use std::io::{BufReader, Write};
+use std::fs::{File, OpenOptions};
+use std::io::{Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use super::batch::{map_chunks, BatchOptions, BatchSink, BatchSummary, OnMalformed};
-use super::checkpoint::{open_chunk_dir, write_atomic};
-use super::{io_error, AtomicFile};
+use super::checkpoint::{open_chunk_dir, read_json, write_chunk};
+use super::io_error;
 use crate::error::SlipError;
 use crate::model::Losses;
 use crate::stance::StanceMap;
@@ -29,9 +31,15 @@ struct Manifest {
     losses: Losses,
 }
 
-fn chunk_path(dir: &Path, index: usize) -> PathBuf {
-    dir.join(format!("chunk-{index:08}.csv"))
+/// How much of `rows.csv` is finished.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+struct Progress {
+    chunks: usize,
+    bytes: u64,
 }
+
+const ROWS: &str = "rows.csv";
+const PROGRESS: &str = "progress.json";
 
 /// The directory of finished chunks for `output`.
 pub fn chunk_dir(output: &Path) -> PathBuf {
@@ -41,19 +49,42 @@ pub fn chunk_dir(output: &Path) -> PathBuf {
     output.with_file_name(format!("{name}.chunks"))
 }
 
-struct ChunkFiles<'a> {
+/// The output file under construction.
+struct Rows<'a> {
     dir: &'a Path,
+    file: File,
+    done: Progress,
     on_chunk: &'a mut dyn FnMut(u64),
     rows: u64,
 }
 
-impl BatchSink for ChunkFiles<'_> {
+impl Rows<'_> {
+    fn write(&mut self, bytes: &[u8]) -> Result<(), SlipError> {
+        let path = self.dir.join(ROWS);
+        self.file.write_all(bytes).map_err(|e| io_error(&path, e))?;
+        self.done.bytes += bytes.len() as u64;
+        Ok(())
+    }
+}
+
+impl BatchSink for Rows<'_> {
     fn header(&mut self, bytes: &[u8]) -> Result<(), SlipError> {
-        write_atomic(&self.dir.join("header.csv"), bytes)
+        // A resumed file starts with the header already.
+        if self.done.bytes == 0 {
+            self.write(bytes)?;
+        }
+        Ok(())
     }
 
-    fn chunk(&mut self, index: usize, bytes: &[u8], rows: u64) -> Result<(), SlipError> {
-        write_atomic(&chunk_path(self.dir, index), bytes)?;
+    fn chunk(&mut self, index: usize, pieces: &[Vec<u8>], rows: u64) -> Result<(), SlipError> {
+        for piece in pieces {
+            self.write(piece)?;
+        }
+        self.done.chunks = index + 1;
+        // The rows are written before the record that says so; a killed run leaves both, and
+        // a resumed run checks the file's length against it.
+        let text = serde_json::to_string(&self.done).map_err(|e| io_error(self.dir, e))?;
+        write_chunk(&self.dir.join(PROGRESS), text.as_bytes())?;
         self.rows += rows;
         (self.on_chunk)(self.rows);
         Ok(())
@@ -104,36 +135,50 @@ pub fn map_file<M: StanceMap + ?Sized>(
         resume,
         "input, method, chunk size, --on-malformed or losses",
     )?;
-    let skip = if resumed {
-        (0..).take_while(|&i| chunk_path(&dir, i).exists()).count()
-    } else {
-        0
+    let rows_path = dir.join(ROWS);
+    let mut file = OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&rows_path)
+        .map_err(|e| io_error(&rows_path, e))?;
+    let length = file.metadata().map_err(|e| io_error(&rows_path, e))?.len();
+    let done = match resumed {
+        // A record that cannot be read, or a file shorter than it says (a crash of the
+        // machine can leave either), means starting over.
+        true => read_json::<Progress>(&dir.join(PROGRESS))
+            .unwrap_or(None)
+            .filter(|done| done.bytes <= length)
+            .unwrap_or_default(),
+        false => Progress::default(),
     };
-    let file = File::open(input).map_err(|e| io_error(input, e))?;
-    let mut sink = ChunkFiles {
+    // Anything after the last finished chunk is cut off and redone.
+    file.set_len(done.bytes)
+        .and_then(|()| file.seek(SeekFrom::End(0)).map(drop))
+        .map_err(|e| io_error(&rows_path, e))?;
+    let input_file = File::open(input).map_err(|e| io_error(input, e))?;
+    let mut sink = Rows {
         dir: &dir,
+        file,
+        done,
         on_chunk,
         rows: 0,
     };
-    let summary = match map_chunks(map, BufReader::new(file), &options, skip, &mut sink) {
+    let summary = match map_chunks(map, input_file, &options, done.chunks, &mut sink) {
         Ok(s) => s,
         Err(e @ SlipError::MalformedInput { .. }) => {
             // Bad input is not resumable: leave nothing behind.
+            drop(sink);
             let _ = std::fs::remove_dir_all(&dir);
             return Err(e);
         }
         Err(e) => return Err(e),
     };
-    let mut out = AtomicFile::create(output)?;
-    let chunks = (0..).take_while(|&i| chunk_path(&dir, i).exists()).count();
-    for path in
-        std::iter::once(dir.join("header.csv")).chain((0..chunks).map(|i| chunk_path(&dir, i)))
-    {
-        let mut f = File::open(&path).map_err(|e| io_error(&path, e))?;
-        std::io::copy(&mut f, &mut out).map_err(|e| io_error(output, e))?;
-    }
-    out.flush().map_err(|e| io_error(output, e))?;
-    out.commit()?;
+    sink.file
+        .sync_all()
+        .map_err(|e| io_error(&rows_path, e))?;
+    std::fs::rename(&rows_path, output).map_err(|e| io_error(output, e))?;
     std::fs::remove_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
     Ok(summary)
 }

@@ -1,0 +1,276 @@
+//! CSV records read fast: a plain line (no quote, no carriage return) is split at its commas
+//! directly, and from the first line that needs the full CSV grammar on, the `csv` crate reads
+//! the rest. Records, their line numbers and the skipped empty lines are those the `csv` crate
+//! gives for the whole input (default dialect: comma, double quote, `\n`, `\r` or `\r\n` ending
+//! a record, empty lines skipped), only several times cheaper on the plain files tools write.
+
+use std::io::{Chain, Cursor, Read};
+use std::ops::Range;
+
+use crate::error::SlipError;
+
+/// Bytes asked of the input at a time: few system calls, flat memory.
+const READ_BYTES: usize = 1 << 20;
+
+/// One record as read: its fields are `bytes[range]` for each of `fields`.
+pub(crate) struct Record<'a> {
+    /// The line the `csv` crate reports for the record.
+    pub line: u64,
+    pub bytes: &'a [u8],
+    pub fields: &'a [Range<usize>],
+    /// The fields are `bytes` split at its commas, and none holds a quote or line break, so
+    /// `bytes` is also the record as the `csv` crate writes it.
+    pub plain: bool,
+}
+
+/// Reads the records of a CSV input one after another.
+pub(crate) struct RecordReader<R: Read> {
+    plain: Plain<R>,
+    /// Set from the first line that is not plain on.
+    csv: Option<Csv<R>>,
+    fields: Vec<Range<usize>>,
+}
+
+/// The input while every line so far was plain.
+struct Plain<R> {
+    /// `None` once handed to the `csv` crate.
+    input: Option<R>,
+    buffer: Vec<u8>,
+    /// Unread bytes are `buffer[start..end]`.
+    start: usize,
+    end: usize,
+    eof: bool,
+    /// Line breaks consumed so far.
+    newlines: u64,
+    /// The line of the next record: the `csv` crate counts the lines up to the end of the
+    /// previous record, not the empty lines after it.
+    next_line: u64,
+}
+
+/// The rest of the input, from the first line that is not plain, read by the `csv` crate.
+struct Csv<R: Read> {
+    reader: csv::Reader<Chain<Cursor<Vec<u8>>, R>>,
+    record: csv::ByteRecord,
+    /// Lines before the part the `csv` crate reads.
+    line_offset: u64,
+    /// The line of its first record (whose position the crate gives as 1).
+    first_line: Option<u64>,
+}
+
+fn read_error(e: std::io::Error) -> SlipError {
+    SlipError::io("input", e)
+}
+
+impl<R: Read> RecordReader<R> {
+    pub fn new(input: R) -> Self {
+        RecordReader {
+            plain: Plain {
+                input: Some(input),
+                buffer: vec![0; READ_BYTES],
+                start: 0,
+                end: 0,
+                eof: false,
+                newlines: 0,
+                next_line: 1,
+            },
+            csv: None,
+            fields: Vec::new(),
+        }
+    }
+
+    /// The next record, or `None` at the end of the input.
+    pub fn next_record(&mut self) -> Result<Option<Record<'_>>, SlipError> {
+        if self.csv.is_none() {
+            match self.plain.next_line()? {
+                None => return Ok(None),
+                Some(Line::Plain(range)) => {
+                    let plain = &mut self.plain;
+                    let bytes = &plain.buffer[range];
+                    self.fields.clear();
+                    let mut start = 0;
+                    for comma in memchr::memchr_iter(b',', bytes) {
+                        self.fields.push(start..comma);
+                        start = comma + 1;
+                    }
+                    self.fields.push(start..bytes.len());
+                    let line = plain.next_line;
+                    plain.next_line = plain.newlines + 1;
+                    return Ok(Some(Record {
+                        line,
+                        bytes,
+                        fields: &self.fields,
+                        plain: true,
+                    }));
+                }
+                Some(Line::Quoted(start)) => self.csv = Some(self.plain.hand_over(start)),
+            }
+        }
+        let csv = self.csv.as_mut().expect("set above");
+        if !csv
+            .reader
+            .read_byte_record(&mut csv.record)
+            .map_err(|e| read_error(e.into()))?
+        {
+            return Ok(None);
+        }
+        let relative = csv.record.position().map_or(1, |p| p.line());
+        let line = csv
+            .first_line
+            .take()
+            .unwrap_or(csv.line_offset + relative);
+        self.fields.clear();
+        self.fields
+            .extend((0..csv.record.len()).filter_map(|i| csv.record.range(i)));
+        Ok(Some(Record {
+            line,
+            bytes: csv.record.as_slice(),
+            fields: &self.fields,
+            plain: false,
+        }))
+    }
+}
+
+/// A non-empty line of the plain input.
+enum Line {
+    /// Its bytes in the buffer, without the line break.
+    Plain(Range<usize>),
+    /// It starts at this offset in the buffer and holds a quote or carriage return: the
+    /// `csv` crate must read from here on.
+    Quoted(usize),
+}
+
+impl<R: Read> Plain<R> {
+    fn next_line(&mut self) -> Result<Option<Line>, SlipError> {
+        loop {
+            let unread = &self.buffer[self.start..self.end];
+            let (range, consumed) = match memchr::memchr(b'\n', unread) {
+                Some(i) => (self.start..self.start + i, i + 1),
+                None if self.eof => (self.start..self.end, unread.len()),
+                None => {
+                    self.fill()?;
+                    continue;
+                }
+            };
+            if consumed == 0 {
+                return Ok(None);
+            }
+            if memchr::memchr2(b'"', b'\r', &self.buffer[range.clone()]).is_some() {
+                return Ok(Some(Line::Quoted(range.start)));
+            }
+            self.start += consumed;
+            self.newlines += u64::from(consumed > range.len());
+            if !range.is_empty() {
+                return Ok(Some(Line::Plain(range)));
+            }
+        }
+    }
+
+    /// The `csv` crate reading the rest of the input from `start` in the buffer on.
+    fn hand_over(&mut self, start: usize) -> Csv<R> {
+        let rest = self.buffer[start..self.end].to_vec();
+        self.buffer = Vec::new();
+        let input = self.input.take().expect("present until handed over");
+        Csv {
+            reader: csv::ReaderBuilder::new()
+                .has_headers(false)
+                .flexible(true)
+                .from_reader(Cursor::new(rest).chain(input)),
+            record: csv::ByteRecord::new(),
+            line_offset: self.newlines,
+            first_line: Some(self.next_line),
+        }
+    }
+
+    /// Reads more input after the unread bytes, making room for a line longer than the buffer.
+    fn fill(&mut self) -> Result<(), SlipError> {
+        self.buffer.copy_within(self.start..self.end, 0);
+        self.end -= self.start;
+        self.start = 0;
+        if self.end == self.buffer.len() {
+            self.buffer.resize(2 * self.buffer.len(), 0);
+        }
+        let input = self.input.as_mut().expect("present until handed over");
+        loop {
+            match input.read(&mut self.buffer[self.end..]) {
+                Ok(0) => self.eof = true,
+                Ok(n) => self.end += n,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                Err(e) => return Err(read_error(e)),
+            }
+            return Ok(());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Every record with its line, fields and plainness, read by ours from `input` handed
+    /// over in pieces of `piece` bytes (to cross buffer refills).
+    fn ours(input: &[u8], piece: usize) -> Vec<(u64, Vec<Vec<u8>>)> {
+        struct Pieces<'a>(&'a [u8], usize);
+        impl Read for Pieces<'_> {
+            fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+                let n = self.0.len().min(self.1).min(buf.len());
+                buf[..n].copy_from_slice(&self.0[..n]);
+                self.0 = &self.0[n..];
+                Ok(n)
+            }
+        }
+        let mut reader = RecordReader::new(Pieces(input, piece));
+        let mut out = Vec::new();
+        while let Some(r) = reader.next_record().unwrap() {
+            let fields: Vec<Vec<u8>> = r.fields.iter().map(|f| r.bytes[f.clone()].to_vec()).collect();
+            if r.plain {
+                assert_eq!(r.bytes, fields.join(&b','), "a plain record is its fields joined");
+            }
+            out.push((r.line, fields));
+        }
+        out
+    }
+
+    fn csv_crate(input: &[u8]) -> Vec<(u64, Vec<Vec<u8>>)> {
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .from_reader(input);
+        let mut record = csv::ByteRecord::new();
+        let mut out = Vec::new();
+        while reader.read_byte_record(&mut record).unwrap() {
+            let line = record.position().unwrap().line();
+            out.push((line, record.iter().map(<[u8]>::to_vec).collect()));
+        }
+        out
+    }
+
+    #[test]
+    fn lines_are_counted_as_the_csv_crate_counts_them() {
+        for input in [
+            &b"h,i\n\n\n1,2\n\n3,4"[..],
+            b"\n\nh,i\n1,2\n",
+            b"h,i\n1,2\n\n\n\"a\nb\",2\n\n3,4\n",
+            b"h,i\r\n1,2\r\n\r\n3,4\r\n",
+            b"h,i\n1,2\n\n\r\n3,4\n",
+            b"",
+            b"\n\n",
+            b"h",
+        ] {
+            for piece in [1, 3, 1000] {
+                assert_eq!(ours(input, piece), csv_crate(input), "{input:?}");
+            }
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn records_are_those_of_the_csv_crate(
+            input in proptest::collection::vec(
+                proptest::sample::select(&b"a1,,\n\n\"\r \xff"[..]), 0..60),
+            piece in 1usize..8,
+        ) {
+            prop_assert_eq!(ours(&input, piece), csv_crate(&input));
+        }
+    }
+}
