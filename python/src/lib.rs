@@ -173,24 +173,36 @@ fn par_rows(
     task_rows: usize,
     row: impl Fn(usize, &mut [f64]) -> (u8, Option<String>) + Sync,
 ) -> (Vec<u8>, Vec<f64>, RowError) {
+    par_tasks(rows, width, task_rows, |first, codes, values| {
+        let mut failure = None;
+        for (j, (code, out)) in codes.iter_mut().zip(values.chunks_mut(width)).enumerate() {
+            let (c, error) = row(first + j, out);
+            *code = c;
+            if failure.is_none() {
+                failure = error.map(|e| (first + j, e));
+            }
+        }
+        failure
+    })
+}
+
+/// Runs `task(first, codes, values)` on the rows `first..first + codes.len()` in parallel,
+/// `task_rows` rows per task, for maps that evaluate a task's rows together: `task` fills
+/// each row's outcome code and `width` values and returns the first failing row. Returns the
+/// codes, the values (row-major) and the first failure.
+fn par_tasks(
+    rows: usize,
+    width: usize,
+    task_rows: usize,
+    task: impl Fn(usize, &mut [u8], &mut [f64]) -> RowError + Sync,
+) -> (Vec<u8>, Vec<f64>, RowError) {
     let mut codes = vec![0u8; rows];
     let mut values = vec![f64::NAN; rows * width];
     let first_error = codes
         .par_chunks_mut(task_rows)
         .zip(values.par_chunks_mut(task_rows * width))
         .enumerate()
-        .map(|(task, (codes, values))| {
-            let mut first = None;
-            for (j, (code, out)) in codes.iter_mut().zip(values.chunks_mut(width)).enumerate() {
-                let i = task * task_rows + j;
-                let (c, error) = row(i, out);
-                *code = c;
-                if first.is_none() {
-                    first = error.map(|e| (i, e));
-                }
-            }
-            first
-        })
+        .map(|(i, (codes, values))| task(i * task_rows, codes, values))
         .reduce(|| None, |a, b| a.or(b));
     (codes, values, first_error)
 }

@@ -3,13 +3,14 @@
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
-use slipmap::io::batch::{evaluate, Inputs};
+use slipmap::io::batch::{evaluate_all, Inputs};
+use slipmap::model::Losses;
 use slipmap::neutral::neutral_angle as neutral_search;
 use slipmap::ApexState;
 
 use crate::{
-    build_map, outcome_code, par_rows, slip_params, value_error, LossArgs, RowError, RowLosses,
-    FIELD_COUNT,
+    build_map, outcome_code, par_rows, par_tasks, slip_params, value_error, LossArgs, RowError,
+    RowLosses, FIELD_COUNT,
 };
 
 /// The columns of one condition, as flat slices of equal length.
@@ -50,16 +51,35 @@ fn apex_map<'py>(
     let (cols, rows) = columns(&columns10)?;
     let losses = RowLosses::new([cols[7], cols[8], cols[9]], &losses)?;
     let (codes, values, first_error) = py.detach(|| {
-        par_rows(rows, FIELD_COUNT, crate::ROWS_PER_TASK, |i, out| {
-            let inputs: Inputs = std::array::from_fn(|c| cols[c][i]);
-            let result = evaluate(&*map, &inputs, &losses.row(i));
-            let values: [Option<f64>; FIELD_COUNT] = result.values;
-            for (o, v) in out.iter_mut().zip(values) {
-                *o = v.unwrap_or(f64::NAN);
-            }
-            let message = (!result.message.is_empty()).then_some(result.message);
-            (outcome_code(result.outcome), message)
-        })
+        // A task's rows are evaluated together, as `slipmap map` does (the exact map
+        // integrates their stances in lockstep).
+        par_tasks(
+            rows,
+            FIELD_COUNT,
+            crate::ROWS_PER_TASK,
+            |first, codes, out| {
+                let task: Vec<(Inputs, Losses)> = (first..first + codes.len())
+                    .map(|i| (std::array::from_fn(|c| cols[c][i]), losses.row(i)))
+                    .collect();
+                let mut failure = None;
+                let results = evaluate_all(&*map, &task);
+                for (j, ((code, out), result)) in codes
+                    .iter_mut()
+                    .zip(out.chunks_mut(FIELD_COUNT))
+                    .zip(results)
+                    .enumerate()
+                {
+                    for (o, v) in out.iter_mut().zip(result.values) {
+                        *o = v.unwrap_or(f64::NAN);
+                    }
+                    *code = outcome_code(result.outcome);
+                    if failure.is_none() && !result.message.is_empty() {
+                        failure = Some((first + j, result.message));
+                    }
+                }
+                failure
+            },
+        )
     });
     let values = Array2::from_shape_vec((rows, FIELD_COUNT), values).expect("a full table");
     Ok((codes.into_pyarray(py), values.into_pyarray(py), first_error))

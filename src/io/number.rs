@@ -28,7 +28,9 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
     let mut buffer = zmij::Buffer::new();
     let full = buffer.format_finite(v).as_bytes();
     // The common case, `iii.fff` or `0.000ddd` with a non-zero last digit, is already what `{}`
-    // prints (tie aside, see below). An exponent (`e-7` to `e+308`) is in the last five bytes.
+    // prints (tie aside, see below). An exponent (`e-7` to `e+308`) is in the last five bytes;
+    // `contains` would call `memchr`, several times the cost of this loop on five bytes.
+    #[allow(clippy::manual_contains)]
     let exponent = full[full.len().saturating_sub(5)..]
         .iter()
         .any(|&b| b == b'e');

@@ -175,9 +175,7 @@ pub fn map_file<M: StanceMap + ?Sized>(
         }
         Err(e) => return Err(e),
     };
-    sink.file
-        .sync_all()
-        .map_err(|e| io_error(&rows_path, e))?;
+    sink.file.sync_all().map_err(|e| io_error(&rows_path, e))?;
     std::fs::rename(&rows_path, output).map_err(|e| io_error(output, e))?;
     std::fs::remove_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
     Ok(summary)

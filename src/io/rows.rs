@@ -114,10 +114,7 @@ impl<R: Read> RecordReader<R> {
             return Ok(None);
         }
         let relative = csv.record.position().map_or(1, |p| p.line());
-        let line = csv
-            .first_line
-            .take()
-            .unwrap_or(csv.line_offset + relative);
+        let line = csv.first_line.take().unwrap_or(csv.line_offset + relative);
         self.fields.clear();
         self.fields
             .extend((0..csv.record.len()).filter_map(|i| csv.record.range(i)));
@@ -222,9 +219,17 @@ mod tests {
         let mut reader = RecordReader::new(Pieces(input, piece));
         let mut out = Vec::new();
         while let Some(r) = reader.next_record().unwrap() {
-            let fields: Vec<Vec<u8>> = r.fields.iter().map(|f| r.bytes[f.clone()].to_vec()).collect();
+            let fields: Vec<Vec<u8>> = r
+                .fields
+                .iter()
+                .map(|f| r.bytes[f.clone()].to_vec())
+                .collect();
             if r.plain {
-                assert_eq!(r.bytes, fields.join(&b','), "a plain record is its fields joined");
+                assert_eq!(
+                    r.bytes,
+                    fields.join(&b','),
+                    "a plain record is its fields joined"
+                );
             }
             out.push((r.line, fields));
         }
