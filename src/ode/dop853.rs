@@ -1,7 +1,7 @@
 //! The DOP853 stepper: one accepted adaptive step at a time, with the dense output of the last
 //! step built on demand.
 
-use super::lanes::Arithmetic;
+use super::lanes::{Arithmetic, Lanes};
 use super::tableau::{A, BHH, C, D, E5, STAGES, STAGES_EXTENDED};
 use super::OdeError;
 use super::{OdeSystem, Options};
@@ -73,6 +73,20 @@ impl<const N: usize> DenseOutput<N> {
             y[i] = self.y_old[i] + acc * x;
         }
         y
+    }
+}
+
+impl<const N: usize, const L: usize> DenseOutput<N, Lanes<L>> {
+    /// The dense output of lane `lane`.
+    #[inline(always)]
+    pub(super) fn lane(&self, lane: usize) -> DenseOutput<N> {
+        let lane_of = |v: &[Lanes<L>; N]| v.map(|l| l.0[lane]);
+        DenseOutput {
+            t_old: self.t_old.0[lane],
+            h: self.h.0[lane],
+            y_old: lane_of(&self.y_old),
+            coefficients: self.coefficients.each_ref().map(lane_of),
+        }
     }
 }
 
@@ -224,6 +238,15 @@ pub(super) fn dense_output<T: Arithmetic, const N: usize>(
         y_old: *y_old,
         coefficients: r,
     }
+}
+
+/// Whether every component of `a` and `b` is finite (no early exit: the check is cheaper
+/// than a branch per component).
+#[inline(always)]
+pub(super) fn all_finite<const N: usize>(a: &[f64; N], b: &[f64; N]) -> bool {
+    a.iter().zip(b).fold(true, |finite, (a, b)| {
+        finite & a.is_finite() & b.is_finite()
+    })
 }
 
 /// The size of the next attempt from `t` towards `t_bound` with proposed size `h`, and the
@@ -410,6 +433,10 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
     ///
     /// Errors when the step limit is reached, the step size underflows, or the state stops
     /// being finite.
+    ///
+    /// Always inlined, like [`super::integrate`], so that a caller compiled for wider vector
+    /// registers (`#[target_feature]`) gets the stage sums compiled for them.
+    #[inline(always)]
     pub fn step(&mut self, t_bound: f64) -> Result<(), OdeError> {
         loop {
             let (h, remaining) = attempt_size(&self.options, self.steps, self.t, self.h, t_bound)?;
@@ -431,7 +458,7 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
                     self.h = h_new;
                     self.extended = false;
                     self.steps += 1;
-                    if self.f.iter().chain(self.y.iter()).any(|v| !v.is_finite()) {
+                    if !all_finite(&self.f, &self.y) {
                         return Err(OdeError::NonFinite { t: self.t });
                     }
                     return Ok(());

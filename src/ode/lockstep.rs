@@ -14,8 +14,8 @@
 //! ends with the same bits as [`super::integrate`] gives it alone; the tests check this.
 
 use super::dop853::{
-    attempt_size, dense_output, error_norm, error_sums, extended_stages, step_stages, verdict,
-    Dop853, Stages, Verdict,
+    all_finite, attempt_size, dense_output, error_norm, error_sums, extended_stages, step_stages,
+    verdict, Dop853, Stages, Verdict,
 };
 use super::lanes::Lanes;
 use super::tableau::{STAGES, STAGES_EXTENDED};
@@ -185,13 +185,32 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
                 f[i].0[lane] = f_new[i].0[lane];
             }
         }
+        // The dense output of this step, for all lanes at once, built when the first lane asks
+        // for it: only a step that may hold an event does. (Built in a closure, outside the
+        // stepping loop's code, which stays lean: inlined, it costs more than it saves.)
+        let (mut t_old, mut h_done) = ([0.0; L], [0.0; L]);
+        for (lane, slot) in slots.iter().enumerate() {
+            if let (Some(s), Some(_)) = (slot, accepted[lane]) {
+                (t_old[lane], h_done[lane]) = (s.t_old, s.t - s.t_old);
+            }
+        }
+        let mut dense_lanes = None;
+        let mut dense_lane = |lane: usize| {
+            dense_lanes
+                .get_or_insert_with(|| {
+                    let (t_old, h) = (Lanes(t_old), Lanes(h_done));
+                    extended_stages(system, t_old, &y_old, h, &mut k);
+                    dense_output(t_old, h, &y_old, &y, &k)
+                })
+                .lane(lane)
+        };
         for (lane, slot) in slots.iter_mut().enumerate() {
             if accepted[lane].is_none() {
                 continue;
             }
             let s = slot.as_mut().expect("accepted lanes are occupied");
             let (y_lane, f_lane) = (get_lane(&y, lane), get_lane(&f, lane));
-            if f_lane.iter().chain(&y_lane).any(|v| !v.is_finite()) {
+            if !all_finite(&f_lane, &y_lane) {
                 let t = s.t;
                 done(
                     slot.take().expect("occupied").problem,
@@ -200,27 +219,18 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
                 continue;
             }
             let LaneProblem {
-                system: member,
-                guards,
-                observer,
-                ..
+                guards, observer, ..
             } = &mut s.problem;
             let current: [f64; M] = std::array::from_fn(|i| guards.guard(i, s.t, &y_lane));
             let mut asked = false;
-            // A step with an event is rare: its dense output is built for its lane alone.
-            let (t_old, t_new) = (s.t_old, s.t);
             let terminal = step_events(
                 &*guards,
                 &s.events,
                 (&s.previous, &current),
-                (t_old, t_new),
+                (s.t_old, s.t),
                 &mut || {
                     asked = true;
-                    let mut stages: Stages<f64, N> = k.map(|stage| get_lane(&stage, lane));
-                    let y_start = get_lane(&y_old, lane);
-                    let h = t_new - t_old;
-                    extended_stages(&*member, t_old, &y_start, h, &mut stages);
-                    dense_output(t_old, h, &y_start, &y_lane, &stages)
+                    dense_lane(lane)
                 },
                 observer,
             );

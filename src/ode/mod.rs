@@ -268,6 +268,10 @@ const START_SAMPLES: [f64; 27] = {
 
 /// Integrates from `(t0, y0)` to the first terminal event or `t_end`, reporting events to
 /// `observer`.
+///
+/// Always inlined, so that a caller compiled for wider vector registers (`#[target_feature]`)
+/// gets the integrator's stage sums compiled for them.
+#[inline(always)]
 pub fn integrate<S, E, O, const N: usize, const M: usize>(
     system: &S,
     guards: &E,
@@ -350,8 +354,74 @@ fn finished<const N: usize>(
 /// values at both ends, reports them (and the step, if asked for) to `observer`, and returns
 /// the terminal one. `dense` gives the step's dense output; it is asked for only when needed,
 /// at most once.
-#[inline]
+///
+/// Most steps hold no event: they return at once, before any of the work of a step that
+/// may ([`may_hold_events`]).
+#[inline(always)]
 fn step_events<E, O, const N: usize, const M: usize>(
+    guards: &E,
+    events: &[Event; M],
+    guard_values: (&[f64; M], &[f64; M]),
+    step: (f64, f64),
+    dense: &mut dyn FnMut() -> DenseOutput<N>,
+    observer: &mut O,
+) -> Result<Option<EventHit<N>>, OdeError>
+where
+    E: EventFunctions<N, M>,
+    O: Observer<N>,
+{
+    if !observer.wants_steps() && !may_hold_events(events, guard_values) {
+        return Ok(None);
+    }
+    locate_events(guards, events, guard_values, step, dense, observer)
+}
+
+/// Whether [`locate_events`] may find an event in a step whose guards go from `previous` to
+/// `current`: a sign change in an event's direction, or a guard that leaves zero towards its
+/// event side (which may have returned through zero within the step). Exactly the cases in
+/// which [`locate_events`] looks further.
+#[inline(always)]
+fn may_hold_events<const M: usize>(
+    events: &[Event; M],
+    (previous, current): (&[f64; M], &[f64; M]),
+) -> bool {
+    (0..M).any(|i| {
+        let (g0, g1) = (previous[i], current[i]);
+        if g0 == 0.0 {
+            !(g1 == 0.0 || leaves_zero_away(events[i].direction, g1))
+        } else {
+            crosses(events[i].direction, g0, g1)
+        }
+    })
+}
+
+/// Whether a guard that starts at zero and ends at `g1` left zero away from the side that
+/// `direction` counts: that cannot be an event (a return within the same step is missed as
+/// any double crossing is).
+#[inline(always)]
+fn leaves_zero_away(direction: Direction, g1: f64) -> bool {
+    match direction {
+        Direction::Rising => g1 < 0.0,
+        Direction::Falling => g1 > 0.0,
+        Direction::Either => false,
+    }
+}
+
+/// Whether a guard going from `ga` to `g1` changes sign in `direction`.
+#[inline(always)]
+fn crosses(direction: Direction, ga: f64, g1: f64) -> bool {
+    let rising = ga < 0.0 && g1 >= 0.0;
+    let falling = ga > 0.0 && g1 <= 0.0;
+    match direction {
+        Direction::Rising => rising,
+        Direction::Falling => falling,
+        Direction::Either => rising || falling,
+    }
+}
+
+/// The work of [`step_events`] for a step that may hold events.
+#[inline(never)]
+fn locate_events<E, O, const N: usize, const M: usize>(
     guards: &E,
     events: &[Event; M],
     (previous, current): (&[f64; M], &[f64; M]),
@@ -370,14 +440,7 @@ where
     for i in 0..M {
         let (g0, g1) = (previous[i], current[i]);
         let bracket_start = if g0 == 0.0 {
-            // Leaving zero away from the event side cannot be an event (a return within
-            // the same step is missed as any double crossing is).
-            let away = match events[i].direction {
-                Direction::Rising => g1 < 0.0,
-                Direction::Falling => g1 > 0.0,
-                Direction::Either => false,
-            };
-            if g1 == 0.0 || away {
+            if g1 == 0.0 || leaves_zero_away(events[i].direction, g1) {
                 continue;
             }
             // Sign unknown at the start: find the last sample of the other sign.
@@ -397,14 +460,7 @@ where
         let Some((ta, ga)) = bracket_start else {
             continue;
         };
-        let rising = ga < 0.0 && g1 >= 0.0;
-        let falling = ga > 0.0 && g1 <= 0.0;
-        let counts = match events[i].direction {
-            Direction::Rising => rising,
-            Direction::Falling => falling,
-            Direction::Either => rising || falling,
-        };
-        if !counts {
+        if !crosses(events[i].direction, ga, g1) {
             continue;
         }
         let d = dense();

@@ -297,11 +297,10 @@ impl ExactStance {
         match Stance::start(params, touchdown, sample_dt)? {
             Start::Done(run) => Ok(run),
             Start::Integrate(mut stance) => {
-                let solution = integrate(
+                let solution = integrate_stance(
                     &stance.dynamics,
                     &stance.guards,
-                    0.0,
-                    stance.z0,
+                    (0.0, stance.z0),
                     stance.t_max,
                     self.options,
                     &mut stance.recorder,
@@ -391,6 +390,42 @@ fn in_lockstep_avx(
     done: &mut Finished<'_>,
 ) {
     integrate_lanes::<_, _, _, 4, 3, LANES>(stances, options, done)
+}
+
+/// One stance through the scalar integrator ([`integrate`]) from `(t0, z0)`. On x86-64
+/// processors with AVX it is compiled for AVX too and chosen at run time, as in
+/// [`in_lockstep`]: the stage sums of the four components then fill one 256-bit register.
+/// The operations are the same IEEE ones, so are the results.
+fn integrate_stance(
+    dynamics: &Dynamics,
+    guards: &Guards,
+    (t0, z0): (f64, [f64; 4]),
+    t_max: f64,
+    options: Options,
+    recorder: &mut Recorder,
+) -> Result<Solution<4>, OdeError> {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the processor has AVX.
+        return unsafe {
+            integrate_stance_avx(dynamics, guards, (t0, z0), t_max, options, recorder)
+        };
+    }
+    integrate(dynamics, guards, t0, z0, t_max, options, recorder)
+}
+
+/// [`integrate`] compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn integrate_stance_avx(
+    dynamics: &Dynamics,
+    guards: &Guards,
+    (t0, z0): (f64, [f64; 4]),
+    t_max: f64,
+    options: Options,
+    recorder: &mut Recorder,
+) -> Result<Solution<4>, OdeError> {
+    integrate(dynamics, guards, t0, z0, t_max, options, recorder)
 }
 
 /// What one stance needs from its start to its result: its units, dynamics, guards and
@@ -567,11 +602,10 @@ impl Stance {
         };
         self.guards.dynamics = decompression;
         self.guards.stop_at_bottom = false;
-        let second = integrate(
+        let second = integrate_stance(
             &decompression,
             &self.guards,
-            solution.t,
-            z,
+            (solution.t, z),
             self.t_max,
             options,
             &mut self.recorder,
