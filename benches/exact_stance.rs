@@ -2,7 +2,7 @@
 //! ([`stances`]): the touchdowns of the default study's true steps (its grid at the true neutral
 //! angles), every tenth of them (2550 stances).
 //!
-//! `cargo bench --bench exact_stance`: criterion reports stances per second (`elem/s`) on one
+//! `cargo bench -p slipmap-benches --bench exact_stance`: criterion reports stances per second (`elem/s`) on one
 //! core.
 //!
 //! Instruction counts, which the load of a shared machine does not change: with

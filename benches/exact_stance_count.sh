@@ -3,7 +3,7 @@
 # valgrind's callgrind on the stances of benches/exact_stance.rs (see its documentation).
 # Run from the repository root: bash benches/exact_stance_count.sh
 set -euo pipefail
-cargo bench --bench exact_stance --no-run < /dev/null
+cargo bench -p slipmap-benches --bench exact_stance --no-run < /dev/null
 bin=$(ls -t target/release/deps/exact_stance-* | grep -v '\.d$' | head -n 1)
 count() {
     EXACT_STANCE_COUNT="$1" valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" --bench 2>&1 |
