@@ -22,6 +22,13 @@ fn slipmap(args: &[&str], stdin: Option<&[u8]>) -> Output {
     child.wait_with_output().unwrap()
 }
 
+/// `slipmap map` from stdin to stdout, with `args` after the input and output.
+fn map_stdin(args: &[&str], input: &[u8]) -> Output {
+    let mut all = vec!["map", "--input", "-", "--output", "-"];
+    all.extend(args);
+    slipmap(&all, Some(input))
+}
+
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
@@ -536,20 +543,15 @@ fn option_sets_a_methods_options_on_map_simulate_and_neutral() {
     }
     // The same option on map and simulate reaches the same map.
     let step = slipmap::apex_map::apex_return_map(&two_passes, &params, &apex, 0.3).unwrap();
-    let o = slipmap(
+    let o = map_stdin(
         &[
-            "map",
-            "--input",
-            "-",
-            "--output",
-            "-",
             "--quiet",
             "--method",
             "gravity-averaged",
             "--option",
             "passes=2",
         ],
-        Some(b"apex_height,apex_speed,touchdown_angle,stiffness\n1.2,4,0.3,500\n"),
+        b"apex_height,apex_speed,touchdown_angle,stiffness\n1.2,4,0.3,500\n",
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let text = String::from_utf8_lossy(&o.stdout).into_owned();
@@ -625,20 +627,9 @@ fn map_simulate_and_neutral_take_the_legs_losses_as_flags_and_columns() {
                  1.2,3,0.25,500,,0.2,zero-force\n\
                  1.2,3,0.25,500,0,0,\n\
                  1.2,3,0.25,500,-1,,\n";
-    let o = slipmap(
-        &[
-            "map",
-            "--input",
-            "-",
-            "--output",
-            "-",
-            "--quiet",
-            "--damping-ratio",
-            "0.1",
-            "--energy-input",
-            "0.5",
-        ],
-        Some(input.as_bytes()),
+    let o = map_stdin(
+        &["--quiet", "--damping-ratio", "0.1", "--energy-input", "0.5"],
+        input.as_bytes(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let mut r = csv::Reader::from_reader(&o.stdout[..]);
@@ -663,20 +654,7 @@ fn map_simulate_and_neutral_take_the_legs_losses_as_flags_and_columns() {
         stderr(&o)
     );
     // A method that does not model losses is refused before any row.
-    let o = slipmap(
-        &[
-            "map",
-            "--input",
-            "-",
-            "--output",
-            "-",
-            "--method",
-            "geyer",
-            "--damping",
-            "2",
-        ],
-        Some(input.as_bytes()),
-    );
+    let o = map_stdin(&["--method", "geyer", "--damping", "2"], input.as_bytes());
     assert_eq!(o.status.code(), Some(1));
     assert!(
         stderr(&o).contains("method geyer does not model leg damping"),

@@ -288,6 +288,16 @@ fn runner() -> Value {
            "mass": 80.0, "leg_length": 1.0, "gravity": 9.81})
 }
 
+/// The body of [`runner`] as the library's parameters.
+fn runner_params() -> SlipParams {
+    SlipParams::builder(20_000.0)
+        .mass(80.0)
+        .leg_length(1.0)
+        .gravity(9.81)
+        .build()
+        .unwrap()
+}
+
 #[test]
 fn a_stable_region_equals_the_library_grid() {
     let server = start(&[]);
@@ -301,12 +311,7 @@ fn a_stable_region_equals_the_library_grid() {
                 "survival_limit": 24}),
     );
     assert_eq!(status, 200, "{answer}");
-    let params = SlipParams::builder(20_000.0)
-        .mass(80.0)
-        .leg_length(1.0)
-        .gravity(9.81)
-        .build()
-        .unwrap();
+    let params = runner_params();
     let start = ApexState::new(1.0, 5.0).unwrap();
     let grid = StabilityGrid {
         params,
@@ -363,12 +368,7 @@ fn a_viability_grid_equals_the_library_kernel() {
                 "touchdown_angle": {"min": -0.1, "max": 0.9, "count": 15}}),
     );
     assert_eq!(status, 200, "{answer}");
-    let params = SlipParams::builder(20_000.0)
-        .mass(80.0)
-        .leg_length(1.0)
-        .gravity(9.81)
-        .build()
-        .unwrap();
+    let params = runner_params();
     let level = EnergyLevel::of_apex(params, &ApexState::new(1.0, 5.0).unwrap()).unwrap();
     let grid = ViabilityGrid {
         level,
