@@ -1,7 +1,7 @@
 //! The DOP853 stepper: one accepted adaptive step at a time, with the dense output of the last
 //! step built on demand.
 
-use super::lanes::{Arithmetic, Lanes};
+use super::lanes::Arithmetic;
 use super::tableau::{A, BHH, C, D, E5, STAGES, STAGES_EXTENDED};
 use super::OdeError;
 use super::{OdeSystem, Options};
@@ -73,20 +73,6 @@ impl<const N: usize> DenseOutput<N> {
             y[i] = self.y_old[i] + acc * x;
         }
         y
-    }
-}
-
-impl<const N: usize, const L: usize> DenseOutput<N, Lanes<L>> {
-    /// The dense output of lane `lane`.
-    #[inline(always)]
-    pub(super) fn lane(&self, lane: usize) -> DenseOutput<N> {
-        let lane_of = |v: &[Lanes<L>; N]| v.map(|l| l.0[lane]);
-        DenseOutput {
-            t_old: self.t_old.0[lane],
-            h: self.h.0[lane],
-            y_old: lane_of(&self.y_old),
-            coefficients: self.coefficients.each_ref().map(lane_of),
-        }
     }
 }
 

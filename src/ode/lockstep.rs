@@ -4,7 +4,8 @@
 //! ([`Lanes`]) and advances them together: every iteration makes one attempt in each lane,
 //! with the lane's own step size, error norm and controller state, so a lane accepts or
 //! rejects independently of the others. After an accepted step a lane's events are located
-//! on its own dense output, exactly as [`super::integrate`] locates them (the same code), and
+//! on its own dense output (built for that lane alone, through the scalar stepper, when the
+//! step may hold an event), exactly as [`super::integrate`] locates them (the same code), and
 //! a lane whose integration ends takes the next problem from the queue, so the lanes stay
 //! busy until the queue runs dry.
 //!
@@ -20,7 +21,7 @@ use super::dop853::{
 use super::lanes::Lanes;
 use super::tableau::{STAGES, STAGES_EXTENDED};
 use super::{
-    finished, step_events, Event, EventFunctions, Observer, OdeError, OdeSystem, Options, Solution,
+    finished, step_events, DenseOutput, Event, EventFunctions, Observer, OdeError, OdeSystem, Options, Solution,
 };
 
 /// A system of a family whose members differ in parameters, integrated `L` at a time.
@@ -185,25 +186,6 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
                 f[i].0[lane] = f_new[i].0[lane];
             }
         }
-        // The dense output of this step, for all lanes at once, built when the first lane asks
-        // for it: only a step that may hold an event does. (Built in a closure, outside the
-        // stepping loop's code, which stays lean: inlined, it costs more than it saves.)
-        let (mut t_old, mut h_done) = ([0.0; L], [0.0; L]);
-        for (lane, slot) in slots.iter().enumerate() {
-            if let (Some(s), Some(_)) = (slot, accepted[lane]) {
-                (t_old[lane], h_done[lane]) = (s.t_old, s.t - s.t_old);
-            }
-        }
-        let mut dense_lanes = None;
-        let mut dense_lane = |lane: usize| {
-            dense_lanes
-                .get_or_insert_with(|| {
-                    let (t_old, h) = (Lanes(t_old), Lanes(h_done));
-                    extended_stages(system, t_old, &y_old, h, &mut k);
-                    dense_output(t_old, h, &y_old, &y, &k)
-                })
-                .lane(lane)
-        };
         for (lane, slot) in slots.iter_mut().enumerate() {
             if accepted[lane].is_none() {
                 continue;
@@ -219,18 +201,22 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
                 continue;
             }
             let LaneProblem {
-                guards, observer, ..
+                system: lane_system,
+                guards,
+                observer,
+                ..
             } = &mut s.problem;
-            let current: [f64; M] = std::array::from_fn(|i| guards.guard(i, s.t, &y_lane));
+            let (t_old, t_new) = (s.t_old, s.t);
+            let current: [f64; M] = std::array::from_fn(|i| guards.guard(i, t_new, &y_lane));
             let mut asked = false;
             let terminal = step_events(
                 &*guards,
                 &s.events,
                 (&s.previous, &current),
-                (s.t_old, s.t),
+                (t_old, t_new),
                 &mut || {
                     asked = true;
-                    dense_lane(lane)
+                    dense_output_of_lane(&*lane_system, (t_old, t_new), &y_old, &y, &k, lane)
                 },
                 observer,
             );
@@ -254,6 +240,31 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
             }
         }
     }
+}
+
+/// The dense output of lane `lane`'s accepted step from `t_old` to `t_new`, built through the
+/// scalar stepper from the lane's stages: a step that may hold an event is rare and seldom
+/// shared by several lanes at once, so building the extended stages of all lanes costs more
+/// than building them for the lanes that ask. The operations are those of the lanes, so are
+/// the bits. (Inlined into the closure that asks for it, which keeps it out of the stepping
+/// loop's code and compiled for the same vector registers.)
+#[inline(always)]
+fn dense_output_of_lane<S: OdeSystem<N>, const N: usize, const L: usize>(
+    system: &S,
+    (t_old, t_new): (f64, f64),
+    y_old: &[Lanes<L>; N],
+    y: &[Lanes<L>; N],
+    k: &Stages<Lanes<L>, N>,
+    lane: usize,
+) -> DenseOutput<N> {
+    let mut k_lane: Stages<f64, N> = [[0.0; N]; STAGES_EXTENDED];
+    for (stage, stage_lanes) in k_lane.iter_mut().zip(k).take(STAGES + 1) {
+        *stage = get_lane(stage_lanes, lane);
+    }
+    let (y_old, y) = (get_lane(y_old, lane), get_lane(y, lane));
+    let h = t_new - t_old;
+    extended_stages(system, t_old, &y_old, h, &mut k_lane);
+    dense_output(t_old, h, &y_old, &y, &k_lane)
 }
 
 /// Starts `problem`: the checks, first derivative and first step size of
