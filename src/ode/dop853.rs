@@ -132,6 +132,13 @@ macro_rules! stage {
     )*};
 }
 
+/// The 8th-order solution at the end of a step: `y + h Σ_j b_j k_j`, with the weighted sums
+/// `Σ_j b_j k_j` kept for the error estimate ([`error_sums`]), which starts from them.
+pub(super) struct StepEnd<T, const N: usize> {
+    pub(super) y: [T; N],
+    slopes: [T; N],
+}
+
 /// Stages 1–11 of a step of size `h` from `(t, y)` (stage 0, the derivative at `(t, y)`, is
 /// already in `k[0]`); returns the 8th-order solution at `t + h`. Eleven evaluations.
 #[inline(always)]
@@ -141,9 +148,15 @@ pub(super) fn step_stages<T: Arithmetic, S: OdeSystem<N, T> + ?Sized, const N: u
     y: &[T; N],
     h: T,
     k: &mut Stages<T, N>,
-) -> [T; N] {
+) -> StepEnd<T, N> {
     stage!(system, t, y, h, k, 1 2 3 4 5 6 7 8 9 10 11);
-    axpy_stages(y, h, &const { row::<STAGES>(&A[STAGES]) }, k)
+    let b = const { row::<STAGES>(&A[STAGES]) };
+    let slopes: [T; N] = std::array::from_fn(|i| weighted_sum(&b, k, i));
+    let mut y_new = *y;
+    for i in 0..N {
+        y_new[i] = y_new[i] + h * slopes[i];
+    }
+    StepEnd { y: y_new, slopes }
 }
 
 /// Stages 13–15 of the step of size `h` from `(t_old, y_old)`, for its dense output. Three
@@ -160,21 +173,21 @@ pub(super) fn extended_stages<T: Arithmetic, S: OdeSystem<N, T> + ?Sized, const 
 }
 
 /// The sums of squares of the scaled 5th- and 3rd-order error estimates of a step from `y` to
-/// `y_new` (`dop853.f`), before [`error_norm`] combines them.
+/// `end` (`dop853.f`), before [`error_norm`] combines them.
 #[inline(always)]
 pub(super) fn error_sums<T: Arithmetic, const N: usize>(
     options: &Options,
     y: &[T; N],
-    y_new: &[T; N],
+    end: &StepEnd<T, N>,
     k: &Stages<T, N>,
 ) -> (T, T) {
     let atol = T::splat(options.absolute_tolerance);
     let rtol = T::splat(options.relative_tolerance);
     let (mut err5, mut err3) = (T::splat(0.0), T::splat(0.0));
     for i in 0..N {
-        let sk = atol + rtol * y[i].abs().max(y_new[i].abs());
+        let sk = atol + rtol * y[i].abs().max(end.y[i].abs());
         let e5 = weighted_sum(&E5, k, i);
-        let mut e3 = weighted_sum(&const { row::<STAGES>(&A[STAGES]) }, k, i);
+        let mut e3 = end.slopes[i];
         for (j, bhh) in BHH {
             e3 = e3 - T::splat(bhh) * k[j][i];
         }
@@ -427,9 +440,10 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
         loop {
             let (h, remaining) = attempt_size(&self.options, self.steps, self.t, self.h, t_bound)?;
             self.k[0] = self.f;
-            let y_new = step_stages(self.system, self.t, &self.y, h, &mut self.k);
+            let end = step_stages(self.system, self.t, &self.y, h, &mut self.k);
+            let y_new = end.y;
             self.evaluations += STAGES - 1;
-            let (err5, err3) = error_sums(&self.options, &self.y, &y_new, &self.k);
+            let (err5, err3) = error_sums(&self.options, &self.y, &end, &self.k);
             match verdict(error_norm(N, h, err5, err3), h, self.rejected) {
                 Verdict::Accept { h_new, facold } => {
                     let f_new = self.eval(self.t + h, &y_new);

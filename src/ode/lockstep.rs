@@ -146,8 +146,9 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
         let system = system.as_ref().expect("a lane is occupied");
         let (tv, hv) = (Lanes(t), Lanes(h));
         k[0] = f;
-        let y_new = step_stages(system, tv, &y, hv, &mut k);
-        let (err5, err3) = error_sums(&options, &y, &y_new, &k);
+        let end = step_stages(system, tv, &y, hv, &mut k);
+        let (err5, err3) = error_sums(&options, &y, &end, &k);
+        let y_new = end.y;
         let mut accepted = [None; L];
         for (lane, slot) in slots.iter_mut().enumerate() {
             let Some(s) = slot else { continue };
