@@ -21,7 +21,8 @@ use super::dop853::{
 use super::lanes::Lanes;
 use super::tableau::{STAGES, STAGES_EXTENDED};
 use super::{
-    finished, step_events, DenseOutput, Event, EventFunctions, Observer, OdeError, OdeSystem, Options, Solution,
+    finished, locate_events, needs_dense_output, DenseOutput, Event, EventFunctions, Observer,
+    OdeError, OdeSystem, Options, Solution,
 };
 
 /// A system of a family whose members differ in parameters, integrated `L` at a time.
@@ -209,21 +210,24 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
             } = &mut s.problem;
             let (t_old, t_new) = (s.t_old, s.t);
             let current: [f64; M] = std::array::from_fn(|i| guards.guard(i, t_new, &y_lane));
-            let mut asked = false;
-            let terminal = step_events(
-                &*guards,
-                &s.events,
-                (&s.previous, &current),
-                (t_old, t_new),
-                &mut || {
-                    asked = true;
-                    dense_output_of_lane(&*lane_system, (t_old, t_new), &y_old, &y, &k, lane)
-                },
-                observer,
-            );
-            if asked {
+            let guard_values = (&s.previous, &current);
+            // Built here rather than on request, so that it is compiled with the stepping
+            // loop (for its vector registers); exactly the steps that ask for it get it.
+            let terminal = if needs_dense_output(&s.events, guard_values, observer) {
+                let dense =
+                    dense_output_of_lane(&*lane_system, (t_old, t_new), &y_old, &y, &k, lane);
                 s.evaluations += STAGES_EXTENDED - STAGES - 1;
-            }
+                locate_events(
+                    &*guards,
+                    &s.events,
+                    guard_values,
+                    (t_old, t_new),
+                    &mut || dense,
+                    observer,
+                )
+            } else {
+                Ok(None)
+            };
             let end = match terminal {
                 Ok(terminal) => {
                     finished(terminal, s.t, &y_lane, s.problem.t_end, s.steps).map(|solution| {
@@ -247,8 +251,7 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
 /// scalar stepper from the lane's stages: a step that may hold an event is rare and seldom
 /// shared by several lanes at once, so building the extended stages of all lanes costs more
 /// than building them for the lanes that ask. The operations are those of the lanes, so are
-/// the bits. (Inlined into the closure that asks for it, which keeps it out of the stepping
-/// loop's code and compiled for the same vector registers.)
+/// the bits.
 #[inline(always)]
 fn dense_output_of_lane<S: OdeSystem<N>, const N: usize, const L: usize>(
     system: &S,

@@ -370,10 +370,22 @@ where
     E: EventFunctions<N, M>,
     O: Observer<N>,
 {
-    if !observer.wants_steps() && !may_hold_events(events, guard_values) {
+    if !needs_dense_output(events, guard_values, observer) {
         return Ok(None);
     }
     locate_events(guards, events, guard_values, step, dense, observer)
+}
+
+/// Whether [`step_events`] asks for the dense output of a step whose guards go from
+/// `previous` to `current`: when `observer` wants every step, or the step may hold an event
+/// ([`may_hold_events`]). [`locate_events`] then always asks for it.
+#[inline(always)]
+fn needs_dense_output<const N: usize, const M: usize>(
+    events: &[Event; M],
+    guard_values: (&[f64; M], &[f64; M]),
+    observer: &impl Observer<N>,
+) -> bool {
+    observer.wants_steps() || may_hold_events(events, guard_values)
 }
 
 /// Whether [`locate_events`] may find an event in a step whose guards go from `previous` to
