@@ -182,10 +182,17 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
             };
             s.h = h_new;
             s.steps += 1;
-            for i in 0..N {
-                y_old[i].0[lane] = y[i].0[lane];
-                y[i].0[lane] = y_new[i].0[lane];
-                f[i].0[lane] = f_new[i].0[lane];
+        }
+        if accepted.iter().all(Option::is_some) {
+            // Every lane moves on, the common case: whole vectors at once.
+            (y_old, y, f) = (y, y_new, f_new);
+        } else {
+            for lane in (0..L).filter(|&lane| accepted[lane].is_some()) {
+                for i in 0..N {
+                    y_old[i].0[lane] = y[i].0[lane];
+                    y[i].0[lane] = y_new[i].0[lane];
+                    f[i].0[lane] = f_new[i].0[lane];
+                }
             }
         }
         for (lane, slot) in slots.iter_mut().enumerate() {
