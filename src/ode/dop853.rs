@@ -56,6 +56,7 @@ impl<const N: usize> DenseOutput<N> {
     }
 
     /// The interpolated state at `t` (exact at both ends of the step).
+    #[inline]
     pub fn eval(&self, t: f64) -> [f64; N] {
         let x = (t - self.t_old) / self.h;
         let x1 = 1.0 - x;
