@@ -11,6 +11,7 @@ mod axes;
 mod best;
 mod damping;
 pub(crate) mod gaits;
+mod raster;
 mod simulation;
 pub mod speed_control;
 mod stride;
@@ -34,6 +35,7 @@ use crate::io::AtomicFile;
 use angle::{angle_log_scale, draw_angle};
 use best::draw_best;
 use damping::draw_damping;
+use raster::Raster;
 use stride::{draw_stride, draw_strides, StridePaths};
 use style::{scaled, titled, Palette, Swatch, FAMILY, SVG_SCALE, TRUTH};
 use summary::draw_summary;
@@ -437,7 +439,7 @@ fn write_svg(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Res
 fn write_png(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Result<(), SlipError> {
     let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+        let root = Raster::with_buffer(&mut pixels, size).into_drawing_area();
         fig.draw(&root, title)
             .and_then(|()| root.present())
             .map_err(|e| io_error(path, e))?;
