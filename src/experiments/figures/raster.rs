@@ -1,9 +1,12 @@
-//! The PNG figures' drawing backend: plotters' bitmap backend with each glyph rasterized once.
+//! The PNG figures' drawing backend: plotters' bitmap drawing with its slow paths replaced.
 //!
-//! plotters outlines and rasterizes every glyph of every text it draws, and blends every pixel
-//! of the glyph's box, covered or not. [`Raster`] keeps each rasterized glyph (per character
-//! and size, on the drawing thread) with its covered pixels only, and places and blends them
-//! as plotters does, so the pixels are the same; everything but text goes to the bitmap
+//! plotters outlines and rasterizes every glyph of every text it draws, blends every pixel of
+//! the glyph's box, covered or not, allocates a vector per scan line when it fills a polygon
+//! (every line wider than a pixel is one), and blends a pixel through a library call for the
+//! floor of its weight. [`Raster`] keeps each rasterized glyph (per character and size, on the
+//! drawing thread) with its covered pixels only, fills polygons with the same scan lines into
+//! reused vectors, and blends with the same integer weights, so that the pixels are the same
+//! as plotters' bitmap backend draws; rectangles, axis-parallel lines and images go to that
 //! backend unchanged.
 
 use std::cell::RefCell;
@@ -14,23 +17,31 @@ use ab_glyph::{Font, FontRef, ScaleFont};
 use plotters::backend::BitMapBackend;
 use plotters_backend::text_anchor::{HPos, VPos};
 use plotters_backend::{
-    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
-    FontStyle,
+    rasterizer, BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend,
+    DrawingErrorKind, FontStyle,
 };
 
 use super::style::FAMILY;
 
-/// A bitmap backend whose text in the figures' font comes from a glyph cache.
+/// Bytes per RGB pixel.
+const PIXEL: usize = 3;
+
+/// A bitmap of RGB pixels that plotters draws into.
 pub(super) struct Raster<'a> {
-    bitmap: BitMapBackend<'a>,
+    pixels: &'a mut [u8],
+    size: (u32, u32),
 }
 
 impl<'a> Raster<'a> {
-    /// Draws into `pixels`, RGB rows of `size.0` pixels.
+    /// Draws into `pixels`, `size.1` rows of `size.0` RGB pixels.
     pub(super) fn with_buffer(pixels: &'a mut [u8], size: (u32, u32)) -> Self {
-        Raster {
-            bitmap: BitMapBackend::with_buffer(pixels, size),
-        }
+        debug_assert_eq!(pixels.len(), size.0 as usize * size.1 as usize * PIXEL);
+        Raster { pixels, size }
+    }
+
+    /// plotters' bitmap backend on the same pixels, for the shapes it fills directly.
+    fn bitmap(&mut self) -> BitMapBackend<'_> {
+        BitMapBackend::with_buffer(self.pixels, self.size)
     }
 }
 
@@ -103,32 +114,101 @@ fn each_text_pixel<E>(
     })
 }
 
+/// plotters' blend of one channel with weight `a / 256`.
+fn blend(prev: &mut u8, new: u8, a: u64) {
+    if new > *prev {
+        *prev += (u64::from(new - *prev) * a / 256) as u8
+    } else {
+        *prev -= (u64::from(*prev - new) * a / 256) as u8
+    }
+}
+
+/// An edge of a polygon on plotters' scan lines: `epoch` of `total_epoch` lines done, its
+/// position across them going from `slave_begin` to `slave_end`.
+#[derive(Clone, Copy)]
+struct Edge {
+    epoch: u32,
+    total_epoch: u32,
+    slave_begin: i32,
+    slave_end: i32,
+}
+
+impl Edge {
+    /// The edge from `from` to `to` swept along x; `None` when it is parallel to the sweep.
+    fn sweep(mut from: BackendCoord, mut to: BackendCoord) -> Option<Edge> {
+        if from.0 == to.0 {
+            return None;
+        }
+        if from.0 > to.0 {
+            std::mem::swap(&mut from, &mut to);
+        }
+        Some(Edge {
+            epoch: 0,
+            total_epoch: (to.0 - from.0) as u32,
+            slave_begin: from.1,
+            slave_end: to.1,
+        })
+    }
+
+    fn master_pos(&self) -> i32 {
+        (self.total_epoch - self.epoch) as i32
+    }
+
+    fn slave_pos(&self) -> f64 {
+        f64::from(self.slave_begin)
+            + (i64::from(self.slave_end - self.slave_begin) * i64::from(self.epoch)) as f64
+                / f64::from(self.total_epoch)
+    }
+}
+
 impl DrawingBackend for Raster<'_> {
     type ErrorType = <BitMapBackend<'static> as DrawingBackend>::ErrorType;
 
     fn get_size(&self) -> (u32, u32) {
-        self.bitmap.get_size()
+        self.size
     }
 
     fn ensure_prepared(&mut self) -> Result<(), Failure> {
-        self.bitmap.ensure_prepared()
+        Ok(())
     }
 
     fn present(&mut self) -> Result<(), Failure> {
-        self.bitmap.present()
+        Ok(())
     }
 
-    fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Result<(), Failure> {
-        self.bitmap.draw_pixel(point, color)
+    /// plotters' RGB pixel: set from an alpha of 255/256 on, else blended with weight
+    /// `⌊256 α⌋ / 256` (the cast truncates, which is the floor of a positive weight).
+    fn draw_pixel(&mut self, (x, y): BackendCoord, color: BackendColor) -> Result<(), Failure> {
+        let (w, h) = self.size;
+        if x < 0 || y < 0 || x as u32 >= w || y as u32 >= h {
+            return Ok(());
+        }
+        let base = (y as usize * w as usize + x as usize) * PIXEL;
+        let (r, g, b) = color.rgb;
+        let pixel = &mut self.pixels[base..base + PIXEL];
+        if color.alpha >= 1.0 - 1.0 / 256.0 {
+            pixel.copy_from_slice(&[r, g, b]);
+        } else if color.alpha > 0.0 {
+            let a = (color.alpha * 256.0) as u64;
+            for (prev, new) in pixel.iter_mut().zip([r, g, b]) {
+                blend(prev, new, a);
+            }
+        }
+        Ok(())
     }
 
+    /// Axis-parallel lines one pixel wide through the bitmap backend's fills, the others
+    /// through plotters' line rasterizer, as the bitmap backend does.
     fn draw_line<S: BackendStyle>(
         &mut self,
         from: BackendCoord,
         to: BackendCoord,
         style: &S,
     ) -> Result<(), Failure> {
-        self.bitmap.draw_line(from, to, style)
+        if (from.0 == to.0 || from.1 == to.1) && style.stroke_width() == 1 {
+            return self.bitmap().draw_line(from, to, style);
+        }
+        rasterizer::draw_line(self, from, to, style)
     }
 
     fn draw_rect<S: BackendStyle>(
@@ -138,7 +218,8 @@ impl DrawingBackend for Raster<'_> {
         style: &S,
         fill: bool,
     ) -> Result<(), Failure> {
-        self.bitmap.draw_rect(upper_left, bottom_right, style, fill)
+        self.bitmap()
+            .draw_rect(upper_left, bottom_right, style, fill)
     }
 
     fn blit_bitmap(
@@ -147,7 +228,103 @@ impl DrawingBackend for Raster<'_> {
         size: (u32, u32),
         src: &[u8],
     ) -> Result<(), Failure> {
-        self.bitmap.blit_bitmap(pos, size, src)
+        self.bitmap().blit_bitmap(pos, size, src)
+    }
+
+    /// plotters' polygon fill: scan lines across the polygon's longer extent, each span
+    /// filled between its pair of edges and the two end pixels blended by their coverage.
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vertices: I,
+        style: &S,
+    ) -> Result<(), Failure> {
+        let vertices: Vec<BackendCoord> = vertices.into_iter().collect();
+        let (Some(&first), Some(&last)) = (vertices.first(), vertices.last()) else {
+            return Ok(());
+        };
+        let (mut x_span, mut y_span) = ((first.0, first.0), (first.1, first.1));
+        for &(x, y) in &vertices[1..] {
+            x_span = (x_span.0.min(x), x_span.1.max(x));
+            y_span = (y_span.0.min(y), y_span.1.max(y));
+        }
+        if x_span.0 == x_span.1 || y_span.0 == y_span.1 {
+            return self.draw_line((x_span.0, y_span.0), (x_span.1, y_span.1), style);
+        }
+        // Sweeping along y is sweeping along x with the coordinates swapped.
+        let horizontal = x_span.1 - x_span.0 > y_span.1 - y_span.0;
+        let oriented = |(x, y): BackendCoord| if horizontal { (x, y) } else { (y, x) };
+        let mut edges: Vec<(BackendCoord, BackendCoord)> = vertices
+            .windows(2)
+            .map(|w| (oriented(w[0]), oriented(w[1])))
+            .collect();
+        edges.push((oriented(last), oriented(first)));
+        edges.sort_by_key(|((a, _), (b, _))| *a.min(b));
+        for edge in &mut edges {
+            if (edge.0).0 > (edge.1).0 {
+                std::mem::swap(&mut edge.0, &mut edge.1);
+            }
+        }
+        let (low, high) = if horizontal { x_span } else { y_span };
+        let color = style.color();
+        let mut next = 0;
+        let mut active: Vec<Edge> = Vec::new();
+        for sweep_line in low..=high {
+            active.retain_mut(|e| {
+                let going = e.master_pos() > 0;
+                if going {
+                    e.epoch += 1;
+                }
+                going
+            });
+            while let Some(&(from, to)) = edges.get(next) {
+                if from.0 > sweep_line {
+                    break;
+                }
+                active.extend(Edge::sweep(from, to));
+                next += 1;
+            }
+            active.sort_by(|a, b| {
+                a.slave_pos()
+                    .partial_cmp(&b.slave_pos())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            });
+            let (mut first, mut second): (Option<Edge>, Option<Edge>) = (None, None);
+            for &edge in &active {
+                if first.is_none() {
+                    first = Some(edge);
+                } else if second.is_none() {
+                    second = Some(edge);
+                }
+                let (Some(a), Some(b)) = (first, second) else {
+                    continue;
+                };
+                if a.master_pos() == 0 && b.master_pos() != 0 {
+                    (first, second) = (Some(b), None);
+                    continue;
+                }
+                if a.master_pos() != 0 && b.master_pos() == 0 {
+                    second = None;
+                    continue;
+                }
+                let (from, to) = (a.slave_pos(), b.slave_pos());
+                (first, second) = (None, None);
+                if a.master_pos() == 0 && b.master_pos() == 0 && to - from > 1.0 {
+                    continue;
+                }
+                let at = |across: i32| oriented((sweep_line, across));
+                self.draw_line(at(from.ceil() as i32), at(to.floor() as i32), &color)?;
+                self.draw_pixel(at(from.floor() as i32), color.mix(from.ceil() - from))?;
+                // plotters weighs the far end of a span across y by `⌊to⌋ − to ≤ 0`, which
+                // draws nothing; kept so that the pixels stay plotters'.
+                let far = if horizontal {
+                    to - to.floor()
+                } else {
+                    to.floor() - to
+                };
+                self.draw_pixel(at(to.ceil() as i32), color.mix(far))?;
+            }
+        }
+        Ok(())
     }
 
     /// plotters' default text drawing (anchor, rotation, clipping to the image), with the
@@ -177,13 +354,12 @@ impl DrawingBackend for Raster<'_> {
             VPos::Bottom => -height,
         };
         let transform = style.transform();
-        let (w, h) = self.get_size();
-        let bitmap = &mut self.bitmap;
+        let (w, h) = self.size;
         let mut pixel = |x: i32, y: i32, color: BackendColor| {
             let (x, y) = transform.transform(x + dx - min_x, y + dy - min_y);
             let (x, y) = (pos.0 + x, pos.1 + y);
             if x >= 0 && x < w as i32 && y >= 0 && y < h as i32 {
-                bitmap.draw_pixel((x, y), color)
+                self.draw_pixel((x, y), color)
             } else {
                 Ok(())
             }
