@@ -348,16 +348,9 @@ impl Schwind {
         let m2g = energy.m * energy.m * energy.g;
         let dr_top = r - r_s;
         let (mut theta, mut p, mut time) = (half.theta_start, half.p_start, 0.0);
-        for level in 1..=n {
-            // Iterate `level` at the chain point r_s + w^(n−level) (r − r_s), from iterate
-            // `level − 1` at its mean point ξ, the next point inwards.
-            let depth = i32::try_from(n - level).unwrap_or(i32::MAX);
-            let (point, dr) = if depth == 0 {
-                (r, dr_top)
-            } else {
-                let dr = dr_top * w.powi(depth);
-                (r_s + dr, dr)
-            };
+        // Iterate `level` at the chain point `point = r_s + dr`, from iterate `level − 1` at its
+        // mean point ξ, the next point inwards; levels 1..n lie at depths n − 1 .. 0.
+        let mut advance = |point: f64, dr: f64| {
             let xi = (1.0 - w) * r_s + w * point;
             let (sin, cos) = theta.sin_cos();
             let h = energy.radial_momentum(xi, cos, p)?; // H_{level−1}
@@ -365,7 +358,23 @@ impl Schwind {
             theta = half.theta_start + p * step / (xi * xi);
             p = half.p_start + m2g * xi * sin * step;
             time = energy.m * step;
+            Some(())
+        };
+        let power = |depth: usize| w.powi(i32::try_from(depth).unwrap_or(i32::MAX));
+        for depth in (EXACT_DEPTH + 1..n).rev() {
+            let dr = dr_top * power(depth);
+            advance(r_s + dr, dr)?;
         }
+        // The powers of 1/4 and 3/4 up to EXACT_DEPTH are exact: each is the one before it
+        // divided by w, which is what powi gives, without its loop.
+        let shallow = n.saturating_sub(1).min(EXACT_DEPTH);
+        let mut scale = power(shallow);
+        for _ in 0..shallow {
+            let dr = dr_top * scale;
+            scale /= w;
+            advance(r_s + dr, dr)?;
+        }
+        advance(r, dr_top)?;
         Some(Iterate {
             angle: theta,
             momentum: p,
@@ -373,6 +382,10 @@ impl Schwind {
         })
     }
 }
+
+/// The deepest chain point whose weight `w^depth` is exact for both weights, 1/4 and 3/4
+/// (`3^33 < 2^53`).
+const EXACT_DEPTH: usize = 33;
 
 /// One half of the stance: its start $(r_s, \theta_s, p_s)$, the sign $\sigma$ of
 /// $r - r_s$ against $p_r$, and the weight $w$ of $r$ in $\xi(r) = (1 - w) r_s + w r$.
@@ -663,5 +676,56 @@ mod tests {
         assert!(samples.windows(2).all(|w| w[0].0 <= w[1].0));
         let path = stance_path(&map, &params, &td, 11).unwrap().unwrap();
         assert_eq!(path.len(), samples.len());
+    }
+
+    /// The chain of mean points as the module documentation writes it: iterate `level` at
+    /// `r_s + w^(n − level) (r − r_s)`, each weight by `powi`.
+    fn iterate_by_powi(n: usize, energy: &Energy, half: &Half, r: f64) -> Option<(f64, f64, f64)> {
+        let (w, r_s) = (half.weight, half.r_start);
+        let (mut theta, mut p, mut time) = (half.theta_start, half.p_start, 0.0);
+        for level in 1..=n {
+            let depth = (n - level) as i32;
+            let (point, dr) = if depth == 0 {
+                (r, r - r_s)
+            } else {
+                let dr = (r - r_s) * w.powi(depth);
+                (r_s + dr, dr)
+            };
+            let xi = (1.0 - w) * r_s + w * point;
+            let h = energy.radial_momentum(xi, theta.cos(), p)?;
+            let step = half.sign * dr / h;
+            let sin = theta.sin();
+            theta = half.theta_start + p * step / (xi * xi);
+            p = half.p_start + energy.m * energy.m * energy.g * xi * sin * step;
+            time = energy.m * step;
+        }
+        Some((theta, p, time))
+    }
+
+    #[test]
+    fn chain_weights_are_powi_to_the_bit_at_every_depth() {
+        // Within EXACT_DEPTH the weights are divided down from the deepest; beyond it, powi.
+        let params = SlipParams::paper(500.0).unwrap();
+        let td = touchdown(0.2, -1.0, -3.0);
+        for mean_point in MeanPoint::ALL {
+            let map = schwind(10, BottomRule::Quartic, mean_point);
+            let Prediction {
+                energy, down, up, ..
+            } = map.predict(&params, &td).unwrap();
+            for (half, r) in [(down, up.r_start), (up, energy.l0)] {
+                for n in [1, 2, 10, EXACT_DEPTH, EXACT_DEPTH + 1, EXACT_DEPTH + 2, 60] {
+                    let it = schwind(n, BottomRule::Quartic, mean_point)
+                        .iterate(&energy, &half, r)
+                        .unwrap();
+                    let (angle, momentum, time) = iterate_by_powi(n, &energy, &half, r).unwrap();
+                    assert_eq!(
+                        [it.angle, it.momentum, it.time].map(f64::to_bits),
+                        [angle, momentum, time].map(f64::to_bits),
+                        "n = {n}, w = {}",
+                        half.weight
+                    );
+                }
+            }
+        }
     }
 }
