@@ -612,6 +612,44 @@ mod tests {
         assert!(first == files(b.path()), "a second rendering differs");
     }
 
+    /// `fig`'s pixels from plotters' bitmap backend and from the PNG figures' own.
+    fn pixels_both_ways(fig: &Fig) -> (Vec<u8>, Vec<u8>) {
+        let title = "θ_rel and k: a title long enough to be set in smaller type, as a stride's is";
+        let mut plotters = vec![0u8; SIZE.0 as usize * SIZE.1 as usize * 3];
+        let root = BitMapBackend::with_buffer(&mut plotters, SIZE).into_drawing_area();
+        fig.draw(&root, title).unwrap();
+        drop(root);
+        let mut ours = vec![0u8; plotters.len()];
+        let root = Raster::with_buffer(&mut ours, SIZE).into_drawing_area();
+        fig.draw(&root, title).unwrap();
+        drop(root);
+        (plotters, ours)
+    }
+
+    #[test]
+    fn png_figures_have_the_pixels_of_plotters_bitmap_backend() {
+        register_dejavu().unwrap();
+        let (summary, example) = (summary(true), example());
+        let palette = Palette(summary.method_order.clone());
+        let set = MethodSet {
+            keys: &summary.method_order,
+            name: "all methods".into(),
+        };
+        let figs = [
+            Fig::Summary(&summary, &palette, &set),
+            Fig::Angle(&summary, &palette, &set, Metric::Ap, false),
+            Fig::Angle(&summary, &palette, &set, Metric::Lov, true),
+            Fig::Best(&summary, &palette, &set, Metric::Ap),
+            Fig::Stride(&example, &palette),
+        ];
+        for (i, fig) in figs.iter().enumerate() {
+            let (plotters, ours) = pixels_both_ways(fig);
+            assert!(plotters.iter().any(|&v| v != 255), "figure {i} is blank");
+            let differ = plotters.iter().zip(&ours).filter(|(a, b)| a != b).count();
+            assert_eq!(differ, 0, "figure {i}: bytes that differ");
+        }
+    }
+
     #[test]
     fn an_empty_summary_still_gives_every_figure_but_the_example() {
         let summary = summary(false);
