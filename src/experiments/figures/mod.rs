@@ -433,9 +433,8 @@ fn write_svg(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Res
 }
 
 /// Draws into memory and encodes the PNG with the encoder's fast deflate and one fixed filter
-/// (`Up`) for every row: on these plots, mostly white with thin lines, it costs a third less
-/// to encode than `Paeth` for files about twice as large (about 210 kB), and plotters' own
-/// file output, which tries all five filters on each row, costs twice as much as `Paeth`.
+/// (`Paeth`) for every row: plotters' own file output tries all five filters on each row,
+/// which costs twice as much in encoding for files only about 4 % smaller on these plots.
 /// Renamed into place when complete, without a sync (as plotters' own output was).
 fn write_png(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Result<(), SlipError> {
     let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
@@ -450,7 +449,7 @@ fn write_png(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Res
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
     encoder.set_compression(png::Compression::Fast);
-    encoder.set_filter(png::FilterType::Up);
+    encoder.set_filter(png::FilterType::Paeth);
     encoder
         .write_header()
         .and_then(|mut w| {
