@@ -10,7 +10,7 @@ macro_rules! named_enum {
     (
         $(#[$meta:meta])*
         $vis:vis enum $name:ident as $option:literal {
-            $($(#[$vmeta:meta])* $variant:ident = $text:literal,)+
+            $($(#[$vmeta:meta])* $variant:ident => $text:literal,)+
         }
     ) => {
         $(#[$meta])*

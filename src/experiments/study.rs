@@ -1,6 +1,7 @@
 //! The accuracy study of the paper's Section IV (SPEC §4): every grid condition simulated
 //! exactly and with each approximate map, and the percentage errors `PE_ap`, `PE_lov`.
 
+use crate::names::named_enum;
 use std::ops::Range;
 use std::time::Instant;
 
@@ -70,30 +71,30 @@ pub struct Study {
     pub methods: Vec<NamedMap>,
 }
 
-crate::names::named_enum! {
+named_enum! {
     /// Why a condition is left out of the statistics.
     #[derive(PartialOrd, Ord)]
     pub enum InvalidReason as "invalid_reason" {
         /// The grid point breaks a rule of the model: an apex height `≤ 0`, an apex speed
         /// `< 0` or a stiffness `≤ 0` (every axis value is finite, and the body's parameters
         /// are checked before the run).
-        InvalidInput = "invalid_input",
+        InvalidInput => "invalid_input",
         /// No true neutral angle exists for `(y_a, ẋ_a, k)`.
-        NoNeutralAngle = "no_neutral_angle",
+        NoNeutralAngle => "no_neutral_angle",
         /// `θ_n + θ_rel` is not a valid touchdown angle (`|θ_td| ≥ π/2` or below the apex).
-        TouchdownOutOfRange = "touchdown_out_of_range",
+        TouchdownOutOfRange => "touchdown_out_of_range",
         /// The true step falls.
-        Falls = "falls",
+        Falls => "falls",
         /// The true step lifts off moving down.
-        DescendingLiftoff = "descending_liftoff",
+        DescendingLiftoff => "descending_liftoff",
         /// The true step has no stance (`ṙ_td ≥ 0`).
-        NoStance = "no_stance",
+        NoStance => "no_stance",
         /// The true next apex is below the limit.
-        LowNextApex = "low_next_apex",
+        LowNextApex => "low_next_apex",
         /// The true compression exceeds the limit.
-        OverCompressed = "over_compressed",
+        OverCompressed => "over_compressed",
         /// The truth map has no solution (only possible with an approximate map as truth).
-        NoSolution = "no_solution",
+        NoSolution => "no_solution",
     }
 }
 

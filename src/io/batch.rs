@@ -10,6 +10,7 @@
 //! Rows are read and written in chunks of bounded size, each chunk evaluated in parallel;
 //! output order equals input order and does not depend on the number of threads.
 
+use crate::names::named_enum;
 use std::collections::BTreeMap;
 use std::io::{Read, Write};
 
@@ -60,18 +61,18 @@ pub const INVALID_INPUT: &str = "invalid_input";
 /// Outcome written for a row on which the map failed numerically (the message says how).
 pub const FAILED: &str = "error";
 
-crate::names::named_enum! {
+named_enum! {
     /// What the batch does with a malformed row (an unparsable number, an empty required
     /// cell, a ragged row, invalid UTF-8).
     #[derive(Default)]
     pub enum OnMalformed as "on_malformed" {
         /// Stop with [`SlipError::MalformedInput`] naming line and column (the default).
         #[default]
-        Fail = "fail",
+        Fail => "fail",
         /// Write the row as [`INVALID_INPUT`] with the line, column and reason in its message,
         /// and go on. The row keeps the header's width: missing fields are empty, extra ones
         /// dropped, invalid UTF-8 replaced by U+FFFD.
-        Invalid = "invalid",
+        Invalid => "invalid",
     }
 }
 

@@ -1,23 +1,25 @@
-crate::names::named_enum! {
+use crate::names::named_enum;
+
+named_enum! {
     /// What happened in one step (SPEC §1). These are data, not errors.
     #[derive(PartialOrd, Ord)]
     pub enum Outcome as "outcome" {
         /// Lifts off with `ẏ > 0` and `ẋ ≥ 0`; the next apex exists and the body keeps
         /// running forward.
-        Ok = "ok",
+        Ok => "ok",
         /// Lifts off with `ẏ > 0` but `ẋ < 0`: the body bounces backwards. The next apex
         /// exists and is reported, but its speed is negative, so no step starts from it (an
         /// [`crate::ApexState`] has `ẋ_a ≥ 0`).
-        Reverses = "reverses",
+        Reverses => "reverses",
         /// Lifts off with `ẏ ≤ 0`: no next apex (the liftoff state is still reported).
-        DescendingLiftoff = "descending_liftoff",
+        DescendingLiftoff => "descending_liftoff",
         /// The body reaches the ground, or the leg never lifts off (it never returns to its
         /// rest length or zero force: an overdamped leg, or too little energy).
-        Falls = "falls",
+        Falls => "falls",
         /// At touchdown `ṙ ≥ 0`: the leg would leave the ground at once.
-        NoStance = "no_stance",
+        NoStance => "no_stance",
         /// An approximate map has no real solution here.
-        NoSolution = "no_solution",
+        NoSolution => "no_solution",
     }
 }
 

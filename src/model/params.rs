@@ -1,6 +1,7 @@
 use crate::error::{finite, non_negative, positive, SlipError};
+use crate::names::named_enum;
 
-crate::names::named_enum! {
+named_enum! {
     /// When a stance ends (SPEC, "Losses and actuation"). Without leg damping the two rules
     /// coincide: the leg force $k (l_0 - r)$ vanishes exactly at $r = l_0$.
     #[derive(Default)]
@@ -10,11 +11,11 @@ crate::names::named_enum! {
         /// damping the leg force is then $-c \dot r < 0$: the ground pulls on the toe for the
         /// end of the stance.
         #[default]
-        RestLength = "rest-length",
+        RestLength => "rest-length",
         /// The toe leaves the ground when the leg force $k (l_0 - r) - c \dot r$ falls to zero
         /// while extending (the ground cannot pull); with damping that is before $r = l_0$,
         /// and the leg then extends to its rest length in flight.
-        ZeroForce = "zero-force",
+        ZeroForce => "zero-force",
     }
 }
 

@@ -138,17 +138,18 @@ use super::{NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::brent::brent;
 use crate::model::{LiftoffRule, PolarState, SlipParams};
+use crate::names::named_enum;
 
-crate::names::named_enum! {
+named_enum! {
     /// Where the liftoff radial rate $\dot r_{lo}$ comes from.
     pub enum LiftoffRate as "liftoff_rate" {
         /// The energy balance with the damper's work of the linear segments.
-        Energy = "energy",
+        Energy => "energy",
         /// The decompression oscillator's own rate at the release, $l_0 \dot\rho(s_{lo})$.
-        Oscillator = "oscillator",
+        Oscillator => "oscillator",
         /// The two squared rates weighted by the share of the radial touchdown energy the
         /// damper takes (see the [module docs](self)).
-        Blend = "blend",
+        Blend => "blend",
     }
 }
 

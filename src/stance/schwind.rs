@@ -72,28 +72,29 @@ use super::{check_touchdown, NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::quartic_real_roots;
 use crate::model::{PolarState, SlipParams};
+use crate::names::named_enum;
 
-crate::names::named_enum! {
+named_enum! {
     /// How the bottom leg length $r_b$ is found (SPEC §3.3).
     #[derive(Default)]
     pub enum BottomRule as "bottom" {
         /// The largest real root in $(0, l_0]$ of the energy quartic.
         #[default]
-        Quartic = "quartic",
+        Quartic => "quartic",
         /// Geyer's approximate bottom $r_b = l_0 (1 + a - b)$.
-        Geyer = "geyer",
+        Geyer => "geyer",
     }
 }
 
-crate::names::named_enum! {
+named_enum! {
     /// The mean-value point $\xi(r)$ of the iterates (SPEC §3.3).
     #[derive(Default)]
     pub enum MeanPoint as "mean_point" {
         /// $\xi = \tfrac34 r_s + \tfrac14 r$ in each half, as printed.
         #[default]
-        Printed = "printed",
+        Printed => "printed",
         /// The weight $\tfrac34$ on the bottom in both halves.
-        TurningPoint = "turning-point",
+        TurningPoint => "turning-point",
     }
 }
 

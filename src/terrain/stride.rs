@@ -8,6 +8,7 @@ use crate::apex_map::{apex_return_map, Step};
 use crate::error::{finite, SlipError};
 use crate::math::brent::brent;
 use crate::model::{ApexState, Outcome, SlipParams};
+use crate::names::named_enum;
 use crate::stance::StanceMap;
 
 use super::Terrain;
@@ -80,26 +81,26 @@ pub enum Landing {
     NotPlaced,
 }
 
-crate::names::named_enum! {
+named_enum! {
     /// How a stride over terrain ended.
     #[derive(PartialOrd, Ord)]
     pub enum StrideEnd as "stride_end" {
         /// The next apex was reached (moving forward, above the ground).
-        Apex = "apex",
+        Apex => "apex",
         /// The body reached the ground (in stance, or the next apex is not above the ground).
-        Falls = "falls",
+        Falls => "falls",
         /// The toe met the riser of a step.
-        Trips = "trips",
+        Trips => "trips",
         /// The leg could not be placed at the commanded angle.
-        LegNotPlaced = "leg_not_placed",
+        LegNotPlaced => "leg_not_placed",
         /// At touchdown the leg would leave the ground at once.
-        NoStance = "no_stance",
+        NoStance => "no_stance",
         /// Lifted off moving down.
-        DescendingLiftoff = "descending_liftoff",
+        DescendingLiftoff => "descending_liftoff",
         /// The next apex moves backwards.
-        Reverses = "reverses",
+        Reverses => "reverses",
         /// The model map has no solution here (never the exact plant).
-        NoSolution = "no_solution",
+        NoSolution => "no_solution",
     }
 }
 

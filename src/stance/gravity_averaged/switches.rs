@@ -3,79 +3,80 @@
 //! them (an ablation study).
 
 use super::GravityAveraged;
+use crate::names::named_enum;
 
-crate::names::named_enum! {
+named_enum! {
     /// How the gravity torque integral is estimated (step i).
     pub enum TorqueRule as "torque" {
         /// The paper's eq. (9) with two points and the mean leg length: a constant torque.
-        Trapezoid = "trapezoid",
+        Trapezoid => "trapezoid",
         /// Simpson's rule on touchdown, bottom and liftoff: a quadratic torque in time.
-        Simpson = "simpson",
+        Simpson => "simpson",
     }
 }
 
-crate::names::named_enum! {
+named_enum! {
     /// The angular momentum of the radial motion (step iii).
     pub enum TrajectoryMomentum as "trajectory_momentum" {
         /// $p_{td} + P_c$, the final value, as the paper.
-        Corrected = "corrected",
+        Corrected => "corrected",
         /// The stance mean $\bar p$.
-        Mean = "mean",
+        Mean => "mean",
     }
 }
 
-crate::names::named_enum! {
+named_enum! {
     /// The angular momentum of the angle integral (step iv).
     pub enum AngleMomentum as "angle_momentum" {
         /// A constant momentum, that of the radial motion (step iii) from the pass's torque
         /// estimate.
-        Constant = "constant",
+        Constant => "constant",
         /// The modelled $p(t)$.
-        Profile = "profile",
+        Profile => "profile",
     }
 }
 
-crate::names::named_enum! {
+named_enum! {
     /// The kernel $1/(1+\rho)^2$ of $\dot\theta = p/(I(1+\rho)^2)$ (step iv).
     pub enum AngleRate as "angle_rate" {
         /// Eq. (7)'s $1 - 2\rho$.
-        Linear = "linear",
+        Linear => "linear",
         /// The closed-form integral $J$.
-        Exact = "exact",
+        Exact => "exact",
     }
 }
 
-crate::names::named_enum! {
+named_enum! {
     /// The radial component of gravity (step ii).
     pub enum RadialGravity as "radial_gravity" {
         /// $g_s = g$ (Geyer).
-        Vertical = "vertical",
+        Vertical => "vertical",
         /// $g_s = g \langle\cos\theta\rangle$.
-        MeanCos = "mean-cos",
+        MeanCos => "mean-cos",
     }
 }
 
-crate::names::named_enum! {
+named_enum! {
     /// Where the radial force is linearised (step iii).
     pub enum RadialLinearisation as "radial_linearisation" {
         /// Tangent at $\rho = 0$ (eq. 3).
-        Touchdown = "touchdown",
+        Touchdown => "touchdown",
         /// Tangent at half the previous pass's bottom compression.
-        Midpoint = "midpoint",
+        Midpoint => "midpoint",
         /// Secant through $\rho = 0$ and the previous pass's bottom.
-        Secant = "secant",
+        Secant => "secant",
         /// Tangent at the previous pass's mean compression $\bar\rho$.
-        Mean = "mean",
+        Mean => "mean",
     }
 }
 
-crate::names::named_enum! {
+named_enum! {
     /// The liftoff radial rate.
     pub enum LiftoffRate as "liftoff_rate" {
         /// The harmonic's, $-\dot r_{td}$ (eq. 3).
-        Harmonic = "harmonic",
+        Harmonic => "harmonic",
         /// From the conserved energy.
-        Energy = "energy",
+        Energy => "energy",
     }
 }
 
