@@ -596,8 +596,9 @@ fn the_study_file_in_reproduce_help_is_a_valid_study_file() {
         .take_while(|l| l.starts_with("  "))
         .map(|l| format!("{}\n", &l[2..]))
         .collect();
-    let config = slipmap::experiments::config::StudyConfig::from_toml(&block).unwrap();
-    let default = slipmap::experiments::config::StudyConfig::default();
+    use slipmap::experiments::config::{ConfigFile, StudyConfig};
+    let config = StudyConfig::from_toml(&block).unwrap();
+    let default = StudyConfig::default();
     assert_eq!(config.grid, default.grid);
     assert_eq!(config.parameters, default.parameters);
     assert_eq!(config.validity, default.validity);

@@ -6,7 +6,7 @@
 //! mean PE_lov 0.149 % and no failures, against 2.19 %, 14.3 % and 2.35 % for the paper's
 //! gravity correction.
 
-use slipmap::experiments::config::StudyConfig;
+use slipmap::experiments::config::{ConfigFile, StudyConfig};
 use slipmap::experiments::stats::Moments;
 
 const STUDY: &str = r#"

@@ -7,7 +7,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use slipmap::experiments::config::StudyConfig;
+use slipmap::experiments::config::{ConfigFile, StudyConfig};
 use slipmap::experiments::reproduce::{reproduce as run_study, RunOptions};
 use slipmap::io::batch::{BatchOptions, OnMalformed};
 use slipmap::io::resumable::map_file;

@@ -5,6 +5,7 @@
 use slipmap::control::closed_loop::{run_trial, Trial, TrialOutcome};
 use slipmap::control::speed::{ApexTarget, SpeedControl, SpeedOptions, SpeedSchedule};
 use slipmap::control::{Aim, FixedAngle};
+use slipmap::experiments::config::ConfigFile;
 use slipmap::experiments::speed_control::{responses, run, Experiment, SpeedControlConfig};
 use slipmap::stance::ExactStance;
 use slipmap::terrain::{Terrain, TerrainApex};

@@ -8,6 +8,7 @@ use std::process::Command;
 
 use slipmap::control::closed_loop::{run_trial, TrialOutcome};
 use slipmap::control::{Aim, Controller, Deadbeat, DeadbeatOptions, FixedAngle, Situation, Target};
+use slipmap::experiments::config::ConfigFile;
 use slipmap::experiments::reproduce::RunOptions;
 use slipmap::experiments::terrain::config::TerrainConfig;
 use slipmap::experiments::terrain::run as run_experiment;

@@ -3,7 +3,7 @@
 use std::process::Command;
 
 use slipmap::apex_map::apex_return_map;
-use slipmap::experiments::config::StudyConfig;
+use slipmap::experiments::config::{ConfigFile, StudyConfig};
 use slipmap::stance::{stance, ExactStance, MethodSpec, Schwind, SchwindOptions};
 use slipmap::{ApexState, PolarState, SlipParams};
 

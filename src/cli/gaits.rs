@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Args;
+use slipmap::experiments::config::ConfigFile;
 use slipmap::experiments::gaits::{merge_gaits, run_gaits, GaitsConfig};
 use slipmap::experiments::reproduce::{RunOptions, Shard};
 use slipmap::experiments::viability::{

@@ -2,7 +2,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use slipmap::experiments::config::StudyConfig;
+use slipmap::experiments::config::{ConfigFile, StudyConfig};
 use slipmap::experiments::output::paper_valid;
 use slipmap::experiments::reproduce::{merge, reproduce, Reproduction, RunOptions, Shard};
 use slipmap::experiments::stats::Summary;

@@ -2,6 +2,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
+use slipmap::experiments::config::ConfigFile;
 use slipmap::experiments::speed_control::{run, SpeedControlConfig};
 
 pub const EXAMPLE: &str = "Examples:

@@ -2,6 +2,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
+use slipmap::experiments::config::ConfigFile;
 use slipmap::experiments::terrain::config::TerrainConfig;
 use slipmap::experiments::terrain::output::PointSummary;
 use slipmap::experiments::terrain::{merge, run, Experiment, TerrainRun};

@@ -271,6 +271,27 @@ pub fn default_methods() -> Vec<MethodConfig> {
     .collect()
 }
 
+/// A configuration read from and written to a TOML file: the study, gaits, viability,
+/// terrain and speed-control runs each implement [`ConfigFile::check`], and share the reading
+/// and writing.
+pub trait ConfigFile: Serialize + serde::de::DeserializeOwned {
+    /// Checks every value.
+    fn check(&self) -> Result<(), SlipError>;
+
+    /// Parses and checks a TOML file; an unknown key or a value that breaks a rule is an
+    /// error naming its line or the value.
+    fn from_toml(text: &str) -> Result<Self, SlipError> {
+        let config: Self = parse_toml(text)?;
+        config.check()?;
+        Ok(config)
+    }
+
+    /// The configuration as TOML ([`ConfigFile::from_toml`] reads it back).
+    fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a configuration of plain values serializes")
+    }
+}
+
 /// Parses a TOML file into `T`, naming the line of the first error.
 pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, SlipError> {
     toml::from_str(text).map_err(|e| SlipError::Config {
@@ -302,11 +323,11 @@ pub(crate) fn check_methods(methods: &[MethodConfig]) -> Result<(), SlipError> {
     Ok(())
 }
 
-impl StudyConfig {
+impl ConfigFile for StudyConfig {
     /// Parses a TOML study file (the format is in `docs/study-file.md`). Every section and
     /// every key is optional and defaults to the paper's study; an unknown key or a value
     /// that breaks a rule is an error naming its line.
-    pub fn from_toml(text: &str) -> Result<Self, SlipError> {
+    fn from_toml(text: &str) -> Result<Self, SlipError> {
         let file: StudyFile = parse_toml(text)?;
         let methods = match file.methods {
             None => default_methods(),
@@ -337,13 +358,8 @@ impl StudyConfig {
         Ok(config)
     }
 
-    /// The configuration as a TOML study file ([`StudyConfig::from_toml`] reads it back).
-    pub fn to_toml(&self) -> String {
-        toml::to_string(self).expect("a study configuration serializes")
-    }
-
     /// Checks every value.
-    pub fn check(&self) -> Result<(), SlipError> {
+    fn check(&self) -> Result<(), SlipError> {
         self.grid.check()?;
         let p = &self.parameters;
         let losses = p.losses();
@@ -374,7 +390,9 @@ impl StudyConfig {
         }
         Ok(())
     }
+}
 
+impl StudyConfig {
     /// The study this configuration describes.
     pub fn study(&self) -> Result<Study, SlipError> {
         self.check()?;

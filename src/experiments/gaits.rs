@@ -44,7 +44,7 @@ use serde::{Deserialize, Serialize};
 
 use super::body::{lossless_body, Body, BodyKeys};
 use super::chunks::{build_maps, check_compared_methods, merge_chunks, run_chunks, write_outputs};
-use super::config::{default_methods, parse_toml, MethodConfig};
+use super::config::{default_methods, ConfigFile, MethodConfig};
 use super::grid::Axis;
 use super::reproduce::RunOptions;
 use crate::analysis::{FailureRule, FixedPointOptions, StabilityGrid};
@@ -134,21 +134,8 @@ impl Default for GaitsConfig {
     }
 }
 
-impl GaitsConfig {
-    /// Parses and checks a TOML study file.
-    pub fn from_toml(text: &str) -> Result<Self, SlipError> {
-        let config: GaitsConfig = parse_toml(text)?;
-        config.check()?;
-        Ok(config)
-    }
-
-    /// The configuration as TOML ([`GaitsConfig::from_toml`] reads it back).
-    pub fn to_toml(&self) -> String {
-        toml::to_string(self).expect("a gaits configuration serializes")
-    }
-
-    /// Checks every value.
-    pub fn check(&self) -> Result<(), SlipError> {
+impl ConfigFile for GaitsConfig {
+    fn check(&self) -> Result<(), SlipError> {
         self.grid.stiffness.check("grid.stiffness")?;
         self.grid
             .angle_of_attack_deg
@@ -171,7 +158,9 @@ impl GaitsConfig {
         }
         check_compared_methods(&self.methods)
     }
+}
 
+impl GaitsConfig {
     /// The stability grid of this configuration.
     pub fn grid(&self) -> Result<StabilityGrid, SlipError> {
         self.check()?;

@@ -28,7 +28,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::chunks::{chunk_dir_of, common_config, figure_paths};
-use super::config::StudyConfig;
+use super::config::{ConfigFile, StudyConfig};
 use super::output::{condition_rows, header_line, report_markdown, summary_json};
 use super::stats::{method_errors, MethodErrors, Parameters, Summary, SummaryBuilder};
 use super::study::{Condition, InvalidReason, Study};

@@ -43,7 +43,7 @@ use serde::{Deserialize, Serialize};
 
 use super::body::{damped_body, Body, BodyKeys};
 use super::chunks::write_outputs;
-use super::config::parse_toml;
+use super::config::ConfigFile;
 use super::terrain::config::Start;
 use crate::control::closed_loop::{run_trial, Trial, TrialOutcome};
 use crate::control::spec::Nominal;
@@ -135,21 +135,8 @@ impl Default for SpeedControlConfig {
     }
 }
 
-impl SpeedControlConfig {
-    /// Reads a TOML run; errors name the line or the value.
-    pub fn from_toml(text: &str) -> Result<Self, SlipError> {
-        let config: SpeedControlConfig = parse_toml(text)?;
-        config.validate()?;
-        Ok(config)
-    }
-
-    /// The configuration as TOML ([`SpeedControlConfig::from_toml`] reads it back).
-    pub fn to_toml(&self) -> String {
-        toml::to_string(self).expect("the configuration serializes")
-    }
-
-    /// Checks every value.
-    pub fn validate(&self) -> Result<(), SlipError> {
+impl ConfigFile for SpeedControlConfig {
+    fn check(&self) -> Result<(), SlipError> {
         let w = positive("within", self.within)?;
         if w >= 1.0 {
             return Err(SlipError::invalid(
@@ -178,7 +165,9 @@ impl SpeedControlConfig {
         )?;
         Ok(())
     }
+}
 
+impl SpeedControlConfig {
     /// The schedule, validated.
     pub fn schedule(&self) -> Result<SpeedSchedule, SlipError> {
         SpeedSchedule::new(
@@ -298,7 +287,7 @@ pub struct Experiment {
 impl Experiment {
     /// Validates `config` and finds the start's (lossless) neutral angle.
     pub fn new(config: &SpeedControlConfig) -> Result<Self, SlipError> {
-        config.validate()?;
+        config.check()?;
         // The lossless body's neutral angle starts the controller's search.
         let lossless = Body {
             damping: None,

@@ -462,7 +462,7 @@ impl Study {
 
 #[cfg(test)]
 mod tests {
-    use super::super::config::StudyConfig;
+    use super::super::config::{ConfigFile, StudyConfig};
     use super::*;
 
     #[test]

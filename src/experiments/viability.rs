@@ -42,7 +42,7 @@ use serde::{Deserialize, Serialize};
 
 use super::body::{lossless_body, Body, BodyKeys};
 use super::chunks::{build_maps, check_compared_methods, merge_chunks, run_chunks, write_outputs};
-use super::config::{parse_toml, MethodConfig};
+use super::config::{ConfigFile, MethodConfig};
 use super::gaits::{methods_with_exact, ApexConfig};
 use super::grid::Axis;
 use super::reproduce::RunOptions;
@@ -102,19 +102,13 @@ impl Default for ViabilityConfig {
     }
 }
 
+impl ConfigFile for ViabilityConfig {
+    fn check(&self) -> Result<(), SlipError> {
+        self.grid().map(drop)
+    }
+}
+
 impl ViabilityConfig {
-    /// Parses and checks a TOML study file.
-    pub fn from_toml(text: &str) -> Result<Self, SlipError> {
-        let config: ViabilityConfig = parse_toml(text)?;
-        config.grid()?;
-        Ok(config)
-    }
-
-    /// The configuration as TOML.
-    pub fn to_toml(&self) -> String {
-        toml::to_string(self).expect("a viability configuration serializes")
-    }
-
     /// The checked grid.
     pub fn grid(&self) -> Result<ViabilityGrid, SlipError> {
         self.grid.state.check("grid.state")?;

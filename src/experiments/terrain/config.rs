@@ -46,7 +46,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::{ControllerSpec, Target};
 use crate::error::{finite, positive, SlipError};
 use crate::experiments::body::{lossless_body_with_stiffness, Body, BodyKeys};
-use crate::experiments::config::parse_toml;
+use crate::experiments::config::ConfigFile;
 use crate::model::ApexState;
 use crate::stance::MethodSpec;
 use crate::terrain::{RandomTerrain, Terrain};
@@ -195,21 +195,8 @@ pub fn default_controllers() -> Vec<ControllerSpec> {
 /// The largest number of trials × strides × points accepted (a typo guard).
 const MAX_STRIDES_TOTAL: f64 = 1e10;
 
-impl TerrainConfig {
-    /// Reads a TOML experiment; errors name the line.
-    pub fn from_toml(text: &str) -> Result<Self, SlipError> {
-        let config: TerrainConfig = parse_toml(text)?;
-        config.validate()?;
-        Ok(config)
-    }
-
-    /// The configuration as TOML ([`TerrainConfig::from_toml`] reads it back).
-    pub fn to_toml(&self) -> String {
-        toml::to_string(self).expect("the configuration serializes")
-    }
-
-    /// Checks every value.
-    pub fn validate(&self) -> Result<(), SlipError> {
+impl ConfigFile for TerrainConfig {
+    fn check(&self) -> Result<(), SlipError> {
         self.body.check_keys(BodyKeys::LosslessWithStiffness)?;
         self.body.params()?;
         self.start.apex()?;
@@ -269,7 +256,9 @@ impl TerrainConfig {
         }
         Ok(())
     }
+}
 
+impl TerrainConfig {
     /// The controllers' keys, in order.
     pub fn keys(&self) -> Vec<String> {
         self.controllers.iter().map(ControllerSpec::key).collect()

@@ -27,6 +27,7 @@ use self::output::{
     RunRow,
 };
 use super::chunks::{common_config, write_outputs};
+use super::config::ConfigFile;
 use super::reproduce::{RunOptions, Shard};
 use crate::control::closed_loop::{run_trial, Trial};
 use crate::control::spec::Nominal;
@@ -62,7 +63,7 @@ pub struct Experiment {
 impl Experiment {
     /// Validates `config` and finds the nominal gait (the start apex's neutral angle).
     pub fn new(config: &TerrainConfig) -> Result<Self, SlipError> {
-        config.validate()?;
+        config.check()?;
         let params = config.body.params()?;
         let nominal = Nominal::of(&params, &config.start.apex()?)?;
         let fixed = match config.terrain {
