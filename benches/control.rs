@@ -11,11 +11,11 @@ use slipmap::control::{Deadbeat, DeadbeatOptions, Situation, Target};
 use slipmap::experiments::terrain::config::TerrainConfig;
 use slipmap::experiments::terrain::Experiment;
 use slipmap::stance::{ExactStance, MethodSpec, StanceMap};
-use slipmap::terrain::{LegPlacement, Terrain, TerrainApex};
+use slipmap::terrain::{LegPlacement, Terrain, WorldApex};
 
 /// The apexes of the exact deadbeat's trial 0 over `terrain`, each with the angle the
 /// decision before it took (the seed of the search).
-fn situations(e: &Experiment, terrain: &Terrain) -> Vec<(TerrainApex, f64)> {
+fn situations(e: &Experiment, terrain: &Terrain) -> Vec<(WorldApex, f64)> {
     let params = e.config().body.params().unwrap();
     let mut oracle = Deadbeat::new(
         ExactStance::default(),
@@ -24,7 +24,7 @@ fn situations(e: &Experiment, terrain: &Terrain) -> Vec<(TerrainApex, f64)> {
         DeadbeatOptions::default(),
     )
     .unwrap();
-    let start = TerrainApex {
+    let start = WorldApex {
         t: 0.0,
         x: 0.0,
         height: 1.0,

@@ -7,7 +7,7 @@ use slipmap::control::closed_loop::run_trial;
 use slipmap::control::spec::Nominal;
 use slipmap::control::{Controller, Deadbeat, DeadbeatOptions, FixedAngle, Target};
 use slipmap::stance::{ExactStance, GravityCorrected};
-use slipmap::terrain::{RandomTerrain, SplitMix64, TerrainApex};
+use slipmap::terrain::{RandomTerrain, SplitMix64, WorldApex};
 use slipmap::{ApexState, SlipError, SlipParams};
 
 fn main() -> Result<(), SlipError> {
@@ -25,7 +25,7 @@ fn main() -> Result<(), SlipError> {
         length: 400.0,
     }
     .generate(params.leg_length(), &mut SplitMix64::new(7))?;
-    let start = TerrainApex {
+    let start = WorldApex {
         t: 0.0,
         x: 0.0,
         height: 1.0,

@@ -57,17 +57,19 @@ impl Controls {
     }
 }
 
-/// An apex reached in the simulation, in world coordinates.
+/// An apex in world coordinates: of a simulation over flat ground or of a stride over a
+/// [`crate::terrain::Terrain`].
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct WorldApex {
     /// Time since the first apex (s).
     pub t: f64,
-    /// Horizontal position, the first apex at `x = 0` (m).
+    /// Horizontal position (m); a simulation puts its first apex at `x = 0`.
     pub x: f64,
-    /// Apex height (m).
+    /// Absolute height `Y` (m), in the frame of the ground levels: over flat ground, the apex
+    /// height.
     pub height: f64,
     /// Horizontal speed (m/s); negative only for the apex after a stride that
-    /// [`Outcome::Reverses`], which ends the simulation.
+    /// [`Outcome::Reverses`], which ends a simulation.
     pub speed: f64,
 }
 

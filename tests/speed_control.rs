@@ -8,7 +8,7 @@ use slipmap::control::{Aim, FixedAngle};
 use slipmap::experiments::config::ConfigFile;
 use slipmap::experiments::speed_control::{responses, run, Experiment, SpeedControlConfig};
 use slipmap::stance::ExactStance;
-use slipmap::terrain::{Terrain, TerrainApex};
+use slipmap::terrain::{Terrain, WorldApex};
 use slipmap::SlipParams;
 
 /// Seyfarth's runner with the shipped run's damped leg (ζ = 0.1).
@@ -22,8 +22,8 @@ fn runner() -> SlipParams {
         .unwrap()
 }
 
-fn start(height: f64, speed: f64) -> TerrainApex {
-    TerrainApex {
+fn start(height: f64, speed: f64) -> WorldApex {
+    WorldApex {
         t: 0.0,
         x: 0.0,
         height,
@@ -42,7 +42,7 @@ fn control(schedule: SpeedSchedule, options: SpeedOptions) -> SpeedControl<Exact
     SpeedControl::new(ExactStance::default(), schedule, seed(), options).unwrap()
 }
 
-fn fly(controller: &mut SpeedControl<ExactStance>, from: TerrainApex, strides: usize) -> Trial {
+fn fly(controller: &mut SpeedControl<ExactStance>, from: WorldApex, strides: usize) -> Trial {
     run_trial(
         &ExactStance::default(),
         controller,
@@ -57,7 +57,7 @@ fn fly(controller: &mut SpeedControl<ExactStance>, from: TerrainApex, strides: u
 }
 
 /// Per unit weight: `y + ẋ² / (2 g)` (m).
-fn energy_height(a: &TerrainApex) -> f64 {
+fn energy_height(a: &WorldApex) -> f64 {
     a.height + a.speed * a.speed / (2.0 * 9.81)
 }
 

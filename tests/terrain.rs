@@ -14,7 +14,7 @@ use slipmap::experiments::terrain::config::TerrainConfig;
 use slipmap::experiments::terrain::run as run_experiment;
 use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, Geyer};
-use slipmap::terrain::{terrain_stride, LegPlacement, StrideEnd, Terrain, TerrainApex};
+use slipmap::terrain::{terrain_stride, LegPlacement, StrideEnd, Terrain, WorldApex};
 use slipmap::{ApexState, SlipParams};
 
 fn runner() -> SlipParams {
@@ -26,8 +26,8 @@ fn runner() -> SlipParams {
         .unwrap()
 }
 
-fn apex(x: f64, height: f64, speed: f64) -> TerrainApex {
-    TerrainApex {
+fn apex(x: f64, height: f64, speed: f64) -> WorldApex {
+    WorldApex {
         t: 0.0,
         x,
         height,
@@ -41,7 +41,7 @@ const NEUTRAL: f64 = 0.4111649275185511;
 
 /// One deadbeat decision on the exact map and the exact plant's stride with it: returns the
 /// aim and the plant's next apex height above the ground under it.
-fn deadbeat_once(terrain: &Terrain, start: &TerrainApex, target: Target) -> (Aim, Option<f64>) {
+fn deadbeat_once(terrain: &Terrain, start: &WorldApex, target: Target) -> (Aim, Option<f64>) {
     let p = runner();
     let mut c = Deadbeat::new(
         ExactStance::default(),

@@ -7,7 +7,7 @@ use slipmap::control::closed_loop::run_trial as closed_loop_trial;
 use slipmap::control::spec::Nominal;
 use slipmap::control::{Aim, ControllerSpec, Target};
 use slipmap::error::{finite, positive};
-use slipmap::terrain::{Landing, RandomTerrain, SplitMix64, StrideEnd, Terrain, TerrainApex};
+use slipmap::terrain::{Landing, RandomTerrain, SplitMix64, StrideEnd, Terrain, WorldApex};
 use slipmap::ApexState;
 
 use crate::{body, build_map, put, value_error, LOSSLESS};
@@ -128,7 +128,7 @@ fn run_trial<'py>(
         Target::ApexHeight(h) => h,
         Target::Speed(_) => apex_height,
     };
-    let start = TerrainApex {
+    let start = WorldApex {
         t: 0.0,
         x: 0.0,
         height: terrain.height_at(0.0) + apex_height,

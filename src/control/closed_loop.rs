@@ -6,13 +6,13 @@ use super::{Aim, Command, Controller, Situation};
 use crate::error::SlipError;
 use crate::model::SlipParams;
 use crate::stance::StanceMap;
-use crate::terrain::{terrain_stride, Landing, StrideEnd, Terrain, TerrainApex, TerrainStep};
+use crate::terrain::{terrain_stride, Landing, StrideEnd, Terrain, TerrainStep, WorldApex};
 
 /// One stride of a closed-loop run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StrideRecord {
     /// The apex the stride started from.
-    pub start: TerrainApex,
+    pub start: WorldApex,
     /// The controller's command.
     pub command: Command,
     /// The plant's stride.
@@ -118,7 +118,7 @@ pub fn run_trial<P: StanceMap + ?Sized>(
     controller: &mut dyn Controller,
     params: &SlipParams,
     terrain: &Terrain,
-    start: &TerrainApex,
+    start: &WorldApex,
     strides: usize,
     target_height: f64,
     record: bool,

@@ -28,7 +28,7 @@ use crate::flight::check_touchdown_angle;
 use crate::math::brent::brent;
 use crate::model::SlipParams;
 use crate::stance::StanceMap;
-use crate::terrain::{terrain_stride, LegPlacement, StrideEnd, TerrainApex};
+use crate::terrain::{terrain_stride, LegPlacement, StrideEnd, WorldApex};
 
 /// What the deadbeat controller commands for the next apex.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -180,7 +180,7 @@ pub(crate) fn predicted_apex<M: StanceMap + ?Sized>(
     params: &SlipParams,
     s: &Situation,
     angle: f64,
-) -> Option<TerrainApex> {
+) -> Option<WorldApex> {
     let step = terrain_stride(
         model,
         params,

@@ -10,7 +10,7 @@
 //!
 //! ```
 //! use slipmap::control::{closed_loop::run_trial, Command, Controller, Situation};
-//! use slipmap::terrain::{LegPlacement, Terrain, TerrainApex};
+//! use slipmap::terrain::{LegPlacement, Terrain, WorldApex};
 //! use slipmap::stance::ExactStance;
 //! use slipmap::{SlipError, SlipParams};
 //!
@@ -25,7 +25,7 @@
 //! }
 //!
 //! let params = SlipParams::builder(20000.0).mass(80.0).leg_length(1.0).gravity(9.81).build()?;
-//! let start = TerrainApex { t: 0.0, x: 0.0, height: 1.0, speed: 5.0 };
+//! let start = WorldApex { t: 0.0, x: 0.0, height: 1.0, speed: 5.0 };
 //! let trial = run_trial(&ExactStance::default(), &mut SpeedRule, &params, &Terrain::flat(),
 //!                       &start, 5, 1.0, false)?;
 //! assert_eq!(trial.survived, 5);
@@ -47,7 +47,7 @@ pub use speed::{ApexTarget, SpeedControl, SpeedOptions, SpeedSchedule};
 
 use crate::error::SlipError;
 use crate::model::SlipParams;
-use crate::terrain::{LegPlacement, Terrain, TerrainApex};
+use crate::terrain::{LegPlacement, Terrain, WorldApex};
 
 /// What a controller knows when it decides: the apex just reached, the body, the terrain
 /// (a controller may ignore it: a blind one) and the stride's index.
@@ -56,7 +56,7 @@ pub struct Situation<'a> {
     /// The body's parameters (the plant's stiffness).
     pub params: &'a SlipParams,
     /// The apex reached, in world coordinates.
-    pub apex: TerrainApex,
+    pub apex: WorldApex,
     /// The ground ahead.
     pub terrain: &'a Terrain,
     /// Strides taken so far.

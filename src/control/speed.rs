@@ -50,7 +50,7 @@ use super::{Aim, Command, Controller, DeadbeatOptions, Situation};
 use crate::error::SlipError;
 use crate::flight::check_touchdown_angle;
 use crate::stance::StanceMap;
-use crate::terrain::{LegPlacement, TerrainApex};
+use crate::terrain::{LegPlacement, WorldApex};
 
 /// First step of the energy scan (the steps double), in units of the body's `m g l0`.
 pub const ENERGY_SCAN_STEP: f64 = 0.01;
@@ -255,13 +255,13 @@ pub struct SpeedDecision {
     /// The model's expectation; its predicted miss is of the speed (m/s).
     pub aim: Aim,
     /// The next apex the model predicts for this command (`None`: none).
-    pub predicted: Option<TerrainApex>,
+    pub predicted: Option<WorldApex>,
     /// Stance-map evaluations the decision took.
     pub model_evaluations: u32,
 }
 
 /// The inner solve at one angle: the energy input, whether it meets the energy, the apex.
-type EnergySolution = Option<(f64, bool, TerrainApex)>;
+type EnergySolution = Option<(f64, bool, WorldApex)>;
 
 /// Deadbeat control of apex height and speed with `model` as the controller's stance map
 /// (any [`StanceMap`] that models losses, as the plant's damping must be predicted).
@@ -270,7 +270,7 @@ type EnergySolution = Option<(f64, bool, TerrainApex)>;
 /// use slipmap::control::closed_loop::run_trial;
 /// use slipmap::control::speed::{ApexTarget, SpeedControl, SpeedOptions, SpeedSchedule};
 /// use slipmap::stance::ExactStance;
-/// use slipmap::terrain::{Terrain, TerrainApex};
+/// use slipmap::terrain::{Terrain, WorldApex};
 /// use slipmap::{SlipError, SlipParams};
 ///
 /// // A damped 80 kg runner (ζ = 0.1) held at 1 m and 4 m/s, its energy input at most 200 J.
@@ -279,7 +279,7 @@ type EnergySolution = Option<(f64, bool, TerrainApex)>;
 /// let options = SpeedOptions { max_energy_input: 200.0, ..SpeedOptions::default() };
 /// let mut control = SpeedControl::new(
 ///     ExactStance::default(), SpeedSchedule::constant(target)?, 0.4, options)?;
-/// let start = TerrainApex { t: 0.0, x: 0.0, height: 1.0, speed: 4.0 };
+/// let start = WorldApex { t: 0.0, x: 0.0, height: 1.0, speed: 4.0 };
 /// let trial = run_trial(&ExactStance::default(), &mut control, &body, &Terrain::flat(),
 ///                       &start, 3, 1.0, true)?;
 /// let last = trial.strides[2].step.next.unwrap();

@@ -53,7 +53,7 @@ use crate::error::{positive, SlipError};
 use crate::io::{csv_text, io_error, optional_cell};
 use crate::model::SlipParams;
 use crate::stance::{ExactStance, MethodSpec};
-use crate::terrain::{Terrain, TerrainApex};
+use crate::terrain::{Terrain, WorldApex};
 
 /// One segment of the schedule.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -224,7 +224,7 @@ pub fn responses(
     let (mut first, mut from_speed) = (0, start_speed);
     for &(strides, target) in schedule.segments() {
         let strides_here = trial.strides.iter().skip(first).take(strides);
-        let apexes: Vec<(TerrainApex, bool)> = strides_here
+        let apexes: Vec<(WorldApex, bool)> = strides_here
             .map_while(|s| {
                 let unreachable = matches!(s.command.aim, Aim::Unreachable { .. });
                 s.step.next.map(|n| (n, unreachable))
@@ -233,7 +233,7 @@ pub fn responses(
         if apexes.is_empty() {
             break;
         }
-        let ok = |a: &TerrainApex| (a.speed - target.speed).abs() <= within * target.speed;
+        let ok = |a: &WorldApex| (a.speed - target.speed).abs() <= within * target.speed;
         let strides_to_within = (apexes.len() == strides)
             .then(|| {
                 apexes
@@ -341,7 +341,7 @@ impl Experiment {
             self.initial_angle(),
             c.options,
         )?;
-        let start = TerrainApex {
+        let start = WorldApex {
             t: 0.0,
             x: 0.0,
             height: self.config.start.apex_height,

@@ -24,8 +24,9 @@ use std::io::Read;
 
 use crate::error::{finite, SlipError};
 
+pub use crate::simulate::WorldApex;
 pub use random::{RandomTerrain, SplitMix64};
-pub use stride::{terrain_stride, Landing, LegPlacement, StrideEnd, TerrainApex, TerrainStep};
+pub use stride::{terrain_stride, Landing, LegPlacement, StrideEnd, TerrainStep};
 
 /// Piecewise-constant ground height `h(x)` (m).
 #[derive(Debug, Clone, PartialEq)]

@@ -9,24 +9,12 @@ use crate::error::{finite, SlipError};
 use crate::math::brent::brent;
 use crate::model::{ApexState, Outcome, SlipParams};
 use crate::names::named_enum;
+use crate::simulate::WorldApex;
 use crate::stance::StanceMap;
 
 use super::Terrain;
 
-/// An apex over the terrain, in world coordinates.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct TerrainApex {
-    /// Time since the first apex (s).
-    pub t: f64,
-    /// Horizontal position (m).
-    pub x: f64,
-    /// Absolute height `Y` (m), in the frame of the ground levels.
-    pub height: f64,
-    /// Horizontal speed (m/s).
-    pub speed: f64,
-}
-
-impl TerrainApex {
+impl WorldApex {
     /// Height above the ground under the apex, `Y − h(x)` (the reported apex height).
     #[inline]
     pub fn height_above(&self, terrain: &Terrain) -> f64 {
@@ -115,7 +103,7 @@ pub struct TerrainStep {
     /// touched down.
     pub step: Option<Step>,
     /// The next apex, when `end` is [`StrideEnd::Apex`].
-    pub next: Option<TerrainApex>,
+    pub next: Option<WorldApex>,
 }
 
 /// Root tolerance of the retracting touchdown time (s).
@@ -125,7 +113,7 @@ const TIME_TOLERANCE: f64 = 1e-14;
 pub fn landing(
     params: &SlipParams,
     terrain: &Terrain,
-    apex: &TerrainApex,
+    apex: &WorldApex,
     leg: &LegPlacement,
 ) -> Result<Landing, SlipError> {
     let l0 = params.leg_length();
@@ -201,7 +189,7 @@ pub fn terrain_stride<M: StanceMap + ?Sized>(
     map: &M,
     params: &SlipParams,
     terrain: &Terrain,
-    apex: &TerrainApex,
+    apex: &WorldApex,
     leg: &LegPlacement,
 ) -> Result<TerrainStep, SlipError> {
     let landing = landing(params, terrain, apex, leg)?;
@@ -241,7 +229,7 @@ pub fn terrain_stride<M: StanceMap + ?Sized>(
         }
         return Ok(out);
     };
-    let reached = TerrainApex {
+    let reached = WorldApex {
         t: apex.t + step.touchdown.fall_time + t_stance + vy_lo / params.gravity(),
         x: apex.x + next.x,
         height: level + next.height,
@@ -272,8 +260,8 @@ mod tests {
             .unwrap()
     }
 
-    fn apex(height: f64) -> TerrainApex {
-        TerrainApex {
+    fn apex(height: f64) -> WorldApex {
+        WorldApex {
             t: 0.0,
             x: 0.0,
             height,

@@ -36,7 +36,7 @@ use crate::io::checkpoint::{open_chunk_dir, read_manifest, write_atomic};
 use crate::io::io_error;
 use crate::model::SlipParams;
 use crate::stance::ExactStance;
-use crate::terrain::{SplitMix64, Terrain, TerrainApex};
+use crate::terrain::{SplitMix64, Terrain, WorldApex};
 
 /// Name of the directory of finished chunks inside the output directory.
 pub const CHUNK_DIR: &str = "terrain-chunks";
@@ -129,8 +129,8 @@ impl Experiment {
     }
 
     /// The start apex, over flat ground at `x = 0`... or over the given ground there.
-    fn start(&self, terrain: &Terrain) -> TerrainApex {
-        TerrainApex {
+    fn start(&self, terrain: &Terrain) -> WorldApex {
+        WorldApex {
             t: 0.0,
             x: 0.0,
             height: terrain.height_at(0.0) + self.config.start.apex_height,
