@@ -134,7 +134,7 @@
 
 use super::geyer::approximate_stance_result;
 use super::method::{check_count, variant_name};
-use super::{NoLiftoff, PathResult, StanceMap, StanceResult};
+use super::{LiftoffResult, NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::brent::brent;
 use crate::model::{LiftoffRule, PolarState, SlipParams};
@@ -620,7 +620,7 @@ impl Damped {
         Ok((pass, liftoff))
     }
 
-    fn result(&self, params: &SlipParams, td: &PolarState) -> Result<StanceResult, SlipError> {
+    fn result(&self, params: &SlipParams, td: &PolarState) -> LiftoffResult {
         match self.predict(params, td) {
             Ok((pass, liftoff)) => Ok(approximate_stance_result(
                 params.leg_length(),
@@ -668,11 +668,7 @@ impl StanceMap for Damped {
         true
     }
 
-    fn liftoff(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-    ) -> Result<StanceResult, SlipError> {
+    fn liftoff(&self, params: &SlipParams, touchdown: &PolarState) -> LiftoffResult {
         self.result(params, touchdown)
     }
 

@@ -106,7 +106,7 @@ use crate::ode::{
     integrate, integrate_lanes, Arithmetic, DenseOutput, Direction, Event, EventFunctions,
     EventHit, LaneProblem, LaneSystem, Lanes, Observer, OdeError, OdeSystem, Options, Solution,
 };
-use crate::stance::{NoLiftoff, PathResult, StanceMap, StanceResult};
+use crate::stance::{LiftoffResult, NoLiftoff, PathResult, StanceMap, StanceResult};
 
 /// Smallest compression (in leg lengths) that a stance is integrated for; shallower dips are
 /// expanded in a Taylor series (see the module documentation).
@@ -370,11 +370,8 @@ impl ExactStance {
     /// [`StanceMap::liftoff`] on each, to the last bit. Lossless stances
     /// ([`SlipParams::is_lossless`]) are integrated [`LANES`] at a time in lockstep
     /// ([`crate::ode::integrate_lanes`]); the others one at a time.
-    pub fn liftoffs(
-        &self,
-        stances: &[(SlipParams, PolarState)],
-    ) -> Vec<Result<StanceResult, SlipError>> {
-        let mut out: Vec<Option<Result<StanceResult, SlipError>>> = std::iter::repeat_with(|| None)
+    pub fn liftoffs(&self, stances: &[(SlipParams, PolarState)]) -> Vec<LiftoffResult> {
+        let mut out: Vec<Option<LiftoffResult>> = std::iter::repeat_with(|| None)
             .take(stances.len())
             .collect();
         let mut queue = Vec::with_capacity(stances.len());
@@ -970,18 +967,11 @@ impl StanceMap for ExactStance {
         true
     }
 
-    fn liftoffs(
-        &self,
-        stances: &[(SlipParams, PolarState)],
-    ) -> Vec<Result<StanceResult, SlipError>> {
+    fn liftoffs(&self, stances: &[(SlipParams, PolarState)]) -> Vec<LiftoffResult> {
         ExactStance::liftoffs(self, stances)
     }
 
-    fn liftoff(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-    ) -> Result<StanceResult, SlipError> {
+    fn liftoff(&self, params: &SlipParams, touchdown: &PolarState) -> LiftoffResult {
         Ok(self.run(params, touchdown, None)?.result)
     }
 

@@ -61,7 +61,9 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use super::{check_touchdown, NoLiftoff, PathResult, StanceMap, StancePath, StanceResult};
+use super::{
+    check_touchdown, LiftoffResult, NoLiftoff, PathResult, StanceMap, StancePath, StanceResult,
+};
 use crate::error::SlipError;
 use crate::model::{PolarState, SlipParams};
 
@@ -132,11 +134,7 @@ impl StanceMap for Geyer {
     }
 
     #[inline]
-    fn liftoff(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-    ) -> Result<StanceResult, SlipError> {
+    fn liftoff(&self, params: &SlipParams, touchdown: &PolarState) -> LiftoffResult {
         Ok(GeyerTrajectory::prediction(
             GeyerTrajectory::with_angular_rate(params, touchdown, touchdown.angle_rate),
         ))

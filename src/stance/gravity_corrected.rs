@@ -43,7 +43,7 @@
 //! [`super::geyer`], judged on the second evaluation.
 
 use super::geyer::{checked_trajectory, GeyerTrajectory, TouchdownConstants};
-use super::{PathResult, StanceMap, StanceResult};
+use super::{LiftoffResult, PathResult, StanceMap};
 use crate::error::SlipError;
 use crate::model::{PolarState, SlipParams};
 
@@ -174,11 +174,7 @@ impl StanceMap for GravityCorrected {
     }
 
     #[inline]
-    fn liftoff(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-    ) -> Result<StanceResult, SlipError> {
+    fn liftoff(&self, params: &SlipParams, touchdown: &PolarState) -> LiftoffResult {
         Ok(GeyerTrajectory::prediction(
             corrected(params, touchdown).map(|(_, trajectory)| trajectory),
         ))

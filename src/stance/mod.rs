@@ -184,6 +184,10 @@ pub type StancePath = Vec<(f64, PolarState)>;
 /// off), or an error on invalid input.
 pub type PathResult = Result<Option<StancePath>, SlipError>;
 
+/// What [`StanceMap::liftoff`] and [`stance`] return: the liftoff state with the stance's
+/// outcome, or an error on invalid input.
+pub type LiftoffResult = Result<StanceResult, SlipError>;
+
 /// A map from the touchdown state to the liftoff state of one stance.
 ///
 /// Implementations receive a touchdown state that [`stance`] has validated: finite, leg at
@@ -207,19 +211,12 @@ pub trait StanceMap: Send + Sync {
     }
 
     /// Predicts the liftoff state from the touchdown state.
-    fn liftoff(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-    ) -> Result<StanceResult, SlipError>;
+    fn liftoff(&self, params: &SlipParams, touchdown: &PolarState) -> LiftoffResult;
 
     /// [`StanceMap::liftoff`] of every stance of `stances`, in order (the default calls it on
     /// each). A map that computes several stances faster together overrides it, with the same
     /// results; [`ExactStance`] integrates them in lockstep. Call maps through [`stances`].
-    fn liftoffs(
-        &self,
-        stances: &[(SlipParams, PolarState)],
-    ) -> Vec<Result<StanceResult, SlipError>> {
+    fn liftoffs(&self, stances: &[(SlipParams, PolarState)]) -> Vec<LiftoffResult> {
         stances
             .iter()
             .map(|(params, touchdown)| self.liftoff(params, touchdown))
@@ -252,18 +249,11 @@ impl<T: StanceMap + ?Sized> StanceMap for Box<T> {
     }
 
     #[inline]
-    fn liftoff(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-    ) -> Result<StanceResult, SlipError> {
+    fn liftoff(&self, params: &SlipParams, touchdown: &PolarState) -> LiftoffResult {
         (**self).liftoff(params, touchdown)
     }
 
-    fn liftoffs(
-        &self,
-        stances: &[(SlipParams, PolarState)],
-    ) -> Vec<Result<StanceResult, SlipError>> {
+    fn liftoffs(&self, stances: &[(SlipParams, PolarState)]) -> Vec<LiftoffResult> {
         (**self).liftoffs(stances)
     }
 
@@ -287,7 +277,7 @@ pub fn stance<M: StanceMap + ?Sized>(
     map: &M,
     params: &SlipParams,
     touchdown: &PolarState,
-) -> Result<StanceResult, SlipError> {
+) -> LiftoffResult {
     Ok(match before_stance(map, params, touchdown)? {
         Some(result) => result,
         None => checked(map.liftoff(params, touchdown)?),
@@ -299,8 +289,8 @@ pub fn stance<M: StanceMap + ?Sized>(
 pub fn stances<M: StanceMap + ?Sized>(
     map: &M,
     stances: &[(SlipParams, PolarState)],
-) -> Vec<Result<StanceResult, SlipError>> {
-    let mut out: Vec<Option<Result<StanceResult, SlipError>>> = Vec::with_capacity(stances.len());
+) -> Vec<LiftoffResult> {
+    let mut out: Vec<Option<LiftoffResult>> = Vec::with_capacity(stances.len());
     let mut pending = Vec::with_capacity(stances.len());
     for (params, touchdown) in stances {
         match before_stance(map, params, touchdown) {

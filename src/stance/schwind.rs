@@ -68,7 +68,7 @@
 
 use super::geyer::{approximate_stance_result, GeyerTrajectory};
 use super::method::variant_name;
-use super::{check_touchdown, NoLiftoff, PathResult, StanceMap, StanceResult};
+use super::{check_touchdown, LiftoffResult, NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::quartic_real_roots;
 use crate::model::{PolarState, SlipParams};
@@ -459,11 +459,7 @@ impl StanceMap for Schwind {
          Saranli, Morgul, ICRA 2009, Sec. II-C"
     }
 
-    fn liftoff(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-    ) -> Result<StanceResult, SlipError> {
+    fn liftoff(&self, params: &SlipParams, touchdown: &PolarState) -> LiftoffResult {
         Ok(match self.predict(params, touchdown) {
             Ok(p) => approximate_stance_result(
                 params.leg_length(),

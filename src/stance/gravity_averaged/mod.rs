@@ -122,7 +122,7 @@
 use super::geyer::{approximate_stance_result, GeyerTrajectory};
 use super::gravity_corrected::paper_correction;
 use super::method::{check_count, variant_name};
-use super::{NoLiftoff, PathResult, StanceMap, StanceResult};
+use super::{LiftoffResult, NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::model::{PolarState, SlipParams};
 
@@ -597,11 +597,7 @@ impl StanceMap for GravityAveraged {
          kernel, radial force linearised at the mean compression, energy-consistent liftoff"
     }
 
-    fn liftoff(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-    ) -> Result<StanceResult, SlipError> {
+    fn liftoff(&self, params: &SlipParams, touchdown: &PolarState) -> LiftoffResult {
         Ok(self.result(params, touchdown))
     }
 
