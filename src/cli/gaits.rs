@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use slipmap::experiments::config::ConfigFile;
 use slipmap::experiments::gaits::{merge_gaits, run_gaits, GaitsConfig};
@@ -64,22 +64,6 @@ impl StudyArgs {
             .unwrap_or_else(|| Path::new("results").join(default))
     }
 
-    /// The configuration read from --config with `parse`, or `default()` without one.
-    fn config<T>(
-        &self,
-        parse: impl Fn(&str) -> Result<T, SlipError>,
-        default: impl Fn() -> T,
-    ) -> Result<T> {
-        match &self.config {
-            Some(path) => {
-                let text = std::fs::read_to_string(path)
-                    .with_context(|| format!("reading {}", path.display()))?;
-                parse(&text).with_context(|| format!("in {}", path.display()))
-            }
-            None => Ok(default()),
-        }
-    }
-
     fn options(&self) -> RunOptions {
         RunOptions {
             resume: self.resume,
@@ -107,14 +91,12 @@ type Runner<C, R> =
 /// How a study runs: its default output folder, configuration and progress units.
 struct Study<C, R> {
     name: &'static str,
-    parse: fn(&str) -> Result<C, SlipError>,
-    default: fn() -> C,
     work: fn(&C) -> u64,
     run: Runner<C, R>,
     merge: fn(&[PathBuf], &Path) -> Result<R, SlipError>,
 }
 
-impl<C, R> Study<C, R> {
+impl<C: ConfigFile + Default, R> Study<C, R> {
     /// Runs (with a progress bar) or merges, as the flags say; returns the output folder.
     fn execute(&self, args: &StudyArgs) -> Result<(PathBuf, R)> {
         let out = args.out(self.name);
@@ -122,7 +104,7 @@ impl<C, R> Study<C, R> {
             let run = (self.merge)(&args.merge, &out)?;
             return Ok((out, run));
         }
-        let config = args.config(self.parse, self.default)?;
+        let config: C = super::reproduce::read_config(args.config.as_deref())?;
         let bar = super::progress::bar(args.quiet, (self.work)(&config), self.name);
         let run = (self.run)(
             &config,
@@ -139,8 +121,6 @@ impl<C, R> Study<C, R> {
 pub fn run_gaits_command(args: StudyArgs) -> Result<()> {
     let (out, run) = Study {
         name: "gaits",
-        parse: GaitsConfig::from_toml,
-        default: GaitsConfig::default,
         work: GaitsConfig::work,
         run: run_gaits,
         merge: merge_gaits,
@@ -175,8 +155,6 @@ pub fn run_gaits_command(args: StudyArgs) -> Result<()> {
 pub fn run_viability_command(args: StudyArgs) -> Result<()> {
     let (out, run) = Study {
         name: "viability",
-        parse: ViabilityConfig::from_toml,
-        default: ViabilityConfig::default,
         work: ViabilityConfig::work,
         run: run_viability,
         merge: merge_viability,

@@ -97,27 +97,19 @@ pub struct MergeArgs {
 }
 
 /// The configuration in the TOML file `path`, or the built-in one without a file.
-pub(super) fn read_config<T>(
-    path: Option<&std::path::Path>,
-    parse: impl Fn(&str) -> Result<T, slipmap::SlipError>,
-    default: impl FnOnce() -> T,
-) -> Result<T> {
+pub(super) fn read_config<T: ConfigFile + Default>(path: Option<&std::path::Path>) -> Result<T> {
     match path {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("reading {}", path.display()))?;
-            parse(&text).with_context(|| format!("in {}", path.display()))
+            T::from_toml(&text).with_context(|| format!("in {}", path.display()))
         }
-        None => Ok(default()),
+        None => Ok(T::default()),
     }
 }
 
 pub fn run(args: ReproduceArgs) -> Result<()> {
-    let config = read_config(
-        args.config.as_deref(),
-        StudyConfig::from_toml,
-        StudyConfig::default,
-    )?;
+    let config: StudyConfig = read_config(args.config.as_deref())?;
     let study = config.study()?;
     let work = study.work(&(0..study.grid.len()));
     let bar = super::progress::bar(args.run.quiet, work, "reproduce");

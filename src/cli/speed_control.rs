@@ -2,7 +2,6 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
-use slipmap::experiments::config::ConfigFile;
 use slipmap::experiments::speed_control::{run, SpeedControlConfig};
 
 pub const EXAMPLE: &str = "Examples:
@@ -23,11 +22,7 @@ pub struct SpeedControlArgs {
 }
 
 pub fn run_speed_control(args: SpeedControlArgs) -> Result<()> {
-    let config = super::reproduce::read_config(
-        args.config.as_deref(),
-        SpeedControlConfig::from_toml,
-        SpeedControlConfig::default,
-    )?;
+    let config: SpeedControlConfig = super::reproduce::read_config(args.config.as_deref())?;
     let done = run(&config, &args.out)?;
     println!(
         "{:<10} {:>14} {:>16} {:>14} {:>16}",

@@ -2,7 +2,6 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
-use slipmap::experiments::config::ConfigFile;
 use slipmap::experiments::terrain::config::TerrainConfig;
 use slipmap::experiments::terrain::output::PointSummary;
 use slipmap::experiments::terrain::{merge, run, Experiment, TerrainRun};
@@ -29,11 +28,7 @@ pub struct TerrainArgs {
 }
 
 pub fn run_terrain(args: TerrainArgs) -> Result<()> {
-    let config = super::reproduce::read_config(
-        args.config.as_deref(),
-        TerrainConfig::from_toml,
-        TerrainConfig::default,
-    )?;
+    let config: TerrainConfig = super::reproduce::read_config(args.config.as_deref())?;
     let work = Experiment::new(&config)?.work();
     let bar = super::progress::bar(args.run.quiet, work, "terrain");
     let options = args.run.options();
