@@ -15,8 +15,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::config::body_keys;
-use super::config::{checked_option, is_rest_length, is_zero};
+use super::config::checked_option;
 use crate::error::{positive, SlipError};
+use crate::model::{is_rest_length, is_zero};
 use crate::model::{LiftoffRule, Losses, SlipParams};
 
 checked_option!(stiffness, |v| positive("body.stiffness", v));

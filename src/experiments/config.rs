@@ -39,6 +39,7 @@ use super::example::ExampleCondition;
 use super::grid::Grid;
 use super::study::{NamedMap, Study, Validity};
 use crate::error::{positive, SlipError};
+use crate::model::{is_rest_length, is_zero};
 use crate::model::{LiftoffRule, Losses};
 use crate::stance::exact::DEFAULT_TOLERANCE;
 use crate::stance::{ExactStance, GravityAveragedOptions, MeanPoint, MethodSpec, SchwindOptions};
@@ -138,15 +139,6 @@ pub struct StudyParameters {
     /// The liftoff rule.
     #[serde(skip_serializing_if = "is_rest_length")]
     pub liftoff: LiftoffRule,
-}
-
-// Lossless parameters are written to study.toml as before losses were modelled.
-pub(super) fn is_zero(value: &f64) -> bool {
-    *value == 0.0
-}
-
-pub(super) fn is_rest_length(rule: &LiftoffRule) -> bool {
-    *rule == LiftoffRule::RestLength
 }
 
 impl StudyParameters {

@@ -22,5 +22,6 @@ mod params;
 mod state;
 
 pub use outcome::Outcome;
+pub(crate) use params::{is_rest_length, is_zero};
 pub use params::{LiftoffRule, Losses, SlipParams, SlipParamsBuilder};
 pub use state::{ApexState, CartesianState, PolarState};

@@ -41,13 +41,13 @@ pub struct SlipParams {
     liftoff: LiftoffRule,
 }
 
-// The lossless defaults are left out of serialized parameters, which therefore read as before
-// losses were modelled.
-fn is_zero(value: &f64) -> bool {
+// The lossless defaults are left out of serialized parameters and configurations, which
+// therefore read as before losses were modelled.
+pub(crate) fn is_zero(value: &f64) -> bool {
     *value == 0.0
 }
 
-fn is_rest_length(rule: &LiftoffRule) -> bool {
+pub(crate) fn is_rest_length(rule: &LiftoffRule) -> bool {
     *rule == LiftoffRule::RestLength
 }
 
