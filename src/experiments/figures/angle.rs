@@ -8,7 +8,7 @@ use super::axes::{
     Y_LABEL_AREA,
 };
 use super::style::{legend, marker, px, stroke, upx, Look, Palette, Swatch, LINE, THIN};
-use super::{Chart, Drawn, Metric, Root};
+use super::{Chart, Drawn, Metric, Root, SummaryFigure};
 use crate::experiments::stats::Summary;
 
 /// A logarithmic error axis when the methods' positive means span more than two decades.
@@ -30,12 +30,11 @@ pub(super) fn method_entries(keys: &[String], palette: &Palette) -> Vec<(Swatch,
 pub(super) fn draw_angle<DB: DrawingBackend>(
     root: &Root<DB>,
     area: &Root<DB>,
-    s: &Summary,
-    palette: &Palette,
-    keys: &[String],
+    figure: &SummaryFigure,
     metric: Metric,
     log: bool,
 ) -> Drawn<DB> {
+    let (s, palette, keys) = (figure.summary, figure.palette, figure.keys);
     let area = legend(area, &method_entries(keys, palette))?;
     let angles = &s.grid.relative_angle;
     let (x0, x1) = axis_range(angles);

@@ -3,17 +3,15 @@
 use plotters::prelude::*;
 
 use super::axes::{axis_range, cell_edges, chart, linear_labels, mesh, Y_LABEL_AREA};
-use super::style::{legend, stroke, upx, Palette, Swatch, EMPTY};
-use super::{Drawn, Metric, Root};
-use crate::experiments::stats::Summary;
+use super::style::{legend, stroke, upx, Swatch, EMPTY};
+use super::{Drawn, Metric, Root, SummaryFigure};
 
 pub(super) fn draw_best<DB: DrawingBackend>(
     area: &Root<DB>,
-    s: &Summary,
-    palette: &Palette,
-    keys: &[String],
+    figure: &SummaryFigure,
     metric: Metric,
 ) -> Drawn<DB> {
+    let (s, palette, keys) = (figure.summary, figure.palette, figure.keys);
     let mut entries: Vec<(Swatch, String)> = keys
         .iter()
         .map(|k| (Swatch::Block(palette.look(k).color.to_rgba()), k.clone()))

@@ -5,8 +5,8 @@ use plotters::prelude::*;
 
 use super::angle::method_entries;
 use super::axes::{axis_range, chart, decades, linear_labels, log_axis, mesh, note, Y_LABEL_AREA};
-use super::style::{legend, marker, stroke, upx, Look, Palette, Swatch, LINE, STATISTIC, THIN};
-use super::{Chart, Drawn, Root};
+use super::style::{legend, marker, stroke, upx, Look, Swatch, LINE, STATISTIC, THIN};
+use super::{Chart, Drawn, Root, SummaryFigure};
 use crate::experiments::stats::{MethodSummary, Summary};
 
 /// `(ζ, value)` of one method in every damping bin where `value` has one.
@@ -46,10 +46,9 @@ fn draw_line<DB: DrawingBackend, Y: Ranged<ValueType = f64>>(
 pub(super) fn draw_damping<DB: DrawingBackend>(
     root: &Root<DB>,
     area: &Root<DB>,
-    s: &Summary,
-    palette: &Palette,
-    keys: &[String],
+    figure: &SummaryFigure,
 ) -> Drawn<DB> {
+    let (s, palette, keys) = (figure.summary, figure.palette, figure.keys);
     let mut entries = method_entries(keys, palette);
     entries.push((Swatch::Marker(STATISTIC, false), "mean (thick)".into()));
     entries.push((Swatch::Marker(STATISTIC, true), "maximum (thin)".into()));

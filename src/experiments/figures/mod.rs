@@ -46,6 +46,15 @@ type Root<DB> = DrawingArea<DB, Shift>;
 type Drawn<DB, T = ()> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 type Chart<'a, DB, X, Y> = ChartContext<'a, DB, Cartesian2d<X, Y>>;
 
+/// What the figures of a study's summary draw: the summary, the methods' looks and the keys
+/// of the methods shown, in order.
+#[derive(Clone, Copy)]
+struct SummaryFigure<'a> {
+    summary: &'a Summary,
+    palette: &'a Palette,
+    keys: &'a [String],
+}
+
 /// The methods a figure shows, and how its title names them.
 struct MethodSet<'a> {
     keys: &'a [String],
@@ -133,6 +142,11 @@ pub(crate) fn render_all(
         keys: all,
         name: all_name,
     };
+    let figure = |keys| SummaryFigure {
+        summary,
+        palette: &palette,
+        keys,
+    };
     jobs.push((
         "fig4_summary".into(),
         FIG4.into(),
@@ -140,7 +154,7 @@ pub(crate) fn render_all(
             "Fig. 4 · {}: PE_ap and PE_lov over all valid conditions",
             everything.name
         ),
-        Fig::Summary(summary, &palette, &everything),
+        Fig::Summary(figure(everything.keys)),
     ));
     for metric in [Metric::Ap, Metric::Lov] {
         for (suffix, set) in &sets {
@@ -154,7 +168,7 @@ pub(crate) fn render_all(
                     set.name,
                     metric.name()
                 ),
-                Fig::Angle(summary, &palette, set, metric, log),
+                Fig::Angle(figure(set.keys), metric, log),
             ));
         }
     }
@@ -169,7 +183,7 @@ pub(crate) fn render_all(
                     set.name,
                     metric.name()
                 ),
-                Fig::Best(summary, &palette, set, metric),
+                Fig::Best(figure(set.keys), metric),
             ));
         }
     }
@@ -181,7 +195,7 @@ pub(crate) fn render_all(
                 "{}: PE_ap and failures by leg damping ratio ζ",
                 everything.name
             ),
-            Fig::Damping(summary, &palette, &everything),
+            Fig::Damping(figure(everything.keys)),
         ));
     }
     if let Some(e) = example {
@@ -330,10 +344,10 @@ impl Metric {
 
 /// A figure and what it reads.
 enum Fig<'a> {
-    Summary(&'a Summary, &'a Palette, &'a MethodSet<'a>),
-    Angle(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric, bool),
-    Best(&'a Summary, &'a Palette, &'a MethodSet<'a>, Metric),
-    Damping(&'a Summary, &'a Palette, &'a MethodSet<'a>),
+    Summary(SummaryFigure<'a>),
+    Angle(SummaryFigure<'a>, Metric, bool),
+    Best(SummaryFigure<'a>, Metric),
+    Damping(SummaryFigure<'a>),
     Stride(&'a StrideExample, &'a Palette),
     /// A simulation's strides, each with its map's curve, and the legend's label.
     Strides(&'a [StridePaths<'a>], &'a str, f64, &'a Palette),
@@ -348,12 +362,10 @@ impl Fig<'_> {
         root.fill(&WHITE)?;
         let area = titled(root, title)?;
         match *self {
-            Fig::Summary(s, p, set) => draw_summary(root, &area, s, p, set.keys),
-            Fig::Angle(s, p, set, metric, log) => {
-                draw_angle(root, &area, s, p, set.keys, metric, log)
-            }
-            Fig::Best(s, p, set, metric) => draw_best(&area, s, p, set.keys, metric),
-            Fig::Damping(s, p, set) => draw_damping(root, &area, s, p, set.keys),
+            Fig::Summary(f) => draw_summary(root, &area, &f),
+            Fig::Angle(f, metric, log) => draw_angle(root, &area, &f, metric, log),
+            Fig::Best(f, metric) => draw_best(&area, &f, metric),
+            Fig::Damping(f) => draw_damping(root, &area, &f),
             Fig::Stride(e, p) => draw_stride(root, &area, e, p),
             Fig::Strides(strides, label, leg_length, p) => {
                 let entries = [(Swatch::Line(TRUTH, false), label.to_string())];

@@ -4,17 +4,16 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
 use super::axes::{chart, decades, log_axis, mesh, note, MARGIN};
-use super::style::{anchored, fpx, legend, marker, px, upx, Palette, Swatch, STATISTIC, TICK_TEXT};
-use super::{Drawn, Metric, Root};
-use crate::experiments::stats::{Moments, Summary};
+use super::style::{anchored, fpx, legend, marker, px, upx, Swatch, STATISTIC, TICK_TEXT};
+use super::{Drawn, Metric, Root, SummaryFigure};
+use crate::experiments::stats::Moments;
 
 pub(super) fn draw_summary<DB: DrawingBackend>(
     root: &Root<DB>,
     area: &Root<DB>,
-    s: &Summary,
-    palette: &Palette,
-    keys: &[String],
+    figure: &SummaryFigure,
 ) -> Drawn<DB> {
+    let (s, palette, keys) = (figure.summary, figure.palette, figure.keys);
     let area = legend(
         area,
         &[
