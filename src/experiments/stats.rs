@@ -244,6 +244,17 @@ struct Bin {
     methods: Vec<MethodSample>,
 }
 
+impl Bin {
+    /// Each method's `stats`, by its key (`order` names the methods in `self.methods`' order).
+    fn by_method<T>(&self, order: &[String], stats: fn(&MethodSample) -> T) -> BTreeMap<String, T> {
+        order
+            .iter()
+            .zip(&self.methods)
+            .map(|(key, m)| (key.clone(), stats(m)))
+            .collect()
+    }
+}
+
 /// What the statistics need of one method on one valid condition.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum MethodErrors {
@@ -385,21 +396,9 @@ impl SummaryBuilder {
         let grid = self.grid;
         let order = &self.order;
         let (na, nk) = (grid.relative_angle.count, grid.stiffness.count);
-        let per_method = |bin: &Bin| -> BTreeMap<String, BinStats> {
-            order
-                .iter()
-                .zip(&bin.methods)
-                .map(|(key, m)| (key.clone(), m.bin_stats()))
-                .collect()
-        };
+        let per_method = |bin: &Bin| bin.by_method(order, MethodSample::bin_stats);
+        let summaries = |bin: &Bin| bin.by_method(order, MethodSample::summary);
         let all = &self.bins[0];
-        let summaries = |bin: &Bin| -> BTreeMap<String, MethodSummary> {
-            order
-                .iter()
-                .zip(&bin.methods)
-                .map(|(key, m)| (key.clone(), m.summary()))
-                .collect()
-        };
         let methods = summaries(all);
         let by_relative_angle = self.bins[1..1 + na]
             .iter()
