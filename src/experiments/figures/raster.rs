@@ -1,0 +1,382 @@
+//! The PNG figures' drawing backend: plotters' bitmap drawing with its slow paths replaced.
+//!
+//! plotters outlines and rasterizes every glyph of every text it draws, blends every pixel of
+//! the glyph's box, covered or not, allocates a vector per scan line when it fills a polygon
+//! (every line wider than a pixel is one), and blends a pixel through a library call for the
+//! floor of its weight. [`Raster`] keeps each rasterized glyph (per character and size, on the
+//! drawing thread) with its covered pixels only, fills polygons with the same scan lines into
+//! reused vectors, and blends with the same integer weights, so that the pixels are the same
+//! as plotters' bitmap backend draws; rectangles, axis-parallel lines and images go to that
+//! backend unchanged.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::sync::OnceLock;
+
+use ab_glyph::{Font, FontRef, ScaleFont};
+use plotters::backend::BitMapBackend;
+use plotters_backend::text_anchor::{HPos, VPos};
+use plotters_backend::{
+    rasterizer, BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend,
+    DrawingErrorKind, FontStyle,
+};
+
+use super::style::FAMILY;
+
+/// Bytes per RGB pixel.
+const PIXEL: usize = 3;
+
+/// A bitmap of RGB pixels that plotters draws into.
+pub(super) struct Raster<'a> {
+    pixels: &'a mut [u8],
+    size: (u32, u32),
+}
+
+impl<'a> Raster<'a> {
+    /// Draws into `pixels`, `size.1` rows of `size.0` RGB pixels.
+    pub(super) fn with_buffer(pixels: &'a mut [u8], size: (u32, u32)) -> Self {
+        debug_assert_eq!(pixels.len(), size.0 as usize * size.1 as usize * PIXEL);
+        Raster { pixels, size }
+    }
+
+    /// plotters' bitmap backend on the same pixels, for the shapes it fills directly.
+    fn bitmap(&mut self) -> BitMapBackend<'_> {
+        BitMapBackend::with_buffer(self.pixels, self.size)
+    }
+}
+
+type Failure = DrawingErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
+
+/// A glyph as plotters places it: its vertical offset from the text's top and its covered
+/// pixels `(x, y, coverage)` in the order plotters draws them.
+struct Glyph {
+    y_shift: i32,
+    pixels: Vec<(i32, i32, f32)>,
+}
+
+thread_local! {
+    /// Rasterized glyphs by (character, size bits); `None` for a glyph without outline.
+    static GLYPHS: RefCell<HashMap<(char, u32), Option<Glyph>>> = RefCell::new(HashMap::new());
+}
+
+/// The figures' font (the same DejaVu Sans that is registered with plotters), or `None` when
+/// it does not parse (then plotters' own text drawing reports it).
+fn font() -> Option<&'static FontRef<'static>> {
+    static FONT: OnceLock<Option<FontRef<'static>>> = OnceLock::new();
+    FONT.get_or_init(|| FontRef::try_from_slice(dejavu::sans::regular()).ok())
+        .as_ref()
+}
+
+/// Calls `draw(x, y, coverage)` for every covered pixel of `text` at `size`, relative to the
+/// text's origin: plotters' layout (kerning, whole-pixel glyph offsets), glyphs from the cache.
+fn each_text_pixel<E>(
+    font: &FontRef<'static>,
+    size: f64,
+    text: &str,
+    mut draw: impl FnMut(i32, i32, f32) -> Result<(), E>,
+) -> Result<(), E> {
+    let scaled = font.as_scaled(size as f32);
+    GLYPHS.with(|cache| {
+        let mut cache = cache.borrow_mut();
+        let mut x_shift = 0f32;
+        let mut prev = None;
+        for c in text.chars() {
+            if let Some(pc) = prev {
+                x_shift += scaled.kern(scaled.glyph_id(pc), scaled.glyph_id(c));
+            }
+            prev = Some(c);
+            let glyph = cache
+                .entry((c, (size as f32).to_bits()))
+                .or_insert_with(|| {
+                    scaled.outline_glyph(scaled.scaled_glyph(c)).map(|q| {
+                        let mut pixels = Vec::new();
+                        q.draw(|x, y, coverage| {
+                            // An uncovered pixel blends with alpha 0: nothing to draw.
+                            if coverage > 0.0 {
+                                pixels.push((x as i32, y as i32, coverage));
+                            }
+                        });
+                        Glyph {
+                            y_shift: ((size as f32) / 2.0 + q.px_bounds().min.y) as i32,
+                            pixels,
+                        }
+                    })
+                });
+            if let Some(glyph) = glyph {
+                let x = x_shift as i32;
+                for &(gx, gy, coverage) in &glyph.pixels {
+                    draw(gx + x, gy + glyph.y_shift, coverage)?;
+                }
+            }
+            x_shift += scaled.h_advance(scaled.glyph_id(c));
+        }
+        Ok(())
+    })
+}
+
+/// plotters' blend of one channel with weight `a / 256`.
+fn blend(prev: &mut u8, new: u8, a: u64) {
+    if new > *prev {
+        *prev += (u64::from(new - *prev) * a / 256) as u8
+    } else {
+        *prev -= (u64::from(*prev - new) * a / 256) as u8
+    }
+}
+
+/// An edge of a polygon on plotters' scan lines: `epoch` of `total_epoch` lines done, its
+/// position across them going from `slave_begin` to `slave_end`.
+#[derive(Clone, Copy)]
+struct Edge {
+    epoch: u32,
+    total_epoch: u32,
+    slave_begin: i32,
+    slave_end: i32,
+}
+
+impl Edge {
+    /// The edge from `from` to `to` swept along x; `None` when it is parallel to the sweep.
+    fn sweep(mut from: BackendCoord, mut to: BackendCoord) -> Option<Edge> {
+        if from.0 == to.0 {
+            return None;
+        }
+        if from.0 > to.0 {
+            std::mem::swap(&mut from, &mut to);
+        }
+        Some(Edge {
+            epoch: 0,
+            total_epoch: (to.0 - from.0) as u32,
+            slave_begin: from.1,
+            slave_end: to.1,
+        })
+    }
+
+    fn master_pos(&self) -> i32 {
+        (self.total_epoch - self.epoch) as i32
+    }
+
+    fn slave_pos(&self) -> f64 {
+        f64::from(self.slave_begin)
+            + (i64::from(self.slave_end - self.slave_begin) * i64::from(self.epoch)) as f64
+                / f64::from(self.total_epoch)
+    }
+}
+
+impl DrawingBackend for Raster<'_> {
+    type ErrorType = <BitMapBackend<'static> as DrawingBackend>::ErrorType;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn ensure_prepared(&mut self) -> Result<(), Failure> {
+        Ok(())
+    }
+
+    fn present(&mut self) -> Result<(), Failure> {
+        Ok(())
+    }
+
+    /// plotters' RGB pixel: set from an alpha of 255/256 on, else blended with weight
+    /// `⌊256 α⌋ / 256` (the cast truncates, which is the floor of a positive weight).
+    fn draw_pixel(&mut self, (x, y): BackendCoord, color: BackendColor) -> Result<(), Failure> {
+        let (w, h) = self.size;
+        if x < 0 || y < 0 || x as u32 >= w || y as u32 >= h {
+            return Ok(());
+        }
+        let base = (y as usize * w as usize + x as usize) * PIXEL;
+        let (r, g, b) = color.rgb;
+        let pixel = &mut self.pixels[base..base + PIXEL];
+        if color.alpha >= 1.0 - 1.0 / 256.0 {
+            pixel.copy_from_slice(&[r, g, b]);
+        } else if color.alpha > 0.0 {
+            let a = (color.alpha * 256.0) as u64;
+            for (prev, new) in pixel.iter_mut().zip([r, g, b]) {
+                blend(prev, new, a);
+            }
+        }
+        Ok(())
+    }
+
+    /// Axis-parallel lines one pixel wide through the bitmap backend's fills, the others
+    /// through plotters' line rasterizer, as the bitmap backend does.
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), Failure> {
+        if (from.0 == to.0 || from.1 == to.1) && style.stroke_width() == 1 {
+            return self.bitmap().draw_line(from, to, style);
+        }
+        rasterizer::draw_line(self, from, to, style)
+    }
+
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), Failure> {
+        self.bitmap()
+            .draw_rect(upper_left, bottom_right, style, fill)
+    }
+
+    fn blit_bitmap(
+        &mut self,
+        pos: BackendCoord,
+        size: (u32, u32),
+        src: &[u8],
+    ) -> Result<(), Failure> {
+        self.bitmap().blit_bitmap(pos, size, src)
+    }
+
+    /// plotters' polygon fill: scan lines across the polygon's longer extent, each span
+    /// filled between its pair of edges and the two end pixels blended by their coverage.
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vertices: I,
+        style: &S,
+    ) -> Result<(), Failure> {
+        let vertices: Vec<BackendCoord> = vertices.into_iter().collect();
+        let (Some(&first), Some(&last)) = (vertices.first(), vertices.last()) else {
+            return Ok(());
+        };
+        let (mut x_span, mut y_span) = ((first.0, first.0), (first.1, first.1));
+        for &(x, y) in &vertices[1..] {
+            x_span = (x_span.0.min(x), x_span.1.max(x));
+            y_span = (y_span.0.min(y), y_span.1.max(y));
+        }
+        if x_span.0 == x_span.1 || y_span.0 == y_span.1 {
+            return self.draw_line((x_span.0, y_span.0), (x_span.1, y_span.1), style);
+        }
+        // Sweeping along y is sweeping along x with the coordinates swapped.
+        let horizontal = x_span.1 - x_span.0 > y_span.1 - y_span.0;
+        let oriented = |(x, y): BackendCoord| if horizontal { (x, y) } else { (y, x) };
+        let mut edges: Vec<(BackendCoord, BackendCoord)> = vertices
+            .windows(2)
+            .map(|w| (oriented(w[0]), oriented(w[1])))
+            .collect();
+        edges.push((oriented(last), oriented(first)));
+        edges.sort_by_key(|((a, _), (b, _))| *a.min(b));
+        for edge in &mut edges {
+            if (edge.0).0 > (edge.1).0 {
+                std::mem::swap(&mut edge.0, &mut edge.1);
+            }
+        }
+        let (low, high) = if horizontal { x_span } else { y_span };
+        let color = style.color();
+        let mut next = 0;
+        let mut active: Vec<Edge> = Vec::new();
+        for sweep_line in low..=high {
+            active.retain_mut(|e| {
+                let going = e.master_pos() > 0;
+                if going {
+                    e.epoch += 1;
+                }
+                going
+            });
+            while let Some(&(from, to)) = edges.get(next) {
+                if from.0 > sweep_line {
+                    break;
+                }
+                active.extend(Edge::sweep(from, to));
+                next += 1;
+            }
+            active.sort_by(|a, b| {
+                a.slave_pos()
+                    .partial_cmp(&b.slave_pos())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            });
+            let (mut first, mut second): (Option<Edge>, Option<Edge>) = (None, None);
+            for &edge in &active {
+                if first.is_none() {
+                    first = Some(edge);
+                } else if second.is_none() {
+                    second = Some(edge);
+                }
+                let (Some(a), Some(b)) = (first, second) else {
+                    continue;
+                };
+                if a.master_pos() == 0 && b.master_pos() != 0 {
+                    (first, second) = (Some(b), None);
+                    continue;
+                }
+                if a.master_pos() != 0 && b.master_pos() == 0 {
+                    second = None;
+                    continue;
+                }
+                let (from, to) = (a.slave_pos(), b.slave_pos());
+                (first, second) = (None, None);
+                if a.master_pos() == 0 && b.master_pos() == 0 && to - from > 1.0 {
+                    continue;
+                }
+                let at = |across: i32| oriented((sweep_line, across));
+                self.draw_line(at(from.ceil() as i32), at(to.floor() as i32), &color)?;
+                self.draw_pixel(at(from.floor() as i32), color.mix(from.ceil() - from))?;
+                // plotters weighs the far end of a span across y by `⌊to⌋ − to ≤ 0`, which
+                // draws nothing; kept so that the pixels stay plotters'.
+                let far = if horizontal {
+                    to - to.floor()
+                } else {
+                    to.floor() - to
+                };
+                self.draw_pixel(at(to.ceil() as i32), color.mix(far))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// plotters' default text drawing (anchor, rotation, clipping to the image), with the
+    /// glyphs of the figures' font from the cache.
+    fn draw_text<S: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &S,
+        pos: BackendCoord,
+    ) -> Result<(), Failure> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        let ((min_x, min_y), (max_x, max_y)) = style
+            .layout_box(text)
+            .map_err(|e| DrawingErrorKind::FontError(Box::new(e)))?;
+        let (width, height) = (max_x - min_x, max_y - min_y);
+        let dx = match style.anchor().h_pos {
+            HPos::Left => 0,
+            HPos::Right => -width,
+            HPos::Center => -width / 2,
+        };
+        let dy = match style.anchor().v_pos {
+            VPos::Top => 0,
+            VPos::Center => -height / 2,
+            VPos::Bottom => -height,
+        };
+        let transform = style.transform();
+        let (w, h) = self.size;
+        let mut pixel = |x: i32, y: i32, color: BackendColor| {
+            let (x, y) = transform.transform(x + dx - min_x, y + dy - min_y);
+            let (x, y) = (pos.0 + x, pos.1 + y);
+            if x >= 0 && x < w as i32 && y >= 0 && y < h as i32 {
+                self.draw_pixel((x, y), color)
+            } else {
+                Ok(())
+            }
+        };
+        match font() {
+            Some(font)
+                if style.family().as_str() == FAMILY
+                    && matches!(style.style(), FontStyle::Normal) =>
+            {
+                each_text_pixel(font, style.size(), text, |x, y, coverage| {
+                    pixel(x, y, color.mix(coverage as f64))
+                })
+            }
+            _ => match style.draw(text, (0, 0), pixel) {
+                Ok(drawn) => drawn,
+                Err(e) => Err(DrawingErrorKind::FontError(Box::new(e))),
+            },
+        }
+    }
+}
