@@ -643,15 +643,16 @@ mod tests {
         register_dejavu().unwrap();
         let (summary, example) = (summary(true), example());
         let palette = Palette(summary.method_order.clone());
-        let set = MethodSet {
+        let figure = SummaryFigure {
+            summary: &summary,
+            palette: &palette,
             keys: &summary.method_order,
-            name: "all methods".into(),
         };
         let figs = [
-            Fig::Summary(&summary, &palette, &set),
-            Fig::Angle(&summary, &palette, &set, Metric::Ap, false),
-            Fig::Angle(&summary, &palette, &set, Metric::Lov, true),
-            Fig::Best(&summary, &palette, &set, Metric::Ap),
+            Fig::Summary(figure),
+            Fig::Angle(figure, Metric::Ap, false),
+            Fig::Angle(figure, Metric::Lov, true),
+            Fig::Best(figure, Metric::Ap),
             Fig::Stride(&example, &palette),
         ];
         for (i, fig) in figs.iter().enumerate() {
