@@ -283,7 +283,7 @@ impl Layout {
             if text.is_empty() {
                 return Ok(None);
             }
-            text.parse::<f64>()
+            super::number::parse_f64(text)
                 .map(Some)
                 .map_err(|_| SlipError::MalformedInput {
                     line,

@@ -1,7 +1,9 @@
-//! Numbers into byte buffers without allocating: `f64` exactly as Rust's `{}` prints it (the
-//! shortest decimal that parses back to the same bits, never in exponent form), but computed
-//! with Żmij (a Schubfach variant), which is several times faster than the standard formatter
-//! and about half the instructions of Ryū.
+//! Numbers into and out of byte buffers without allocating: `f64` exactly as Rust's `{}` prints
+//! it (the shortest decimal that parses back to the same bits, never in exponent form), but
+//! computed with Żmij (a Schubfach variant), which is several times faster than the standard
+//! formatter and about half the instructions of Ryū; and `f64` read exactly as `str::parse`
+//! reads it, plain decimals (`-123.456`, up to 19 significant digits) in half its
+//! instructions.
 
 use std::io::Write as _;
 
@@ -109,6 +111,119 @@ pub(crate) fn push_opt(out: &mut Vec<u8>, v: Option<f64>) {
     }
 }
 
+/// `text` as `text.parse::<f64>()` reads it, bit for bit and with the same errors.
+///
+/// A plain decimal (an optional `-`, at most 19 digits with at most one `.`) is the integer `w` of its digits divided by `10^n`, `n`
+/// the digits after the point: one exact 128-bit integer division by `5^n` gives the 64
+/// leading bits of the quotient and whether any bit below them is set, which is all that
+/// correct rounding needs. Anything else (exponents, more digits, `inf`, a `+`, errors) goes
+/// to `str::parse`.
+pub(crate) fn parse_f64(text: &str) -> Result<f64, std::num::ParseFloatError> {
+    parse_plain(text.as_bytes()).map_or_else(|| text.parse(), Ok)
+}
+
+/// `5^n` for the digits after the point that [`parse_plain`] takes.
+const POWERS_OF_FIVE: [u64; 20] = {
+    let mut p = [1u64; 20];
+    let mut i = 1;
+    while i < p.len() {
+        p[i] = 5 * p[i - 1];
+        i += 1;
+    }
+    p
+};
+
+/// The digits of `bytes` from `i` on appended to `w` (wrapping: the caller checks their
+/// number); returns the index after them. Eight digits at a time where eight follow.
+#[inline]
+fn take_digits(bytes: &[u8], mut i: usize, w: &mut u64) -> usize {
+    while let Some(eight) = bytes.get(i..i + 8) {
+        let x = u64::from_le_bytes(eight.try_into().expect("eight bytes"));
+        // Every byte is 0x30..=0x39: the high nibbles are 3, and adding 6 carries out of
+        // none of the low ones.
+        let high = 0xF0F0_F0F0_F0F0_F0F0;
+        if (x & high) | ((x.wrapping_add(0x0606_0606_0606_0606) & high) >> 4)
+            != 0x3333_3333_3333_3333
+        {
+            break;
+        }
+        // Pairs, then quadruples, then all eight digits combined by multiplication.
+        let d = x - 0x3030_3030_3030_3030;
+        let d = d.wrapping_mul(10).wrapping_add(d >> 8);
+        let mask = 0x0000_00FF_0000_00FF;
+        let d = ((d & mask).wrapping_mul(100 + (1_000_000 << 32))
+            .wrapping_add(((d >> 16) & mask).wrapping_mul(1 + (10_000 << 32))))
+            >> 32;
+        *w = w.wrapping_mul(100_000_000).wrapping_add(d);
+        i += 8;
+    }
+    while let Some(&b) = bytes.get(i) {
+        let d = b.wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        *w = w.wrapping_mul(10).wrapping_add(u64::from(d));
+        i += 1;
+    }
+    i
+}
+
+/// [`parse_f64`] of a plain decimal, `None` for anything else.
+#[inline]
+fn parse_plain(bytes: &[u8]) -> Option<f64> {
+    let negative = bytes.first() == Some(&b'-');
+    let start = usize::from(negative);
+    // All digits, leading zeros included, in `w`; `n` of them after the point.
+    let mut w = 0u64;
+    let int_end = take_digits(bytes, start, &mut w);
+    let n = match bytes.get(int_end) {
+        None => 0,
+        Some(b'.') => {
+            let end = take_digits(bytes, int_end + 1, &mut w);
+            if end != bytes.len() {
+                return None;
+            }
+            end - int_end - 1
+        }
+        Some(_) => return None,
+    };
+    // A number needs a digit; `u64` holds 19.
+    let count = int_end - start + n;
+    if count == 0 || count >= POWERS_OF_FIVE.len() {
+        return None;
+    }
+    if w == 0 {
+        return Some(if negative { -0.0 } else { 0.0 });
+    }
+    // w / 10^n = w / 5^n · 2^-n. Shifted so that the quotient has 63 or 64 bits: w ≥ 2^lw and
+    // 5^n < 2^(l5 + 1) give a quotient ≥ 2^62, w < 2^(lw + 1) and 5^n ≥ 2^l5 one < 2^64, and
+    // the dividend has at most 64 + l5 ≤ 127 bits.
+    let five = POWERS_OF_FIVE[n];
+    let (lw, l5) = (63 - w.leading_zeros(), 63 - five.leading_zeros());
+    let shift = 63 + l5 - lw;
+    let dividend = u128::from(w) << shift;
+    let quotient = (dividend / u128::from(five)) as u64;
+    let inexact = dividend != u128::from(quotient) * u128::from(five);
+    let lz = quotient.leading_zeros();
+    let q = quotient << lz;
+    // 53 bits of mantissa, a rounding bit and the rest; ties to even.
+    let mut mantissa = q >> 11;
+    let half = (q >> 10) & 1 == 1;
+    let below_half = q & 0x3ff != 0 || inexact;
+    let mut exponent = 11 - (shift + lz) as i32 - n as i32;
+    if half && (below_half || mantissa & 1 == 1) {
+        mantissa += 1;
+        if mantissa == 1 << 53 {
+            mantissa >>= 1;
+            exponent += 1;
+        }
+    }
+    // The value is mantissa · 2^exponent, between 10^-19 and 2^64: always a normal f64.
+    let biased = (exponent + 52 + 1023) as u64;
+    let bits = u64::from(negative) << 63 | biased << 52 | (mantissa & ((1 << 52) - 1));
+    Some(f64::from_bits(bits))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -163,6 +278,39 @@ mod tests {
         }
     }
 
+
+    fn check_parse(text: &str) {
+        let ours = parse_f64(text);
+        let std = text.parse::<f64>();
+        match (&ours, &std) {
+            (Ok(a), Ok(b)) => assert!(
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                "{text:?}: {a:e} against {b:e}"
+            ),
+            (Err(a), Err(b)) => assert_eq!(a, b, "{text:?}"),
+            _ => panic!("{text:?}: {ours:?} against {std:?}"),
+        }
+    }
+
+    #[test]
+    fn parses_as_str_parse_on_edge_texts() {
+        for text in [
+            "", "-", ".", "-.", "..", "1..2", "1.2.3", "+1", "+.5", " 1", "1 ", "1_0", "0x1",
+            "1e5", "1E-5", "-1e+300", "inf", "-inf", "NaN", "infinity", "0", "-0", "0.0",
+            "-0.000", "000", "00.00100", "1.", "-1.", ".5", "-.5", "5", "9007199254740992",
+            "9007199254740993", "9007199254740995", "18446744073709551615",
+            "9999999999999999999", "10000000000000000000", "0.1", "0.2", "0.3",
+            "1.0000000000000002", "1.00000000000000011102230246251565404236316680908203125",
+            "2.2250738585072014e-308", "0.000000000000000000000000001",
+            "0.0000000000000000000000000001", "1.7976931348623157", "123456789012345678.9",
+            "1.2345678901234567", "0.012345678901234567", "999.99999999999999999",
+            "4.4501477170144023", "1.9999999999999998", "1.99999999999999989",
+            "1.999999999999999889", "1.9999999999999998889776975374843459",
+        ] {
+            check_parse(text);
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(20_000))]
         #[test]
@@ -173,6 +321,66 @@ mod tests {
         #[test]
         fn matches_display_on_study_like_values(v in -1e4f64..1e4) {
             check(v);
+        }
+
+        /// Every f64 as `{}`, `{:e}` and with 1 to 20 digits, fixed and in exponent form.
+        #[test]
+        fn parses_as_str_parse_on_any_bits(bits in any::<u64>(), digits in 0usize..21) {
+            let v = f64::from_bits(bits);
+            for text in [
+                format!("{v}"),
+                format!("{v:e}"),
+                format!("{v:.digits$}"),
+                format!("{v:.digits$e}"),
+            ] {
+                check_parse(&text);
+            }
+        }
+
+        /// Study-like values printed as `%.17g` prints them, and with fewer digits.
+        #[test]
+        fn parses_as_str_parse_on_study_like_values(v in -2e3f64..2e3, digits in 0usize..21) {
+            check_parse(&format!("{v:.digits$}"));
+            check_parse(&format!("{v:.16e}"));
+        }
+
+        /// Decimal strings of any digits, point and sign, including ties between two f64 and
+        /// more digits than the fast path takes.
+        #[test]
+        fn parses_as_str_parse_on_digit_strings(
+            sign in "-?", int in "[0-9]{0,22}", frac in proptest::option::of("[0-9]{0,30}"),
+        ) {
+            let text = match frac {
+                Some(frac) => format!("{sign}{int}.{frac}"),
+                None => format!("{sign}{int}"),
+            };
+            check_parse(&text);
+        }
+
+        /// Texts of digits mixed with other characters, numbers or not.
+        #[test]
+        fn parses_as_str_parse_on_any_text(text in "[0-9]{0,12}[0-9.+eE_ /:a-]{0,4}[0-9]{0,12}") {
+            check_parse(&text);
+        }
+
+        /// Exact halfway points `(2m + 1)·2^(e - 1)` between neighbouring f64 (where rounding
+        /// is hardest) written out in full, and every prefix of them (just below halfway).
+        #[test]
+        fn parses_as_str_parse_on_halfway_points(m in (1u64 << 52)..(1u64 << 53), e in -30i32..10) {
+            let odd = u128::from(2 * m + 1);
+            let text = if e >= 1 {
+                (odd << (e - 1)).to_string()
+            } else {
+                // (2m + 1)·5^k / 10^k with k = 1 − e: below 2^126, exact in u128.
+                let k = (1 - e) as usize;
+                let digits = (odd * 5u128.pow(k as u32)).to_string();
+                let digits = format!("{digits:0>width$}", width = k + 1);
+                let (int, frac) = digits.split_at(digits.len() - k);
+                format!("{int}.{frac}")
+            };
+            for end in 1..=text.len() {
+                check_parse(&text[..end]);
+            }
         }
 
         /// Values with few significant bits, where ties between shortest decimals occur.
