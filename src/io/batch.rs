@@ -628,6 +628,7 @@ where
         pieces.resize_with(tasks, Vec::new);
         piece_outcomes.resize_with(tasks, Vec::new);
         let rows = &rows;
+        let together = map.computes_stances_together();
         pieces
             .par_iter_mut()
             .zip(piece_outcomes.par_iter_mut())
@@ -636,30 +637,44 @@ where
                 let task = task * ROWS_PER_TASK..((task + 1) * ROWS_PER_TASK).min(filled);
                 bytes.clear();
                 outcomes.clear();
-                // Each row's result when it is decided before evaluation, and the inputs of
-                // the others, evaluated together.
+                // A row's inputs, or its result when that is decided before evaluation.
+                let read = |row: usize| match &rows.rows[row].flaw {
+                    Some(e) => Ok(Err(RowResult::invalid_input(e))),
+                    None => match layout.parse(rows, row, &options.losses) {
+                        Ok(input) => Ok(Ok(input)),
+                        Err(e) if lenient => Ok(Err(RowResult::invalid_input(&e))),
+                        Err(e) => Err(e),
+                    },
+                };
+                let mut write = |row: usize, result: &RowResult| {
+                    rows.write_fields(row, bytes);
+                    push_result(bytes, result);
+                    outcomes.push(result.outcome);
+                };
+                if !together {
+                    for row in task {
+                        let result = match read(row)? {
+                            Ok((inputs, losses)) => evaluate(map, &inputs, &losses),
+                            Err(decided) => decided,
+                        };
+                        write(row, &result);
+                    }
+                    return Ok(());
+                }
+                // The inputs of the rows not decided yet, evaluated together.
                 let mut decided = Vec::with_capacity(task.len());
                 let mut inputs = Vec::with_capacity(task.len());
                 for row in task.clone() {
-                    decided.push(match &rows.rows[row].flaw {
-                        Some(e) => Some(RowResult::invalid_input(e)),
-                        None => match layout.parse(rows, row, &options.losses) {
-                            Ok(input) => {
-                                inputs.push(input);
-                                None
-                            }
-                            Err(e) if lenient => Some(RowResult::invalid_input(&e)),
-                            Err(e) => return Err(e),
-                        },
-                    });
+                    decided.push(read(row)?.map_or_else(Some, |input| {
+                        inputs.push(input);
+                        None
+                    }));
                 }
                 let mut evaluated = evaluate_all(map, &inputs).into_iter();
                 for (row, result) in task.zip(decided) {
                     let result =
                         result.unwrap_or_else(|| evaluated.next().expect("one result per row"));
-                    rows.write_fields(row, bytes);
-                    push_result(bytes, &result);
-                    outcomes.push(result.outcome);
+                    write(row, &result);
                 }
                 Ok(())
             })

@@ -163,6 +163,11 @@ fn corrected(
 }
 
 impl StanceMap for GravityCorrected {
+    /// Closed form: one stance at a time is as fast.
+    fn computes_stances_together(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &str {
         "gravity-corrected"
     }

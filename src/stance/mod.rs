@@ -226,6 +226,14 @@ pub trait StanceMap: Send + Sync {
             .collect()
     }
 
+    /// Whether [`StanceMap::liftoffs`] is worth giving many stances at once. Batch callers
+    /// ([`crate::io::batch`]) gather a chunk's stances for it when it is (the default), and
+    /// evaluate the rows one by one, straight into their output, when it is not, as for a
+    /// closed-form map: the same results either way.
+    fn computes_stances_together(&self) -> bool {
+        true
+    }
+
     /// The predicted stance trajectory for plotting: about `samples` pairs `(time since
     /// touchdown, state)` from touchdown to liftoff; `None` for maps that predict only the
     /// liftoff state.
@@ -265,6 +273,10 @@ impl<T: StanceMap + ?Sized> StanceMap for Box<T> {
         stances: &[(SlipParams, PolarState)],
     ) -> Vec<Result<StanceResult, SlipError>> {
         (**self).liftoffs(stances)
+    }
+
+    fn computes_stances_together(&self) -> bool {
+        (**self).computes_stances_together()
     }
 
     fn path(&self, params: &SlipParams, touchdown: &PolarState, samples: usize) -> PathResult {

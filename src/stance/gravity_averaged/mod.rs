@@ -586,6 +586,11 @@ impl GravityAveraged {
 }
 
 impl StanceMap for GravityAveraged {
+    /// Closed form: one stance at a time is as fast.
+    fn computes_stances_together(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &str {
         &self.name
     }
