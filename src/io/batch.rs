@@ -607,7 +607,8 @@ where
         ..Chunk::default()
     };
     let mut pieces: Vec<Vec<u8>> = Vec::new();
-    let mut piece_outcomes: Vec<Vec<&'static str>> = Vec::new();
+    // Each task's rows per outcome: a handful of outcomes, searched linearly.
+    let mut piece_outcomes: Vec<Vec<(&'static str, u64)>> = Vec::new();
     for chunk in 0.. {
         rows.clear();
         while rows.len() < chunk_rows {
@@ -649,7 +650,10 @@ where
                 let mut write = |row: usize, result: &RowResult| {
                     rows.write_fields(row, bytes);
                     push_result(bytes, result);
-                    outcomes.push(result.outcome);
+                    match outcomes.iter_mut().find(|(o, _)| *o == result.outcome) {
+                        Some((_, n)) => *n += 1,
+                        None => outcomes.push((result.outcome, 1)),
+                    }
                 };
                 if !together {
                     for row in task {
@@ -682,8 +686,8 @@ where
             .collect::<Vec<_>>()
             .into_iter()
             .collect::<Result<(), SlipError>>()?;
-        for outcome in piece_outcomes[..tasks].iter().flatten() {
-            *outcomes.entry(outcome).or_default() += 1;
+        for &(outcome, n) in piece_outcomes[..tasks].iter().flatten() {
+            *outcomes.entry(outcome).or_default() += n;
         }
         summary.rows += filled as u64;
         sink.chunk(chunk, &pieces[..tasks], filled as u64)?;
