@@ -40,6 +40,9 @@ struct Plain<R> {
     start: usize,
     end: usize,
     eof: bool,
+    /// `buffer[start..plain_until]` holds no quote and no carriage return; `plain_until` is
+    /// the first of them after, or the end of what has been searched.
+    plain_until: usize,
     /// Line breaks consumed so far.
     newlines: u64,
     /// The line of the next record: the `csv` crate counts the lines up to the end of the
@@ -70,6 +73,7 @@ impl<R: Read> RecordReader<R> {
                 start: 0,
                 end: 0,
                 eof: false,
+                plain_until: 0,
                 newlines: 0,
                 next_line: 1,
             },
@@ -81,18 +85,11 @@ impl<R: Read> RecordReader<R> {
     /// The next record, or `None` at the end of the input.
     pub fn next_record(&mut self) -> Result<Option<Record<'_>>, SlipError> {
         if self.csv.is_none() {
-            match self.plain.next_line()? {
+            match self.plain.next_line(&mut self.fields)? {
                 None => return Ok(None),
                 Some(Line::Plain(range)) => {
                     let plain = &mut self.plain;
                     let bytes = &plain.buffer[range];
-                    self.fields.clear();
-                    let mut start = 0;
-                    for comma in memchr::memchr_iter(b',', bytes) {
-                        self.fields.push(start..comma);
-                        start = comma + 1;
-                    }
-                    self.fields.push(start..bytes.len());
                     let line = plain.next_line;
                     plain.next_line = plain.newlines + 1;
                     return Ok(Some(Record {
@@ -137,12 +134,14 @@ enum Line {
 }
 
 impl<R: Read> Plain<R> {
-    fn next_line(&mut self) -> Result<Option<Line>, SlipError> {
+    /// The next non-empty line, and for a plain one its fields in `fields` (relative to the
+    /// line's start).
+    fn next_line(&mut self, fields: &mut Vec<Range<usize>>) -> Result<Option<Line>, SlipError> {
         loop {
             let unread = &self.buffer[self.start..self.end];
-            let (range, consumed) = match memchr::memchr(b'\n', unread) {
-                Some(i) => (self.start..self.start + i, i + 1),
-                None if self.eof => (self.start..self.end, unread.len()),
+            let (len, consumed) = match split_line(unread, fields) {
+                Some(i) => (i, i + 1),
+                None if self.eof => (unread.len(), unread.len()),
                 None => {
                     self.fill()?;
                     continue;
@@ -151,15 +150,27 @@ impl<R: Read> Plain<R> {
             if consumed == 0 {
                 return Ok(None);
             }
-            if memchr::memchr2(b'"', b'\r', &self.buffer[range.clone()]).is_some() {
+            let range = self.start..self.start + len;
+            if self.quoted(&range) {
                 return Ok(Some(Line::Quoted(range.start)));
             }
             self.start += consumed;
-            self.newlines += u64::from(consumed > range.len());
-            if !range.is_empty() {
+            self.newlines += u64::from(consumed > len);
+            if len > 0 {
                 return Ok(Some(Line::Plain(range)));
             }
         }
+    }
+
+    /// Whether `line` of the buffer holds a quote or a carriage return: one search of the
+    /// buffer serves all the lines up to the next such byte.
+    fn quoted(&mut self, line: &Range<usize>) -> bool {
+        if line.end > self.plain_until {
+            let from = self.plain_until.max(line.start);
+            self.plain_until = memchr::memchr2(b'"', b'\r', &self.buffer[from..self.end])
+                .map_or(self.end, |i| from + i);
+        }
+        self.plain_until < line.end
     }
 
     /// The `csv` crate reading the rest of the input from `start` in the buffer on.
@@ -181,6 +192,7 @@ impl<R: Read> Plain<R> {
     /// Reads more input after the unread bytes, making room for a line longer than the buffer.
     fn fill(&mut self) -> Result<(), SlipError> {
         self.buffer.copy_within(self.start..self.end, 0);
+        self.plain_until = self.plain_until.saturating_sub(self.start);
         self.end -= self.start;
         self.start = 0;
         if self.end == self.buffer.len() {
@@ -197,6 +209,49 @@ impl<R: Read> Plain<R> {
             return Ok(());
         }
     }
+}
+
+/// Splits the line at the start of `bytes` at its commas into `fields` (ranges in `bytes`)
+/// and returns the index of its line break, or `None` when `bytes` holds none (the fields then
+/// cover all of `bytes`). Eight bytes at a time: commas and line breaks are found in one pass,
+/// instead of one search for the line break and another for the commas.
+fn split_line(bytes: &[u8], fields: &mut Vec<Range<usize>>) -> Option<usize> {
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    const LOW: u64 = 0x7F7F_7F7F_7F7F_7F7F;
+    // The high bit of every zero byte of `v`: exact, since no sum carries between bytes.
+    let zeros = |v: u64| !(((v & LOW) + LOW) | v) & !LOW;
+    fields.clear();
+    let mut start = 0;
+    let mut i = 0;
+    while let Some(word) = bytes.get(i..i + 8) {
+        let x = u64::from_le_bytes(word.try_into().expect("eight bytes"));
+        let mut hits = zeros(x ^ (ONES * u64::from(b','))) | zeros(x ^ (ONES * u64::from(b'\n')));
+        while hits != 0 {
+            let j = i + (hits.trailing_zeros() / 8) as usize;
+            fields.push(start..j);
+            if bytes[j] == b'\n' {
+                return Some(j);
+            }
+            start = j + 1;
+            hits &= hits - 1;
+        }
+        i += 8;
+    }
+    for (j, &b) in bytes.iter().enumerate().skip(i) {
+        match b {
+            b',' => {
+                fields.push(start..j);
+                start = j + 1;
+            }
+            b'\n' => {
+                fields.push(start..j);
+                return Some(j);
+            }
+            _ => {}
+        }
+    }
+    fields.push(start..bytes.len());
+    None
 }
 
 #[cfg(test)]
