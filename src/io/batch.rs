@@ -736,7 +736,78 @@ fn push_result(out: &mut Vec<u8>, result: &RowResult) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stance::StanceResult;
     use proptest::prelude::*;
+
+    /// `map` with its stances gathered for [`StanceMap::liftoffs`] whatever it says.
+    struct Together(Box<dyn StanceMap>);
+
+    impl StanceMap for Together {
+        fn name(&self) -> &str {
+            self.0.name()
+        }
+
+        fn models_losses(&self) -> bool {
+            self.0.models_losses()
+        }
+
+        fn liftoff(
+            &self,
+            params: &SlipParams,
+            touchdown: &crate::model::PolarState,
+        ) -> Result<StanceResult, SlipError> {
+            self.0.liftoff(params, touchdown)
+        }
+    }
+
+    #[test]
+    fn maps_evaluated_row_by_row_write_what_gathered_stances_give() {
+        // Outcomes of every kind, invalid rows and a malformed one among them.
+        let mut input = String::from("apex_height,apex_speed,touchdown_angle,stiffness,note\n");
+        for i in 0..600 {
+            let f = f64::from(i);
+            input += &format!(
+                "{},{},{},{},n{i}\n",
+                0.9 + (f * 0.37) % 0.8,
+                (f * 1.3) % 9.0 - 0.5,
+                (f * 0.11) % 0.9 - 0.2,
+                125.0 + (f * 37.0) % 900.0,
+            );
+        }
+        input += "1.2,x,0.2,500,bad\n";
+        let options = BatchOptions {
+            chunk_rows: 300,
+            on_malformed: OnMalformed::Invalid,
+            ..BatchOptions::default()
+        };
+        for name in [
+            "geyer",
+            "gravity-corrected",
+            "gravity-averaged",
+            "schwind",
+            "damped",
+        ] {
+            let spec = crate::stance::MethodSpec::from_name(name).unwrap();
+            let map = spec.build().unwrap();
+            assert!(!map.computes_stances_together(), "{name}");
+            let mut row_by_row = Vec::new();
+            let summary =
+                map_csv(&*map, input.as_bytes(), &mut row_by_row, &options, |_| {}).unwrap();
+            assert!(
+                summary.outcomes.len() >= 4,
+                "{name}: {:?}",
+                summary.outcomes
+            );
+            let together = Together(spec.build().unwrap());
+            let mut gathered = Vec::new();
+            map_csv(&together, input.as_bytes(), &mut gathered, &options, |_| {}).unwrap();
+            assert_eq!(
+                String::from_utf8(row_by_row).unwrap(),
+                String::from_utf8(gathered).unwrap(),
+                "{name}"
+            );
+        }
+    }
 
     proptest! {
         #[test]
