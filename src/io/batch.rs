@@ -284,7 +284,7 @@ impl Layout {
             if text.is_empty() {
                 return Ok(None);
             }
-            text.parse::<f64>()
+            super::number::parse_f64(text)
                 .map(Some)
                 .map_err(|_| SlipError::MalformedInput {
                     line,
@@ -608,7 +608,8 @@ where
         ..Chunk::default()
     };
     let mut pieces: Vec<Vec<u8>> = Vec::new();
-    let mut piece_outcomes: Vec<Vec<&'static str>> = Vec::new();
+    // Each task's rows per outcome: a handful of outcomes, searched linearly.
+    let mut piece_outcomes: Vec<Vec<(&'static str, u64)>> = Vec::new();
     for chunk in 0.. {
         rows.clear();
         while rows.len() < chunk_rows {
@@ -629,6 +630,7 @@ where
         pieces.resize_with(tasks, Vec::new);
         piece_outcomes.resize_with(tasks, Vec::new);
         let rows = &rows;
+        let together = map.computes_stances_together();
         pieces
             .par_iter_mut()
             .zip(piece_outcomes.par_iter_mut())
@@ -637,30 +639,47 @@ where
                 let task = task * ROWS_PER_TASK..((task + 1) * ROWS_PER_TASK).min(filled);
                 bytes.clear();
                 outcomes.clear();
-                // Each row's result when it is decided before evaluation, and the inputs of
-                // the others, evaluated together.
+                // A row's inputs, or its result when that is decided before evaluation.
+                let read = |row: usize| match &rows.rows[row].flaw {
+                    Some(e) => Ok(Err(RowResult::invalid_input(e))),
+                    None => match layout.parse(rows, row, &options.losses) {
+                        Ok(input) => Ok(Ok(input)),
+                        Err(e) if lenient => Ok(Err(RowResult::invalid_input(&e))),
+                        Err(e) => Err(e),
+                    },
+                };
+                let mut write = |row: usize, result: &RowResult| {
+                    rows.write_fields(row, bytes);
+                    push_result(bytes, result);
+                    match outcomes.iter_mut().find(|(o, _)| *o == result.outcome) {
+                        Some((_, n)) => *n += 1,
+                        None => outcomes.push((result.outcome, 1)),
+                    }
+                };
+                if !together {
+                    for row in task {
+                        let result = match read(row)? {
+                            Ok((inputs, losses)) => evaluate(map, &inputs, &losses),
+                            Err(decided) => decided,
+                        };
+                        write(row, &result);
+                    }
+                    return Ok(());
+                }
+                // The inputs of the rows not decided yet, evaluated together.
                 let mut decided = Vec::with_capacity(task.len());
                 let mut inputs = Vec::with_capacity(task.len());
                 for row in task.clone() {
-                    decided.push(match &rows.rows[row].flaw {
-                        Some(e) => Some(RowResult::invalid_input(e)),
-                        None => match layout.parse(rows, row, &options.losses) {
-                            Ok(input) => {
-                                inputs.push(input);
-                                None
-                            }
-                            Err(e) if lenient => Some(RowResult::invalid_input(&e)),
-                            Err(e) => return Err(e),
-                        },
-                    });
+                    decided.push(read(row)?.map_or_else(Some, |input| {
+                        inputs.push(input);
+                        None
+                    }));
                 }
                 let mut evaluated = evaluate_all(map, &inputs).into_iter();
                 for (row, result) in task.zip(decided) {
                     let result =
                         result.unwrap_or_else(|| evaluated.next().expect("one result per row"));
-                    rows.write_fields(row, bytes);
-                    push_result(bytes, &result);
-                    outcomes.push(result.outcome);
+                    write(row, &result);
                 }
                 Ok(())
             })
@@ -668,8 +687,8 @@ where
             .collect::<Vec<_>>()
             .into_iter()
             .collect::<Result<(), SlipError>>()?;
-        for outcome in piece_outcomes[..tasks].iter().flatten() {
-            *outcomes.entry(outcome).or_default() += 1;
+        for &(outcome, n) in piece_outcomes[..tasks].iter().flatten() {
+            *outcomes.entry(outcome).or_default() += n;
         }
         summary.rows += filled as u64;
         sink.chunk(chunk, &pieces[..tasks], filled as u64)?;
@@ -718,7 +737,78 @@ fn push_result(out: &mut Vec<u8>, result: &RowResult) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stance::StanceResult;
     use proptest::prelude::*;
+
+    /// `map` with its stances gathered for [`StanceMap::liftoffs`] whatever it says.
+    struct Together(Box<dyn StanceMap>);
+
+    impl StanceMap for Together {
+        fn name(&self) -> &str {
+            self.0.name()
+        }
+
+        fn models_losses(&self) -> bool {
+            self.0.models_losses()
+        }
+
+        fn liftoff(
+            &self,
+            params: &SlipParams,
+            touchdown: &crate::model::PolarState,
+        ) -> Result<StanceResult, SlipError> {
+            self.0.liftoff(params, touchdown)
+        }
+    }
+
+    #[test]
+    fn maps_evaluated_row_by_row_write_what_gathered_stances_give() {
+        // Outcomes of every kind, invalid rows and a malformed one among them.
+        let mut input = String::from("apex_height,apex_speed,touchdown_angle,stiffness,note\n");
+        for i in 0..600 {
+            let f = f64::from(i);
+            input += &format!(
+                "{},{},{},{},n{i}\n",
+                0.9 + (f * 0.37) % 0.8,
+                (f * 1.3) % 9.0 - 0.5,
+                (f * 0.11) % 0.9 - 0.2,
+                125.0 + (f * 37.0) % 900.0,
+            );
+        }
+        input += "1.2,x,0.2,500,bad\n";
+        let options = BatchOptions {
+            chunk_rows: 300,
+            on_malformed: OnMalformed::Invalid,
+            ..BatchOptions::default()
+        };
+        for name in [
+            "geyer",
+            "gravity-corrected",
+            "gravity-averaged",
+            "schwind",
+            "damped",
+        ] {
+            let spec = crate::stance::MethodSpec::from_name(name).unwrap();
+            let map = spec.build().unwrap();
+            assert!(!map.computes_stances_together(), "{name}");
+            let mut row_by_row = Vec::new();
+            let summary =
+                map_csv(&*map, input.as_bytes(), &mut row_by_row, &options, |_| {}).unwrap();
+            assert!(
+                summary.outcomes.len() >= 4,
+                "{name}: {:?}",
+                summary.outcomes
+            );
+            let together = Together(spec.build().unwrap());
+            let mut gathered = Vec::new();
+            map_csv(&together, input.as_bytes(), &mut gathered, &options, |_| {}).unwrap();
+            assert_eq!(
+                String::from_utf8(row_by_row).unwrap(),
+                String::from_utf8(gathered).unwrap(),
+                "{name}"
+            );
+        }
+    }
 
     proptest! {
         #[test]
