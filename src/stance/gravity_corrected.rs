@@ -43,7 +43,7 @@
 //! [`super::geyer`], judged on the second evaluation.
 
 use super::geyer::{checked_trajectory, GeyerTrajectory, TouchdownConstants};
-use super::{PathResult, StanceMap, StanceResult};
+use super::{LiftoffResult, PathResult, StanceMap};
 use crate::error::SlipError;
 use crate::model::{PolarState, SlipParams};
 
@@ -163,6 +163,11 @@ fn corrected(
 }
 
 impl StanceMap for GravityCorrected {
+    /// Closed form: one stance at a time is as fast.
+    fn computes_stances_together(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &str {
         "gravity-corrected"
     }
@@ -174,11 +179,7 @@ impl StanceMap for GravityCorrected {
     }
 
     #[inline]
-    fn liftoff(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-    ) -> Result<StanceResult, SlipError> {
+    fn liftoff(&self, params: &SlipParams, touchdown: &PolarState) -> LiftoffResult {
         Ok(GeyerTrajectory::prediction(
             corrected(params, touchdown).map(|(_, trajectory)| trajectory),
         ))
