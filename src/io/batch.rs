@@ -759,6 +759,10 @@ mod tests {
         ) -> Result<StanceResult, SlipError> {
             self.0.liftoff(params, touchdown)
         }
+
+        fn computes_stances_together(&self) -> bool {
+            true
+        }
     }
 
     #[test]

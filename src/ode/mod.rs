@@ -301,14 +301,20 @@ where
         let (t_new, y_new) = (stepper.t(), *stepper.y());
         let current: [f64; M] = std::array::from_fn(|i| guards.guard(i, t_new, &y_new));
         let t_old = stepper.t_previous();
-        let terminal = step_events(
-            guards,
-            &events,
-            (&previous, &current),
-            (t_old, t_new),
-            &mut || stepper.dense_output(),
-            observer,
-        )?;
+        let guard_values = (&previous, &current);
+        // Most steps hold no event: they go on at once, before any of the work of one that may.
+        let terminal = if needs_dense_output(&events, guard_values, observer) {
+            locate_events(
+                guards,
+                &events,
+                guard_values,
+                (t_old, t_new),
+                &mut || stepper.dense_output(),
+                observer,
+            )?
+        } else {
+            None
+        };
         if let Some(solution) = finished(terminal, t_new, &y_new, t_end, stepper.steps()) {
             return Ok(Solution {
                 evaluations: stepper.evaluations(),
@@ -350,35 +356,9 @@ fn finished<const N: usize>(
     }
 }
 
-/// Locates the events of one accepted step from `t_old` to `t_new`, given the guards'
-/// values at both ends, reports them (and the step, if asked for) to `observer`, and returns
-/// the terminal one. `dense` gives the step's dense output; it is asked for only when needed,
-/// at most once.
-///
-/// Most steps hold no event: they return at once, before any of the work of a step that
-/// may ([`may_hold_events`]).
-#[inline(always)]
-fn step_events<E, O, const N: usize, const M: usize>(
-    guards: &E,
-    events: &[Event; M],
-    guard_values: (&[f64; M], &[f64; M]),
-    step: (f64, f64),
-    dense: &mut dyn FnMut() -> DenseOutput<N>,
-    observer: &mut O,
-) -> Result<Option<EventHit<N>>, OdeError>
-where
-    E: EventFunctions<N, M>,
-    O: Observer<N>,
-{
-    if !needs_dense_output(events, guard_values, observer) {
-        return Ok(None);
-    }
-    locate_events(guards, events, guard_values, step, dense, observer)
-}
-
-/// Whether [`step_events`] asks for the dense output of a step whose guards go from
-/// `previous` to `current`: when `observer` wants every step, or the step may hold an event
-/// ([`may_hold_events`]). [`locate_events`] then always asks for it.
+/// Whether a step whose guards go from `previous` to `current` needs [`locate_events`], and
+/// with it the dense output (which [`locate_events`] always asks for): when `observer` wants
+/// every step, or the step may hold an event ([`may_hold_events`]).
 #[inline(always)]
 fn needs_dense_output<const N: usize, const M: usize>(
     events: &[Event; M],
@@ -431,7 +411,10 @@ fn crosses(direction: Direction, ga: f64, g1: f64) -> bool {
     }
 }
 
-/// The work of [`step_events`] for a step that may hold events.
+/// Locates the events of one accepted step from `t_old` to `t_new`, given the guards'
+/// values at both ends, reports them (and the step, if asked for) to `observer`, and returns
+/// the terminal one. `dense` gives the step's dense output; it is asked for at most once.
+/// Called only for steps that [`needs_dense_output`] selects.
 #[inline(never)]
 fn locate_events<E, O, const N: usize, const M: usize>(
     guards: &E,

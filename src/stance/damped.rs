@@ -652,11 +652,6 @@ enum Outcome {
 }
 
 impl StanceMap for Damped {
-    /// Closed form: one stance at a time is as fast.
-    fn computes_stances_together(&self) -> bool {
-        false
-    }
-
     fn name(&self) -> &str {
         &self.name
     }

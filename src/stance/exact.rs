@@ -416,68 +416,51 @@ type LaneStance = LaneProblem<Spring<f64>, Guards, (usize, Stance), 4>;
 /// What [`in_lockstep`] hands back for each stance.
 type Finished<'a> = dyn FnMut(LaneStance, Result<Solution<4>, OdeError>) + 'a;
 
-/// Integrates `stances` [`LANES`] at a time ([`integrate_lanes`]). On x86-64 processors with
-/// AVX the integrator is compiled for AVX too and chosen at run time: one 256-bit register
-/// holds four lanes where SSE2, the baseline, holds two. The operations are the same IEEE
-/// ones (no fused multiply-adds), so are the results.
-fn in_lockstep(
-    stances: impl Iterator<Item = LaneStance>,
-    options: Options,
-    done: &mut Finished<'_>,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx") {
-        // SAFETY: the processor has AVX.
-        return unsafe { in_lockstep_avx(stances, options, done) };
+/// Declares `fn` as written and, on x86-64, the same body compiled for AVX, chosen at run time
+/// when the processor has it. Only the register width changes: the operations are the same
+/// IEEE ones (no fused multiply-adds), so are the results.
+macro_rules! with_avx_twin {
+    ($(#[$doc:meta])* fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
+        $(#[$doc])*
+        fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            if std::is_x86_feature_detected!("avx") {
+                #[target_feature(enable = "avx")]
+                fn avx($($arg: $ty),*) $(-> $ret)? $body
+                // SAFETY: the processor has AVX.
+                return unsafe { avx($($arg),*) };
+            }
+            $body
+        }
+    };
+}
+
+with_avx_twin! {
+    /// Integrates `stances` [`LANES`] at a time ([`integrate_lanes`]). With AVX one 256-bit
+    /// register holds four lanes where SSE2, the baseline, holds two.
+    fn in_lockstep(
+        stances: impl Iterator<Item = LaneStance>,
+        options: Options,
+        done: &mut Finished<'_>,
+    ) {
+        integrate_lanes::<_, _, _, 4, 3, LANES>(stances, options, done)
     }
-    integrate_lanes::<_, _, _, 4, 3, LANES>(stances, options, done)
 }
 
-/// [`integrate_lanes`] compiled for AVX.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn in_lockstep_avx(
-    stances: impl Iterator<Item = LaneStance>,
-    options: Options,
-    done: &mut Finished<'_>,
-) {
-    integrate_lanes::<_, _, _, 4, 3, LANES>(stances, options, done)
-}
-
-/// One stance through the scalar integrator ([`integrate`]) from `(t0, z0)`. On x86-64
-/// processors with AVX it is compiled for AVX too and chosen at run time, as in
-/// [`in_lockstep`]: the stage sums of the four components then fill one 256-bit register.
-/// The operations are the same IEEE ones, so are the results.
-fn integrate_stance(
-    dynamics: &Dynamics,
-    guards: &Guards,
-    (t0, z0): (f64, [f64; 4]),
-    t_max: f64,
-    options: Options,
-    recorder: &mut Recorder,
-) -> Result<Solution<4>, OdeError> {
-    #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx") {
-        // SAFETY: the processor has AVX.
-        return unsafe {
-            integrate_stance_avx(dynamics, guards, (t0, z0), t_max, options, recorder)
-        };
+with_avx_twin! {
+    /// One stance through the scalar integrator ([`integrate`]) from `start = (t0, z0)`. With
+    /// AVX, as in [`in_lockstep`], the stage sums of the four components fill one 256-bit
+    /// register.
+    fn integrate_stance(
+        dynamics: &Dynamics,
+        guards: &Guards,
+        start: (f64, [f64; 4]),
+        t_max: f64,
+        options: Options,
+        recorder: &mut Recorder,
+    ) -> Result<Solution<4>, OdeError> {
+        integrate(dynamics, guards, start.0, start.1, t_max, options, recorder)
     }
-    integrate(dynamics, guards, t0, z0, t_max, options, recorder)
-}
-
-/// [`integrate`] compiled for AVX.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn integrate_stance_avx(
-    dynamics: &Dynamics,
-    guards: &Guards,
-    (t0, z0): (f64, [f64; 4]),
-    t_max: f64,
-    options: Options,
-    recorder: &mut Recorder,
-) -> Result<Solution<4>, OdeError> {
-    integrate(dynamics, guards, t0, z0, t_max, options, recorder)
 }
 
 /// What one stance needs from its start to its result: its units, dynamics, guards and
@@ -969,6 +952,11 @@ impl StanceMap for ExactStance {
 
     fn liftoffs(&self, stances: &[(SlipParams, PolarState)]) -> Vec<LiftoffResult> {
         ExactStance::liftoffs(self, stances)
+    }
+
+    /// In lockstep (see [`ExactStance::liftoffs`]).
+    fn computes_stances_together(&self) -> bool {
+        true
     }
 
     fn liftoff(&self, params: &SlipParams, touchdown: &PolarState) -> LiftoffResult {

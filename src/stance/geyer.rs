@@ -123,11 +123,6 @@ pub(super) fn checked_trajectory<T>(
 }
 
 impl StanceMap for Geyer {
-    /// Closed form: one stance at a time is as fast.
-    fn computes_stances_together(&self) -> bool {
-        false
-    }
-
     fn name(&self) -> &str {
         "geyer"
     }

@@ -163,11 +163,6 @@ fn corrected(
 }
 
 impl StanceMap for GravityCorrected {
-    /// Closed form: one stance at a time is as fast.
-    fn computes_stances_together(&self) -> bool {
-        false
-    }
-
     fn name(&self) -> &str {
         "gravity-corrected"
     }

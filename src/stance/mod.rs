@@ -223,12 +223,13 @@ pub trait StanceMap: Send + Sync {
             .collect()
     }
 
-    /// Whether [`StanceMap::liftoffs`] is worth giving many stances at once. Batch callers
-    /// ([`crate::io::batch`]) gather a chunk's stances for it when it is (the default), and
-    /// evaluate the rows one by one, straight into their output, when it is not, as for a
-    /// closed-form map: the same results either way.
+    /// Whether [`StanceMap::liftoffs`] is worth giving many stances at once: a map that
+    /// overrides it to compute them together says so here. Batch callers
+    /// ([`crate::io::batch`]) then gather a chunk's stances for it, and otherwise (the default,
+    /// as for a closed-form map) evaluate the rows one by one, straight into their output: the
+    /// same results either way.
     fn computes_stances_together(&self) -> bool {
-        true
+        false
     }
 
     /// The predicted stance trajectory for plotting: about `samples` pairs `(time since

@@ -462,11 +462,6 @@ impl Energy {
 }
 
 impl StanceMap for Schwind {
-    /// A fixed number of iterations per stance: one stance at a time is as fast.
-    fn computes_stances_together(&self) -> bool {
-        false
-    }
-
     fn name(&self) -> &str {
         &self.name
     }

@@ -586,11 +586,6 @@ impl GravityAveraged {
 }
 
 impl StanceMap for GravityAveraged {
-    /// Closed form: one stance at a time is as fast.
-    fn computes_stances_together(&self) -> bool {
-        false
-    }
-
     fn name(&self) -> &str {
         &self.name
     }
