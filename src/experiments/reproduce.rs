@@ -33,7 +33,7 @@ use super::output::{condition_rows, header_line, report_markdown, summary_json};
 use super::stats::{method_errors, MethodErrors, Parameters, Summary, SummaryBuilder};
 use super::study::{Condition, InvalidReason, Study};
 use crate::error::SlipError;
-use crate::io::checkpoint::{open_chunk_dir, read_manifest, write_atomic, write_chunk};
+use crate::io::checkpoint::{open_chunk_dir, read_manifest, stage_chunk, write_atomic};
 use crate::io::{io_error, AtomicFile};
 
 /// Neutral-angle triples per chunk: 64 × 20 = 1280 conditions on the paper's grid, 20 chunks.
@@ -314,6 +314,97 @@ pub fn summarize(
     )
 }
 
+/// Chunks held in memory at most while they wait for the ones before them to be assembled;
+/// beyond that a waiting chunk is read back from its files at its turn, so that memory stays
+/// flat whatever order the chunks finish in.
+const HELD_CHUNKS: usize = 8;
+
+/// A chunk's files: its CSV (from the header on), its `.stats` bytes and its phase times.
+struct ChunkFiles {
+    csv: Vec<u8>,
+    stats: Vec<u8>,
+    times: PhaseTimes,
+}
+
+/// The phase times of chunk `chunk` in `dir`; none when its file is missing or unreadable
+/// (they only inform `timing_s`).
+fn read_times(dir: &Path, chunk: usize) -> PhaseTimes {
+    std::fs::read_to_string(timing_path(dir, chunk))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .unwrap_or_default()
+}
+
+/// Chunk `chunk` of `dir`, checked ([`read_chunk`]), with its phase times.
+fn read_chunk_files(
+    dir: &Path,
+    study: &Study,
+    chunk: usize,
+    header: &[u8],
+    methods: usize,
+) -> Result<ChunkFiles, SlipError> {
+    let (csv, stats) = read_chunk(dir, study, chunk, header, methods)?;
+    Ok(ChunkFiles {
+        csv,
+        stats,
+        times: read_times(dir, chunk),
+    })
+}
+
+/// A chunk that waits for the ones before it: in memory, or on disk, to be read at its turn.
+enum Waiting {
+    Held(ChunkFiles),
+    OnDisk,
+}
+
+/// What the chunks of a run are handed to, one at a time.
+struct RunState<'a> {
+    on_chunk: &'a mut (dyn FnMut(usize) + Send),
+    /// Chunks computed by this run.
+    computed: usize,
+    /// The final files, fed in grid order while the run goes on; `None` for a shard.
+    assembly: Option<Assembly>,
+    /// Finished chunks that come after the next one to assemble.
+    waiting: BTreeMap<usize, Waiting>,
+}
+
+impl RunState<'_> {
+    /// Chunk `chunk` of `dir` is finished (its files in hand, or on disk only): assembles it
+    /// and every waiting one that follows it in grid order.
+    fn finished(
+        &mut self,
+        dir: &Path,
+        study: &Study,
+        chunk: usize,
+        files: Option<ChunkFiles>,
+    ) -> Result<(), SlipError> {
+        let Some(assembly) = &mut self.assembly else {
+            return Ok(());
+        };
+        let held = self
+            .waiting
+            .values()
+            .filter(|w| matches!(w, Waiting::Held(_)))
+            .count();
+        let waiting = match files {
+            Some(files) if held < HELD_CHUNKS || chunk == assembly.chunks() => Waiting::Held(files),
+            _ => Waiting::OnDisk,
+        };
+        self.waiting.insert(chunk, waiting);
+        while let Some(next) = self.waiting.remove(&assembly.chunks()) {
+            let files = match next {
+                Waiting::Held(files) => files,
+                Waiting::OnDisk => {
+                    let (header, methods) = (&assembly.header, assembly.methods);
+                    read_chunk_files(dir, study, assembly.chunks(), header, methods)?
+                }
+            };
+            assembly.add(study, dir, &files)?;
+        }
+        Ok(())
+    }
+}
+
 /// Runs the study of `config` into `out_dir`: its chunks, and then (unless a shard) the final
 /// `conditions.csv`, `summary.json`, figures, `report.md` and `study.toml` (the configuration,
 /// which `slipmap reproduce --config study.toml` reruns). `progress` receives units of
@@ -336,20 +427,36 @@ pub fn reproduce(
     let resumed = open_chunk_dir(&dir, &manifest, options.resume, "configuration or shard")?;
     let names = method_names(config);
     let header = header_line(&names, config.grid.is_damped());
+    // A complete run writes conditions.csv as its chunks finish, under a temporary name in
+    // the chunk directory: what a killed run leaves there is cleared with the chunks.
+    let assembly = match options.shard {
+        Some(_) => None,
+        None => {
+            let csv = AtomicFile::create_in(out_dir.join("conditions.csv"), &dir)?;
+            Some(Assembly::new(config, csv)?)
+        }
+    };
     // Chunks run in parallel as well as within themselves, so that no core waits at the end
-    // of a chunk's phases or while it is written. A chunk is written and reported under the
-    // lock, and none after `on_chunk` panics: what is on disk then is what a kill at that
+    // of a chunk's phases, and are handed out in grid order, so that few wait to be
+    // assembled. A chunk's files are written in parallel and put in place and reported under
+    // the lock, and none after `on_chunk` panics: what is on disk then is what a kill at that
     // moment would leave (the chunks reported so far, each complete).
     let stopped = AtomicBool::new(false);
-    let reported = Mutex::new((on_chunk, 0usize));
+    let state = Mutex::new(RunState {
+        on_chunk,
+        computed: 0,
+        assembly,
+        waiting: BTreeMap::new(),
+    });
+    let lock = || state.lock().unwrap_or_else(PoisonError::into_inner);
     let slice: Vec<usize> = Shard::slice(options.shard, chunk_count(&study)).collect();
-    slice.into_par_iter().try_for_each(|chunk| {
+    slice.into_iter().par_bridge().try_for_each(|chunk| {
         if stopped.load(Ordering::Relaxed) {
             return Ok(());
         }
         if resumed && read_chunk(&dir, &study, chunk, &header, names.len()).is_ok() {
             progress(study.work(&chunk_range(&study, chunk)));
-            return Ok(());
+            return lock().finished(&dir, &study, chunk, None);
         }
         let (conditions, timing) = study.run(chunk_range(&study, chunk), progress)?;
         let mut times = PhaseTimes::new();
@@ -362,36 +469,38 @@ pub fn reproduce(
         let stats = encode_stats(&conditions, names.len());
         let mut csv = header.clone();
         csv.extend_from_slice(&condition_rows(&conditions, config.grid.is_damped()));
-        let mut reported = reported.lock().unwrap_or_else(PoisonError::into_inner);
+        let staged = [
+            stage_chunk(&timing_path(&dir, chunk), timing.as_bytes())?,
+            stage_chunk(&stats_path(&dir, chunk), &stats)?,
+            stage_chunk(&chunk_path(&dir, chunk), &csv)?,
+        ];
+        let mut state = lock();
         if stopped.load(Ordering::Relaxed) {
             return Ok(());
         }
         // The conditions last: a chunk counts as done once they are there (and check out).
-        write_chunk(&timing_path(&dir, chunk), timing.as_bytes())?;
-        write_chunk(&stats_path(&dir, chunk), &stats)?;
-        write_chunk(&chunk_path(&dir, chunk), &csv)?;
-        let (on_chunk, computed) = &mut *reported;
-        *computed += 1;
-        if let Err(panic) = catch_unwind(AssertUnwindSafe(|| on_chunk(chunk))) {
+        for file in staged {
+            file.commit_without_sync()?;
+        }
+        state.computed += 1;
+        if let Err(panic) = catch_unwind(AssertUnwindSafe(|| (state.on_chunk)(chunk))) {
             stopped.store(true, Ordering::Relaxed);
             resume_unwind(panic);
         }
-        Ok::<(), SlipError>(())
+        let files = ChunkFiles { csv, stats, times };
+        state.finished(&dir, &study, chunk, Some(files))
     })?;
-    let computed = reported
-        .into_inner()
-        .unwrap_or_else(PoisonError::into_inner)
-        .1;
-    if options.shard.is_some() {
+    let state = state.into_inner().unwrap_or_else(PoisonError::into_inner);
+    let Some(assembly) = state.assembly else {
         return Ok(Reproduction {
             summary: None,
             files: vec![dir],
-            computed_chunks: computed,
+            computed_chunks: state.computed,
         });
-    }
-    let mut done = assemble(config, std::slice::from_ref(&dir), out_dir)?;
+    };
+    let mut done = assembly.finish(config, &study, out_dir)?;
     std::fs::remove_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
-    done.computed_chunks = computed;
+    done.computed_chunks = state.computed;
     Ok(done)
 }
 
@@ -409,7 +518,34 @@ pub fn merge(dirs: &[PathBuf], out_dir: &Path) -> Result<Reproduction, SlipError
         }
         Ok(m.config)
     })?;
-    assemble(&config, &chunk_dirs, out_dir)
+    let study = config.study()?;
+    std::fs::create_dir_all(out_dir).map_err(|e| io_error(out_dir, e))?;
+    let mut assembly = Assembly::new(&config, AtomicFile::create(out_dir.join("conditions.csv"))?)?;
+    // The chunks are read and checked a few at a time in parallel, and assembled in order.
+    let chunks = chunk_count(&study);
+    let window = 2 * rayon::current_num_threads();
+    for first in (0..chunks).step_by(window) {
+        let read: Vec<Result<_, SlipError>> = (first..(first + window).min(chunks))
+            .into_par_iter()
+            .map(|chunk| {
+                let found = chunk_dirs.iter().find(|d| chunk_path(d, chunk).exists());
+                let dir = found.ok_or_else(|| {
+                    io_error(
+                        &chunk_path(Path::new("<shards>"), chunk),
+                        "missing: no shard directory holds this chunk",
+                    )
+                })?;
+                let (header, methods) = (&assembly.header, assembly.methods);
+                Ok((dir, read_chunk_files(dir, &study, chunk, header, methods)?))
+            })
+            .collect();
+        // The first error in grid order, whichever thread met it first.
+        for read in read {
+            let (dir, files) = read?;
+            assembly.add(&study, dir, &files)?;
+        }
+    }
+    assembly.finish(&config, &study, out_dir)
 }
 
 /// Decodes the `.stats` file of chunk `chunk` in `dir` (see [`decode_stats`]).
@@ -425,131 +561,147 @@ fn for_each_stat(
         .map_err(|e| io_error(&path, e))
 }
 
-/// Streams every chunk of the study from `dirs` into the final files.
-fn assemble(
-    config: &StudyConfig,
-    dirs: &[PathBuf],
-    out_dir: &Path,
-) -> Result<Reproduction, SlipError> {
-    let study = config.study()?;
-    let names = method_names(config);
-    let header = header_line(&names, config.grid.is_damped());
-    let mut builder = SummaryBuilder::new(&config.grid, parameters(config), &names);
-    std::fs::create_dir_all(out_dir).map_err(|e| io_error(out_dir, e))?;
-    let mut csv = AtomicFile::create(out_dir.join("conditions.csv"))?;
-    csv.write_all(&header)
-        .map_err(|e| io_error(csv.destination(), e))?;
-    let clock = Instant::now();
-    let mut timing_s = BTreeMap::new();
-    // First pass: the rows into conditions.csv, the sums into the statistics, in grid order;
-    // the chunks are read and checked a few at a time in parallel.
-    let chunks = chunk_count(&study);
-    let mut sources = Vec::with_capacity(chunks);
-    let window = 2 * rayon::current_num_threads();
-    for first in (0..chunks).step_by(window) {
-        let read: Vec<Result<_, SlipError>> = (first..(first + window).min(chunks))
-            .into_par_iter()
-            .map(|chunk| {
-                let found = dirs.iter().find(|d| chunk_path(d, chunk).exists());
-                let dir = found.ok_or_else(|| {
-                    io_error(
-                        &chunk_path(Path::new("<shards>"), chunk),
-                        "missing: no shard directory holds this chunk",
-                    )
-                })?;
-                let (csv, stats) = read_chunk(dir, &study, chunk, &header, names.len())?;
-                let times: PhaseTimes = std::fs::read_to_string(timing_path(dir, chunk))
-                    .ok()
-                    .and_then(|t| serde_json::from_str(&t).ok())
-                    .unwrap_or_default();
-                Ok((dir, csv, stats, times))
-            })
-            .collect();
-        // The first error in grid order, whichever thread met it first.
-        for (chunk, read) in (first..).zip(read) {
-            let (dir, rows, stats, times) = read?;
-            csv.write_all(&rows[header.len()..])
-                .map_err(|e| io_error(csv.destination(), e))?;
-            decode_stats(
-                &stats,
-                chunk_range(&study, chunk),
-                names.len(),
-                |i, invalid, errors| builder.add(i, invalid, errors.iter().copied()),
-            )
-            .map_err(|e| io_error(&stats_path(dir, chunk), e))?;
-            for (phase, t) in times {
-                *timing_s.entry(phase).or_insert(0.0) += t;
-            }
-            sources.push(dir);
-        }
+/// The final files of a study, built from its chunks fed in grid order: each chunk's rows
+/// are appended to `conditions.csv` and its conditions summed into the statistics' first pass
+/// as it comes, so that memory holds no more than a chunk, and a run assembles its chunks
+/// while it computes the later ones.
+struct Assembly {
+    header: Vec<u8>,
+    methods: usize,
+    builder: SummaryBuilder,
+    csv: AtomicFile,
+    timing_s: BTreeMap<String, f64>,
+    /// The directory of each chunk added, whose `.stats` the second pass reads again.
+    sources: Vec<PathBuf>,
+}
+
+impl Assembly {
+    /// An empty assembly of `config`'s study into `csv` (the temporary `conditions.csv`).
+    fn new(config: &StudyConfig, mut csv: AtomicFile) -> Result<Self, SlipError> {
+        let names = method_names(config);
+        let header = header_line(&names, config.grid.is_damped());
+        csv.write_all(&header)
+            .map_err(|e| io_error(csv.destination(), e))?;
+        Ok(Assembly {
+            header,
+            methods: names.len(),
+            builder: SummaryBuilder::new(&config.grid, parameters(config), &names),
+            csv,
+            timing_s: BTreeMap::new(),
+            sources: Vec::new(),
+        })
     }
-    // Second pass: the squared deviations from the means.
-    builder.end_first_pass();
-    for (chunk, dir) in sources.into_iter().enumerate() {
-        for_each_stat(dir, &study, chunk, names.len(), |i, invalid, errors| {
-            if invalid.is_none() {
-                builder.add_deviations(i, errors.iter().copied());
-            }
-        })?;
+
+    /// Number of chunks added: the next to add is this one.
+    fn chunks(&self) -> usize {
+        self.sources.len()
     }
-    let mut summary = builder.finish(BTreeMap::new());
-    timing_s.insert("statistics".into(), clock.elapsed().as_secs_f64());
-    let clock = Instant::now();
-    let csv_path = csv.destination().to_path_buf();
-    // conditions.csv is complete: its sync (the longest, the file is large) waits for the disk
-    // on a thread of its own while the figures are drawn.
-    let (committed, figures) = std::thread::scope(|scope| {
-        let committed = scope.spawn(move || {
-            csv.flush().map_err(|e| io_error(csv.destination(), e))?;
-            csv.commit()
-        });
-        let figures = render_figures(config, &study, &summary, out_dir);
-        (
-            committed.join().expect("the commit does not panic"),
-            figures,
+
+    /// Adds the next chunk, read from or written to `dir`.
+    fn add(&mut self, study: &Study, dir: &Path, files: &ChunkFiles) -> Result<(), SlipError> {
+        let chunk = self.chunks();
+        self.csv
+            .write_all(&files.csv[self.header.len()..])
+            .map_err(|e| io_error(self.csv.destination(), e))?;
+        let builder = &mut self.builder;
+        decode_stats(
+            &files.stats,
+            chunk_range(study, chunk),
+            self.methods,
+            |i, invalid, errors| builder.add(i, invalid, errors.iter().copied()),
         )
-    });
-    let figures = figures?;
-    committed?;
-    timing_s.insert("figures".into(), clock.elapsed().as_secs_f64());
-    let computed: f64 = timing_s.values().sum();
-    timing_s.insert("total".into(), computed);
-    summary.timing_s = timing_s;
-    // The report names the command that reruns this study from its own files, whatever
-    // argv produced it (a single run, a resumed one or merged shards).
-    let command = if *config == StudyConfig::default() {
-        "slipmap reproduce   # or: cargo run --release -- reproduce"
-    } else {
-        "slipmap reproduce --config study.toml"
-    };
-    let mut files = figure_paths(out_dir, figures.iter().map(|(stem, _)| stem));
-    files.push(csv_path);
-    let texts = [
-        ("summary.json", summary_json(&summary)),
-        ("study.toml", config.to_toml()),
-        ("report.md", report_markdown(&summary, &figures, command)),
-    ];
-    // Written and synced at once, so that the disk waits overlap.
-    let written: Vec<Result<PathBuf, SlipError>> = std::thread::scope(|scope| {
-        let writers: Vec<_> = texts
-            .iter()
-            .map(|(name, text)| {
-                scope.spawn(move || write_file(out_dir.join(name), text.as_bytes()))
-            })
-            .collect();
-        writers
-            .into_iter()
-            .map(|w| w.join().expect("writing a file does not panic"))
-            .collect()
-    });
-    for path in written {
-        files.push(path?);
+        .map_err(|e| io_error(&stats_path(dir, chunk), e))?;
+        for (phase, t) in &files.times {
+            *self.timing_s.entry(phase.clone()).or_insert(0.0) += t;
+        }
+        self.sources.push(dir.to_path_buf());
+        Ok(())
     }
-    Ok(Reproduction {
-        summary: Some(summary),
-        files,
-        computed_chunks: 0,
-    })
+
+    /// The statistics' second pass over the chunks' `.stats` files, then the remaining
+    /// files into `out_dir`.
+    fn finish(
+        self,
+        config: &StudyConfig,
+        study: &Study,
+        out_dir: &Path,
+    ) -> Result<Reproduction, SlipError> {
+        let Assembly {
+            methods,
+            mut builder,
+            mut csv,
+            mut timing_s,
+            sources,
+            ..
+        } = self;
+        let clock = Instant::now();
+        builder.end_first_pass();
+        for (chunk, dir) in sources.iter().enumerate() {
+            for_each_stat(dir, study, chunk, methods, |i, invalid, errors| {
+                if invalid.is_none() {
+                    builder.add_deviations(i, errors.iter().copied());
+                }
+            })?;
+        }
+        let mut summary = builder.finish(BTreeMap::new());
+        timing_s.insert("statistics".into(), clock.elapsed().as_secs_f64());
+        let clock = Instant::now();
+        let csv_path = csv.destination().to_path_buf();
+        // conditions.csv is complete: its sync (the longest, the file is large) waits for the
+        // disk on a thread of its own while the figures are drawn.
+        let (committed, figures) = std::thread::scope(|scope| {
+            let committed = scope.spawn(move || {
+                csv.flush().map_err(|e| io_error(csv.destination(), e))?;
+                csv.commit()
+            });
+            let figures = render_figures(config, study, &summary, out_dir);
+            (
+                committed.join().expect("the commit does not panic"),
+                figures,
+            )
+        });
+        let figures = figures?;
+        committed?;
+        timing_s.insert("figures".into(), clock.elapsed().as_secs_f64());
+        let computed: f64 = timing_s.values().sum();
+        timing_s.insert("total".into(), computed);
+        summary.timing_s = timing_s;
+        // The report names the command that reruns this study from its own files, whatever
+        // argv produced it (a single run, a resumed one or merged shards).
+        let command = if *config == StudyConfig::default() {
+            "slipmap reproduce   # or: cargo run --release -- reproduce"
+        } else {
+            "slipmap reproduce --config study.toml"
+        };
+        let mut files = figure_paths(out_dir, figures.iter().map(|(stem, _)| stem));
+        files.push(csv_path);
+        let texts = [
+            ("summary.json", summary_json(&summary)),
+            ("study.toml", config.to_toml()),
+            ("report.md", report_markdown(&summary, &figures, command)),
+        ];
+        // Written and synced at once, so that the disk waits overlap.
+        let written: Vec<Result<PathBuf, SlipError>> = std::thread::scope(|scope| {
+            let writers: Vec<_> = texts
+                .iter()
+                .map(|(name, text)| {
+                    scope.spawn(move || write_file(out_dir.join(name), text.as_bytes()))
+                })
+                .collect();
+            writers
+                .into_iter()
+                .map(|w| w.join().expect("writing a file does not panic"))
+                .collect()
+        });
+        for path in written {
+            files.push(path?);
+        }
+        Ok(Reproduction {
+            summary: Some(summary),
+            files,
+            computed_chunks: 0,
+        })
+    }
 }
 
 /// Draws the study's figures into `out_dir` and returns their `(stem, caption)` pairs; none

@@ -58,13 +58,21 @@ pub(crate) fn io_error(path: &Path, err: impl IoSource) -> SlipError {
 impl AtomicFile {
     /// Opens a temporary file for `destination` in the same directory.
     pub fn create(destination: impl AsRef<Path>) -> Result<Self, SlipError> {
+        let destination = destination.as_ref();
+        let directory = destination.parent().unwrap_or(Path::new(""));
+        Self::create_in(destination, directory)
+    }
+
+    /// Opens a temporary file for `destination` in `directory`, which must be on the same file
+    /// system: a directory that a killed run's leftovers are cleared from (a chunk directory),
+    /// so that they do not stay beside the outputs.
+    pub fn create_in(destination: impl AsRef<Path>, directory: &Path) -> Result<Self, SlipError> {
         let destination = destination.as_ref().to_path_buf();
         let name = destination
             .file_name()
             .ok_or_else(|| io_error(&destination, "not a file name"))?
             .to_string_lossy();
-        let temporary =
-            destination.with_file_name(format!(".{name}.partial-{}", std::process::id()));
+        let temporary = directory.join(format!(".{name}.partial-{}", std::process::id()));
         let file = File::create(&temporary).map_err(|e| io_error(&temporary, e))?;
         Ok(AtomicFile {
             destination,

@@ -25,9 +25,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SlipError> {
 /// run still leaves whole chunks only. A reader must check a chunk before trusting it, since a
 /// crash of the machine can leave one incomplete.
 pub fn write_chunk(path: &Path, bytes: &[u8]) -> Result<(), SlipError> {
+    stage_chunk(path, bytes)?.commit_without_sync()
+}
+
+/// The chunk file `path` with `bytes` written under its temporary name, to be put in place by
+/// [`AtomicFile::commit_without_sync`] (as [`write_chunk`] does): the slow part, the writing,
+/// can then run in parallel while the cheap commits are made one at a time, in an order the
+/// caller chooses.
+pub fn stage_chunk(path: &Path, bytes: &[u8]) -> Result<AtomicFile, SlipError> {
     let mut f = AtomicFile::create(path)?;
     f.write_all(bytes).map_err(|e| io_error(path, e))?;
-    f.commit_without_sync()
+    Ok(f)
 }
 
 /// The manifest of the chunk directory `dir`, if it has one.
