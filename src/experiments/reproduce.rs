@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 
 use super::chunks::{chunk_dir_of, common_config, figure_paths};
 use super::config::StudyConfig;
-use super::output::{condition_rows, header_line, report_markdown, summary_json};
+use super::output::{header_line, push_condition_row, report_markdown, summary_json};
 use super::stats::{method_errors, MethodErrors, Parameters, Summary, SummaryBuilder};
 use super::study::{Condition, InvalidReason, Study};
 use crate::error::SlipError;
@@ -319,6 +319,9 @@ pub fn summarize(
 /// flat whatever order the chunks finish in.
 const HELD_CHUNKS: usize = 8;
 
+/// Bytes reserved per row of `conditions.csv` (rows of the paper's study are about 400).
+const ROW_BYTES: usize = 448;
+
 /// A chunk's files: its CSV (from the header on), its `.stats` bytes and its phase times.
 struct ChunkFiles {
     csv: Vec<u8>,
@@ -467,8 +470,12 @@ pub fn reproduce(
         }
         let timing = serde_json::to_string(&times).expect("timings serialize");
         let stats = encode_stats(&conditions, names.len());
-        let mut csv = header.clone();
-        csv.extend_from_slice(&condition_rows(&conditions, config.grid.is_damped()));
+        // Formatted straight into the chunk's buffer (chunks already run in parallel).
+        let mut csv = Vec::with_capacity(header.len() + conditions.len() * ROW_BYTES);
+        csv.extend_from_slice(&header);
+        for c in &conditions {
+            push_condition_row(&mut csv, c, config.grid.is_damped());
+        }
         let staged = [
             stage_chunk(&timing_path(&dir, chunk), timing.as_bytes())?,
             stage_chunk(&stats_path(&dir, chunk), &stats)?,
