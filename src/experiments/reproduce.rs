@@ -506,7 +506,7 @@ pub fn reproduce(
         });
     };
     let mut done = assembly.finish(config, &study, out_dir)?;
-    remove_chunk_dir(&dir)?;
+    std::fs::remove_dir_all(&dir).map_err(|e| io_error(&dir, e))?;
     done.computed_chunks = state.computed;
     Ok(done)
 }
@@ -528,55 +528,44 @@ pub fn merge(dirs: &[PathBuf], out_dir: &Path) -> Result<Reproduction, SlipError
     let study = config.study()?;
     std::fs::create_dir_all(out_dir).map_err(|e| io_error(out_dir, e))?;
     let mut assembly = Assembly::new(&config, AtomicFile::create(out_dir.join("conditions.csv"))?)?;
-    let (header, methods) = (assembly.header.clone(), assembly.methods);
-    let read_shard_chunk = |chunk| {
-        let found = chunk_dirs.iter().find(|d| chunk_path(d, chunk).exists());
-        let dir = found.ok_or_else(|| {
-            io_error(
-                &chunk_path(Path::new("<shards>"), chunk),
-                "missing: no shard directory holds this chunk",
-            )
-        })?;
-        Ok((dir, read_chunk_files(dir, &study, chunk, &header, methods)?))
-    };
-    read_in_order(chunk_count(&study), read_shard_chunk, |_, (dir, files)| {
-        assembly.add(&study, dir, &files)
-    })?;
+    // The chunks are read and checked a few at a time in parallel, and assembled in order.
+    let chunks = chunk_count(&study);
+    let window = 2 * rayon::current_num_threads();
+    for first in (0..chunks).step_by(window) {
+        let read: Vec<Result<_, SlipError>> = (first..(first + window).min(chunks))
+            .into_par_iter()
+            .map(|chunk| {
+                let found = chunk_dirs.iter().find(|d| chunk_path(d, chunk).exists());
+                let dir = found.ok_or_else(|| {
+                    io_error(
+                        &chunk_path(Path::new("<shards>"), chunk),
+                        "missing: no shard directory holds this chunk",
+                    )
+                })?;
+                let (header, methods) = (&assembly.header, assembly.methods);
+                Ok((dir, read_chunk_files(dir, &study, chunk, header, methods)?))
+            })
+            .collect();
+        // The first error in grid order, whichever thread met it first.
+        for read in read {
+            let (dir, files) = read?;
+            assembly.add(&study, dir, &files)?;
+        }
+    }
     assembly.finish(&config, &study, out_dir)
 }
 
-/// Hands `read(chunk)` to `each` for chunks `0..chunks` in order, reading a few chunks at a
-/// time in parallel; the first error in grid order, whichever thread met it first.
-fn read_in_order<T: Send>(
-    chunks: usize,
-    read: impl Fn(usize) -> Result<T, SlipError> + Sync,
-    mut each: impl FnMut(usize, T) -> Result<(), SlipError>,
+/// Decodes the `.stats` file of chunk `chunk` in `dir` (see [`decode_stats`]).
+fn for_each_stat(
+    dir: &Path,
+    study: &Study,
+    chunk: usize,
+    methods: usize,
+    each: impl FnMut(usize, Option<InvalidReason>, &[MethodErrors]),
 ) -> Result<(), SlipError> {
-    let window = 2 * rayon::current_num_threads();
-    for first in (0..chunks).step_by(window) {
-        let read: Vec<Result<T, SlipError>> = (first..(first + window).min(chunks))
-            .into_par_iter()
-            .map(&read)
-            .collect();
-        for (chunk, read) in (first..).zip(read) {
-            each(chunk, read?)?;
-        }
-    }
-    Ok(())
-}
-
-/// Removes the chunk directory `dir`, its files in parallel (freeing a large file's pages
-/// costs the kernel as much time as writing them).
-fn remove_chunk_dir(dir: &Path) -> Result<(), SlipError> {
-    let entries = std::fs::read_dir(dir).map_err(|e| io_error(dir, e))?;
-    let files: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_file())
-        .collect();
-    files
-        .par_iter()
-        .try_for_each(|f| std::fs::remove_file(f).map_err(|e| io_error(f, e)))?;
-    std::fs::remove_dir_all(dir).map_err(|e| io_error(dir, e))
+    let path = stats_path(dir, chunk);
+    decode_stats(&read(&path)?, chunk_range(study, chunk), methods, each)
+        .map_err(|e| io_error(&path, e))
 }
 
 /// The final files of a study, built from its chunks fed in grid order: each chunk's rows
@@ -654,16 +643,13 @@ impl Assembly {
         } = self;
         let clock = Instant::now();
         builder.end_first_pass();
-        let read_stats = |chunk: usize| read(&stats_path(&sources[chunk], chunk));
-        read_in_order(sources.len(), read_stats, |chunk, stats| {
-            let add = |i, invalid: Option<_>, errors: &[MethodErrors]| {
+        for (chunk, dir) in sources.iter().enumerate() {
+            for_each_stat(dir, study, chunk, methods, |i, invalid, errors| {
                 if invalid.is_none() {
                     builder.add_deviations(i, errors.iter().copied());
                 }
-            };
-            decode_stats(&stats, chunk_range(study, chunk), methods, add)
-                .map_err(|e| io_error(&stats_path(&sources[chunk], chunk), e))
-        })?;
+            })?;
+        }
         let mut summary = builder.finish(BTreeMap::new());
         timing_s.insert("statistics".into(), clock.elapsed().as_secs_f64());
         let clock = Instant::now();
