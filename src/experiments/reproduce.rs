@@ -9,9 +9,11 @@
 //! assembles shards. A complete run assembles its chunks into the final files and removes the
 //! chunk directory.
 //!
-//! Assembly streams: `conditions.csv` is the chunks' rows concatenated as bytes, and the
-//! statistics are two passes over the chunks' `.stats` files in grid order, so memory holds
-//! one chunk whatever the size of the grid. Because every file is a function of the condition
+//! Assembly streams, in grid order: `conditions.csv` is the chunks' rows concatenated as bytes,
+//! and the statistics are two passes over the chunks' statistics input, the first fed as each
+//! chunk is assembled, the second over the `.stats` files, so memory holds a few chunks
+//! whatever the size of the grid. A run assembles each chunk as soon as the ones before it
+//! are in, while it computes the later ones. Because every file is a function of the condition
 //! records alone (the timings in `summary.json` aside), resumed, sharded and uninterrupted runs
 //! give the same bytes.
 
