@@ -43,7 +43,7 @@ use serde::{Deserialize, Serialize};
 
 use super::body::{damped_body, Body, BodyKeys};
 use super::chunks::write_outputs;
-use super::config::parse_toml;
+use super::config::ConfigFile;
 use super::terrain::config::Start;
 use crate::control::closed_loop::{run_trial, Trial, TrialOutcome};
 use crate::control::spec::Nominal;
@@ -53,7 +53,7 @@ use crate::error::{positive, SlipError};
 use crate::io::{csv_text, io_error, optional_cell};
 use crate::model::SlipParams;
 use crate::stance::{ExactStance, MethodSpec};
-use crate::terrain::{Terrain, TerrainApex};
+use crate::terrain::{Terrain, WorldApex};
 
 /// One segment of the schedule.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -135,21 +135,8 @@ impl Default for SpeedControlConfig {
     }
 }
 
-impl SpeedControlConfig {
-    /// Reads a TOML run; errors name the line or the value.
-    pub fn from_toml(text: &str) -> Result<Self, SlipError> {
-        let config: SpeedControlConfig = parse_toml(text)?;
-        config.validate()?;
-        Ok(config)
-    }
-
-    /// The configuration as TOML ([`SpeedControlConfig::from_toml`] reads it back).
-    pub fn to_toml(&self) -> String {
-        toml::to_string(self).expect("the configuration serializes")
-    }
-
-    /// Checks every value.
-    pub fn validate(&self) -> Result<(), SlipError> {
+impl ConfigFile for SpeedControlConfig {
+    fn check(&self) -> Result<(), SlipError> {
         let w = positive("within", self.within)?;
         if w >= 1.0 {
             return Err(SlipError::invalid(
@@ -178,7 +165,9 @@ impl SpeedControlConfig {
         )?;
         Ok(())
     }
+}
 
+impl SpeedControlConfig {
     /// The schedule, validated.
     pub fn schedule(&self) -> Result<SpeedSchedule, SlipError> {
         SpeedSchedule::new(
@@ -235,7 +224,7 @@ pub fn responses(
     let (mut first, mut from_speed) = (0, start_speed);
     for &(strides, target) in schedule.segments() {
         let strides_here = trial.strides.iter().skip(first).take(strides);
-        let apexes: Vec<(TerrainApex, bool)> = strides_here
+        let apexes: Vec<(WorldApex, bool)> = strides_here
             .map_while(|s| {
                 let unreachable = matches!(s.command.aim, Aim::Unreachable { .. });
                 s.step.next.map(|n| (n, unreachable))
@@ -244,7 +233,7 @@ pub fn responses(
         if apexes.is_empty() {
             break;
         }
-        let ok = |a: &TerrainApex| (a.speed - target.speed).abs() <= within * target.speed;
+        let ok = |a: &WorldApex| (a.speed - target.speed).abs() <= within * target.speed;
         let strides_to_within = (apexes.len() == strides)
             .then(|| {
                 apexes
@@ -298,7 +287,7 @@ pub struct Experiment {
 impl Experiment {
     /// Validates `config` and finds the start's (lossless) neutral angle.
     pub fn new(config: &SpeedControlConfig) -> Result<Self, SlipError> {
-        config.validate()?;
+        config.check()?;
         // The lossless body's neutral angle starts the controller's search.
         let lossless = Body {
             damping: None,
@@ -352,7 +341,7 @@ impl Experiment {
             self.initial_angle(),
             c.options,
         )?;
-        let start = TerrainApex {
+        let start = WorldApex {
             t: 0.0,
             x: 0.0,
             height: self.config.start.apex_height,

@@ -134,21 +134,22 @@
 
 use super::geyer::approximate_stance_result;
 use super::method::{check_count, variant_name};
-use super::{NoLiftoff, PathResult, StanceMap, StanceResult};
+use super::{LiftoffResult, NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
 use crate::math::brent::brent;
 use crate::model::{LiftoffRule, PolarState, SlipParams};
+use crate::names::named_enum;
 
-crate::names::named_enum! {
+named_enum! {
     /// Where the liftoff radial rate $\dot r_{lo}$ comes from.
     pub enum LiftoffRate as "liftoff_rate" {
         /// The energy balance with the damper's work of the linear segments.
-        Energy = "energy",
+        Energy => "energy",
         /// The decompression oscillator's own rate at the release, $l_0 \dot\rho(s_{lo})$.
-        Oscillator = "oscillator",
+        Oscillator => "oscillator",
         /// The two squared rates weighted by the share of the radial touchdown energy the
         /// damper takes (see the [module docs](self)).
-        Blend = "blend",
+        Blend => "blend",
     }
 }
 
@@ -619,7 +620,7 @@ impl Damped {
         Ok((pass, liftoff))
     }
 
-    fn result(&self, params: &SlipParams, td: &PolarState) -> Result<StanceResult, SlipError> {
+    fn result(&self, params: &SlipParams, td: &PolarState) -> LiftoffResult {
         match self.predict(params, td) {
             Ok((pass, liftoff)) => Ok(approximate_stance_result(
                 params.leg_length(),
@@ -651,6 +652,11 @@ enum Outcome {
 }
 
 impl StanceMap for Damped {
+    /// Closed form: one stance at a time is as fast.
+    fn computes_stances_together(&self) -> bool {
+        false
+    }
+
     fn name(&self) -> &str {
         &self.name
     }
@@ -667,11 +673,7 @@ impl StanceMap for Damped {
         true
     }
 
-    fn liftoff(
-        &self,
-        params: &SlipParams,
-        touchdown: &PolarState,
-    ) -> Result<StanceResult, SlipError> {
+    fn liftoff(&self, params: &SlipParams, touchdown: &PolarState) -> LiftoffResult {
         self.result(params, touchdown)
     }
 
