@@ -126,29 +126,25 @@ pub fn run_gaits_command(args: StudyArgs) -> Result<()> {
         merge: merge_gaits,
     }
     .execute(&args)?;
-    match &run.records {
-        None => println!("shard written to {}", out.join("chunks").display()),
-        Some(records) => {
-            let reference = &run.reference;
-            let of_reference = records.iter().filter(|r| &r.method == reference);
+    report(&out, run.records.as_ref(), &run.files, |records| {
+        let reference = &run.reference;
+        let of_reference = records.iter().filter(|r| &r.method == reference);
+        println!(
+            "{reference}: {} of {} cells hold a self-stable gait",
+            of_reference
+                .clone()
+                .filter(|r| r.stable().is_some())
+                .count(),
+            of_reference.count()
+        );
+        println!("{:<24} {:>22}", "method", "classified differently");
+        for a in &run.accuracy {
             println!(
-                "{reference}: {} of {} cells hold a self-stable gait",
-                of_reference
-                    .clone()
-                    .filter(|r| r.stable().is_some())
-                    .count(),
-                of_reference.count()
+                "{:<24} {:>15} of {}",
+                a.method, a.classified_differently, a.cells
             );
-            println!("{:<24} {:>22}", "method", "classified differently");
-            for a in &run.accuracy {
-                println!(
-                    "{:<24} {:>15} of {}",
-                    a.method, a.classified_differently, a.cells
-                );
-            }
-            println!("wrote {} files to {}", run.files.len(), out.display());
         }
-    }
+    });
     Ok(())
 }
 
@@ -160,22 +156,30 @@ pub fn run_viability_command(args: StudyArgs) -> Result<()> {
         merge: merge_viability,
     }
     .execute(&args)?;
-    match &run.result {
+    report(&out, run.result.as_ref(), &run.files, |r| {
+        println!(
+            "{:<24} {:>14} {:>14}",
+            "method", "viable states", "kernel s range"
+        );
+        for m in &r.methods {
+            let (range, count) = kernel_extent(&r.states, &m.kernel.viable_states)
+                .map_or(("empty".to_string(), 0), |(a, b, n)| {
+                    (format!("{a:.3}–{b:.3}"), n)
+                });
+            println!("{:<24} {count:>14} {range:>14}", m.name);
+        }
+    });
+    Ok(())
+}
+
+/// Prints where a shard left its chunks, or a finished run's summary (`print`) and the files
+/// it wrote.
+fn report<T>(out: &Path, finished: Option<T>, files: &[PathBuf], print: impl FnOnce(T)) {
+    match finished {
         None => println!("shard written to {}", out.join("chunks").display()),
-        Some(r) => {
-            println!(
-                "{:<24} {:>14} {:>14}",
-                "method", "viable states", "kernel s range"
-            );
-            for m in &r.methods {
-                let (range, count) = kernel_extent(&r.states, &m.kernel.viable_states)
-                    .map_or(("empty".to_string(), 0), |(a, b, n)| {
-                        (format!("{a:.3}–{b:.3}"), n)
-                    });
-                println!("{:<24} {count:>14} {range:>14}", m.name);
-            }
-            println!("wrote {} files to {}", run.files.len(), out.display());
+        Some(result) => {
+            print(result);
+            println!("wrote {} files to {}", files.len(), out.display());
         }
     }
-    Ok(())
 }

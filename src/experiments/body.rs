@@ -15,12 +15,13 @@
 use serde::{Deserialize, Serialize};
 
 use super::config::body_keys;
-use super::config::checked_option;
+use super::config::{checked_option, losses_of_flat_keys};
 use crate::error::{positive, SlipError};
 use crate::model::{is_rest_length, is_zero};
-use crate::model::{LiftoffRule, Losses, SlipParams};
+use crate::model::{LiftoffRule, SlipParams};
 
 checked_option!(stiffness, |v| positive("body.stiffness", v));
+losses_of_flat_keys!(Body);
 
 /// The runner's body and its leg: every value is checked as it is read, and reported with
 /// its line.
@@ -95,16 +96,6 @@ impl Body {
         energy_input: 0.0,
         liftoff: LiftoffRule::RestLength,
     };
-
-    /// The leg's losses and actuation.
-    pub fn losses(&self) -> Losses {
-        Losses {
-            damping: self.damping,
-            damping_ratio: self.damping_ratio,
-            energy_input: self.energy_input,
-            liftoff: self.liftoff,
-        }
-    }
 
     /// The parameters with leg stiffness `stiffness`, validated.
     pub fn params_with(&self, stiffness: f64) -> Result<SlipParams, SlipError> {

@@ -39,8 +39,8 @@ use super::example::ExampleCondition;
 use super::grid::Grid;
 use super::study::{NamedMap, Study, Validity};
 use crate::error::{positive, SlipError};
+use crate::model::LiftoffRule;
 use crate::model::{is_rest_length, is_zero};
-use crate::model::{LiftoffRule, Losses};
 use crate::stance::exact::DEFAULT_TOLERANCE;
 use crate::stance::{ExactStance, GravityAveragedOptions, MeanPoint, MethodSpec, SchwindOptions};
 
@@ -93,6 +93,27 @@ macro_rules! body_keys {
         }
     };
 }
+
+/// `losses()` of a section that spells the leg's losses as the four keys of
+/// [`Losses`](crate::model::Losses) beside its others: serde's `flatten` would lose
+/// `deny_unknown_fields`.
+macro_rules! losses_of_flat_keys {
+    ($section:ty) => {
+        impl $section {
+            /// The leg's losses and actuation these keys give.
+            pub fn losses(&self) -> $crate::model::Losses {
+                $crate::model::Losses {
+                    damping: self.damping,
+                    damping_ratio: self.damping_ratio,
+                    energy_input: self.energy_input,
+                    liftoff: self.liftoff,
+                }
+            }
+        }
+    };
+}
+pub(super) use losses_of_flat_keys;
+
 body_keys!(parameters_keys, "parameters");
 body_keys!(body_keys, "body");
 
@@ -141,17 +162,7 @@ pub struct StudyParameters {
     pub liftoff: LiftoffRule,
 }
 
-impl StudyParameters {
-    /// The leg's losses these parameters give.
-    pub fn losses(&self) -> Losses {
-        Losses {
-            damping: self.damping,
-            damping_ratio: self.damping_ratio,
-            energy_input: self.energy_input,
-            liftoff: self.liftoff,
-        }
-    }
-}
+losses_of_flat_keys!(StudyParameters);
 
 impl Default for StudyParameters {
     fn default() -> Self {
@@ -281,6 +292,20 @@ pub trait ConfigFile: Serialize + serde::de::DeserializeOwned {
     /// The configuration as TOML ([`ConfigFile::from_toml`] reads it back).
     fn to_toml(&self) -> String {
         toml::to_string(self).expect("a configuration of plain values serializes")
+    }
+
+    /// What the report names as the command that reruns this run from its own files:
+    /// `built_in` for the built-in configuration, `own` for any other (it is written beside
+    /// the report), whatever argv produced the run.
+    fn rerun_command<'a>(&self, built_in: &'a str, own: &'a str) -> &'a str
+    where
+        Self: PartialEq + Default,
+    {
+        if *self == Self::default() {
+            built_in
+        } else {
+            own
+        }
     }
 }
 

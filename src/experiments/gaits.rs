@@ -596,11 +596,7 @@ fn gaits_report(
     let _ = writeln!(
         s,
         "Rerun: `slipmap gaits{}`.",
-        if *config == GaitsConfig::default() {
-            ""
-        } else {
-            " --config gaits.toml"
-        }
+        config.rerun_command("", " --config gaits.toml")
     );
     Ok(s)
 }

@@ -397,11 +397,10 @@ pub fn run(config: &SpeedControlConfig, out_dir: &Path) -> Result<SpeedControlRu
     ];
     #[cfg(not(feature = "figures"))]
     let figures: Vec<(&str, &str)> = Vec::new();
-    let command = if *config == SpeedControlConfig::default() {
-        "slipmap speed-control   # or: slipmap speed-control --config docs/speed-control.toml"
-    } else {
-        "slipmap speed-control --config speed-control.toml"
-    };
+    let command = config.rerun_command(
+        "slipmap speed-control   # or: slipmap speed-control --config docs/speed-control.toml",
+        "slipmap speed-control --config speed-control.toml",
+    );
     let files = write_outputs(
         out_dir,
         figures.iter().map(|(stem, _)| stem),

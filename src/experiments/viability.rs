@@ -437,11 +437,7 @@ fn viability_report(r: &ViabilityResult, figures: &[(String, String)]) -> String
     let _ = writeln!(
         s,
         "Rerun: `slipmap viability{}`.",
-        if *c == ViabilityConfig::default() {
-            ""
-        } else {
-            " --config viability.toml"
-        }
+        c.rerun_command("", " --config viability.toml")
     );
     s
 }

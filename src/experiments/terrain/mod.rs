@@ -348,11 +348,10 @@ fn assemble(
     let figures: Vec<(&str, &str)> = Vec::new();
     let mut runs = Vec::new();
     write_runs(&mut runs, &rows)?;
-    let command = if *config == TerrainConfig::default() {
-        "slipmap terrain   # or: cargo run --release -- terrain"
-    } else {
-        "slipmap terrain --config terrain.toml"
-    };
+    let command = config.rerun_command(
+        "slipmap terrain   # or: cargo run --release -- terrain",
+        "slipmap terrain --config terrain.toml",
+    );
     let files = write_outputs(
         out_dir,
         figures.iter().map(|(stem, _)| stem),
