@@ -677,11 +677,10 @@ impl Assembly {
         summary.timing_s = timing_s;
         // The report names the command that reruns this study from its own files, whatever
         // argv produced it (a single run, a resumed one or merged shards).
-        let command = if *config == StudyConfig::default() {
-            "slipmap reproduce   # or: cargo run --release -- reproduce"
-        } else {
-            "slipmap reproduce --config study.toml"
-        };
+        let command = config.rerun_command(
+            "slipmap reproduce   # or: cargo run --release -- reproduce",
+            "slipmap reproduce --config study.toml",
+        );
         let mut files = figure_paths(out_dir, figures.iter().map(|(stem, _)| stem));
         files.push(csv_path);
         let texts = [
