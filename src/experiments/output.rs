@@ -76,7 +76,7 @@ pub fn push_condition_row(out: &mut Vec<u8>, c: &Condition, damped: bool) {
     let t = c.truth;
     let next = t.and_then(|t| t.next_apex);
     let v = t.and_then(|t| t.liftoff_velocity);
-    let _ = write!(out, "{}", c.index);
+    crate::io::number::push_usize(out, c.index);
     let damping = damped.then_some(c.damping_ratio);
     for x in [c.apex_height, c.apex_speed, c.stiffness, c.relative_angle]
         .into_iter()

@@ -22,8 +22,12 @@ fn fraction_bits(v: f64) -> i32 {
 
 /// Appends `v` to `out` byte for byte as `format!("{v}")` would.
 pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
-    if !v.is_finite() || v == 0.0 {
-        // Zero's sign, NaN and the infinities: the standard formatter.
+    if v == 0.0 {
+        out.extend_from_slice(if v.is_sign_negative() { b"-0" } else { b"0" });
+        return;
+    }
+    if !v.is_finite() {
+        // NaN and the infinities: the standard formatter.
         let _ = write!(out, "{v}");
         return;
     }
@@ -79,11 +83,12 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
     let digits = &digits[..digits.iter().rposition(|&b| b != b'0').map_or(0, |i| i + 1)];
     let len = digits.len() as i32;
     // Where two shortest decimals are equally near `v`, Żmij and `{}` may break the tie
-    // differently.
-    // A tie needs the exact value (which has as many fractional decimal digits as binary ones)
-    // to end one digit after the shortest decimal; such values (integers among them) are rare
-    // in computed data and go through the standard formatter.
-    if fraction_bits(v) <= len - point + 1 {
+    // differently. A tie needs the exact value (which has as many fractional decimal digits
+    // as binary ones) to end exactly one digit after the shortest decimal; such values are
+    // rare in computed data and go through the standard formatter. An exact value with no
+    // more fractional digits than the shortest decimal (an integer, a grid value such as
+    // 187.5) is that decimal: no tie.
+    if fraction_bits(v) == len - point + 1 {
         let _ = write!(out, "{v}");
         return;
     }
@@ -102,6 +107,22 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
         out.push(b'.');
         out.extend_from_slice(&digits[point as usize..]);
     }
+}
+
+/// Appends `n` in decimal, as `{}` prints it (without the formatting machinery, which costs
+/// several times as much for one integer).
+pub(crate) fn push_usize(out: &mut Vec<u8>, mut n: usize) {
+    let mut digits = [0u8; 20];
+    let mut start = digits.len();
+    loop {
+        start -= 1;
+        digits[start] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    out.extend_from_slice(&digits[start..]);
 }
 
 /// Appends `v`, or nothing for `None`.
@@ -274,6 +295,13 @@ mod tests {
             -2.5e-310,
             9007199254740993.0,
             0.30000000000000004,
+            187.5,
+            -0.4,
+            2f64.powi(63),
+            2f64.powi(70),
+            1e22,
+            1e23,
+            123456789012345680000.0,
         ] {
             check(v);
         }
@@ -358,6 +386,15 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(20_000))]
         #[test]
+        fn integers_as_display(n in any::<usize>(), shift in 0u32..64) {
+            for n in [n, n >> shift, 0, usize::MAX] {
+                let mut out = Vec::new();
+                push_usize(&mut out, n);
+                prop_assert_eq!(String::from_utf8(out).unwrap(), n.to_string());
+            }
+        }
+
+        #[test]
         fn matches_display_on_any_bits(bits in any::<u64>()) {
             check(f64::from_bits(bits));
         }
@@ -431,6 +468,13 @@ mod tests {
         #[test]
         fn matches_display_on_short_binary_values(m in -(1i64 << 53)..(1i64 << 53), e in -80i32..80) {
             check(m as f64 * 2f64.powi(e));
+        }
+
+        /// Integers of any size, and grid values: integers over small powers of two.
+        #[test]
+        fn matches_display_on_integers_and_grid_steps(i in any::<i64>(), shift in 0u32..64, j in 0i32..12) {
+            check((i >> shift) as f64);
+            check((i >> shift) as f64 / 2f64.powi(j));
         }
     }
 }
