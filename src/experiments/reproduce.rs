@@ -247,8 +247,8 @@ fn read(path: &Path) -> Result<Vec<u8>, SlipError> {
     std::fs::read(path).map_err(|e| io_error(path, e))
 }
 
-/// Chunk `chunk` in `dir`, checked: its CSV (from `header` on) and its `.stats` file. The
-/// `.stats` file must hold exactly this chunk's conditions and the CSV start with `header` and
+/// Chunk `chunk` in `dir`, checked: its CSV (from `header` on), its `.stats` file and its
+/// phase times ([`read_times`]). The `.stats` file must hold exactly this chunk's conditions and the CSV start with `header` and
 /// have one line per condition. Chunks are written without a sync, so this is what tells a
 /// chunk cut short by a crash of the machine from a finished one.
 fn read_chunk(
@@ -257,7 +257,7 @@ fn read_chunk(
     chunk: usize,
     header: &[u8],
     methods: usize,
-) -> Result<(Vec<u8>, Vec<u8>), SlipError> {
+) -> Result<ChunkFiles, SlipError> {
     let range = chunk_range(study, chunk);
     let stats_file = stats_path(dir, chunk);
     let stats = read(&stats_file)?;
@@ -274,7 +274,11 @@ fn read_chunk(
             "does not hold this chunk of this study, or is incomplete",
         ));
     }
-    Ok((csv, stats))
+    Ok(ChunkFiles {
+        csv,
+        stats,
+        times: read_times(dir, chunk),
+    })
 }
 
 /// The number of line ends in `bytes`, counted in blocks whose count fits in a byte (which the
@@ -340,22 +344,6 @@ fn read_times(dir: &Path, chunk: usize) -> PhaseTimes {
         .unwrap_or_default()
 }
 
-/// Chunk `chunk` of `dir`, checked ([`read_chunk`]), with its phase times.
-fn read_chunk_files(
-    dir: &Path,
-    study: &Study,
-    chunk: usize,
-    header: &[u8],
-    methods: usize,
-) -> Result<ChunkFiles, SlipError> {
-    let (csv, stats) = read_chunk(dir, study, chunk, header, methods)?;
-    Ok(ChunkFiles {
-        csv,
-        stats,
-        times: read_times(dir, chunk),
-    })
-}
-
 /// A chunk that waits for the ones before it: in memory, or on disk, to be read at its turn.
 enum Waiting {
     Held(ChunkFiles),
@@ -374,14 +362,15 @@ struct RunState<'a> {
 }
 
 impl RunState<'_> {
-    /// Chunk `chunk` of `dir` is finished (its files in hand, or on disk only): assembles it
-    /// and every waiting one that follows it in grid order.
+    /// Chunk `chunk` of `dir` is finished, its files in hand: assembles it and every waiting
+    /// one that follows it in grid order. Beyond [`HELD_CHUNKS`] waiting, its files are dropped
+    /// and read again at its turn.
     fn finished(
         &mut self,
         dir: &Path,
         study: &Study,
         chunk: usize,
-        files: Option<ChunkFiles>,
+        files: ChunkFiles,
     ) -> Result<(), SlipError> {
         let Some(assembly) = &mut self.assembly else {
             return Ok(());
@@ -391,9 +380,10 @@ impl RunState<'_> {
             .values()
             .filter(|w| matches!(w, Waiting::Held(_)))
             .count();
-        let waiting = match files {
-            Some(files) if held < HELD_CHUNKS || chunk == assembly.chunks() => Waiting::Held(files),
-            _ => Waiting::OnDisk,
+        let waiting = if held < HELD_CHUNKS || chunk == assembly.chunks() {
+            Waiting::Held(files)
+        } else {
+            Waiting::OnDisk
         };
         self.waiting.insert(chunk, waiting);
         while let Some(next) = self.waiting.remove(&assembly.chunks()) {
@@ -401,7 +391,7 @@ impl RunState<'_> {
                 Waiting::Held(files) => files,
                 Waiting::OnDisk => {
                     let (header, methods) = (&assembly.header, assembly.methods);
-                    read_chunk_files(dir, study, assembly.chunks(), header, methods)?
+                    read_chunk(dir, study, assembly.chunks(), header, methods)?
                 }
             };
             assembly.add(study, dir, &files)?;
@@ -459,9 +449,12 @@ pub fn reproduce(
         if stopped.load(Ordering::Relaxed) {
             return Ok(());
         }
-        if resumed && read_chunk(&dir, &study, chunk, &header, names.len()).is_ok() {
-            progress(study.work(&chunk_range(&study, chunk)));
-            return lock().finished(&dir, &study, chunk, None);
+        if resumed {
+            // A chunk found on disk and checked is handed on as read, not read again.
+            if let Ok(files) = read_chunk(&dir, &study, chunk, &header, names.len()) {
+                progress(study.work(&chunk_range(&study, chunk)));
+                return lock().finished(&dir, &study, chunk, files);
+            }
         }
         let (conditions, timing) = study.run(chunk_range(&study, chunk), progress)?;
         let mut times = PhaseTimes::new();
@@ -497,7 +490,7 @@ pub fn reproduce(
             resume_unwind(panic);
         }
         let files = ChunkFiles { csv, stats, times };
-        state.finished(&dir, &study, chunk, Some(files))
+        state.finished(&dir, &study, chunk, files)
     })?;
     let state = state.into_inner().unwrap_or_else(PoisonError::into_inner);
     let Some(assembly) = state.assembly else {
@@ -545,7 +538,7 @@ pub fn merge(dirs: &[PathBuf], out_dir: &Path) -> Result<Reproduction, SlipError
                     )
                 })?;
                 let (header, methods) = (&assembly.header, assembly.methods);
-                Ok((dir, read_chunk_files(dir, &study, chunk, header, methods)?))
+                Ok((dir, read_chunk(dir, &study, chunk, header, methods)?))
             })
             .collect();
         // The first error in grid order, whichever thread met it first.
