@@ -218,8 +218,8 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
             let (t_old, t_new) = (s.t_old, s.t);
             let current: [f64; M] = std::array::from_fn(|i| guards.guard(i, t_new, &y_lane));
             let guard_values = (&s.previous, &current);
-            // Built here rather than on request, so that it is compiled with the stepping
-            // loop (for its vector registers); exactly the steps that ask for it get it.
+            // Built here, so that it is compiled with the stepping loop (for its vector
+            // registers).
             let terminal = if needs_dense_output(&s.events, guard_values, observer) {
                 let dense =
                     dense_output_of_lane(&*lane_system, (t_old, t_new), &y_old, &y, &k, lane);
@@ -229,7 +229,7 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
                     &s.events,
                     guard_values,
                     (t_old, t_new),
-                    &mut || dense,
+                    &dense,
                     observer,
                 )
             } else {

@@ -309,7 +309,7 @@ where
                 &events,
                 guard_values,
                 (t_old, t_new),
-                &mut || stepper.dense_output(),
+                &stepper.dense_output(),
                 observer,
             )?
         } else {
@@ -357,8 +357,8 @@ fn finished<const N: usize>(
 }
 
 /// Whether a step whose guards go from `previous` to `current` needs [`locate_events`], and
-/// with it the dense output (which [`locate_events`] always asks for): when `observer` wants
-/// every step, or the step may hold an event ([`may_hold_events`]).
+/// with it the dense output: when `observer` wants every step, or the step may hold an event
+/// ([`may_hold_events`]).
 #[inline(always)]
 fn needs_dense_output<const N: usize, const M: usize>(
     events: &[Event; M],
@@ -413,23 +413,21 @@ fn crosses(direction: Direction, ga: f64, g1: f64) -> bool {
 
 /// Locates the events of one accepted step from `t_old` to `t_new`, given the guards'
 /// values at both ends, reports them (and the step, if asked for) to `observer`, and returns
-/// the terminal one. `dense` gives the step's dense output; it is asked for at most once.
-/// Called only for steps that [`needs_dense_output`] selects.
+/// the terminal one, on the step's dense output `dense`. Called only for steps that
+/// [`needs_dense_output`] selects, each of which uses `dense`.
 #[inline(never)]
 fn locate_events<E, O, const N: usize, const M: usize>(
     guards: &E,
     events: &[Event; M],
     (previous, current): (&[f64; M], &[f64; M]),
     (t_old, t_new): (f64, f64),
-    dense: &mut dyn FnMut() -> DenseOutput<N>,
+    d: &DenseOutput<N>,
     observer: &mut O,
 ) -> Result<Option<EventHit<N>>, OdeError>
 where
     E: EventFunctions<N, M>,
     O: Observer<N>,
 {
-    let mut cached: Option<DenseOutput<N>> = None;
-    let mut dense = || *cached.get_or_insert_with(&mut *dense);
     // Located events of this step, at most one per guard.
     let mut hits: [Option<EventHit<N>>; M] = [None; M];
     for i in 0..M {
@@ -439,7 +437,6 @@ where
                 continue;
             }
             // Sign unknown at the start: find the last sample of the other sign.
-            let d = dense();
             let h = t_new - t_old;
             // The latest sample of the other sign brackets the return with t_new.
             START_SAMPLES
@@ -458,7 +455,6 @@ where
         if !crosses(events[i].direction, ga, g1) {
             continue;
         }
-        let d = dense();
         let t = brent(
             |t| guards.guard(i, t, &d.eval(t)),
             (ta, ga),
@@ -487,7 +483,7 @@ where
         observer.event(hit);
     }
     if observer.wants_steps() {
-        observer.step(&dense(), until);
+        observer.step(d, until);
     }
     Ok(terminal)
 }
