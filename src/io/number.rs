@@ -20,6 +20,15 @@ fn fraction_bits(v: f64) -> i32 {
     (-(q + m.trailing_zeros() as i32)).max(0)
 }
 
+/// Whether `v`'s shortest decimal, with `fractional_digits` digits after the point, may be one
+/// of two equally near: Żmij and `{}` may break such a tie differently. A tie needs the exact
+/// value (which has as many fractional decimal digits as binary ones) to end exactly one digit
+/// after the shortest decimal; an exact value with no more fractional digits than the shortest
+/// decimal (an integer, a grid value such as 187.5) is that decimal.
+fn may_tie(v: f64, fractional_digits: i32) -> bool {
+    fraction_bits(v) == fractional_digits + 1
+}
+
 /// Appends `v` to `out` byte for byte as `format!("{v}")` would.
 pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
     if v == 0.0 {
@@ -45,7 +54,7 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
             .iter()
             .position(|&b| b == b'.')
             .expect("zmij writes a point");
-        if fraction_bits(v) > (full.len() - dot) as i32 {
+        if !may_tie(v, (full.len() - dot - 1) as i32) {
             out.extend_from_slice(full);
             return;
         }
@@ -82,13 +91,8 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
     let digits = &digits[lead..n];
     let digits = &digits[..digits.iter().rposition(|&b| b != b'0').map_or(0, |i| i + 1)];
     let len = digits.len() as i32;
-    // Where two shortest decimals are equally near `v`, Żmij and `{}` may break the tie
-    // differently. A tie needs the exact value (which has as many fractional decimal digits
-    // as binary ones) to end exactly one digit after the shortest decimal; such values are
-    // rare in computed data and go through the standard formatter. An exact value with no
-    // more fractional digits than the shortest decimal (an integer, a grid value such as
-    // 187.5) is that decimal: no tie.
-    if fraction_bits(v) == len - point + 1 {
+    // Ties are rare in computed data and go through the standard formatter.
+    if may_tie(v, len - point) {
         let _ = write!(out, "{v}");
         return;
     }
