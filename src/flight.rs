@@ -4,6 +4,7 @@
 //! $x(t) = x_0 + \dot x\,t$, $y(t) = y_0 + \dot y_0 t - \tfrac12 g t^2$.
 
 use crate::error::{finite, SlipError};
+use crate::math::sin_cos;
 use crate::model::{ApexState, CartesianState, PolarState, SlipParams};
 
 /// The touchdown reached from an apex with a given touchdown angle.
@@ -65,7 +66,7 @@ pub fn apex_to_touchdown(
     let theta = check_touchdown_angle(touchdown_angle)?;
     let l0 = params.leg_length();
     let g = params.gravity();
-    let (s, c) = theta.sin_cos();
+    let (s, c) = sin_cos(theta);
     let drop = apex.height() - l0 * c;
     if !(drop > 0.0) {
         return Err(SlipError::invalid(

@@ -8,6 +8,8 @@ pub mod brent;
 mod error;
 mod float_bits;
 pub mod quartic;
+mod trig;
 
 pub use error::MathError;
 pub use quartic::{quartic_real_roots, RealRoots};
+pub(crate) use trig::sin_cos;

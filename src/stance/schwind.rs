@@ -70,7 +70,7 @@ use super::geyer::{approximate_stance_result, GeyerTrajectory};
 use super::method::variant_name;
 use super::{check_touchdown, LiftoffResult, NoLiftoff, PathResult, StanceMap, StanceResult};
 use crate::error::SlipError;
-use crate::math::quartic_real_roots;
+use crate::math::{quartic_real_roots, sin_cos};
 use crate::model::{PolarState, SlipParams};
 use crate::names::named_enum;
 
@@ -165,6 +165,8 @@ struct Prediction {
     compression_time: f64,
     decompression_time: f64,
     liftoff: PolarState,
+    /// $(\sin\theta_{lo}, \cos\theta_{lo})$.
+    liftoff_sin_cos: (f64, f64),
 }
 
 impl Schwind {
@@ -300,6 +302,7 @@ impl Schwind {
         let down = Half {
             r_start: l0,
             theta_start: touchdown.angle,
+            sin_cos_start: energy.touchdown_sin_cos,
             p_start: energy.p_td,
             sign: -1.0,
             weight: match self.options.mean_point {
@@ -313,6 +316,7 @@ impl Schwind {
         let up = Half {
             r_start: r_b,
             theta_start: bottom.angle,
+            sin_cos_start: sin_cos(bottom.angle),
             p_start: bottom.momentum,
             sign: 1.0,
             weight: 0.25,
@@ -321,8 +325,9 @@ impl Schwind {
             .iterate(&energy, &up, l0)
             .ok_or(NoLiftoff::NoSolution)?;
         let (theta_lo, p_lo) = (lift.angle, lift.momentum);
+        let liftoff_sin_cos = sin_cos(theta_lo);
         let radicand =
-            2.0 * (energy.energy - m * g * l0 * theta_lo.cos()) / m - (p_lo / (m * l0)).powi(2);
+            2.0 * (energy.energy - m * g * l0 * liftoff_sin_cos.1) / m - (p_lo / (m * l0)).powi(2);
         if !(radicand >= 0.0) {
             return Err(NoLiftoff::NoSolution);
         }
@@ -338,6 +343,7 @@ impl Schwind {
                 length_rate: radicand.sqrt(),
                 angle_rate: p_lo / (m * l0 * l0),
             },
+            liftoff_sin_cos,
         })
     }
 
@@ -349,11 +355,13 @@ impl Schwind {
         let m2g = energy.m * energy.m * energy.g;
         let dr_top = r - r_s;
         let (mut theta, mut p, mut time) = (half.theta_start, half.p_start, 0.0);
+        // The constant iterate 0 has the half's start angle, whose sine and cosine are known.
+        let mut start_sin_cos = Some(half.sin_cos_start);
         // Iterate `level` at the chain point `point = r_s + dr`, from iterate `level − 1` at its
         // mean point ξ, the next point inwards; levels 1..n lie at depths n − 1 .. 0.
         let mut advance = |point: f64, dr: f64| {
             let xi = (1.0 - w) * r_s + w * point;
-            let (sin, cos) = theta.sin_cos();
+            let (sin, cos) = start_sin_cos.take().unwrap_or_else(|| sin_cos(theta));
             let h = energy.radial_momentum(xi, cos, p)?; // H_{level−1}
             let step = half.sign * dr / h;
             theta = half.theta_start + p * step / (xi * xi);
@@ -394,6 +402,8 @@ const EXACT_DEPTH: usize = 33;
 struct Half {
     r_start: f64,
     theta_start: f64,
+    /// $(\sin\theta_s, \cos\theta_s)$.
+    sin_cos_start: (f64, f64),
     p_start: f64,
     sign: f64,
     weight: f64,
@@ -416,20 +426,24 @@ struct Energy {
     g: f64,
     energy: f64,
     p_td: f64,
+    /// $(\sin\theta_{td}, \cos\theta_{td})$.
+    touchdown_sin_cos: (f64, f64),
 }
 
 impl Energy {
     fn new(params: &SlipParams, touchdown: &PolarState) -> Self {
         let (m, l0, g) = (params.mass(), params.leg_length(), params.gravity());
         let (r_dot, theta_dot) = (touchdown.length_rate, touchdown.angle_rate);
+        let touchdown_sin_cos = sin_cos(touchdown.angle);
         Energy {
             m,
             k: params.stiffness(),
             l0,
             g,
             energy: 0.5 * m * (r_dot * r_dot + l0 * l0 * theta_dot * theta_dot)
-                + m * g * l0 * touchdown.angle.cos(),
+                + m * g * l0 * touchdown_sin_cos.1,
             p_td: m * l0 * l0 * theta_dot,
+            touchdown_sin_cos,
         }
     }
 
@@ -477,7 +491,7 @@ impl StanceMap for Schwind {
             Ok(p) => approximate_stance_result(
                 params.leg_length(),
                 p.liftoff,
-                p.liftoff.angle.sin_cos(),
+                p.liftoff_sin_cos,
                 p.up.r_start,
                 Some(p.up.theta_start),
                 p.compression_time + p.decompression_time,
