@@ -10,6 +10,7 @@ mod angle;
 mod axes;
 mod best;
 mod damping;
+mod encode;
 pub(crate) mod gaits;
 mod raster;
 mod simulation;
@@ -35,6 +36,7 @@ use crate::io::AtomicFile;
 use angle::{angle_log_scale, draw_angle};
 use best::draw_best;
 use damping::draw_damping;
+use encode::encode_rgb;
 use raster::Raster;
 use stride::{draw_stride, draw_strides, StridePaths};
 use style::{scaled, titled, Palette, Swatch, FAMILY, SVG_SCALE, TRUTH};
@@ -457,18 +459,7 @@ fn write_png(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Res
             .map_err(|e| io_error(path, e))?;
     }
     let mut file = AtomicFile::create(path)?;
-    let mut encoder = png::Encoder::new(&mut file, size.0, size.1);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_compression(png::Compression::Fast);
-    encoder.set_filter(png::FilterType::Paeth);
-    encoder
-        .write_header()
-        .and_then(|mut w| {
-            w.write_image_data(&pixels)?;
-            w.finish()
-        })
-        .map_err(|e| io_error(path, e))?;
+    encode_rgb(&pixels, size, &mut file).map_err(|e| io_error(path, e))?;
     file.commit_without_sync()
 }
 
