@@ -63,6 +63,18 @@ pub fn apex_return_map<M: StanceMap + ?Sized>(
     touchdown_angle: f64,
 ) -> Result<Step, SlipError> {
     let touchdown = apex_to_touchdown(params, apex, touchdown_angle)?;
+    return_map_from_touchdown(map, params, touchdown)
+}
+
+/// [`apex_return_map`] after its flight: the stance of `map` from `touchdown` (as
+/// [`apex_to_touchdown`] gives it) and the rise to the next apex. Maps compared on one
+/// condition share the touchdown.
+#[inline]
+pub fn return_map_from_touchdown<M: StanceMap + ?Sized>(
+    map: &M,
+    params: &SlipParams,
+    touchdown: Touchdown,
+) -> Result<Step, SlipError> {
     let result = stance(map, params, &touchdown.state)?;
     step(params, touchdown, result)
 }

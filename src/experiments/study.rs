@@ -10,9 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use super::grid::Grid;
 use crate::apex_map::{
-    apex_error, apex_return_map, apex_return_maps, percentage_error, NextApex, Step,
+    apex_error, apex_return_maps, percentage_error, return_map_from_touchdown, NextApex, Step,
 };
 use crate::error::SlipError;
+use crate::flight::Touchdown;
 use crate::model::{ApexState, Losses, Outcome, SlipParams};
 use crate::neutral::neutral_angle_seeded;
 use crate::stance::{Damped, GravityAveraged, StanceMap};
@@ -135,6 +136,14 @@ impl Truth {
             _ => (None, None),
         }
     }
+}
+
+/// Where the methods' steps on a condition start: its parameters and the truth's touchdown,
+/// which the flight from the apex gives every map alike.
+#[derive(Debug, Clone, Copy)]
+struct Start {
+    params: SlipParams,
+    touchdown: Touchdown,
 }
 
 /// One method on one condition (see [`Condition::methods`]).
@@ -310,7 +319,7 @@ impl Study {
             .step_by(TRUTH_BLOCK)
             .map(|start| start..(start + TRUTH_BLOCK).min(range.end))
             .collect();
-        let blocks: Vec<Vec<Condition>> = blocks
+        let blocks: Vec<Vec<(Condition, Option<Start>)>> = blocks
             .into_par_iter()
             .map(|block| {
                 let len = block.len() as u64;
@@ -321,16 +330,18 @@ impl Study {
                 conditions
             })
             .collect::<Result<_, SlipError>>()?;
-        let mut conditions: Vec<Condition> = blocks.into_iter().flatten().collect();
+        let (mut conditions, starts): (Vec<Condition>, Vec<Option<Start>>) =
+            blocks.into_iter().flatten().unzip();
         timing.truth = clock.elapsed().as_secs_f64();
 
         for method in &self.methods {
             let clock = Instant::now();
             let results: Vec<Option<MethodResult>> = conditions
                 .par_iter()
+                .zip(&starts)
                 .with_min_len(64)
-                .map(|c| {
-                    let r = self.method_on(&*method.map, c);
+                .map(|(c, start)| {
+                    let r = Self::method_on(&*method.map, c, start.as_ref());
                     progress(1);
                     r
                 })
@@ -343,24 +354,30 @@ impl Study {
         Ok((conditions, timing))
     }
 
-    /// The conditions of `block` with their true steps; `neutral` gives each one's true
-    /// neutral angle.
+    /// The conditions of `block` with their true steps, and where the methods' steps start
+    /// on those with a true step; `neutral` gives each one's true neutral angle.
     fn truths_of(
         &self,
         block: Range<usize>,
         neutral: &dyn Fn(usize) -> Option<f64>,
-    ) -> Result<Vec<Condition>, SlipError> {
+    ) -> Result<Vec<(Condition, Option<Start>)>, SlipError> {
         let mut conditions = Vec::with_capacity(block.len());
-        let mut steps = Vec::with_capacity(block.len());
+        let mut inputs = Vec::with_capacity(block.len());
         for index in block {
-            let (c, step) = self.condition(index, neutral(index));
-            conditions.push(c);
-            steps.extend(step);
+            let (c, input) = self.condition(index, neutral(index));
+            conditions.push((c, None));
+            inputs.extend(input);
         }
-        let mut steps = apex_return_maps(&*self.truth, &steps).into_iter();
-        for c in &mut conditions {
+        let mut steps = apex_return_maps(&*self.truth, &inputs)
+            .into_iter()
+            .zip(&inputs);
+        for (c, start) in &mut conditions {
             if c.invalid.is_none() {
-                let step = steps.next().expect("one step per condition to run");
+                let (step, &(params, ..)) = steps.next().expect("one step per condition to run");
+                *start = step.as_ref().ok().map(|step| Start {
+                    params,
+                    touchdown: step.touchdown,
+                });
                 self.judge(c, step)?;
             }
         }
@@ -437,20 +454,19 @@ impl Study {
         Ok(())
     }
 
+    /// The step of `map` on `c` from `start`, the truth's; `None` without a true step.
     fn method_on(
-        &self,
         map: &dyn StanceMap,
         c: &Condition,
+        start: Option<&Start>,
     ) -> Result<Option<MethodResult>, SlipError> {
-        let (Some(truth), Some(angle)) = (c.truth, c.touchdown_angle) else {
+        let (Some(truth), Some(Start { params, touchdown })) = (c.truth, start) else {
             return Ok(None);
         };
-        let apex = ApexState::new(c.apex_height, c.apex_speed)?;
-        let params = self.params(c.stiffness, c.damping_ratio)?;
         if !(params.is_lossless() || map.models_losses()) {
             return Ok(None);
         }
-        let step = apex_return_map(map, &params, &apex, angle)?;
+        let step = return_map_from_touchdown(map, params, *touchdown)?;
         let (pe_ap, pe_lov) = truth.errors(&step);
         Ok(Some(MethodResult {
             outcome: step.outcome,
