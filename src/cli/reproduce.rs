@@ -1,10 +1,10 @@
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Args;
 use slipmap::experiments::config::{ConfigFile, StudyConfig};
 use slipmap::experiments::output::paper_valid;
-use slipmap::experiments::reproduce::{merge, reproduce, Reproduction, RunOptions, Shard};
+use slipmap::experiments::reproduce::{merge, reproduce, ChunkedRun, RunOptions, Shard};
 use slipmap::experiments::stats::Summary;
 
 pub const EXAMPLE: &str = "Examples:
@@ -97,7 +97,7 @@ pub struct MergeArgs {
 }
 
 /// The configuration in the TOML file `path`, or the built-in one without a file.
-pub(super) fn read_config<T: ConfigFile + Default>(path: Option<&std::path::Path>) -> Result<T> {
+pub(super) fn read_config<T: ConfigFile + Default>(path: Option<&Path>) -> Result<T> {
     match path {
         Some(path) => {
             let text = std::fs::read_to_string(path)
@@ -119,7 +119,7 @@ pub fn run(args: ReproduceArgs) -> Result<()> {
     let progress: &(dyn Fn(u64) + Sync) = if bar.is_hidden() { &|_| {} } else { &shown };
     let done = reproduce(&config, &args.out, options, progress, &mut |_| {})?;
     bar.finish_and_clear();
-    report(&done, &args.out);
+    report(&done, "chunks", &args.out, print_summary);
     Ok(())
 }
 
@@ -132,14 +132,16 @@ pub fn run_merge(args: MergeArgs) -> Result<()> {
         return super::terrain::run_merge(&args.shards, &args.out);
     }
     let done = merge(&args.shards, &args.out)?;
-    report(&done, &args.out);
+    report(&done, "chunks", &args.out, print_summary);
     Ok(())
 }
 
-fn report(done: &Reproduction, out: &std::path::Path) {
+/// Prints a finished run's summary with `print`, or for a shard how many chunks it computed,
+/// counted in `unit`s (what one chunk holds); then the files written to `out`.
+pub(super) fn report<S>(done: &ChunkedRun<S>, unit: &str, out: &Path, print: impl FnOnce(&S)) {
     match &done.summary {
-        Some(s) => print_summary(s),
-        None => println!("shard: {} chunks computed", done.computed_chunks),
+        Some(s) => print(s),
+        None => println!("shard: {} {unit} computed", done.computed_chunks),
     }
     println!("wrote {} files to {}", done.files.len(), out.display());
 }

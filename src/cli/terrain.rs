@@ -1,4 +1,4 @@
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::Args;
@@ -39,18 +39,15 @@ pub fn run_terrain(args: TerrainArgs) -> Result<()> {
 }
 
 /// `slipmap merge` of terrain shards.
-pub fn run_merge(shards: &[PathBuf], out: &std::path::Path) -> Result<()> {
+pub fn run_merge(shards: &[PathBuf], out: &Path) -> Result<()> {
     let done = merge(shards, out)?;
     report(&done, out);
     Ok(())
 }
 
-fn report(done: &TerrainRun, out: &std::path::Path) {
-    match &done.summary {
-        Some(s) => print_summary(s),
-        None => println!("shard: {} points computed", done.computed_chunks),
-    }
-    println!("wrote {} files to {}", done.files.len(), out.display());
+/// A terrain chunk is one (controller, roughness) point.
+fn report(done: &TerrainRun, out: &Path) {
+    super::reproduce::report(done, "points", out, |s| print_summary(s));
 }
 
 fn print_summary(summary: &[PointSummary]) {

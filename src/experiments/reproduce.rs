@@ -112,15 +112,18 @@ struct Manifest {
 /// Seconds per phase of one chunk.
 type PhaseTimes = BTreeMap<String, f64>;
 
-/// What a finished call produced.
-pub struct Reproduction {
-    /// The statistics (also in `summary.json`); `None` for a shard.
-    pub summary: Option<Summary>,
+/// What a finished call of a chunked run (`reproduce`, `terrain`) produced.
+pub struct ChunkedRun<S> {
+    /// The results (also in the run's files); `None` for a shard.
+    pub summary: Option<S>,
     /// Every file written.
     pub files: Vec<PathBuf>,
     /// Chunks computed by this call (not resumed or merged).
     pub computed_chunks: usize,
 }
+
+/// What a finished [`reproduce`] or [`merge`] produced: the statistics of `summary.json`.
+pub type Reproduction = ChunkedRun<Summary>;
 
 fn write_file(path: PathBuf, bytes: &[u8]) -> Result<PathBuf, SlipError> {
     write_atomic(&path, bytes)?;

@@ -28,7 +28,7 @@ use self::output::{
 };
 use super::chunks::{common_config, write_outputs};
 use super::config::ConfigFile;
-use super::reproduce::{RunOptions, Shard};
+use super::reproduce::{ChunkedRun, RunOptions, Shard};
 use crate::control::closed_loop::{run_trial, Trial};
 use crate::control::spec::Nominal;
 use crate::error::SlipError;
@@ -216,15 +216,8 @@ fn chunk_path(dir: &Path, chunk: usize) -> PathBuf {
     dir.join(format!("point-{chunk:05}.csv"))
 }
 
-/// What a finished call produced.
-pub struct TerrainRun {
-    /// Per point (`None` for a shard).
-    pub summary: Option<Vec<PointSummary>>,
-    /// Every file written.
-    pub files: Vec<PathBuf>,
-    /// Chunks computed by this call.
-    pub computed_chunks: usize,
-}
+/// What a finished [`run`] or [`merge`] produced: the summary per point.
+pub type TerrainRun = ChunkedRun<Vec<PointSummary>>;
 
 /// Runs the experiment of `config` into `out_dir`: its chunks and then (unless a shard)
 /// `runs.csv`, `summary.csv`, `strides.csv`, the figures, `report.md` and `terrain.toml`
