@@ -233,6 +233,16 @@ struct Setup {
 }
 
 impl Setup {
+    /// The parameters and the apex, checked, and the map `method` names: the start of the
+    /// requests that compute with one map.
+    fn check_with_map(
+        &self,
+        method: &str,
+    ) -> Result<(SlipParams, ApexState, Box<dyn StanceMap>), ApiError> {
+        let (params, apex) = self.check()?;
+        Ok((params, apex, MethodSpec::from_name(method)?.build()?))
+    }
+
     fn check(&self) -> Result<(SlipParams, ApexState), ApiError> {
         let losses = Losses {
             damping: self.damping,
@@ -596,8 +606,7 @@ fn exact_name() -> String {
 }
 
 fn neutral_of(req: NeutralRequest, _: Deadline) -> Result<NeutralAnswer, ApiError> {
-    let (params, apex) = req.setup.check()?;
-    let map = MethodSpec::from_name(&req.method)?.build()?;
+    let (params, apex, map) = req.setup.check_with_map(&req.method)?;
     Ok(neutral_angle(&*map, &params, &apex)?.into())
 }
 

@@ -12,7 +12,6 @@ use slipmap::analysis::{
     FixedPointOptions, StabilityGrid, ViabilityGrid,
 };
 use slipmap::experiments::grid::Axis;
-use slipmap::stance::{MethodSpec, StanceMap};
 
 use super::{exact_name, ApiError, Deadline, Setup};
 
@@ -50,11 +49,6 @@ fn cells(rows: usize, columns: usize, max: usize) -> Result<(), ApiError> {
         ));
     }
     Ok(())
-}
-
-/// The map a grid is computed with.
-fn map(method: &str) -> Result<Box<dyn StanceMap>, ApiError> {
-    Ok(MethodSpec::from_name(method)?.build()?)
 }
 
 /// Computes `cell(i)` for `i` in `0..count` in parallel, giving up at the deadline.
@@ -131,8 +125,7 @@ pub(super) fn stable_region_of(
     req: StableRegionRequest,
     deadline: Deadline,
 ) -> Result<StableRegionAnswer, ApiError> {
-    let (params, start) = req.setup.check()?;
-    let map = map(&req.method)?;
+    let (params, start, map) = req.setup.check_with_map(&req.method)?;
     let stiffness = values("stiffness", &req.stiffness)?;
     let angles = values("touchdown_angle", &req.touchdown_angle)?;
     cells(stiffness.len(), angles.len(), MAX_STABLE_REGION_CELLS)?;
@@ -248,8 +241,7 @@ pub(super) fn viability_of(
     req: ViabilityRequest,
     deadline: Deadline,
 ) -> Result<ViabilityAnswer, ApiError> {
-    let (params, apex) = req.setup.check()?;
-    let map = map(&req.method)?;
+    let (params, apex, map) = req.setup.check_with_map(&req.method)?;
     let states = values("state", &req.state)?;
     let actions = values("touchdown_angle", &req.touchdown_angle)?;
     cells(states.len(), actions.len(), MAX_VIABILITY_CELLS)?;
