@@ -4,8 +4,8 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::axes::{
-    axis_range, cell_edges, chart, decades, linear_labels, log_axis, mesh, note, positive_bounds,
-    Y_LABEL_AREA,
+    axis_range, cell_edges, chart, decades, linear_chart, linear_labels, log_axis, mesh, note,
+    positive_bounds, Y_LABEL_AREA,
 };
 use super::style::{legend, marker, px, stroke, upx, Look, Palette, Swatch, LINE, THIN};
 use super::{Chart, Drawn, Metric, Root, SummaryFigure};
@@ -92,13 +92,7 @@ pub(super) fn draw_angle<DB: DrawingBackend>(
     } else {
         let top = points().map(|p| p.mean + p.std).fold(0.0, f64::max);
         let hi = if top > 0.0 { top * 1.05 } else { 1.0 };
-        let mut chart = chart(&area, x0..x1, 0.0..hi, upx(Y_LABEL_AREA))?;
-        mesh(&mut chart)
-            .x_desc("θ_rel (rad)")
-            .y_desc(metric.label())
-            .x_label_formatter(&linear_labels(&(x0..x1)))
-            .y_label_formatter(&linear_labels(&(0.0..hi)))
-            .draw()?;
+        let chart = linear_chart(&area, (x0..x1, 0.0..hi), ("θ_rel (rad)", metric.label()))?;
         if points().next().is_none() {
             note(root, &chart, "no valid conditions")?;
         }

@@ -1,5 +1,7 @@
 //! Charts and their axes: margins, logarithmic and linear tick labels, grid cells.
 
+use std::ops::Range;
+
 use plotters::chart::MeshStyle;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
@@ -50,6 +52,23 @@ where
         .max_light_lines(0)
         .set_all_tick_mark_size(px(6));
     mesh
+}
+
+/// A chart on `area` over the linear ranges `x` and `y` with the shared label areas, its axes
+/// described `x_desc` and `y_desc` and labelled by [`linear_labels`], drawn with its grid.
+pub(super) fn linear_chart<'a, DB: DrawingBackend>(
+    area: &'a Root<DB>,
+    (x, y): (Range<f64>, Range<f64>),
+    (x_desc, y_desc): (&str, &str),
+) -> Drawn<DB, Chart<'a, DB, RangedCoordf64, RangedCoordf64>> {
+    let mut chart = chart(area, x.clone(), y.clone(), upx(Y_LABEL_AREA))?;
+    mesh(&mut chart)
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&linear_labels(&x))
+        .y_label_formatter(&linear_labels(&y))
+        .draw()?;
+    Ok(chart)
 }
 
 /// Writes `message` in the middle of a chart's plotting area (for a chart without data).
@@ -131,7 +150,7 @@ pub(super) fn log_axis((lo, hi): (f64, f64)) -> LogAxis<impl Fn(&f64) -> String>
 
 /// Labels for the ticks plotters puts on the linear axis `range`, all with the same number
 /// of decimals (`1.0`, not `1`, beside `1.2`) and a true minus sign.
-pub(super) fn linear_labels(range: &std::ops::Range<f64>) -> impl Fn(&f64) -> String {
+pub(super) fn linear_labels(range: &Range<f64>) -> impl Fn(&f64) -> String {
     let ticks = RangedCoordf64::from(range.clone()).key_points(LINEAR_LABELS);
     let step = match ticks.as_slice() {
         [a, b, ..] => b - a,

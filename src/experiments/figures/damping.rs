@@ -4,7 +4,9 @@
 use plotters::prelude::*;
 
 use super::angle::method_entries;
-use super::axes::{axis_range, chart, decades, linear_labels, log_axis, mesh, note, Y_LABEL_AREA};
+use super::axes::{
+    axis_range, chart, decades, linear_chart, linear_labels, log_axis, mesh, note, Y_LABEL_AREA,
+};
 use super::style::{legend, marker, stroke, upx, Look, Swatch, LINE, STATISTIC, THIN};
 use super::{Chart, Drawn, Root, SummaryFigure};
 use crate::experiments::stats::{MethodSummary, Summary};
@@ -83,13 +85,11 @@ pub(super) fn draw_damping<DB: DrawingBackend>(
     let shares: Vec<Vec<(f64, f64)>> = keys.iter().map(|k| points(s, k, failure_share)).collect();
     let top = shares.iter().flatten().map(|p| p.1).fold(0.0, f64::max);
     let hi = if top > 0.0 { top * 1.1 } else { 1.0 };
-    let mut failures = chart(&right, x0..x1, 0.0..hi, upx(Y_LABEL_AREA))?;
-    mesh(&mut failures)
-        .x_desc("damping ratio ζ")
-        .y_desc("failures (% of evaluated)")
-        .x_label_formatter(&linear_labels(&(x0..x1)))
-        .y_label_formatter(&linear_labels(&(0.0..hi)))
-        .draw()?;
+    let failures = linear_chart(
+        &right,
+        (x0..x1, 0.0..hi),
+        ("damping ratio ζ", "failures (% of evaluated)"),
+    )?;
     for (key, share) in keys.iter().zip(&shares) {
         draw_line(root, &failures, share, palette.look(key), (LINE, true))?;
     }

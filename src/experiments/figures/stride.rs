@@ -4,7 +4,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
-use super::axes::{chart, linear_labels, mesh, MARGIN, X_LABEL_AREA, Y_LABEL_AREA};
+use super::axes::{linear_chart, MARGIN, X_LABEL_AREA, Y_LABEL_AREA};
 use super::style::{
     anchored, fpx, legend, marker, px, stroke, upx, Palette, Swatch, LINE, MARKER, THIN, TICK_TEXT,
     TRUTH,
@@ -116,13 +116,7 @@ pub(super) fn draw_strides<DB: DrawingBackend>(
     let scale = ((x1 - x0) / pw).max((y1 - y0) / ph);
     let grow = (scale * pw - (x1 - x0)) / 2.0;
     (x0, x1, y1) = (x0 - grow, x1 + grow, y0 + scale * ph);
-    let mut chart = chart(&area, x0..x1, y0..y1, upx(Y_LABEL_AREA))?;
-    mesh(&mut chart)
-        .x_desc("x (m)")
-        .y_desc("y (m)")
-        .x_label_formatter(&linear_labels(&(x0..x1)))
-        .y_label_formatter(&linear_labels(&(y0..y1)))
-        .draw()?;
+    let chart = linear_chart(&area, (x0..x1, y0..y1), ("x (m)", "y (m)"))?;
     let (xs, ys) = chart.plotting_area().get_pixel_range();
     let main = View {
         window: (x0, y0, x1, y1),
