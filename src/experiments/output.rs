@@ -352,15 +352,7 @@ pub fn report_markdown(summary: &Summary, figures: &[(String, String)], command:
         [("PE_ap", |m| m.pe_ap_mean), ("PE_lov", |m| m.pe_lov_mean)];
     for (measure, mean) in measures {
         let _ = writeln!(s, "\n## Mean {measure} by relative touchdown angle (%)\n");
-        let _ = write!(s, "| θ_rel (rad) | valid |");
-        for key in &summary.method_order {
-            let _ = write!(s, " {key} |");
-        }
-        let _ = write!(s, "\n|---:|---:|");
-        for _ in &summary.method_order {
-            let _ = write!(s, "---:|");
-        }
-        s.push('\n');
+        bin_table_header(&mut s, "θ_rel (rad)", &summary.method_order, &[""]);
         for bin in &summary.by_relative_angle {
             let _ = write!(s, "| {:.3} | {} |", bin.relative_angle, bin.count);
             for key in &summary.method_order {
@@ -408,6 +400,23 @@ pub fn report_markdown(summary: &Summary, figures: &[(String, String)], command:
     s
 }
 
+/// The header of a table by bin: the bin's column and its count of valid conditions, then for
+/// each method one column per suffix in `columns` (`{method}{suffix}`), all right-aligned.
+fn bin_table_header(s: &mut String, bin: &str, methods: &[String], columns: &[&str]) {
+    use std::fmt::Write as _;
+    let _ = write!(s, "| {bin} | valid |");
+    for key in methods {
+        for column in columns {
+            let _ = write!(s, " {key}{column} |");
+        }
+    }
+    s.push_str("\n|---:|---:|");
+    for _ in 0..methods.len() * columns.len() {
+        s.push_str("---:|");
+    }
+    s.push('\n');
+}
+
 /// The tables by damping ratio: per method the mean and maximum `PE_ap` and the failures; a
 /// method that does not model leg losses shows `–` where it was not evaluated.
 fn damping_tables(s: &mut String, summary: &Summary) {
@@ -418,15 +427,7 @@ fn damping_tables(s: &mut String, summary: &Summary) {
          conditions on which the method reached no next apex) at each ζ. A method that does not \
          model leg losses is evaluated on the lossless conditions (ζ = 0) only.\n"
     );
-    let _ = write!(s, "| ζ | valid |");
-    for key in &summary.method_order {
-        let _ = write!(s, " {key} mean / max | {key} failures |");
-    }
-    let _ = write!(s, "\n|---:|---:|");
-    for _ in &summary.method_order {
-        let _ = write!(s, "---:|---:|");
-    }
-    s.push('\n');
+    bin_table_header(s, "ζ", &summary.method_order, &[" mean / max", " failures"]);
     for bin in &summary.by_damping_ratio {
         let _ = write!(s, "| {:.3} | {} |", bin.damping_ratio, bin.count);
         for key in &summary.method_order {
