@@ -7,7 +7,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::axes::{chart, decades, linear_labels, log_axis, mesh, note, Y_LABEL_AREA};
-use super::style::{legend, marker, stroke, Look, Palette, Swatch, EMPTY, LINE, THIN, TRUTH};
+use super::style::{legend, marker, stroke, upx, Look, Palette, Swatch, EMPTY, LINE, THIN, TRUTH};
 use super::{register_dejavu, write_figure, Drawn, Fig, Root};
 use crate::error::SlipError;
 use crate::experiments::terrain::example::{TerrainExample, DRAWN_STRIDES};
@@ -182,7 +182,7 @@ fn draw_over_roughness<DB: DrawingBackend>(
     let x = roughness_range(s);
     match quantity {
         Quantity::Success => {
-            let mut chart = chart(&area, x.clone(), -2.0..102.0, Y_LABEL_AREA)?;
+            let mut chart = chart(&area, x.clone(), -2.0..102.0, upx(Y_LABEL_AREA))?;
             mesh(&mut chart)
                 .x_desc("roughness (% of l0)")
                 .y_desc("trials completed (%)")
@@ -196,7 +196,7 @@ fn draw_over_roughness<DB: DrawingBackend>(
             let mm = |p: &PointSummary| p.rms_apex_error.map(|e| 1e3 * e);
             let (lo, hi) = decades(s.iter().filter_map(mm)).unwrap_or((0.1, 1.0));
             let y = log_axis((lo, hi));
-            let mut chart = chart(&area, x.clone(), y.range, Y_LABEL_AREA)?;
+            let mut chart = chart(&area, x.clone(), y.range, upx(Y_LABEL_AREA))?;
             mesh(&mut chart)
                 .x_desc("roughness (% of l0)")
                 .y_desc("RMS apex-height error (mm)")
@@ -245,7 +245,7 @@ fn draw_example<DB: DrawingBackend>(
         (a.min(y), b.max(y))
     });
     let (y0, y1) = (y0 - 0.1, y1 + 0.1);
-    let mut upper = chart(&top, x0..x1, y0..y1, Y_LABEL_AREA)?;
+    let mut upper = chart(&top, x0..x1, y0..y1, upx(Y_LABEL_AREA))?;
     mesh(&mut upper)
         .x_desc(format!("x (m), first {DRAWN_STRIDES} strides"))
         .y_desc("y (m)")
@@ -284,7 +284,7 @@ fn draw_example<DB: DrawingBackend>(
     });
     let pad = ((h1 - h0) * 0.1).max(1e-3);
     let (h0, h1) = (h0 - pad, h1 + pad);
-    let mut lower = chart(&bottom, -0.5..n - 0.5, h0..h1, Y_LABEL_AREA)?;
+    let mut lower = chart(&bottom, -0.5..n - 0.5, h0..h1, upx(Y_LABEL_AREA))?;
     mesh(&mut lower)
         .x_desc("apex")
         .y_desc("apex height (m)")
@@ -293,8 +293,8 @@ fn draw_example<DB: DrawingBackend>(
         .draw()?;
     lower.draw_series(std::iter::once(plotters::element::DashedPathElement::new(
         vec![(-0.5, e.target), (n - 0.5, e.target)],
-        8,
-        6,
+        upx(8),
+        upx(6),
         stroke(BLACK, THIN),
     )))?;
     let points: Vec<(i32, i32)> = e
