@@ -279,7 +279,12 @@ impl Layout {
     ) -> Result<(Inputs, Losses), SlipError> {
         let line = rows.rows[row].line;
         let text = |index: Option<usize>| index.map_or("", |i| trim(rows.field(row, i)));
+        // A plain decimal needs no trimming, and its bytes no check of char boundaries.
+        let plain = |index: usize| super::number::parse_plain(rows.field_bytes(row, index));
         let cell = |index: usize, name: &str| -> Result<Option<f64>, SlipError> {
+            if let Some(v) = plain(index) {
+                return Ok(Some(v));
+            }
             let text = text(Some(index));
             if text.is_empty() {
                 return Ok(None);
@@ -315,11 +320,14 @@ impl Layout {
         }
         let mut out = [0.0; 7];
         for (i, (&index, name)) in self.required.iter().zip(REQUIRED_COLUMNS).enumerate() {
-            out[i] = cell(index, name)?.ok_or_else(|| SlipError::MalformedInput {
-                line,
-                column: name.to_string(),
-                message: "empty cell in a required column".into(),
-            })?;
+            out[i] = match plain(index) {
+                Some(v) => v,
+                None => cell(index, name)?.ok_or_else(|| SlipError::MalformedInput {
+                    line,
+                    column: name.to_string(),
+                    message: "empty cell in a required column".into(),
+                })?,
+            };
         }
         for (i, (index, (name, default))) in self.optional.iter().zip(OPTIONAL_COLUMNS).enumerate()
         {
@@ -387,13 +395,22 @@ impl Chunk {
 
     /// Field `i` of `row`.
     fn field(&self, row: usize, i: usize) -> &str {
+        &self.text[self.field_range(row, i)]
+    }
+
+    /// The bytes of field `i` of `row`.
+    fn field_bytes(&self, row: usize, i: usize) -> &[u8] {
+        &self.text.as_bytes()[self.field_range(row, i)]
+    }
+
+    fn field_range(&self, row: usize, i: usize) -> std::ops::Range<usize> {
         let first = row * self.width;
         let start = if i == 0 {
             self.rows[row].start
         } else {
             self.ends[first + i - 1] + 1
         };
-        &self.text[start..self.ends[first + i]]
+        start..self.ends[first + i]
     }
 
     /// Appends `record`. Strictly, a ragged row or one that is not UTF-8 is an error; leniently
@@ -413,7 +430,11 @@ impl Chunk {
         let mut flaw = None;
         // The common case: a plain line of the right width is the row as written.
         let plain = (record.plain && ragged.is_none())
-            .then(|| std::str::from_utf8(record.bytes).ok())
+            .then(|| match record.ascii {
+                // SAFETY: ASCII is valid UTF-8.
+                true => Some(unsafe { std::str::from_utf8_unchecked(record.bytes) }),
+                false => std::str::from_utf8(record.bytes).ok(),
+            })
             .flatten();
         if let Some(text) = plain {
             self.text.push_str(text);
@@ -651,7 +672,12 @@ where
                 let mut write = |row: usize, result: &RowResult| {
                     rows.write_fields(row, bytes);
                     push_result(bytes, result);
-                    match outcomes.iter_mut().find(|(o, _)| *o == result.outcome) {
+                    // By address, not by text: the names are statics, and two statics of one
+                    // name would meet in `outcomes`' map below.
+                    match outcomes
+                        .iter_mut()
+                        .find(|(o, _)| std::ptr::eq(*o, result.outcome))
+                    {
                         Some((_, n)) => *n += 1,
                         None => outcomes.push((result.outcome, 1)),
                     }
@@ -827,7 +853,7 @@ mod tests {
                 ranges.push(bytes.len()..bytes.len() + field.len());
                 bytes.extend_from_slice(field.as_bytes());
             }
-            let record = Record { line: 2, bytes: &bytes, fields: &ranges, plain: false };
+            let record = Record { line: 2, bytes: &bytes, fields: &ranges, plain: false, ascii: false };
             let mut chunk = Chunk { width: fields.len(), ..Chunk::default() };
             chunk.push(&record, false, &StringRecord::from(fields.clone())).unwrap();
             let result = RowResult {

@@ -9,6 +9,7 @@ use std::io::Write as _;
 
 /// Fractional binary digits of `v`'s exact value: `k` with `v·2^k` an odd integer, or 0 for
 /// an integer.
+#[inline]
 fn fraction_bits(v: f64) -> i32 {
     let bits = v.to_bits();
     let (exponent, fraction) = (((bits >> 52) & 0x7ff) as i32, bits & ((1 << 52) - 1));
@@ -29,8 +30,56 @@ fn may_tie(v: f64, fractional_digits: i32) -> bool {
     fraction_bits(v) == fractional_digits + 1
 }
 
+/// The longest text Żmij writes (its buffer's size).
+const ZMIJ_MAX_LEN: usize = 24;
+
 /// Appends `v` to `out` byte for byte as `format!("{v}")` would.
+#[inline]
 pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
+    // The common case in computed data. From 1e-5 on, Żmij writes fixed notation (`iii.fff`,
+    // `0.000ddd`); at least `ZMIJ_MAX_LEN` fractional bits make `v` no integer (no `iii.0`),
+    // leave no tie (which needs as many fractional bits as the text has digits after the point,
+    // plus one) and bound `v` below 2^29 (no exponent above). That text is what `{}` prints.
+    if fraction_bits(v) >= ZMIJ_MAX_LEN as i32 && v.abs() >= 1e-5 {
+        let mut buffer = zmij::Buffer::new();
+        push_short(out, buffer.format_finite(v).as_bytes());
+        return;
+    }
+    push_f64_other(out, v);
+}
+
+/// Appends `bytes`, at most 32 of them, with two overlapping fixed-size copies instead of a
+/// call to `memcpy`.
+#[inline]
+fn push_short(out: &mut Vec<u8>, bytes: &[u8]) {
+    let len = bytes.len();
+    assert!(len <= 32, "at most 32 bytes");
+    out.reserve(32);
+    let start = out.len();
+    let spare = &mut out.spare_capacity_mut()[..32];
+    let src = bytes.as_ptr();
+    let dst = spare.as_mut_ptr().cast::<u8>();
+    // SAFETY: the copies read within `bytes` (for `len` ≥ 16, `[0, 16)` and `[len − 16, len)`;
+    // likewise for 8; byte by byte below) and write the same offsets of `spare`, its first
+    // `len` of 32 bytes; these are then initialized, so the length may grow by them.
+    unsafe {
+        if len >= 16 {
+            std::ptr::copy_nonoverlapping(src, dst, 16);
+            std::ptr::copy_nonoverlapping(src.add(len - 16), dst.add(len - 16), 16);
+        } else if len >= 8 {
+            std::ptr::copy_nonoverlapping(src, dst, 8);
+            std::ptr::copy_nonoverlapping(src.add(len - 8), dst.add(len - 8), 8);
+        } else {
+            for i in 0..len {
+                *dst.add(i) = *src.add(i);
+            }
+        }
+        out.set_len(start + len);
+    }
+}
+
+/// [`push_f64`] of the values outside its common case.
+fn push_f64_other(out: &mut Vec<u8>, v: f64) {
     if v == 0.0 {
         out.extend_from_slice(if v.is_sign_negative() { b"-0" } else { b"0" });
         return;
@@ -42,8 +91,8 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
     }
     let mut buffer = zmij::Buffer::new();
     let full = buffer.format_finite(v).as_bytes();
-    // The common case, `iii.fff` or `0.000ddd` with a non-zero last digit, is already what `{}`
-    // prints (tie aside, see below). An exponent (`e-7` to `e+308`) is in the last five bytes;
+    // `iii.fff` or `0.000ddd` with a non-zero last digit is already what `{}` prints (tie
+    // aside, see below). An exponent (`e-7` to `e+308`) is in the last five bytes;
     // `contains` would call `memchr`, several times the cost of this loop on five bytes.
     #[allow(clippy::manual_contains)]
     let exponent = full[full.len().saturating_sub(5)..]
@@ -130,6 +179,7 @@ pub(crate) fn push_usize(out: &mut Vec<u8>, mut n: usize) {
 }
 
 /// Appends `v`, or nothing for `None`.
+#[inline]
 pub(crate) fn push_opt(out: &mut Vec<u8>, v: Option<f64>) {
     if let Some(v) = v {
         push_f64(out, v);
@@ -196,7 +246,7 @@ fn take_digits(bytes: &[u8], mut i: usize, w: &mut u64) -> usize {
 
 /// [`parse_f64`] of a plain decimal, `None` for anything else.
 #[inline]
-fn parse_plain(bytes: &[u8]) -> Option<f64> {
+pub(crate) fn parse_plain(bytes: &[u8]) -> Option<f64> {
     let negative = bytes.first() == Some(&b'-');
     let start = usize::from(negative);
     // All digits, leading zeros included, in `w`; `n` of them after the point.

@@ -21,6 +21,8 @@ pub(crate) struct Record<'a> {
     /// The fields are `bytes` split at its commas, and none holds a quote or line break, so
     /// `bytes` is also the record as the `csv` crate writes it.
     pub plain: bool,
+    /// `bytes` is ASCII (so valid UTF-8); `false` says nothing.
+    pub ascii: bool,
 }
 
 /// Reads the records of a CSV input one after another.
@@ -87,7 +89,7 @@ impl<R: Read> RecordReader<R> {
         if self.csv.is_none() {
             match self.plain.next_line(&mut self.fields)? {
                 None => return Ok(None),
-                Some(Line::Plain(range)) => {
+                Some(Line::Plain(range, ascii)) => {
                     let plain = &mut self.plain;
                     let bytes = &plain.buffer[range];
                     let line = plain.next_line;
@@ -97,6 +99,7 @@ impl<R: Read> RecordReader<R> {
                         bytes,
                         fields: &self.fields,
                         plain: true,
+                        ascii,
                     }));
                 }
                 Some(Line::Quoted(start)) => self.csv = Some(self.plain.hand_over(start)),
@@ -120,14 +123,16 @@ impl<R: Read> RecordReader<R> {
             bytes: csv.record.as_slice(),
             fields: &self.fields,
             plain: false,
+            ascii: false,
         }))
     }
 }
 
 /// A non-empty line of the plain input.
 enum Line {
-    /// Its bytes in the buffer, without the line break.
-    Plain(Range<usize>),
+    /// Its bytes in the buffer, without the line break, and whether they are ASCII (`false`:
+    /// unknown).
+    Plain(Range<usize>, bool),
     /// It starts at this offset in the buffer and holds a quote or carriage return: the
     /// `csv` crate must read from here on.
     Quoted(usize),
@@ -139,7 +144,8 @@ impl<R: Read> Plain<R> {
     fn next_line(&mut self, fields: &mut Vec<Range<usize>>) -> Result<Option<Line>, SlipError> {
         loop {
             let unread = &self.buffer[self.start..self.end];
-            let (len, consumed) = match split_line(unread, fields) {
+            let (end, ascii) = split_line(unread, fields);
+            let (len, consumed) = match end {
                 Some(i) => (i, i + 1),
                 None if self.eof => (unread.len(), unread.len()),
                 None => {
@@ -157,7 +163,7 @@ impl<R: Read> Plain<R> {
             self.start += consumed;
             self.newlines += u64::from(consumed > len);
             if len > 0 {
-                return Ok(Some(Line::Plain(range)));
+                return Ok(Some(Line::Plain(range, ascii)));
             }
         }
     }
@@ -213,9 +219,11 @@ impl<R: Read> Plain<R> {
 
 /// Splits the line at the start of `bytes` at its commas into `fields` (ranges in `bytes`)
 /// and returns the index of its line break, or `None` when `bytes` holds none (the fields then
-/// cover all of `bytes`). Eight bytes at a time: commas and line breaks are found in one pass,
-/// instead of one search for the line break and another for the commas.
-fn split_line(bytes: &[u8], fields: &mut Vec<Range<usize>>) -> Option<usize> {
+/// cover all of `bytes`), and whether the line is ASCII (`false`: unknown). Eight bytes at a
+/// time: commas and line breaks are found, and the bytes' high bits gathered, in one pass,
+/// instead of one search for the line break, another for the commas and a third that checks
+/// the encoding.
+fn split_line(bytes: &[u8], fields: &mut Vec<Range<usize>>) -> (Option<usize>, bool) {
     const ONES: u64 = 0x0101_0101_0101_0101;
     const LOW: u64 = 0x7F7F_7F7F_7F7F_7F7F;
     // The high bit of every zero byte of `v`: exact, since no sum carries between bytes.
@@ -223,14 +231,17 @@ fn split_line(bytes: &[u8], fields: &mut Vec<Range<usize>>) -> Option<usize> {
     fields.clear();
     let mut start = 0;
     let mut i = 0;
+    // Every byte read so far OR-ed together (the last word may reach past the line).
+    let mut seen = 0u64;
     while let Some(word) = bytes.get(i..i + 8) {
         let x = u64::from_le_bytes(word.try_into().expect("eight bytes"));
+        seen |= x;
         let mut hits = zeros(x ^ (ONES * u64::from(b','))) | zeros(x ^ (ONES * u64::from(b'\n')));
         while hits != 0 {
             let j = i + (hits.trailing_zeros() / 8) as usize;
             fields.push(start..j);
             if bytes[j] == b'\n' {
-                return Some(j);
+                return (Some(j), seen & !LOW == 0);
             }
             start = j + 1;
             hits &= hits - 1;
@@ -238,6 +249,7 @@ fn split_line(bytes: &[u8], fields: &mut Vec<Range<usize>>) -> Option<usize> {
         i += 8;
     }
     for (j, &b) in bytes.iter().enumerate().skip(i) {
+        seen |= u64::from(b);
         match b {
             b',' => {
                 fields.push(start..j);
@@ -245,13 +257,13 @@ fn split_line(bytes: &[u8], fields: &mut Vec<Range<usize>>) -> Option<usize> {
             }
             b'\n' => {
                 fields.push(start..j);
-                return Some(j);
+                return (Some(j), seen & !LOW == 0);
             }
             _ => {}
         }
     }
     fields.push(start..bytes.len());
-    None
+    (None, seen & !LOW == 0)
 }
 
 #[cfg(test)]
@@ -279,6 +291,9 @@ mod tests {
                 .iter()
                 .map(|f| r.bytes[f.clone()].to_vec())
                 .collect();
+            if r.ascii {
+                assert!(r.bytes.is_ascii(), "{:?} is said to be ASCII", r.bytes);
+            }
             if r.plain {
                 assert_eq!(
                     r.bytes,
