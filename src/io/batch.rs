@@ -13,6 +13,7 @@
 use crate::names::named_enum;
 use std::collections::BTreeMap;
 use std::io::{Read, Write};
+use std::ops::Range;
 
 use csv::StringRecord;
 use rayon::prelude::*;
@@ -399,11 +400,12 @@ impl Chunk {
     }
 
     /// The bytes of field `i` of `row`.
+    #[inline]
     fn field_bytes(&self, row: usize, i: usize) -> &[u8] {
         &self.text.as_bytes()[self.field_range(row, i)]
     }
 
-    fn field_range(&self, row: usize, i: usize) -> std::ops::Range<usize> {
+    fn field_range(&self, row: usize, i: usize) -> Range<usize> {
         let first = row * self.width;
         let start = if i == 0 {
             self.rows[row].start

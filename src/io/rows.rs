@@ -219,10 +219,10 @@ impl<R: Read> Plain<R> {
 
 /// Splits the line at the start of `bytes` at its commas into `fields` (ranges in `bytes`)
 /// and returns the index of its line break, or `None` when `bytes` holds none (the fields then
-/// cover all of `bytes`), and whether the line is ASCII (`false`: unknown). Eight bytes at a
-/// time: commas and line breaks are found, and the bytes' high bits gathered, in one pass,
-/// instead of one search for the line break, another for the commas and a third that checks
-/// the encoding.
+/// cover all of `bytes`), and whether the line is ASCII (`false`: unknown). Sixteen bytes at a
+/// time (SSE2, on x86-64), then eight: commas and line breaks are found, and the bytes' high
+/// bits gathered, in one pass, instead of one search for the line break, another for the
+/// commas and a third that checks the encoding.
 fn split_line(bytes: &[u8], fields: &mut Vec<Range<usize>>) -> (Option<usize>, bool) {
     const ONES: u64 = 0x0101_0101_0101_0101;
     const LOW: u64 = 0x7F7F_7F7F_7F7F_7F7F;
@@ -231,20 +231,36 @@ fn split_line(bytes: &[u8], fields: &mut Vec<Range<usize>>) -> (Option<usize>, b
     fields.clear();
     let mut start = 0;
     let mut i = 0;
-    // Every byte read so far OR-ed together (the last word may reach past the line).
+    // Every byte read so far OR-ed together (the last block may reach past the line).
     let mut seen = 0u64;
+    #[cfg(target_arch = "x86_64")]
+    while let Some(block) = bytes.get(i..i + 16) {
+        use std::arch::x86_64::{
+            _mm_cmpeq_epi8, _mm_loadu_si128, _mm_movemask_epi8, _mm_or_si128, _mm_set1_epi8,
+        };
+        // SAFETY: x86-64 has SSE2; the load reads the 16 bytes of `block`.
+        let (hits, high) = unsafe {
+            let x = _mm_loadu_si128(block.as_ptr().cast());
+            let breaks = _mm_or_si128(
+                _mm_cmpeq_epi8(x, _mm_set1_epi8(b',' as i8)),
+                _mm_cmpeq_epi8(x, _mm_set1_epi8(b'\n' as i8)),
+            );
+            (_mm_movemask_epi8(breaks), _mm_movemask_epi8(x))
+        };
+        seen |= u64::from(high != 0) << 7;
+        // Bit k of `hits` is byte i + k.
+        if let Some(j) = split_at(bytes, i, hits as u64, 0, &mut start, fields) {
+            return (Some(j), seen & !LOW == 0);
+        }
+        i += 16;
+    }
     while let Some(word) = bytes.get(i..i + 8) {
         let x = u64::from_le_bytes(word.try_into().expect("eight bytes"));
         seen |= x;
-        let mut hits = zeros(x ^ (ONES * u64::from(b','))) | zeros(x ^ (ONES * u64::from(b'\n')));
-        while hits != 0 {
-            let j = i + (hits.trailing_zeros() / 8) as usize;
-            fields.push(start..j);
-            if bytes[j] == b'\n' {
-                return (Some(j), seen & !LOW == 0);
-            }
-            start = j + 1;
-            hits &= hits - 1;
+        let hits = zeros(x ^ (ONES * u64::from(b','))) | zeros(x ^ (ONES * u64::from(b'\n')));
+        // Bit 8k + 7 of `hits` is byte i + k.
+        if let Some(j) = split_at(bytes, i, hits, 3, &mut start, fields) {
+            return (Some(j), seen & !LOW == 0);
         }
         i += 8;
     }
@@ -264,6 +280,29 @@ fn split_line(bytes: &[u8], fields: &mut Vec<Range<usize>>) -> (Option<usize>, b
     }
     fields.push(start..bytes.len());
     (None, seen & !LOW == 0)
+}
+
+/// Ends a field at each comma among `hits`, the commas and line breaks of a block at `base`
+/// (byte `base + (k >> scale)` for bit `k`), up to a line break, whose index it returns.
+#[inline]
+fn split_at(
+    bytes: &[u8],
+    base: usize,
+    mut hits: u64,
+    scale: u32,
+    start: &mut usize,
+    fields: &mut Vec<Range<usize>>,
+) -> Option<usize> {
+    while hits != 0 {
+        let j = base + (hits.trailing_zeros() >> scale) as usize;
+        fields.push(*start..j);
+        if bytes[j] == b'\n' {
+            return Some(j);
+        }
+        *start = j + 1;
+        hits &= hits - 1;
+    }
+    None
 }
 
 #[cfg(test)]
