@@ -152,9 +152,12 @@ pub(super) fn step_stages<T: Arithmetic, S: OdeSystem<N, T> + ?Sized, const N: u
 ) -> StepEnd<T, N> {
     stage!(system, t, y, h, k, 1 2 3 4 5 6 7 8 9 10 11);
     let b = const { row::<STAGES>(&A[STAGES]) };
-    let slopes: [T; N] = std::array::from_fn(|i| weighted_sum(&b, k, i));
+    // A loop rather than `array::from_fn`, whose closure the compiler may leave out of line,
+    // compiled without the caller's target features.
+    let mut slopes = [T::splat(0.0); N];
     let mut y_new = *y;
     for i in 0..N {
+        slopes[i] = weighted_sum(&b, k, i);
         y_new[i] = y_new[i] + h * slopes[i];
     }
     StepEnd { y: y_new, slopes }

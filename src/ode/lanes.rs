@@ -1,10 +1,10 @@
-//! Numbers the integrator's arithmetic is written over: `f64` for one problem, [`Lanes`] for
-//! several side by side.
+//! Numbers the integrator's arithmetic is written over: `f64` for one problem, [`LaneVector`]s
+//! for several side by side.
 //!
 //! Every step of DOP853 (its stage sums, error sums and dense output) is written once over
 //! [`Arithmetic`]. A [`Lanes`] value is a plain `[f64; L]` whose operations act lane by lane,
-//! so the compiler turns the stage sums over a structure of arrays into vector instructions
-//! (two lanes per SSE2 register, four per AVX register) on stable Rust, without a SIMD crate.
+//! which the compiler may turn into vector instructions; on x86-64 with AVX the lockstep
+//! integrator uses explicit 256-bit vectors instead ([`super::integrate_four_lanes`]).
 //! Each lane performs exactly the IEEE operations the scalar code performs, in the same order
 //! (Rust never contracts `a * b + c` into a fused multiply-add on its own), so a problem
 //! integrated in a lane gives the same bits as integrated alone.
@@ -44,7 +44,18 @@ impl Arithmetic for f64 {
     }
 }
 
-/// `L` numbers operated on lane by lane.
+/// `L` numbers operated on lane by lane ([`Arithmetic`]), each of which the integrator's
+/// per-problem bookkeeping also reads and writes alone.
+pub trait LaneVector<const L: usize>: Arithmetic {
+    /// The numbers of `values`, one per lane.
+    fn from_lanes(values: [f64; L]) -> Self;
+    /// Lane `lane`.
+    fn lane(self, lane: usize) -> f64;
+    /// Sets lane `lane` to `value`.
+    fn set_lane(&mut self, lane: usize, value: f64);
+}
+
+/// `L` numbers operated on lane by lane, written as arrays (portable).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Lanes<const L: usize>(pub [f64; L]);
 
@@ -88,5 +99,20 @@ impl<const L: usize> Arithmetic for Lanes<L> {
     #[inline(always)]
     fn max(self, other: Self) -> Self {
         self.map2(other, f64::max)
+    }
+}
+
+impl<const L: usize> LaneVector<L> for Lanes<L> {
+    #[inline(always)]
+    fn from_lanes(values: [f64; L]) -> Self {
+        Lanes(values)
+    }
+    #[inline(always)]
+    fn lane(self, lane: usize) -> f64 {
+        self.0[lane]
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, lane: usize, value: f64) {
+        self.0[lane] = value;
     }
 }

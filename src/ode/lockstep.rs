@@ -1,7 +1,7 @@
 //! Many problems of one form integrated `L` at a time in lockstep.
 //!
 //! [`integrate_lanes`] keeps `L` problems in the lanes of one structure of arrays
-//! ([`Lanes`]) and advances them together: every iteration makes one attempt in each lane,
+//! ([`LaneVector`]s) and advances them together: every iteration makes one attempt in each lane,
 //! with the lane's own step size, error norm and controller state, so a lane accepts or
 //! rejects independently of the others. After an accepted step a lane's events are located
 //! on its own dense output (built for that lane alone, through the scalar stepper, when the
@@ -13,12 +13,14 @@
 //! once; the scalar bookkeeping (step control, events) runs per lane. Each lane performs the
 //! scalar integrator's operations in the same order ([`super::Arithmetic`]), so every problem
 //! ends with the same bits as [`super::integrate`] gives it alone; the tests check this.
+//! [`integrate_four_lanes`] chooses the lanes' numbers for the processor: AVX registers where
+//! it has AVX, the portable [`Lanes`] arrays otherwise.
 
 use super::dop853::{
     all_finite, attempt_size, dense_output, error_norm, error_sums, extended_stages, step_stages,
     verdict, Dop853, Stages, Verdict,
 };
-use super::lanes::Lanes;
+use super::lanes::{LaneVector, Lanes};
 use super::tableau::{STAGES, STAGES_EXTENDED};
 use super::{
     finished, locate_events, needs_dense_output, DenseOutput, Event, EventFunctions, Observer,
@@ -27,12 +29,12 @@ use super::{
 
 /// A system of a family whose members differ in parameters, integrated `L` at a time.
 pub trait LaneSystem<const N: usize, const L: usize>: OdeSystem<N> {
-    /// `L` members of the family side by side, one per lane.
-    type Lanes: OdeSystem<N, Lanes<L>>;
+    /// `L` members of the family side by side, one per lane of numbers `V`.
+    type Lanes<V: LaneVector<L>>: OdeSystem<N, V>;
     /// `L` lanes that all hold this member.
-    fn splat(&self) -> Self::Lanes;
+    fn splat<V: LaneVector<L>>(&self) -> Self::Lanes<V>;
     /// Puts this member into lane `lane` of `lanes`.
-    fn put(&self, lanes: &mut Self::Lanes, lane: usize);
+    fn put<V: LaneVector<L>>(&self, lanes: &mut Self::Lanes<V>, lane: usize);
 }
 
 /// One initial-value problem for [`integrate_lanes`]: the arguments of [`super::integrate`].
@@ -68,31 +70,34 @@ struct Lane<S, E, O, const N: usize, const M: usize> {
 
 /// `lanes[..][lane] = values`.
 #[inline(always)]
-fn put_lane<const N: usize, const L: usize>(
-    lanes: &mut [Lanes<L>; N],
+fn put_lane<V: LaneVector<L>, const N: usize, const L: usize>(
+    lanes: &mut [V; N],
     lane: usize,
     values: &[f64; N],
 ) {
     for (l, v) in lanes.iter_mut().zip(values) {
-        l.0[lane] = *v;
+        l.set_lane(lane, *v);
     }
 }
 
 /// `lanes[..][lane]`.
 #[inline(always)]
-fn get_lane<const N: usize, const L: usize>(lanes: &[Lanes<L>; N], lane: usize) -> [f64; N] {
-    lanes.map(|l| l.0[lane])
+fn get_lane<V: LaneVector<L>, const N: usize, const L: usize>(
+    lanes: &[V; N],
+    lane: usize,
+) -> [f64; N] {
+    lanes.map(|l| l.lane(lane))
 }
 
 /// Integrates every problem of `problems` as [`super::integrate`] would, `L` at a time in
-/// lockstep, and hands each back to `done` with its solution (or its error) as it finishes;
+/// lockstep in the lanes of numbers `V`, and hands each back to `done` with its solution (or its error) as it finishes;
 /// problems finish in no particular order. Results are identical to [`super::integrate`]'s
 /// on each problem alone, evaluation counts included.
 ///
 /// Always inlined, so that a caller compiled for wider vector registers (`#[target_feature]`)
 /// gets the whole integrator compiled for them.
 #[inline(always)]
-pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
+pub fn integrate_lanes<S, E, O, V, const N: usize, const M: usize, const L: usize>(
     problems: impl IntoIterator<Item = LaneProblem<S, E, O, N>>,
     options: Options,
     mut done: impl FnMut(LaneProblem<S, E, O, N>, Result<Solution<N>, OdeError>),
@@ -100,13 +105,14 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
     S: LaneSystem<N, L>,
     E: EventFunctions<N, M>,
     O: Observer<N>,
+    V: LaneVector<L>,
 {
     let mut queue = problems.into_iter();
     let mut slots: [Option<Lane<S, E, O, N, M>>; L] = std::array::from_fn(|_| None);
-    let mut system: Option<S::Lanes> = None;
-    let zero = [Lanes([0.0; L]); N];
+    let mut system: Option<S::Lanes<V>> = None;
+    let zero = [V::splat(0.0); N];
     let (mut y, mut f, mut y_old) = (zero, zero, zero);
-    let mut k: Stages<Lanes<L>, N> = [zero; STAGES_EXTENDED];
+    let mut k: Stages<V, N> = [zero; STAGES_EXTENDED];
     loop {
         // Each lane's next attempt; a lane that has finished takes the next problem.
         let mut t = [0.0; L];
@@ -145,7 +151,7 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
             return;
         }
         let system = system.as_ref().expect("a lane is occupied");
-        let (tv, hv) = (Lanes(t), Lanes(h));
+        let (tv, hv) = (V::from_lanes(t), V::from_lanes(h));
         k[0] = f;
         let end = step_stages(system, tv, &y, hv, &mut k);
         let (err5, err3) = error_sums(&options, &y, &end, &k);
@@ -154,7 +160,7 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
         for (lane, slot) in slots.iter_mut().enumerate() {
             let Some(s) = slot else { continue };
             s.evaluations += STAGES - 1;
-            let err = error_norm(N, h[lane], err5.0[lane], err3.0[lane]);
+            let err = error_norm(N, h[lane], err5.lane(lane), err3.lane(lane));
             match verdict(err, h[lane], s.rejected) {
                 Verdict::Accept { h_new, .. } => accepted[lane] = Some(h_new),
                 Verdict::Reject { h_new } => {
@@ -189,9 +195,9 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
         } else {
             for lane in (0..L).filter(|&lane| accepted[lane].is_some()) {
                 for i in 0..N {
-                    y_old[i].0[lane] = y[i].0[lane];
-                    y[i].0[lane] = y_new[i].0[lane];
-                    f[i].0[lane] = f_new[i].0[lane];
+                    y_old[i].set_lane(lane, y[i].lane(lane));
+                    y[i].set_lane(lane, y_new[i].lane(lane));
+                    f[i].set_lane(lane, f_new[i].lane(lane));
                 }
             }
         }
@@ -254,18 +260,39 @@ pub fn integrate_lanes<S, E, O, const N: usize, const M: usize, const L: usize>(
     }
 }
 
+/// [`integrate_lanes`] with four lanes, in the numbers that suit the processor: on x86-64 with
+/// AVX one 256-bit register per state component, the whole integrator compiled for AVX;
+/// otherwise [`Lanes`] arrays. The results are the same either way, those of
+/// [`super::integrate`].
+pub fn integrate_four_lanes<S, E, O, const N: usize, const M: usize>(
+    problems: impl IntoIterator<Item = LaneProblem<S, E, O, N>>,
+    options: Options,
+    done: impl FnMut(LaneProblem<S, E, O, N>, Result<Solution<N>, OdeError>),
+) where
+    S: LaneSystem<N, 4>,
+    E: EventFunctions<N, M>,
+    O: Observer<N>,
+{
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the processor has AVX.
+        return unsafe { super::avx::integrate(problems, options, done) };
+    }
+    integrate_lanes::<S, E, O, Lanes<4>, N, M, 4>(problems, options, done)
+}
+
 /// The dense output of lane `lane`'s accepted step from `t_old` to `t_new`, built through the
 /// scalar stepper from the lane's stages: a step that may hold an event is rare and seldom
 /// shared by several lanes at once, so building the extended stages of all lanes costs more
 /// than building them for the lanes that ask. The operations are those of the lanes, so are
 /// the bits.
 #[inline(always)]
-fn dense_output_of_lane<S: OdeSystem<N>, const N: usize, const L: usize>(
+fn dense_output_of_lane<S: OdeSystem<N>, V: LaneVector<L>, const N: usize, const L: usize>(
     system: &S,
     (t_old, t_new): (f64, f64),
-    y_old: &[Lanes<L>; N],
-    y: &[Lanes<L>; N],
-    k: &Stages<Lanes<L>, N>,
+    y_old: &[V; N],
+    y: &[V; N],
+    k: &Stages<V, N>,
     lane: usize,
 ) -> DenseOutput<N> {
     let mut k_lane: Stages<f64, N> = [[0.0; N]; STAGES_EXTENDED];

@@ -33,6 +33,8 @@
 //! stance itself for a 4-component system. This implementation is generic over `[f64; N]` and
 //! allocates nothing per step.
 
+#[cfg(target_arch = "x86_64")]
+mod avx;
 mod dop853;
 mod error;
 mod lanes;
@@ -42,11 +44,11 @@ mod tableau;
 use crate::math::brent::brent;
 pub use dop853::{DenseOutput, Dop853};
 pub use error::OdeError;
-pub use lanes::{Arithmetic, Lanes};
-pub use lockstep::{integrate_lanes, LaneProblem, LaneSystem};
+pub use lanes::{Arithmetic, LaneVector, Lanes};
+pub use lockstep::{integrate_four_lanes, integrate_lanes, LaneProblem, LaneSystem};
 
 /// A first-order system `y' = f(t, y)` with `N` components, over numbers `T`: `f64` for one
-/// problem, [`Lanes`] for several integrated in lockstep ([`integrate_lanes`]).
+/// problem, [`LaneVector`]s for several integrated in lockstep ([`integrate_lanes`]).
 pub trait OdeSystem<const N: usize, T = f64> {
     /// The right-hand side `f(t, y)`.
     fn derivative(&self, t: T, y: &[T; N]) -> [T; N];

@@ -397,28 +397,35 @@ impl<T: Arithmetic> OdeSystem<2, T> for Spring<T> {
 }
 
 impl<const L: usize> LaneSystem<2, L> for Spring<f64> {
-    type Lanes = Spring<Lanes<L>>;
-    fn splat(&self) -> Self::Lanes {
+    type Lanes<V: LaneVector<L>> = Spring<V>;
+    fn splat<V: LaneVector<L>>(&self) -> Spring<V> {
         Spring {
-            omega2: Lanes::splat(self.omega2),
+            omega2: V::splat(self.omega2),
         }
     }
-    fn put(&self, lanes: &mut Self::Lanes, lane: usize) {
-        lanes.omega2.0[lane] = self.omega2;
+    fn put<V: LaneVector<L>>(&self, lanes: &mut Spring<V>, lane: usize) {
+        lanes.omega2.set_lane(lane, self.omega2);
     }
 }
 
 /// How one problem ended, with the events it recorded.
 type Outcome = (Result<Solution<2>, OdeError>, Vec<(usize, f64)>);
 
-/// Every problem of `problems` through [`integrate_lanes`] with `L` lanes, in input order.
-fn in_lockstep<const L: usize>(
+/// A problem of [`in_lockstep`], with its position in the input.
+type SpringProblem = LaneProblem<Spring<f64>, Crossings<2>, (usize, Recorder), 2>;
+
+/// Every problem of `problems` through `integrator` (which integrates a queue of them and hands
+/// each back with its solution), in input order.
+fn in_lockstep(
     problems: &[(f64, [f64; 2], f64)],
     guards: &Crossings<2>,
-    options: Options,
+    integrator: impl FnOnce(
+        &mut dyn Iterator<Item = SpringProblem>,
+        &mut dyn FnMut(SpringProblem, Result<Solution<2>, OdeError>),
+    ),
 ) -> Vec<Outcome> {
     let mut out: Vec<_> = problems.iter().map(|_| None).collect();
-    let queue = problems
+    let mut queue = problems
         .iter()
         .enumerate()
         .map(|(i, &(omega2, y0, t_end))| LaneProblem {
@@ -429,11 +436,22 @@ fn in_lockstep<const L: usize>(
             y0,
             t_end,
         });
-    integrate_lanes::<_, _, _, 2, 2, L>(queue, options, |problem, solution| {
+    integrator(&mut queue, &mut |problem, solution| {
         let (i, recorder) = problem.observer;
         out[i] = Some((solution, recorder.hits));
     });
     out.into_iter().map(Option::unwrap).collect()
+}
+
+/// [`in_lockstep`] through [`integrate_lanes`] with `L` portable lanes.
+fn in_portable_lanes<const L: usize>(
+    problems: &[(f64, [f64; 2], f64)],
+    guards: &Crossings<2>,
+    options: Options,
+) -> Vec<Outcome> {
+    in_lockstep(problems, guards, |queue, done| {
+        integrate_lanes::<_, _, _, Lanes<L>, 2, 2, L>(queue, options, done)
+    })
 }
 
 impl<const N: usize> Observer<N> for (usize, Recorder) {
@@ -486,15 +504,23 @@ fn problems_in_lockstep_end_with_the_bits_they_end_with_alone() {
         .any(|(s, _)| s.as_ref().is_ok_and(|s| s.terminal_event.is_some())));
     let bits = |r: &[Outcome]| format!("{r:?}");
     assert_eq!(
-        bits(&in_lockstep::<4>(&problems, &guards, options)),
+        bits(&in_portable_lanes::<4>(&problems, &guards, options)),
         bits(&alone)
     );
     assert_eq!(
-        bits(&in_lockstep::<3>(&problems, &guards, options)),
+        bits(&in_portable_lanes::<3>(&problems, &guards, options)),
         bits(&alone)
     );
     assert_eq!(
-        bits(&in_lockstep::<4>(&problems[..2], &guards, options)),
+        bits(&in_portable_lanes::<4>(&problems[..2], &guards, options)),
         bits(&alone[..2])
     );
+    // Four lanes in the processor's own vectors (AVX registers where it has AVX).
+    let four = |problems: &[(f64, [f64; 2], f64)]| {
+        in_lockstep(problems, &guards, |queue, done| {
+            integrate_four_lanes(queue, options, done)
+        })
+    };
+    assert_eq!(bits(&four(&problems)), bits(&alone));
+    assert_eq!(bits(&four(&problems[..2])), bits(&alone[..2]));
 }

@@ -103,8 +103,9 @@
 use crate::error::SlipError;
 use crate::model::{CartesianState, LiftoffRule, PolarState, SlipParams};
 use crate::ode::{
-    integrate, integrate_lanes, Arithmetic, DenseOutput, Direction, Event, EventFunctions,
-    EventHit, LaneProblem, LaneSystem, Lanes, Observer, OdeError, OdeSystem, Options, Solution,
+    integrate, integrate_four_lanes, Arithmetic, DenseOutput, Direction, Event, EventFunctions,
+    EventHit, LaneProblem, LaneSystem, LaneVector, Observer, OdeError, OdeSystem, Options,
+    Solution,
 };
 use crate::stance::{LiftoffResult, NoLiftoff, PathResult, StanceMap, StanceResult};
 
@@ -191,7 +192,7 @@ impl OdeSystem<4> for Dynamics {
 }
 
 /// The lossless dynamics (`β = 0`, the same operations as [`Dynamics`] then), for stances of
-/// different stiffness integrated in lockstep: `T` = [`Lanes`] holds one `κ` per lane.
+/// different stiffness integrated in lockstep: `T` = a [`LaneVector`] holds one `κ` per lane.
 struct Spring<T> {
     kappa: T,
 }
@@ -204,16 +205,16 @@ impl<T: Arithmetic> OdeSystem<4, T> for Spring<T> {
 }
 
 impl<const L: usize> LaneSystem<4, L> for Spring<f64> {
-    type Lanes = Spring<Lanes<L>>;
+    type Lanes<V: LaneVector<L>> = Spring<V>;
 
-    fn splat(&self) -> Self::Lanes {
+    fn splat<V: LaneVector<L>>(&self) -> Spring<V> {
         Spring {
-            kappa: Lanes::splat(self.kappa),
+            kappa: V::splat(self.kappa),
         }
     }
 
-    fn put(&self, lanes: &mut Self::Lanes, lane: usize) {
-        lanes.kappa.0[lane] = self.kappa;
+    fn put<V: LaneVector<L>>(&self, lanes: &mut Spring<V>, lane: usize) {
+        lanes.kappa.set_lane(lane, self.kappa);
     }
 }
 
@@ -369,7 +370,7 @@ impl ExactStance {
     /// The liftoff of every stance of `stances`, in order: the results of
     /// [`StanceMap::liftoff`] on each, to the last bit. Lossless stances
     /// ([`SlipParams::is_lossless`]) are integrated [`LANES`] at a time in lockstep
-    /// ([`crate::ode::integrate_lanes`]); the others one at a time.
+    /// ([`integrate_four_lanes`]); the others one at a time.
     pub fn liftoffs(&self, stances: &[(SlipParams, PolarState)]) -> Vec<LiftoffResult> {
         let mut out: Vec<Option<LiftoffResult>> = std::iter::repeat_with(|| None)
             .take(stances.len())
@@ -396,7 +397,7 @@ impl ExactStance {
             guards: stance.guards,
             observer: (index, stance),
         });
-        in_lockstep(problems, self.options, &mut |problem, solution| {
+        integrate_four_lanes(problems, self.options, |problem: LaneStance, solution| {
             let (index, mut stance) = problem.observer;
             out[index] = Some(
                 solution
@@ -412,9 +413,6 @@ impl ExactStance {
 
 /// A stance as a problem for the lockstep integrator, with its position in the batch.
 type LaneStance = LaneProblem<Spring<f64>, Guards, (usize, Stance), 4>;
-
-/// What [`in_lockstep`] hands back for each stance.
-type Finished<'a> = dyn FnMut(LaneStance, Result<Solution<4>, OdeError>) + 'a;
 
 /// Declares `fn` as written and, on x86-64, the same body compiled for AVX, chosen at run time
 /// when the processor has it. Only the register width changes: the operations are the same
@@ -436,21 +434,8 @@ macro_rules! with_avx_twin {
 }
 
 with_avx_twin! {
-    /// Integrates `stances` [`LANES`] at a time ([`integrate_lanes`]). With AVX one 256-bit
-    /// register holds four lanes where SSE2, the baseline, holds two.
-    fn in_lockstep(
-        stances: impl Iterator<Item = LaneStance>,
-        options: Options,
-        done: &mut Finished<'_>,
-    ) {
-        integrate_lanes::<_, _, _, 4, 3, LANES>(stances, options, done)
-    }
-}
-
-with_avx_twin! {
     /// One stance through the scalar integrator ([`integrate`]) from `start = (t0, z0)`. With
-    /// AVX, as in [`in_lockstep`], the stage sums of the four components fill one 256-bit
-    /// register.
+    /// AVX the stage sums of the four components fill one 256-bit register.
     fn integrate_stance(
         dynamics: &Dynamics,
         guards: &Guards,

@@ -1,0 +1,118 @@
+//! Four lanes in one AVX register, for the lockstep integrator on x86-64 processors that have
+//! AVX ([`super::integrate_four_lanes`] chooses this at run time).
+//!
+//! Why explicit vectors: over the portable [`super::Lanes`] arrays the compiler's vectoriser
+//! is free to group the stage sums' operations across a state's components instead of across
+//! lanes, and does so in part, which costs shuffles between the two layouts. An [`Avx4`] is one
+//! `__m256d` per state component, lanes = problems, so every operation of the stage sums and
+//! the right-hand side is one vector instruction on the four problems, with no shuffles.
+//!
+//! The intrinsics are the IEEE operations of the scalar code, lane by lane (`vaddpd`,
+//! `vmulpd`, `vdivpd` and `vsqrtpd` are correctly rounded; no fused multiply-adds), so the
+//! bits are those of the scalar integrator.
+
+use super::lanes::{Arithmetic, LaneVector};
+use super::lockstep::{integrate_lanes, LaneProblem, LaneSystem};
+use super::{EventFunctions, Observer, OdeError, Options, Solution};
+use std::arch::x86_64::{
+    __m256d, _mm256_add_pd, _mm256_andnot_pd, _mm256_blendv_pd, _mm256_cmp_pd, _mm256_div_pd,
+    _mm256_loadu_pd, _mm256_max_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_sqrt_pd, _mm256_sub_pd,
+    _CMP_UNORD_Q,
+};
+use std::ops::{Add, Div, Mul, Sub};
+
+/// Four numbers in one AVX register.
+///
+/// Its operations execute AVX instructions, so a value exists only inside [`integrate`],
+/// which runs only on processors that have AVX (its caller checks): the type is private to
+/// this module and [`integrate`] is the only code that uses it.
+#[derive(Clone, Copy)]
+pub(super) struct Avx4(__m256d);
+
+macro_rules! avx_op {
+    ($trait:ident, $method:ident, $intrinsic:ident) => {
+        impl $trait for Avx4 {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, other: Self) -> Self {
+                // SAFETY: an `Avx4` exists only where the processor has AVX (type doc).
+                Avx4(unsafe { $intrinsic(self.0, other.0) })
+            }
+        }
+    };
+}
+
+avx_op!(Add, add, _mm256_add_pd);
+avx_op!(Sub, sub, _mm256_sub_pd);
+avx_op!(Mul, mul, _mm256_mul_pd);
+avx_op!(Div, div, _mm256_div_pd);
+
+impl Arithmetic for Avx4 {
+    #[inline(always)]
+    fn splat(value: f64) -> Self {
+        // SAFETY: an `Avx4` exists only where the processor has AVX (type doc).
+        Avx4(unsafe { _mm256_set1_pd(value) })
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        // SAFETY: as in `splat`.
+        Avx4(unsafe { _mm256_sqrt_pd(self.0) })
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        // Clearing the sign bit, as `f64::abs` does. SAFETY: as in `splat`.
+        Avx4(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        // `f64::max`: the other number where one is NaN. `vmaxpd` gives its second operand
+        // where either is NaN, so the lanes where `self` is NaN take `other`.
+        // SAFETY: as in `splat`.
+        unsafe {
+            let max = _mm256_max_pd(other.0, self.0);
+            let self_nan = _mm256_cmp_pd::<_CMP_UNORD_Q>(self.0, self.0);
+            Avx4(_mm256_blendv_pd(max, other.0, self_nan))
+        }
+    }
+}
+
+impl LaneVector<4> for Avx4 {
+    #[inline(always)]
+    fn from_lanes(values: [f64; 4]) -> Self {
+        // SAFETY: as in `splat`; `values` holds the four numbers the load reads.
+        Avx4(unsafe { _mm256_loadu_pd(values.as_ptr()) })
+    }
+    #[inline(always)]
+    fn lane(self, lane: usize) -> f64 {
+        self.lanes()[lane]
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, lane: usize, value: f64) {
+        let mut lanes = self.lanes();
+        lanes[lane] = value;
+        *self = Avx4::from_lanes(lanes);
+    }
+}
+
+impl Avx4 {
+    #[inline(always)]
+    fn lanes(self) -> [f64; 4] {
+        // SAFETY: `__m256d` and `[f64; 4]` have the same size, and any bits are an `f64`.
+        unsafe { std::mem::transmute::<__m256d, [f64; 4]>(self.0) }
+    }
+}
+
+/// [`integrate_lanes`] with four lanes in [`Avx4`] registers, the whole integrator compiled
+/// for AVX.
+#[target_feature(enable = "avx")]
+pub(super) fn integrate<S, E, O, const N: usize, const M: usize>(
+    problems: impl IntoIterator<Item = LaneProblem<S, E, O, N>>,
+    options: Options,
+    done: impl FnMut(LaneProblem<S, E, O, N>, Result<Solution<N>, OdeError>),
+) where
+    S: LaneSystem<N, 4>,
+    E: EventFunctions<N, M>,
+    O: Observer<N>,
+{
+    integrate_lanes::<S, E, O, Avx4, N, M, 4>(problems, options, done)
+}
