@@ -16,8 +16,8 @@ use super::lockstep::{integrate_lanes, LaneProblem, LaneSystem};
 use super::{EventFunctions, Observer, OdeError, Options, Solution};
 use std::arch::x86_64::{
     __m256d, _mm256_add_pd, _mm256_andnot_pd, _mm256_blendv_pd, _mm256_cmp_pd, _mm256_div_pd,
-    _mm256_loadu_pd, _mm256_max_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_sqrt_pd, _mm256_sub_pd,
-    _CMP_UNORD_Q,
+    _mm256_loadu_pd, _mm256_max_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_set1_pd,
+    _mm256_sqrt_pd, _mm256_sub_pd, _CMP_LT_OQ, _CMP_UNORD_Q,
 };
 use std::ops::{Add, Div, Mul, Sub};
 
@@ -91,6 +91,15 @@ impl LaneVector<4> for Avx4 {
         let mut lanes = self.lanes();
         lanes[lane] = value;
         *self = Avx4::from_lanes(lanes);
+    }
+    #[inline(always)]
+    fn finite_lanes(self) -> u32 {
+        // |x| < ∞, false for NaN (ordered comparison). SAFETY: as in `splat`.
+        let finite = unsafe {
+            let infinity = _mm256_set1_pd(f64::INFINITY);
+            _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(self.abs().0, infinity))
+        };
+        finite as u32
     }
 }
 

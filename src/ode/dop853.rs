@@ -152,8 +152,8 @@ pub(super) fn step_stages<T: Arithmetic, S: OdeSystem<N, T> + ?Sized, const N: u
 ) -> StepEnd<T, N> {
     stage!(system, t, y, h, k, 1 2 3 4 5 6 7 8 9 10 11);
     let b = const { row::<STAGES>(&A[STAGES]) };
-    // A loop rather than `array::from_fn`, whose closure the compiler may leave out of line,
-    // compiled without the caller's target features.
+    // A loop: the compiler may leave a closure out of line, compiled without the caller's
+    // target features.
     let mut slopes = [T::splat(0.0); N];
     let mut y_new = *y;
     for i in 0..N {
@@ -246,7 +246,7 @@ pub(super) fn dense_output<T: Arithmetic, const N: usize>(
 /// Whether every component of `a` and `b` is finite (no early exit: the check is cheaper
 /// than a branch per component).
 #[inline(always)]
-pub(super) fn all_finite<const N: usize>(a: &[f64; N], b: &[f64; N]) -> bool {
+fn all_finite<const N: usize>(a: &[f64; N], b: &[f64; N]) -> bool {
     a.iter().zip(b).fold(true, |finite, (a, b)| {
         finite & a.is_finite() & b.is_finite()
     })
@@ -314,24 +314,81 @@ pub(super) fn verdict(err: f64, h: f64, after_rejection: bool) -> Verdict {
     }
 }
 
+/// The start of an integration at `(t0, y0)`: the derivative there, the first step size
+/// (`options.initial_step` or Hairer's automatic estimate, `hinit` in `dop853.f`) and the
+/// evaluations they took.
+#[inline]
+pub(super) fn first_step<S: OdeSystem<N>, const N: usize>(
+    system: &S,
+    t0: f64,
+    y0: &[f64; N],
+    options: &Options,
+) -> Result<([f64; N], f64, usize), OdeError> {
+    if !t0.is_finite() {
+        return Err(OdeError::invalid("t0", t0, "must be a finite number"));
+    }
+    if let Some(bad) = y0.iter().find(|v| !v.is_finite()) {
+        return Err(OdeError::invalid("initial_state", *bad, "must be finite"));
+    }
+    let f0 = system.derivative(t0, y0);
+    Ok(match options.initial_step {
+        Some(h) => (f0, h.min(options.max_step), 1),
+        None => (f0, initial_step(system, t0, y0, &f0, options), 2),
+    })
+}
+
+/// Hairer's estimate of the first step size (`hinit` in `dop853.f`); one evaluation.
+fn initial_step<S: OdeSystem<N>, const N: usize>(
+    system: &S,
+    t0: f64,
+    y0: &[f64; N],
+    f0: &[f64; N],
+    options: &Options,
+) -> f64 {
+    let scale = |a: f64| options.absolute_tolerance + options.relative_tolerance * a.abs();
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..N {
+        let sk = scale(y0[i]);
+        dnf += (f0[i] / sk).powi(2);
+        dny += (y0[i] / sk).powi(2);
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        0.01 * (dny / dnf).sqrt()
+    };
+    h = h.min(options.max_step);
+    let mut y1 = *y0;
+    for i in 0..N {
+        y1[i] += h * f0[i];
+    }
+    let f1 = system.derivative(t0 + h, &y1);
+    let mut der2 = 0.0;
+    for i in 0..N {
+        der2 += ((f1[i] - f0[i]) / scale(y0[i])).powi(2);
+    }
+    let der2 = der2.sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / 8.0)
+    };
+    (100.0 * h).min(h1).min(options.max_step)
+}
+
 impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
     /// Starts at `(t0, y0)`. The first step size is `options.initial_step` or Hairer's
     /// automatic estimate (`hinit` in `dop853.f`).
     pub fn new(system: &'a S, t0: f64, y0: [f64; N], options: Options) -> Result<Self, OdeError> {
-        if !t0.is_finite() {
-            return Err(OdeError::invalid("t0", t0, "must be a finite number"));
-        }
-        if let Some(bad) = y0.iter().find(|v| !v.is_finite()) {
-            return Err(OdeError::invalid("initial_state", *bad, "must be finite"));
-        }
-        let f = system.derivative(t0, &y0);
-        let mut s = Dop853 {
+        let (f, h, evaluations) = first_step(system, t0, &y0, &options)?;
+        Ok(Dop853 {
             system,
             options,
             t: t0,
             y: y0,
             f,
-            h: 0.0,
+            h,
             t_old: t0,
             y_old: y0,
             k: [[0.0; N]; STAGES_EXTENDED],
@@ -340,13 +397,8 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
             rejected: false,
             steps: 0,
             rejected_steps: 0,
-            evaluations: 1,
-        };
-        s.h = match options.initial_step {
-            Some(h) => h.min(options.max_step),
-            None => s.initial_step(),
-        };
-        Ok(s)
+            evaluations,
+        })
     }
 
     /// Current time.
@@ -362,16 +414,6 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
     /// Current state.
     pub fn y(&self) -> &[f64; N] {
         &self.y
-    }
-
-    /// The derivative at the current state (the first stage of the next step).
-    pub(super) fn derivative(&self) -> &[f64; N] {
-        &self.f
-    }
-
-    /// The proposed size of the next step.
-    pub(super) fn proposed_step(&self) -> f64 {
-        self.h
     }
 
     /// Accepted steps so far.
@@ -393,43 +435,6 @@ impl<'a, S: OdeSystem<N>, const N: usize> Dop853<'a, S, N> {
     fn eval(&mut self, t: f64, y: &[f64; N]) -> [f64; N] {
         self.evaluations += 1;
         self.system.derivative(t, y)
-    }
-
-    fn scale(&self, a: f64, b: f64) -> f64 {
-        self.options.absolute_tolerance + self.options.relative_tolerance * a.abs().max(b.abs())
-    }
-
-    fn initial_step(&mut self) -> f64 {
-        let (t0, y0, f0) = (self.t, self.y, self.f);
-        let (mut dnf, mut dny) = (0.0, 0.0);
-        for i in 0..N {
-            let sk = self.scale(y0[i], 0.0);
-            dnf += (f0[i] / sk).powi(2);
-            dny += (y0[i] / sk).powi(2);
-        }
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            0.01 * (dny / dnf).sqrt()
-        };
-        h = h.min(self.options.max_step);
-        let mut y1 = y0;
-        for i in 0..N {
-            y1[i] += h * f0[i];
-        }
-        let f1 = self.eval(t0 + h, &y1);
-        let mut der2 = 0.0;
-        for i in 0..N {
-            der2 += ((f1[i] - f0[i]) / self.scale(y0[i], 0.0)).powi(2);
-        }
-        let der2 = der2.sqrt() / h;
-        let der12 = der2.abs().max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            (0.01 / der12).powf(1.0 / 8.0)
-        };
-        (100.0 * h).min(h1).min(self.options.max_step)
     }
 
     /// Takes one accepted step, not past `t_bound` (which must lie ahead of the current time).

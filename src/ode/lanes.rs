@@ -53,6 +53,9 @@ pub trait LaneVector<const L: usize>: Arithmetic {
     fn lane(self, lane: usize) -> f64;
     /// Sets lane `lane` to `value`.
     fn set_lane(&mut self, lane: usize, value: f64);
+    /// The lanes whose number is finite, as the bits of a mask (bit `i` for lane `i`; `L` is
+    /// at most 32).
+    fn finite_lanes(self) -> u32;
 }
 
 /// `L` numbers operated on lane by lane, written as arrays (portable).
@@ -114,5 +117,9 @@ impl<const L: usize> LaneVector<L> for Lanes<L> {
     #[inline(always)]
     fn set_lane(&mut self, lane: usize, value: f64) {
         self.0[lane] = value;
+    }
+    #[inline(always)]
+    fn finite_lanes(self) -> u32 {
+        (0..L).fold(0, |mask, i| mask | (u32::from(self.0[i].is_finite()) << i))
     }
 }

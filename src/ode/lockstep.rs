@@ -17,8 +17,8 @@
 //! it has AVX, the portable [`Lanes`] arrays otherwise.
 
 use super::dop853::{
-    all_finite, attempt_size, dense_output, error_norm, error_sums, extended_stages, step_stages,
-    verdict, Dop853, Stages, Verdict,
+    attempt_size, dense_output, error_norm, error_sums, extended_stages, first_step, step_stages,
+    verdict, Stages, Verdict,
 };
 use super::lanes::{LaneVector, Lanes};
 use super::tableau::{STAGES, STAGES_EXTENDED};
@@ -86,7 +86,11 @@ fn get_lane<V: LaneVector<L>, const N: usize, const L: usize>(
     lanes: &[V; N],
     lane: usize,
 ) -> [f64; N] {
-    lanes.map(|l| l.lane(lane))
+    let mut values = [0.0; N];
+    for (v, l) in values.iter_mut().zip(lanes) {
+        *v = l.lane(lane);
+    }
+    values
 }
 
 /// Integrates every problem of `problems` as [`super::integrate`] would, `L` at a time in
@@ -201,13 +205,19 @@ pub fn integrate_lanes<S, E, O, V, const N: usize, const M: usize, const L: usiz
                 }
             }
         }
+        // A loop: the compiler may leave an iterator's closure out of line, compiled without
+        // the caller's target features.
+        let mut finite = u32::MAX;
+        for i in 0..N {
+            finite &= y[i].finite_lanes() & f[i].finite_lanes();
+        }
         for (lane, slot) in slots.iter_mut().enumerate() {
             if accepted[lane].is_none() {
                 continue;
             }
             let s = slot.as_mut().expect("accepted lanes are occupied");
-            let (y_lane, f_lane) = (get_lane(&y, lane), get_lane(&f, lane));
-            if !all_finite(&f_lane, &y_lane) {
+            let y_lane = get_lane(&y, lane);
+            if finite & (1 << lane) == 0 {
                 let t = s.t;
                 done(
                     slot.take().expect("occupied").problem,
@@ -321,8 +331,8 @@ where
         let e = OdeError::invalid("t_end", t_end, format!("must be after t0 = {t0}"));
         return Err((problem, e));
     }
-    let (f0, h, evaluations) = match Dop853::new(&problem.system, t0, y0, options) {
-        Ok(s) => (*s.derivative(), s.proposed_step(), s.evaluations()),
+    let (f0, h, evaluations) = match first_step(&problem.system, t0, &y0, &options) {
+        Ok(first) => first,
         Err(e) => return Err((problem, e)),
     };
     let previous = std::array::from_fn(|i| problem.guards.guard(i, t0, &y0));
