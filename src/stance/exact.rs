@@ -398,10 +398,10 @@ impl ExactStance {
             observer: (index, stance),
         });
         integrate_four_lanes(problems, self.options, |problem: LaneStance, solution| {
-            let (index, mut stance) = problem.observer;
+            let (index, stance) = problem.observer;
             out[index] = Some(
                 solution
-                    .map(|solution| stance.finish(solution).result)
+                    .map(|solution| stance.result(&solution))
                     .map_err(SlipError::from),
             );
         });
@@ -681,7 +681,6 @@ impl Stance {
         let l0 = self.params.leg_length();
         let time_unit = (l0 / self.params.gravity()).sqrt();
         let to_physical = physical(l0, (self.params.gravity() * l0).sqrt());
-        let zero_force = self.guards.zero_force;
         let recorder = &mut self.recorder;
         let mut samples: Vec<(f64, CartesianState)> = recorder
             .samples
@@ -694,28 +693,41 @@ impl Stance {
         let bottom = recorder
             .bottom
             .map(|(t, z)| (t * time_unit, PolarState::from_cartesian(&to_physical(&z))));
-        let result = match solution.terminal_event.map(|e| e.index) {
-            Some(LIFTOFF) => {
-                let mut liftoff = PolarState::from_cartesian(&to_physical(&solution.y));
-                // The event is located to rounding error; state the convention exactly.
-                if !zero_force {
-                    liftoff.length = l0;
-                }
-                StanceResult::lifted_off(
-                    liftoff,
-                    Some(solution.t * time_unit),
-                    bottom.map(|(_, b)| (l0 - b.length) / l0),
-                )
-            }
-            // The ground (GROUND), or still in stance at t_max.
-            _ => StanceResult::without_liftoff(NoLiftoff::Falls),
-        };
         ExactRun {
-            result,
+            result: self.result(&solution),
             bottom,
             samples,
             steps: solution.steps,
             evaluations: solution.evaluations,
+        }
+    }
+
+    /// The stance map's result of the integration's `solution`: [`Stance::finish`]'s, without
+    /// the rest of the run (for the bottom only its leg length, not its whole polar state).
+    fn result(&self, solution: &Solution<4>) -> StanceResult {
+        let l0 = self.params.leg_length();
+        let time_unit = (l0 / self.params.gravity()).sqrt();
+        let to_physical = physical(l0, (self.params.gravity() * l0).sqrt());
+        match solution.terminal_event.map(|e| e.index) {
+            Some(LIFTOFF) => {
+                let mut liftoff = PolarState::from_cartesian(&to_physical(&solution.y));
+                // The event is located to rounding error; state the convention exactly.
+                if !self.guards.zero_force {
+                    liftoff.length = l0;
+                }
+                // The bottom's leg length, as `PolarState::from_cartesian` has it.
+                let bottom_length = self.recorder.bottom.map(|(_, z)| {
+                    let c = to_physical(&z);
+                    c.x.hypot(c.y)
+                });
+                StanceResult::lifted_off(
+                    liftoff,
+                    Some(solution.t * time_unit),
+                    bottom_length.map(|length| (l0 - length) / l0),
+                )
+            }
+            // The ground (GROUND), or still in stance at t_max.
+            _ => StanceResult::without_liftoff(NoLiftoff::Falls),
         }
     }
 }
