@@ -125,3 +125,70 @@ pub(super) fn integrate<S, E, O, const N: usize, const M: usize>(
 {
     integrate_lanes::<S, E, O, Avx4, N, M, 4>(problems, options, done)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Numbers that exercise every special case of the lane operations.
+    const VALUES: [f64; 12] = [
+        0.0,
+        -0.0,
+        1.0,
+        -2.5,
+        0.1,
+        1e300,
+        -1e-310, // subnormal
+        f64::MIN_POSITIVE,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        3.0e-5,
+    ];
+
+    /// The same number, to the bit (any NaN matches any NaN).
+    fn same(a: f64, b: f64) -> bool {
+        a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+    }
+
+    #[test]
+    fn every_lane_operation_gives_the_bits_of_the_scalar_one() {
+        if !std::is_x86_feature_detected!("avx") {
+            return;
+        }
+        // Lane i holds pairs (a, b) of VALUES, four at a time.
+        let pairs: Vec<(f64, f64)> = VALUES
+            .iter()
+            .flat_map(|&a| VALUES.iter().map(move |&b| (a, b)))
+            .collect();
+        for chunk in pairs.chunks_exact(4) {
+            let a = Avx4::from_lanes(std::array::from_fn(|i| chunk[i].0));
+            let b = Avx4::from_lanes(std::array::from_fn(|i| chunk[i].1));
+            let finite = a.finite_lanes();
+            for (i, &(x, y)) in chunk.iter().enumerate() {
+                let cases = [
+                    ("+", (a + b).lane(i), x + y),
+                    ("-", (a - b).lane(i), x - y),
+                    ("*", (a * b).lane(i), x * y),
+                    ("/", (a / b).lane(i), x / y),
+                    ("sqrt", a.sqrt().lane(i), x.sqrt()),
+                    ("abs", a.abs().lane(i), x.abs()),
+                    ("splat", Avx4::splat(x).lane(i), x),
+                ];
+                for (op, lanes, scalar) in cases {
+                    assert!(same(lanes, scalar), "{x:e} {op} {y:e}: {lanes:e} vs {scalar:e}");
+                }
+                // f64::max leaves the sign of a zero unspecified when both are zeros.
+                let max = a.max(b).lane(i);
+                assert!(
+                    same(max, x.max(y)) || (x == 0.0 && y == 0.0 && max == 0.0),
+                    "max({x:e}, {y:e}) = {max:e}"
+                );
+                assert_eq!(finite & (1 << i) != 0, x.is_finite(), "{x:e}");
+                let mut c = a;
+                c.set_lane(i, y);
+                assert!(same(c.lane(i), y) && same(c.lane((i + 1) % 4), a.lane((i + 1) % 4)));
+            }
+        }
+    }
+}
