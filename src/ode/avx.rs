@@ -176,7 +176,10 @@ mod tests {
                     ("splat", Avx4::splat(x).lane(i), x),
                 ];
                 for (op, lanes, scalar) in cases {
-                    assert!(same(lanes, scalar), "{x:e} {op} {y:e}: {lanes:e} vs {scalar:e}");
+                    assert!(
+                        same(lanes, scalar),
+                        "{x:e} {op} {y:e}: {lanes:e} vs {scalar:e}"
+                    );
                 }
                 // f64::max leaves the sign of a zero unspecified when both are zeros.
                 let max = a.max(b).lane(i);
