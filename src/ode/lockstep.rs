@@ -1,8 +1,8 @@
 //! Many problems of one form integrated `L` at a time in lockstep.
 //!
 //! [`integrate_lanes`] keeps `L` problems in the lanes of one structure of arrays
-//! ([`LaneVector`]s) and advances them together: every iteration makes one attempt in each lane,
-//! with the lane's own step size, error norm and controller state, so a lane accepts or
+//! ([`LaneVector`]s) and advances them together: every iteration makes one attempt in each
+//! lane, with the lane's own step size, error norm and controller state, so a lane accepts or
 //! rejects independently of the others. After an accepted step a lane's events are located
 //! on its own dense output (built for that lane alone, through the scalar stepper, when the
 //! step may hold an event), exactly as [`super::integrate`] locates them (the same code), and
@@ -94,8 +94,8 @@ fn get_lane<V: LaneVector<L>, const N: usize, const L: usize>(
 }
 
 /// Integrates every problem of `problems` as [`super::integrate`] would, `L` at a time in
-/// lockstep in the lanes of numbers `V`, and hands each back to `done` with its solution (or its error) as it finishes;
-/// problems finish in no particular order. Results are identical to [`super::integrate`]'s
+/// lockstep in the lanes of numbers `V`, and hands each back to `done` with its solution (or
+/// its error) as it finishes; problems finish in no particular order. Results are identical to [`super::integrate`]'s
 /// on each problem alone, evaluation counts included.
 ///
 /// Always inlined, so that a caller compiled for wider vector registers (`#[target_feature]`)
