@@ -103,8 +103,9 @@
 use crate::error::SlipError;
 use crate::model::{CartesianState, LiftoffRule, PolarState, SlipParams};
 use crate::ode::{
-    integrate, integrate_lanes, Arithmetic, DenseOutput, Direction, Event, EventFunctions,
-    EventHit, LaneProblem, LaneSystem, Lanes, Observer, OdeError, OdeSystem, Options, Solution,
+    integrate, integrate_four_lanes, Arithmetic, DenseOutput, Direction, Event, EventFunctions,
+    EventHit, LaneProblem, LaneSystem, LaneVector, Observer, OdeError, OdeSystem, Options,
+    Solution,
 };
 use crate::stance::{LiftoffResult, NoLiftoff, PathResult, StanceMap, StanceResult};
 
@@ -191,7 +192,7 @@ impl OdeSystem<4> for Dynamics {
 }
 
 /// The lossless dynamics (`β = 0`, the same operations as [`Dynamics`] then), for stances of
-/// different stiffness integrated in lockstep: `T` = [`Lanes`] holds one `κ` per lane.
+/// different stiffness integrated in lockstep: `T` = a [`LaneVector`] holds one `κ` per lane.
 struct Spring<T> {
     kappa: T,
 }
@@ -204,16 +205,16 @@ impl<T: Arithmetic> OdeSystem<4, T> for Spring<T> {
 }
 
 impl<const L: usize> LaneSystem<4, L> for Spring<f64> {
-    type Lanes = Spring<Lanes<L>>;
+    type Lanes<V: LaneVector<L>> = Spring<V>;
 
-    fn splat(&self) -> Self::Lanes {
+    fn splat<V: LaneVector<L>>(&self) -> Spring<V> {
         Spring {
-            kappa: Lanes::splat(self.kappa),
+            kappa: V::splat(self.kappa),
         }
     }
 
-    fn put(&self, lanes: &mut Self::Lanes, lane: usize) {
-        lanes.kappa.0[lane] = self.kappa;
+    fn put<V: LaneVector<L>>(&self, lanes: &mut Spring<V>, lane: usize) {
+        lanes.kappa.set_lane(lane, self.kappa);
     }
 }
 
@@ -369,7 +370,7 @@ impl ExactStance {
     /// The liftoff of every stance of `stances`, in order: the results of
     /// [`StanceMap::liftoff`] on each, to the last bit. Lossless stances
     /// ([`SlipParams::is_lossless`]) are integrated [`LANES`] at a time in lockstep
-    /// ([`crate::ode::integrate_lanes`]); the others one at a time.
+    /// ([`integrate_four_lanes`]); the others one at a time.
     pub fn liftoffs(&self, stances: &[(SlipParams, PolarState)]) -> Vec<LiftoffResult> {
         let mut out: Vec<Option<LiftoffResult>> = std::iter::repeat_with(|| None)
             .take(stances.len())
@@ -396,11 +397,11 @@ impl ExactStance {
             guards: stance.guards,
             observer: (index, stance),
         });
-        in_lockstep(problems, self.options, &mut |problem, solution| {
-            let (index, mut stance) = problem.observer;
+        integrate_four_lanes(problems, self.options, |problem: LaneStance, solution| {
+            let (index, stance) = problem.observer;
             out[index] = Some(
                 solution
-                    .map(|solution| stance.finish(solution).result)
+                    .map(|solution| stance.result(&solution))
                     .map_err(SlipError::from),
             );
         });
@@ -412,9 +413,6 @@ impl ExactStance {
 
 /// A stance as a problem for the lockstep integrator, with its position in the batch.
 type LaneStance = LaneProblem<Spring<f64>, Guards, (usize, Stance), 4>;
-
-/// What [`in_lockstep`] hands back for each stance.
-type Finished<'a> = dyn FnMut(LaneStance, Result<Solution<4>, OdeError>) + 'a;
 
 /// Declares `fn` as written and, on x86-64, the same body compiled for AVX, chosen at run time
 /// when the processor has it. Only the register width changes: the operations are the same
@@ -436,21 +434,8 @@ macro_rules! with_avx_twin {
 }
 
 with_avx_twin! {
-    /// Integrates `stances` [`LANES`] at a time ([`integrate_lanes`]). With AVX one 256-bit
-    /// register holds four lanes where SSE2, the baseline, holds two.
-    fn in_lockstep(
-        stances: impl Iterator<Item = LaneStance>,
-        options: Options,
-        done: &mut Finished<'_>,
-    ) {
-        integrate_lanes::<_, _, _, 4, 3, LANES>(stances, options, done)
-    }
-}
-
-with_avx_twin! {
     /// One stance through the scalar integrator ([`integrate`]) from `start = (t0, z0)`. With
-    /// AVX, as in [`in_lockstep`], the stage sums of the four components fill one 256-bit
-    /// register.
+    /// AVX the stage sums of the four components fill one 256-bit register.
     fn integrate_stance(
         dynamics: &Dynamics,
         guards: &Guards,
@@ -696,7 +681,6 @@ impl Stance {
         let l0 = self.params.leg_length();
         let time_unit = (l0 / self.params.gravity()).sqrt();
         let to_physical = physical(l0, (self.params.gravity() * l0).sqrt());
-        let zero_force = self.guards.zero_force;
         let recorder = &mut self.recorder;
         let mut samples: Vec<(f64, CartesianState)> = recorder
             .samples
@@ -709,28 +693,41 @@ impl Stance {
         let bottom = recorder
             .bottom
             .map(|(t, z)| (t * time_unit, PolarState::from_cartesian(&to_physical(&z))));
-        let result = match solution.terminal_event.map(|e| e.index) {
-            Some(LIFTOFF) => {
-                let mut liftoff = PolarState::from_cartesian(&to_physical(&solution.y));
-                // The event is located to rounding error; state the convention exactly.
-                if !zero_force {
-                    liftoff.length = l0;
-                }
-                StanceResult::lifted_off(
-                    liftoff,
-                    Some(solution.t * time_unit),
-                    bottom.map(|(_, b)| (l0 - b.length) / l0),
-                )
-            }
-            // The ground (GROUND), or still in stance at t_max.
-            _ => StanceResult::without_liftoff(NoLiftoff::Falls),
-        };
         ExactRun {
-            result,
+            result: self.result(&solution),
             bottom,
             samples,
             steps: solution.steps,
             evaluations: solution.evaluations,
+        }
+    }
+
+    /// The stance map's result of the integration's `solution`: [`Stance::finish`]'s, without
+    /// the rest of the run (for the bottom only its leg length, not its whole polar state).
+    fn result(&self, solution: &Solution<4>) -> StanceResult {
+        let l0 = self.params.leg_length();
+        let time_unit = (l0 / self.params.gravity()).sqrt();
+        let to_physical = physical(l0, (self.params.gravity() * l0).sqrt());
+        match solution.terminal_event.map(|e| e.index) {
+            Some(LIFTOFF) => {
+                let mut liftoff = PolarState::from_cartesian(&to_physical(&solution.y));
+                // The event is located to rounding error; state the convention exactly.
+                if !self.guards.zero_force {
+                    liftoff.length = l0;
+                }
+                // The bottom's leg length, as `PolarState::from_cartesian` has it.
+                let bottom_length = self.recorder.bottom.map(|(_, z)| {
+                    let c = to_physical(&z);
+                    c.x.hypot(c.y)
+                });
+                StanceResult::lifted_off(
+                    liftoff,
+                    Some(solution.t * time_unit),
+                    bottom_length.map(|length| (l0 - length) / l0),
+                )
+            }
+            // The ground (GROUND), or still in stance at t_max.
+            _ => StanceResult::without_liftoff(NoLiftoff::Falls),
         }
     }
 }
