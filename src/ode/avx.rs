@@ -23,11 +23,11 @@ use std::ops::{Add, Div, Mul, Sub};
 
 /// Four numbers in one AVX register.
 ///
-/// Its operations execute AVX instructions, so a value exists only inside [`integrate`],
-/// which runs only on processors that have AVX (its caller checks): the type is private to
-/// this module and [`integrate`] is the only code that uses it.
+/// Its operations execute AVX instructions, so a value may exist only once AVX has been
+/// detected: the type is private to this module, made only inside [`integrate`] (whose caller
+/// checks) and in this module's tests (after the same check).
 #[derive(Clone, Copy)]
-pub(super) struct Avx4(__m256d);
+struct Avx4(__m256d);
 
 macro_rules! avx_op {
     ($trait:ident, $method:ident, $intrinsic:ident) => {

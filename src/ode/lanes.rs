@@ -120,6 +120,7 @@ impl<const L: usize> LaneVector<L> for Lanes<L> {
     }
     #[inline(always)]
     fn finite_lanes(self) -> u32 {
+        const { assert!(L <= 32, "at most 32 lanes in a 32-bit mask") };
         (0..L).fold(0, |mask, i| mask | (u32::from(self.0[i].is_finite()) << i))
     }
 }

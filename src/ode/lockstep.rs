@@ -111,6 +111,8 @@ pub fn integrate_lanes<S, E, O, V, const N: usize, const M: usize, const L: usiz
     O: Observer<N>,
     V: LaneVector<L>,
 {
+    // The lanes' finiteness is a 32-bit mask (`LaneVector::finite_lanes`).
+    const { assert!(L <= 32, "at most 32 lanes") };
     let mut queue = problems.into_iter();
     let mut slots: [Option<Lane<S, E, O, N, M>>; L] = std::array::from_fn(|_| None);
     let mut system: Option<S::Lanes<V>> = None;
