@@ -377,12 +377,80 @@ mod tests {
         }
     }
 
+    /// [`split_line`]'s line end and fields found one byte at a time.
+    fn naive_split(bytes: &[u8]) -> (Option<usize>, Vec<Range<usize>>) {
+        let end = bytes.iter().position(|&b| b == b'\n');
+        let line = &bytes[..end.unwrap_or(bytes.len())];
+        let mut fields = Vec::new();
+        let mut start = 0;
+        for (j, &b) in line.iter().enumerate() {
+            if b == b',' {
+                fields.push(start..j);
+                start = j + 1;
+            }
+        }
+        fields.push(start..line.len());
+        (end, fields)
+    }
+
+    /// [`split_line`] of `bytes` against [`naive_split`]. The ASCII flag promises only one
+    /// direction: `true` means the line is ASCII. `false` may also come from a byte after the
+    /// line break in the same block (every byte of a block is looked at), so it is checked only
+    /// where nothing but ASCII was read: an input all ASCII is flagged, which is what lets the
+    /// caller skip the UTF-8 check on the common input.
+    fn check_split(bytes: &[u8]) {
+        let mut fields = vec![7..3; 5];
+        let (end, ascii) = split_line(bytes, &mut fields);
+        let (naive_end, naive_fields) = naive_split(bytes);
+        assert_eq!((end, &fields), (naive_end, &naive_fields), "{bytes:?}");
+        let line = &bytes[..end.unwrap_or(bytes.len())];
+        if ascii {
+            assert!(line.is_ascii(), "{bytes:?}: said to be ASCII");
+        }
+        if bytes.is_ascii() {
+            assert!(ascii, "{bytes:?}: all ASCII, not flagged");
+        }
+    }
+
+    /// Every input up to 48 bytes long with its first line break at each offset or none (so
+    /// at 7, 8, 15, 16, 17, 23, 24, 31, 32, 33 and a last line without one of 15, 16, 17
+    /// bytes: each side of the 16-byte and 8-byte blocks and in the tail after them) and one
+    /// byte 0x80 or 0xff at each offset or none, inside the line (which is then not ASCII) or
+    /// after its break, in the same block or later; around commas of three patterns.
+    #[test]
+    fn split_line_finds_the_fields_and_line_break_a_byte_search_finds() {
+        let patterns: [&[u8]; 3] = [b"a", b",", b"ab,c,,defg,h,ij,kl,mno,"];
+        for pattern in patterns {
+            for len in 0..=48 {
+                let base: Vec<u8> = pattern.iter().copied().cycle().take(len).collect();
+                for newline in (0..len).map(Some).chain([None]) {
+                    for high in (0..len).map(Some).chain([None]) {
+                        for value in [0x80, 0xff] {
+                            let mut bytes = base.clone();
+                            if let Some(i) = newline {
+                                bytes[i] = b'\n';
+                            }
+                            if let Some(i) = high {
+                                bytes[i] = value;
+                            }
+                            check_split(&bytes);
+                            if high.is_some_and(|i| newline.is_none_or(|n| i < n)) {
+                                let mut fields = Vec::new();
+                                assert!(!split_line(&bytes, &mut fields).1, "{bytes:?}");
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     proptest! {
         #[test]
         fn records_are_those_of_the_csv_crate(
             input in proptest::collection::vec(
-                proptest::sample::select(&b"a1,,\n\n\"\r \xff"[..]), 0..60),
-            piece in 1usize..8,
+                proptest::sample::select(&b"a1,,\n\n\"\r \xff"[..]), 0..200),
+            piece in 1usize..64,
         ) {
             prop_assert_eq!(ours(&input, piece), csv_crate(&input));
         }

@@ -386,6 +386,7 @@ fn arenstorf_orbit_closes_after_one_period() {
 }
 
 /// `y'' = −ω² y` for one `ω²` per lane.
+#[derive(Clone, Copy)]
 struct Spring<T> {
     omega2: T,
 }
@@ -408,33 +409,77 @@ impl<const L: usize> LaneSystem<2, L> for Spring<f64> {
     }
 }
 
+/// `y₀' = r y₀²`, `y₁' = y₀` for one `r` per lane: from `y₀ = 1` at `t = 0`, `y₀ = 1/(1 − r t)`,
+/// which is infinite at `t = 1/r` for `r > 0` and finite for all `t ≥ 0` otherwise.
+#[derive(Clone, Copy)]
+struct Quadratic<T> {
+    rate: T,
+}
+
+impl<T: Arithmetic> OdeSystem<2, T> for Quadratic<T> {
+    fn derivative(&self, _t: T, y: &[T; 2]) -> [T; 2] {
+        [self.rate * y[0] * y[0], y[0]]
+    }
+}
+
+impl<const L: usize> LaneSystem<2, L> for Quadratic<f64> {
+    type Lanes<V: LaneVector<L>> = Quadratic<V>;
+    fn splat<V: LaneVector<L>>(&self) -> Quadratic<V> {
+        Quadratic {
+            rate: V::splat(self.rate),
+        }
+    }
+    fn put<V: LaneVector<L>>(&self, lanes: &mut Quadratic<V>, lane: usize) {
+        lanes.rate.set_lane(lane, self.rate);
+    }
+}
+
 /// How one problem ended, with the events it recorded.
 type Outcome = (Result<Solution<2>, OdeError>, Vec<(usize, f64)>);
 
+/// One problem: its system, `y0` at `t = 0` and `t_end`.
+type Problem<S> = (S, [f64; 2], f64);
+
 /// A problem of [`in_lockstep`], with its position in the input.
-type SpringProblem = LaneProblem<Spring<f64>, Crossings<2>, (usize, Recorder), 2>;
+type IndexedProblem<S> = LaneProblem<S, Crossings<2>, (usize, Recorder), 2>;
+
+/// Every problem of `problems` through the scalar [`integrate`], one after another.
+fn alone<S: OdeSystem<2>>(
+    problems: &[Problem<S>],
+    guards: &Crossings<2>,
+    options: Options,
+) -> Vec<Outcome> {
+    problems
+        .iter()
+        .map(|(system, y0, t_end)| {
+            let mut recorder = Recorder::default();
+            let solution = integrate(system, guards, 0.0, *y0, *t_end, options, &mut recorder);
+            (solution, recorder.hits)
+        })
+        .collect()
+}
 
 /// Every problem of `problems` through `integrator` (which integrates a queue of them and hands
 /// each back with its solution), in input order.
-fn in_lockstep(
-    problems: &[(f64, [f64; 2], f64)],
+fn in_lockstep<S: Clone>(
+    problems: &[Problem<S>],
     guards: &Crossings<2>,
     integrator: impl FnOnce(
-        &mut dyn Iterator<Item = SpringProblem>,
-        &mut dyn FnMut(SpringProblem, Result<Solution<2>, OdeError>),
+        &mut dyn Iterator<Item = IndexedProblem<S>>,
+        &mut dyn FnMut(IndexedProblem<S>, Result<Solution<2>, OdeError>),
     ),
 ) -> Vec<Outcome> {
     let mut out: Vec<_> = problems.iter().map(|_| None).collect();
     let mut queue = problems
         .iter()
         .enumerate()
-        .map(|(i, &(omega2, y0, t_end))| LaneProblem {
-            system: Spring { omega2 },
+        .map(|(i, (system, y0, t_end))| LaneProblem {
+            system: system.clone(),
             guards: Crossings(guards.0),
             observer: (i, Recorder::default()),
             t0: 0.0,
-            y0,
-            t_end,
+            y0: *y0,
+            t_end: *t_end,
         });
     integrator(&mut queue, &mut |problem, solution| {
         let (i, recorder) = problem.observer;
@@ -444,13 +489,25 @@ fn in_lockstep(
 }
 
 /// [`in_lockstep`] through [`integrate_lanes`] with `L` portable lanes.
-fn in_portable_lanes<const L: usize>(
-    problems: &[(f64, [f64; 2], f64)],
+fn in_portable_lanes<S: LaneSystem<2, L> + Clone, const L: usize>(
+    problems: &[Problem<S>],
     guards: &Crossings<2>,
     options: Options,
 ) -> Vec<Outcome> {
     in_lockstep(problems, guards, |queue, done| {
         integrate_lanes::<_, _, _, Lanes<L>, 2, 2, L>(queue, options, done)
+    })
+}
+
+/// [`in_lockstep`] through [`integrate_four_lanes`]: the processor's own vectors (AVX registers
+/// where it has AVX).
+fn in_four_lanes<S: LaneSystem<2, 4> + Clone>(
+    problems: &[Problem<S>],
+    guards: &Crossings<2>,
+    options: Options,
+) -> Vec<Outcome> {
+    in_lockstep(problems, guards, |queue, done| {
+        integrate_four_lanes(queue, options, done)
     })
 }
 
@@ -460,40 +517,34 @@ impl<const N: usize> Observer<N> for (usize, Recorder) {
     }
 }
 
+/// The outcomes bit for bit (`{:?}` of an `f64` is the shortest text that reads back to it).
+fn bits(outcomes: &[Outcome]) -> String {
+    format!("{outcomes:?}")
+}
+
 #[test]
 fn problems_in_lockstep_end_with_the_bits_they_end_with_alone() {
     // Springs of different stiffness with a recorded and a terminal crossing, some ending at
     // t_end first, one with t_end before t0 (an error) and one hitting the step limit: more
     // problems than lanes, so lanes are refilled; and fewer, so lanes idle.
     let guards = Crossings::falling_then_rising();
-    let mut problems: Vec<(f64, [f64; 2], f64)> = (0..11)
+    let mut problems: Vec<Problem<Spring<f64>>> = (0..11)
         .map(|i| {
             let omega2 = 0.3 + 0.7 * i as f64;
-            (omega2, [1.0, 0.1 * i as f64], [30.0, 2.0, 0.5][i % 3])
+            (
+                Spring { omega2 },
+                [1.0, 0.1 * i as f64],
+                [30.0, 2.0, 0.5][i % 3],
+            )
         })
         .collect();
-    problems.push((1.0, [1.0, 0.0], -1.0));
-    problems.push((-1.0, [1.0, 0.0], 1e4));
+    problems.push((Spring { omega2: 1.0 }, [1.0, 0.0], -1.0));
+    problems.push((Spring { omega2: -1.0 }, [1.0, 0.0], 1e4));
     let options = Options::with_tolerance(1e-10)
         .unwrap()
         .with_max_steps(400)
         .unwrap();
-    let alone: Vec<_> = problems
-        .iter()
-        .map(|&(omega2, y0, t_end)| {
-            let mut recorder = Recorder::default();
-            let solution = integrate(
-                &Spring { omega2 },
-                &guards,
-                0.0,
-                y0,
-                t_end,
-                options,
-                &mut recorder,
-            );
-            (solution, recorder.hits)
-        })
-        .collect();
+    let alone = alone(&problems, &guards, options);
     assert!(matches!(alone[11].0, Err(OdeError::InvalidValue { .. })));
     assert!(matches!(alone[12].0, Err(OdeError::StepLimit { .. })));
     assert!(alone
@@ -502,25 +553,72 @@ fn problems_in_lockstep_end_with_the_bits_they_end_with_alone() {
     assert!(alone
         .iter()
         .any(|(s, _)| s.as_ref().is_ok_and(|s| s.terminal_event.is_some())));
-    let bits = |r: &[Outcome]| format!("{r:?}");
     assert_eq!(
-        bits(&in_portable_lanes::<4>(&problems, &guards, options)),
+        bits(&in_portable_lanes::<_, 4>(&problems, &guards, options)),
         bits(&alone)
     );
     assert_eq!(
-        bits(&in_portable_lanes::<3>(&problems, &guards, options)),
+        bits(&in_portable_lanes::<_, 3>(&problems, &guards, options)),
         bits(&alone)
     );
     assert_eq!(
-        bits(&in_portable_lanes::<4>(&problems[..2], &guards, options)),
+        bits(&in_portable_lanes::<_, 4>(&problems[..2], &guards, options)),
         bits(&alone[..2])
     );
-    // Four lanes in the processor's own vectors (AVX registers where it has AVX).
-    let four = |problems: &[(f64, [f64; 2], f64)]| {
-        in_lockstep(problems, &guards, |queue, done| {
-            integrate_four_lanes(queue, options, done)
-        })
-    };
-    assert_eq!(bits(&four(&problems)), bits(&alone));
-    assert_eq!(bits(&four(&problems[..2])), bits(&alone[..2]));
+    assert_eq!(
+        bits(&in_four_lanes(&problems, &guards, options)),
+        bits(&alone)
+    );
+    assert_eq!(
+        bits(&in_four_lanes(&problems[..2], &guards, options)),
+        bits(&alone[..2])
+    );
+}
+
+#[test]
+fn a_lane_that_blows_up_ends_as_it_does_alone_beside_finite_lanes() {
+    // y₀' = r y₀² from y₀ = 1 blows up at t = 1/r for r > 0. Steps accepted whatever their
+    // error carry some of these past the pole to an infinite state (a `NonFinite` error);
+    // others end with the step size underflowing; r ≤ 0 stays finite. Both kinds of blow-up
+    // sit next to finite lanes, with more problems than lanes so that the lanes of problems
+    // that failed are refilled.
+    let guards = Crossings::falling_then_rising();
+    let problems: Vec<Problem<Quadratic<f64>>> = [1.0, 0.0, -1.0, 0.25, 3.0, -0.5, 1.0, 0.0, 0.5]
+        .into_iter()
+        .map(|rate| (Quadratic { rate }, [1.0, 0.0], 4.0))
+        .collect();
+    for options in [
+        Options {
+            max_steps: 100,
+            ..accept_everything(0.5)
+        },
+        Options {
+            max_steps: 100,
+            ..accept_everything(0.3)
+        },
+    ] {
+        let alone = alone(&problems, &guards, options);
+        let ended = |kind: fn(&Result<Solution<2>, OdeError>) -> bool| {
+            alone.iter().filter(|(s, _)| kind(s)).count()
+        };
+        // Which problem ends which way depends on the first step; with either, some blow up
+        // to an infinite state, some underflow their step size and some stay finite.
+        assert!(
+            ended(|s| matches!(s, Err(OdeError::NonFinite { .. }))) >= 1,
+            "{alone:?}"
+        );
+        assert!(
+            ended(|s| matches!(s, Err(OdeError::StepSizeUnderflow { .. }))) >= 1,
+            "{alone:?}"
+        );
+        assert!(ended(Result::is_ok) >= 3, "{alone:?}");
+        assert_eq!(
+            bits(&in_four_lanes(&problems, &guards, options)),
+            bits(&alone)
+        );
+        assert_eq!(
+            bits(&in_portable_lanes::<_, 3>(&problems, &guards, options)),
+            bits(&alone)
+        );
+    }
 }
