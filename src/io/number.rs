@@ -361,6 +361,70 @@ mod tests {
         }
     }
 
+    /// A vector of `k` bytes whose spare capacity is `spare` (none: `push_short` must grow it).
+    fn prefilled(k: usize, spare: usize) -> Vec<u8> {
+        let mut out = Vec::with_capacity(k + spare);
+        out.extend((0..k).map(|i| b'a' + (i % 26) as u8));
+        assert_eq!(
+            out.capacity(),
+            k + spare,
+            "the allocator gave more than asked"
+        );
+        out
+    }
+
+    #[test]
+    fn short_copies_append_after_the_bytes_already_there() {
+        let text: Vec<u8> = (0..32).map(|i| b'0' + i % 10).collect();
+        for len in 0..=32 {
+            for k in 0..40 {
+                for spare in [0, 1, 7, 31, 32, 33] {
+                    let mut out = prefilled(k, spare);
+                    let mut expected = out.clone();
+                    push_short(&mut out, &text[..len]);
+                    expected.extend_from_slice(&text[..len]);
+                    assert_eq!(out, expected, "{len} bytes after {k}, {spare} spare");
+                }
+            }
+        }
+    }
+
+    /// Values of the common case (see [`push_f64`]) written after other bytes, at full capacity
+    /// among them, give those bytes and then `{}`'s text.
+    #[test]
+    fn common_values_append_as_display_writes_them() {
+        let values = [
+            0.1,
+            -0.3,
+            1.0 / 3.0,
+            -123.456789,
+            2.5e-5,
+            0.30000000000000004,
+        ];
+        let mut lengths = Vec::new();
+        for v in values {
+            assert!(
+                fraction_bits(v) >= ZMIJ_MAX_LEN as i32 && v.abs() >= 1e-5,
+                "{v}"
+            );
+            let text = format!("{v}");
+            lengths.push(text.len());
+            for k in 0..40 {
+                for spare in [0, 1, 31, 32] {
+                    let mut out = prefilled(k, spare);
+                    let mut expected = out.clone();
+                    push_f64(&mut out, v);
+                    expected.extend_from_slice(text.as_bytes());
+                    assert_eq!(out, expected, "{v} after {k} bytes, {spare} spare");
+                }
+            }
+        }
+        // Texts of each of the copy's three sizes: under 8 bytes, 8 to 15, 16 and more.
+        assert!(lengths.iter().any(|&n| n < 8), "{lengths:?}");
+        assert!(lengths.iter().any(|&n| (8..16).contains(&n)), "{lengths:?}");
+        assert!(lengths.iter().any(|&n| n >= 16), "{lengths:?}");
+    }
+
     fn check_parse(text: &str) {
         let ours = parse_f64(text);
         let std = text.parse::<f64>();
