@@ -399,7 +399,8 @@ mod tests {
     /// where nothing but ASCII was read: an input all ASCII is flagged, which is what lets the
     /// caller skip the UTF-8 check on the common input.
     fn check_split(bytes: &[u8]) {
-        let mut fields = vec![7..3; 5];
+        // Left over from an earlier line: cleared first.
+        let mut fields = vec![3..7; 5];
         let (end, ascii) = split_line(bytes, &mut fields);
         let (naive_end, naive_fields) = naive_split(bytes);
         assert_eq!((end, &fields), (naive_end, &naive_fields), "{bytes:?}");
