@@ -161,6 +161,16 @@ impl Edge {
     }
 }
 
+/// Whether the polygon is a rectangle with sides parallel to the axes: four vertices, each
+/// side changing one coordinate (so no vertex repeats and the sides do not cross).
+fn is_axis_parallel_rectangle(vertices: &[BackendCoord]) -> bool {
+    vertices.len() == 4
+        && (0..4).all(|i| {
+            let (a, b) = (vertices[i], vertices[(i + 1) % 4]);
+            (a.0 == b.0) != (a.1 == b.1)
+        })
+}
+
 impl DrawingBackend for Raster<'_> {
     type ErrorType = <BitMapBackend<'static> as DrawingBackend>::ErrorType;
 
@@ -252,6 +262,26 @@ impl DrawingBackend for Raster<'_> {
         }
         // Sweeping along y is sweeping along x with the coordinates swapped.
         let horizontal = x_span.1 - x_span.0 > y_span.1 - y_span.0;
+        let color = style.color();
+        if color.alpha >= 1.0 && is_axis_parallel_rectangle(&vertices) {
+            // A thick axis-parallel line: the sweep sets every pixel of each span across it
+            // but not the span at its far end (unless it is one pixel across), which is one
+            // opaque fill.
+            let (sweep, across) = if horizontal {
+                (&mut x_span, y_span)
+            } else {
+                (&mut y_span, x_span)
+            };
+            if across.1 - across.0 > 1 {
+                sweep.1 -= 1;
+            }
+            return self.bitmap().draw_rect(
+                (x_span.0, y_span.0),
+                (x_span.1 + 1, y_span.1 + 1),
+                &color,
+                true,
+            );
+        }
         let oriented = |(x, y): BackendCoord| if horizontal { (x, y) } else { (y, x) };
         let mut edges: Vec<(BackendCoord, BackendCoord)> = vertices
             .windows(2)
@@ -265,7 +295,6 @@ impl DrawingBackend for Raster<'_> {
             }
         }
         let (low, high) = if horizontal { x_span } else { y_span };
-        let color = style.color();
         let mut next = 0;
         let mut active: Vec<Edge> = Vec::new();
         for sweep_line in low..=high {
