@@ -296,9 +296,11 @@ impl DrawingBackend for Raster<'_> {
         }
         let (low, high) = if horizontal { x_span } else { y_span };
         let mut next = 0;
-        let mut active: Vec<Edge> = Vec::new();
+        // The active edges with their positions on the current scan line, computed once a
+        // line rather than at every comparison of the sort.
+        let mut active: Vec<(f64, Edge)> = Vec::new();
         for sweep_line in low..=high {
-            active.retain_mut(|e| {
+            active.retain_mut(|(_, e)| {
                 let going = e.master_pos() > 0;
                 if going {
                     e.epoch += 1;
@@ -309,48 +311,48 @@ impl DrawingBackend for Raster<'_> {
                 if from.0 > sweep_line {
                     break;
                 }
-                active.extend(Edge::sweep(from, to));
+                active.extend(Edge::sweep(from, to).map(|e| (0.0, e)));
                 next += 1;
             }
-            active.sort_by(|a, b| {
-                a.slave_pos()
-                    .partial_cmp(&b.slave_pos())
-                    .unwrap_or(std::cmp::Ordering::Equal)
-            });
-            let (mut first, mut second): (Option<Edge>, Option<Edge>) = (None, None);
+            for (pos, e) in &mut active {
+                *pos = e.slave_pos();
+            }
+            active.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
+            let (mut first, mut second): (Option<(f64, Edge)>, Option<(f64, Edge)>) = (None, None);
             for &edge in &active {
                 if first.is_none() {
                     first = Some(edge);
                 } else if second.is_none() {
                     second = Some(edge);
                 }
-                let (Some(a), Some(b)) = (first, second) else {
+                let (Some((from, a)), Some((to, b))) = (first, second) else {
                     continue;
                 };
                 if a.master_pos() == 0 && b.master_pos() != 0 {
-                    (first, second) = (Some(b), None);
+                    (first, second) = (second, None);
                     continue;
                 }
                 if a.master_pos() != 0 && b.master_pos() == 0 {
                     second = None;
                     continue;
                 }
-                let (from, to) = (a.slave_pos(), b.slave_pos());
                 (first, second) = (None, None);
                 if a.master_pos() == 0 && b.master_pos() == 0 && to - from > 1.0 {
                     continue;
                 }
                 let at = |across: i32| oriented((sweep_line, across));
                 self.draw_line(at(from.ceil() as i32), at(to.floor() as i32), &color)?;
-                self.draw_pixel(at(from.floor() as i32), color.mix(from.ceil() - from))?;
-                // plotters weighs the far end of a span across y by `⌊to⌋ − to ≤ 0`, which
-                // draws nothing; kept so that the pixels stay plotters'.
-                let far = if horizontal {
-                    to - to.floor()
-                } else {
-                    to.floor() - to
-                };
-                self.draw_pixel(at(to.ceil() as i32), color.mix(far))?;
+                // An end weighed by zero or less draws nothing.
+                let near = from.ceil() - from;
+                if near > 0.0 {
+                    self.draw_pixel(at(from.floor() as i32), color.mix(near))?;
+                }
+                // plotters weighs the far end of a span across y by `⌊to⌋ − to ≤ 0`: nothing
+                // to draw.
+                let far = to - to.floor();
+                if horizontal && far > 0.0 {
+                    self.draw_pixel(at(to.ceil() as i32), color.mix(far))?;
+                }
             }
         }
         Ok(())
