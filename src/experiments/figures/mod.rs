@@ -451,15 +451,37 @@ fn write_svg(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Res
 /// which costs twice as much in encoding for files only about 4 % smaller on these plots.
 /// Renamed into place when complete, without a sync (as plotters' own output was).
 fn write_png(path: &Path, size: (u32, u32), title: &str, fig: &impl Draw) -> Result<(), SlipError> {
-    let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    thread_local! {
+        /// The last figure's pixels on this thread, reused: a figure is megabytes, which
+        /// would otherwise be zeroed (or mapped afresh) only to be painted white.
+        static PIXELS: std::cell::Cell<Vec<u8>> = const { std::cell::Cell::new(Vec::new()) };
+    }
+    let len = size.0 as usize * size.1 as usize * 3;
+    let mut pixels = PIXELS.take();
+    if pixels.len() != len {
+        pixels = vec![0; len];
+    }
+    let written = write_pixels(path, size, title, fig, &mut pixels);
+    PIXELS.set(pixels);
+    written
+}
+
+/// Draws the figure on white `pixels` and writes them as a PNG file.
+fn write_pixels(
+    path: &Path,
+    size: (u32, u32),
+    title: &str,
+    fig: &impl Draw,
+    pixels: &mut [u8],
+) -> Result<(), SlipError> {
     {
-        let root = Raster::with_buffer(&mut pixels, size).into_drawing_area();
+        let root = Raster::with_background(pixels, size, WHITE.rgb()).into_drawing_area();
         fig.draw(&root, title)
             .and_then(|()| root.present())
             .map_err(|e| io_error(path, e))?;
     }
     let mut file = AtomicFile::create(path)?;
-    encode_rgb(&pixels, size, &mut file).map_err(|e| io_error(path, e))?;
+    encode_rgb(pixels, size, &mut file).map_err(|e| io_error(path, e))?;
     file.commit_without_sync()
 }
 
@@ -623,7 +645,7 @@ mod tests {
         fig.draw(&root, title).unwrap();
         drop(root);
         let mut ours = vec![0u8; plotters.len()];
-        let root = Raster::with_buffer(&mut ours, SIZE).into_drawing_area();
+        let root = Raster::with_background(&mut ours, SIZE, WHITE.rgb()).into_drawing_area();
         fig.draw(&root, title).unwrap();
         drop(root);
         (plotters, ours)

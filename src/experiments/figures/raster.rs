@@ -30,17 +30,37 @@ const PIXEL: usize = 3;
 pub(super) struct Raster<'a> {
     pixels: &'a mut [u8],
     size: (u32, u32),
+    /// The colour of every pixel until something is drawn: a figure's first fill of the
+    /// whole image with it is then already done.
+    uniform: Option<(u8, u8, u8)>,
 }
 
 impl<'a> Raster<'a> {
-    /// Draws into `pixels`, `size.1` rows of `size.0` RGB pixels.
-    pub(super) fn with_buffer(pixels: &'a mut [u8], size: (u32, u32)) -> Self {
+    /// Draws into `pixels`, `size.1` rows of `size.0` RGB pixels, all set to `background`.
+    pub(super) fn with_background(
+        pixels: &'a mut [u8],
+        size: (u32, u32),
+        background: (u8, u8, u8),
+    ) -> Self {
         debug_assert_eq!(pixels.len(), size.0 as usize * size.1 as usize * PIXEL);
-        Raster { pixels, size }
+        let (r, g, b) = background;
+        if r == g && g == b {
+            pixels.fill(r);
+        } else {
+            for pixel in pixels.chunks_exact_mut(PIXEL) {
+                pixel.copy_from_slice(&[r, g, b]);
+            }
+        }
+        Raster {
+            pixels,
+            size,
+            uniform: Some(background),
+        }
     }
 
     /// plotters' bitmap backend on the same pixels, for the shapes it fills directly.
     fn bitmap(&mut self) -> BitMapBackend<'_> {
+        self.uniform = None;
         BitMapBackend::with_buffer(self.pixels, self.size)
     }
 }
@@ -193,6 +213,7 @@ impl DrawingBackend for Raster<'_> {
         if x < 0 || y < 0 || x as u32 >= w || y as u32 >= h {
             return Ok(());
         }
+        self.uniform = None;
         let base = (y as usize * w as usize + x as usize) * PIXEL;
         let (r, g, b) = color.rgb;
         let pixel = &mut self.pixels[base..base + PIXEL];
@@ -228,6 +249,23 @@ impl DrawingBackend for Raster<'_> {
         style: &S,
         fill: bool,
     ) -> Result<(), Failure> {
+        let color = style.color();
+        let (w, h) = (self.size.0 as i32, self.size.1 as i32);
+        let (low, high) = (
+            (
+                upper_left.0.min(bottom_right.0),
+                upper_left.1.min(bottom_right.1),
+            ),
+            (
+                upper_left.0.max(bottom_right.0),
+                upper_left.1.max(bottom_right.1),
+            ),
+        );
+        // The bitmap backend's fill covers [low, high) and sets the pixels when opaque.
+        let covers_all = low.0 <= 0 && low.1 <= 0 && high.0 >= w && high.1 >= h;
+        if fill && covers_all && color.alpha >= 1.0 && self.uniform == Some(color.rgb) {
+            return Ok(());
+        }
         self.bitmap()
             .draw_rect(upper_left, bottom_right, style, fill)
     }
