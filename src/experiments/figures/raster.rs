@@ -58,6 +58,29 @@ impl<'a> Raster<'a> {
         }
     }
 
+    /// plotters' RGB pixel: set from an alpha of 255/256 on, else blended with weight
+    /// `⌊256 α⌋ / 256` (the cast truncates, which is the floor of a positive weight); nothing
+    /// outside the image. Always inlined: text and polygon edges are drawn pixel by pixel.
+    #[inline(always)]
+    fn paint(&mut self, x: i32, y: i32, color: BackendColor) {
+        let (w, h) = self.size;
+        if x < 0 || y < 0 || x as u32 >= w || y as u32 >= h {
+            return;
+        }
+        self.uniform = None;
+        let base = (y as usize * w as usize + x as usize) * PIXEL;
+        let (r, g, b) = color.rgb;
+        let pixel = &mut self.pixels[base..base + PIXEL];
+        if color.alpha >= 1.0 - 1.0 / 256.0 {
+            pixel.copy_from_slice(&[r, g, b]);
+        } else if color.alpha > 0.0 {
+            let a = (color.alpha * 256.0) as u64;
+            for (prev, new) in pixel.iter_mut().zip([r, g, b]) {
+                blend(prev, new, a);
+            }
+        }
+    }
+
     /// plotters' bitmap backend on the same pixels, for the shapes it fills directly.
     fn bitmap(&mut self) -> BitMapBackend<'_> {
         self.uniform = None;
@@ -89,12 +112,12 @@ fn font() -> Option<&'static FontRef<'static>> {
 
 /// Calls `draw(x, y, coverage)` for every covered pixel of `text` at `size`, relative to the
 /// text's origin: plotters' layout (kerning, whole-pixel glyph offsets), glyphs from the cache.
-fn each_text_pixel<E>(
+fn each_text_pixel(
     font: &FontRef<'static>,
     size: f64,
     text: &str,
-    mut draw: impl FnMut(i32, i32, f32) -> Result<(), E>,
-) -> Result<(), E> {
+    mut draw: impl FnMut(i32, i32, f32),
+) {
     let scaled = font.as_scaled(size as f32);
     GLYPHS.with(|cache| {
         let mut cache = cache.borrow_mut();
@@ -125,12 +148,11 @@ fn each_text_pixel<E>(
             if let Some(glyph) = glyph {
                 let x = x_shift as i32;
                 for &(gx, gy, coverage) in &glyph.pixels {
-                    draw(gx + x, gy + glyph.y_shift, coverage)?;
+                    draw(gx + x, gy + glyph.y_shift, coverage);
                 }
             }
             x_shift += scaled.h_advance(scaled.glyph_id(c));
         }
-        Ok(())
     })
 }
 
@@ -206,25 +228,8 @@ impl DrawingBackend for Raster<'_> {
         Ok(())
     }
 
-    /// plotters' RGB pixel: set from an alpha of 255/256 on, else blended with weight
-    /// `⌊256 α⌋ / 256` (the cast truncates, which is the floor of a positive weight).
     fn draw_pixel(&mut self, (x, y): BackendCoord, color: BackendColor) -> Result<(), Failure> {
-        let (w, h) = self.size;
-        if x < 0 || y < 0 || x as u32 >= w || y as u32 >= h {
-            return Ok(());
-        }
-        self.uniform = None;
-        let base = (y as usize * w as usize + x as usize) * PIXEL;
-        let (r, g, b) = color.rgb;
-        let pixel = &mut self.pixels[base..base + PIXEL];
-        if color.alpha >= 1.0 - 1.0 / 256.0 {
-            pixel.copy_from_slice(&[r, g, b]);
-        } else if color.alpha > 0.0 {
-            let a = (color.alpha * 256.0) as u64;
-            for (prev, new) in pixel.iter_mut().zip([r, g, b]) {
-                blend(prev, new, a);
-            }
-        }
+        self.paint(x, y, color);
         Ok(())
     }
 
@@ -423,15 +428,9 @@ impl DrawingBackend for Raster<'_> {
             VPos::Bottom => -height,
         };
         let transform = style.transform();
-        let (w, h) = self.size;
         let mut pixel = |x: i32, y: i32, color: BackendColor| {
             let (x, y) = transform.transform(x + dx - min_x, y + dy - min_y);
-            let (x, y) = (pos.0 + x, pos.1 + y);
-            if x >= 0 && x < w as i32 && y >= 0 && y < h as i32 {
-                self.draw_pixel((x, y), color)
-            } else {
-                Ok(())
-            }
+            self.paint(pos.0 + x, pos.1 + y, color);
         };
         match font() {
             Some(font)
@@ -440,9 +439,13 @@ impl DrawingBackend for Raster<'_> {
             {
                 each_text_pixel(font, style.size(), text, |x, y, coverage| {
                     pixel(x, y, color.mix(coverage as f64))
-                })
+                });
+                Ok(())
             }
-            _ => match style.draw(text, (0, 0), pixel) {
+            _ => match style.draw(text, (0, 0), |x, y, color| {
+                pixel(x, y, color);
+                Ok::<(), Failure>(())
+            }) {
                 Ok(drawn) => drawn,
                 Err(e) => Err(DrawingErrorKind::FontError(Box::new(e))),
             },
