@@ -361,7 +361,7 @@ impl DrawingBackend for Raster<'_> {
                 *pos = e.slave_pos();
             }
             active.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
-            let (mut first, mut second): (Option<(f64, Edge)>, Option<(f64, Edge)>) = (None, None);
+            let (mut first, mut second) = (None, None);
             for &edge in &active {
                 if first.is_none() {
                     first = Some(edge);
