@@ -14,10 +14,10 @@
 //! then Brent's method on that small bracket. Where the seed gives no bracket it falls back to
 //! the scan.
 
-use crate::apex_map::apex_return_map;
+use crate::apex_map::{apex_return_map, apex_return_maps, Step};
 use crate::error::SlipError;
 use crate::flight::touchdown_height;
-use crate::math::brent::brent;
+use crate::math::brent::{Brent, BrentStep};
 use crate::model::{ApexState, SlipParams};
 use crate::stance::StanceMap;
 
@@ -53,15 +53,10 @@ impl Neutral {
     }
 }
 
-/// `θ_lo(θ) + θ`, or `None` when the stance does not lift off.
-fn symmetry_defect<M: StanceMap + ?Sized>(
-    map: &M,
-    params: &SlipParams,
-    apex: &ApexState,
-    angle: f64,
-) -> Result<Option<f64>, SlipError> {
-    let step = apex_return_map(map, params, apex, angle)?;
-    Ok(step.stance.liftoff().map(|lo| lo.angle + angle))
+/// `θ_lo(θ) + θ` from the step at touchdown angle `angle`, or `None` when the stance does not
+/// lift off.
+fn symmetry_defect(step: Result<Step, SlipError>, angle: f64) -> Result<Option<f64>, SlipError> {
+    Ok(step?.stance.liftoff().map(|lo| lo.angle + angle))
 }
 
 /// The range of touchdown angles searched, from the first at which the body touches down;
@@ -71,37 +66,356 @@ fn search_range(params: &SlipParams, apex: &ApexState) -> Result<Option<(f64, f6
     Ok(first_touchdown_angle(params, apex, last)?.map(|first| (first, last)))
 }
 
-/// Brent's method on the bracket `lo < hi` with `f(lo) < 0 < f(hi)`; `None` inside it means the
-/// stance does not lift off there.
-fn polish<M: StanceMap + ?Sized>(
-    map: &M,
-    params: &SlipParams,
-    apex: &ApexState,
-    (a, fa): (f64, f64),
-    (b, fb): (f64, f64),
-) -> Neutral {
-    let mut undefined_at = None;
-    let root = brent(
-        |x| match symmetry_defect(map, params, apex, x) {
-            Ok(Some(v)) => v,
-            _ => {
-                undefined_at = Some(x);
-                f64::NAN
+/// A neutral-angle search as a resumable state machine: [`NeutralSearch::next_angle`] gives
+/// the touchdown angle whose step it needs next (or the answer), [`NeutralSearch::feed`] takes
+/// that step. The searches of many conditions can so advance together, their steps computed
+/// at once ([`neutral_angles`]); [`neutral_angle`] and [`neutral_angle_seeded`] drive one.
+#[derive(Debug)]
+pub struct NeutralSearch {
+    params: SlipParams,
+    apex: ApexState,
+    phase: Phase,
+    /// The angle [`NeutralSearch::next_angle`] last asked for.
+    asked: f64,
+}
+
+/// What a [`NeutralSearch`] needs next.
+#[derive(Debug)]
+pub enum NeutralRequest {
+    /// The step from the search's apex at this touchdown angle, given to
+    /// [`NeutralSearch::feed`].
+    Step(f64),
+    /// The search's answer.
+    Done(Result<Neutral, SlipError>),
+}
+
+#[derive(Debug)]
+enum Phase {
+    /// Seeded: the defect at the seed's neutral angle.
+    SeedStart {
+        range: (f64, f64),
+        start: f64,
+    },
+    /// Seeded: secant steps from the seed, `x0` evaluated, `x1` next.
+    Secant {
+        range: (f64, f64),
+        x0: f64,
+        f0: f64,
+        x1: f64,
+        tries: usize,
+    },
+    /// The outward scan; `previous` is the last angle that lifted off, if the one before this
+    /// did.
+    Scan {
+        range: (f64, f64),
+        k: usize,
+        previous: Option<(f64, f64)>,
+        lifted_off: bool,
+    },
+    /// Brent's method on the bracket `a < b`; a failure falls back to the scan of `range`
+    /// when it came from the seed, and is the answer when it came from the scan.
+    Polish {
+        brent: Brent,
+        a: f64,
+        b: f64,
+        fallback: Option<(f64, f64)>,
+    },
+    Done(Option<Result<Neutral, SlipError>>),
+}
+
+impl NeutralSearch {
+    /// The scan of [`neutral_angle`] for `apex` and the stiffness in `params`.
+    pub fn scan(params: &SlipParams, apex: &ApexState) -> Self {
+        let phase = if apex.speed() == 0.0 {
+            Phase::Done(Some(Ok(Neutral::Angle(0.0))))
+        } else {
+            match search_range(params, apex) {
+                Ok(Some(range)) => Self::scan_of(range),
+                Ok(None) => Phase::Done(Some(Ok(Neutral::None(format!(
+                    "the apex height {} m is too low to touch down with the leg less than {} \
+                     rad from the vertical",
+                    apex.height(),
+                    std::f64::consts::FRAC_PI_2 - SCAN_MARGIN
+                ))))),
+                Err(e) => Phase::Done(Some(Err(e))),
             }
-        },
-        (a, fa),
-        (b, fb),
-        ANGLE_TOLERANCE,
-        200,
-    );
-    match (root, undefined_at) {
-        (Ok(root), None) => Neutral::Angle(root),
-        (_, at) => Neutral::None(format!(
-            "θ_lo + θ_td changes sign in [{a}, {b}] rad but the stance does not lift off at {} \
-             rad inside it",
-            at.unwrap_or(a)
-        )),
+        };
+        Self::with(params, apex, phase)
     }
+
+    /// The search of [`neutral_angle_seeded`]: the neutral angle of `seed` is found here, at
+    /// once; the map searched is the one whose steps are fed.
+    pub fn seeded<S: StanceMap + ?Sized>(seed: &S, params: &SlipParams, apex: &ApexState) -> Self {
+        if apex.speed() == 0.0 {
+            return Self::scan(params, apex);
+        }
+        let range = match search_range(params, apex) {
+            Ok(Some(range)) => range,
+            Ok(None) => return Self::scan(params, apex),
+            Err(e) => return Self::with(params, apex, Phase::Done(Some(Err(e)))),
+        };
+        let (first, last) = range;
+        let phase = match neutral_angle(seed, params, apex) {
+            Ok(Neutral::Angle(start)) if (first..=last).contains(&start) => {
+                Phase::SeedStart { range, start }
+            }
+            _ => Self::scan_of(range),
+        };
+        Self::with(params, apex, phase)
+    }
+
+    fn with(params: &SlipParams, apex: &ApexState, phase: Phase) -> Self {
+        Self {
+            params: *params,
+            apex: *apex,
+            phase,
+            asked: f64::NAN,
+        }
+    }
+
+    fn scan_of(range: (f64, f64)) -> Phase {
+        Phase::Scan {
+            range,
+            k: 0,
+            previous: None,
+            lifted_off: false,
+        }
+    }
+
+    /// The touchdown angle whose step the search needs next, or its answer (given once; after
+    /// it the search is spent).
+    pub fn next_angle(&mut self) -> NeutralRequest {
+        loop {
+            let angle = match &mut self.phase {
+                Phase::SeedStart { start, .. } => *start,
+                Phase::Secant {
+                    range: (first, last),
+                    x1,
+                    tries,
+                    ..
+                } => {
+                    if *tries == SEED_TRIES || !(*first..=*last).contains(x1) {
+                        self.phase = Self::scan_of((*first, *last));
+                        continue;
+                    }
+                    *x1
+                }
+                Phase::Scan {
+                    range: (first, last),
+                    k,
+                    lifted_off,
+                    ..
+                } => {
+                    let angle = *first + SCAN_STEP * *k as f64;
+                    if angle > *last {
+                        let (first, last) = (*first, *last);
+                        return NeutralRequest::Done(Ok(Neutral::None(if *lifted_off {
+                            format!(
+                                "θ_lo + θ_td never changes sign from negative to positive for \
+                                 θ_td in [{first}, {last}] rad"
+                            )
+                        } else {
+                            format!("the stance never lifts off for θ_td in [{first}, {last}] rad")
+                        })));
+                    }
+                    angle
+                }
+                Phase::Polish { brent, .. } => match brent.next_point() {
+                    BrentStep::Evaluate(x) => x,
+                    BrentStep::Root(root) => return NeutralRequest::Done(Ok(Neutral::Angle(root))),
+                },
+                Phase::Done(answer) => {
+                    return NeutralRequest::Done(answer.take().expect("the answer is given once"))
+                }
+            };
+            self.asked = angle;
+            return NeutralRequest::Step(angle);
+        }
+    }
+
+    /// The step at the angle [`NeutralSearch::next_angle`] last asked for.
+    pub fn feed(&mut self, step: Result<Step, SlipError>) {
+        let x = self.asked;
+        let defect = symmetry_defect(step, x);
+        self.phase = match std::mem::replace(&mut self.phase, Phase::Done(None)) {
+            Phase::SeedStart { range, start } => match defect {
+                Err(e) => Phase::Done(Some(Err(e))),
+                Ok(None) => Self::scan_of(range),
+                Ok(Some(f0)) if f0 == 0.0 => Phase::Done(Some(Ok(Neutral::Angle(start)))),
+                // f rises through the root: it lies above the seed where f < 0.
+                Ok(Some(f0)) => Phase::Secant {
+                    range,
+                    x0: start,
+                    f0,
+                    x1: start + SEED_STEP.copysign(-f0),
+                    tries: 0,
+                },
+            },
+            Phase::Secant {
+                range,
+                x0,
+                f0,
+                x1,
+                tries,
+            } => match defect {
+                Err(e) => Phase::Done(Some(Err(e))),
+                Ok(None) => Self::scan_of(range),
+                Ok(Some(f1)) if f1 == 0.0 => Phase::Done(Some(Ok(Neutral::Angle(x1)))),
+                Ok(Some(f1)) if f1.signum() != f0.signum() => {
+                    let (lo, hi) = if x0 < x1 {
+                        ((x0, f0), (x1, f1))
+                    } else {
+                        ((x1, f1), (x0, f0))
+                    };
+                    if lo.1 < 0.0 {
+                        Self::polish(lo, hi, Some(range))
+                    } else {
+                        // A root where f falls: not the neutral angle.
+                        Self::scan_of(range)
+                    }
+                }
+                Ok(Some(f1)) => {
+                    // Past the secant's root by half a step again, to bracket it; never
+                    // farther than a scan step, and always onward.
+                    let secant = -f1 * (x1 - x0) / (f1 - f0);
+                    let step = if secant.is_finite() && secant.signum() == (x1 - x0).signum() {
+                        1.5 * secant
+                    } else {
+                        2.0 * (x1 - x0)
+                    };
+                    Phase::Secant {
+                        range,
+                        x0: x1,
+                        f0: f1,
+                        x1: x1 + step.clamp(-SCAN_STEP, SCAN_STEP),
+                        tries: tries + 1,
+                    }
+                }
+            },
+            Phase::Scan {
+                range,
+                k,
+                previous,
+                lifted_off,
+            } => match defect {
+                Err(e) => Phase::Done(Some(Err(e))),
+                Ok(None) => Phase::Scan {
+                    range,
+                    k: k + 1,
+                    previous: None,
+                    lifted_off,
+                },
+                Ok(Some(f)) if f == 0.0 => Phase::Done(Some(Ok(Neutral::Angle(x)))),
+                Ok(Some(f)) => match previous {
+                    Some((a, fa)) if fa < 0.0 && f > 0.0 => Self::polish((a, fa), (x, f), None),
+                    _ => Phase::Scan {
+                        range,
+                        k: k + 1,
+                        previous: Some((x, f)),
+                        lifted_off: true,
+                    },
+                },
+            },
+            Phase::Polish {
+                mut brent,
+                a,
+                b,
+                fallback,
+            } => {
+                // Where the stance does not lift off (or fails), f is undefined: Brent stops.
+                let (value, undefined_at) = match defect {
+                    Ok(Some(v)) => (v, None),
+                    _ => (f64::NAN, Some(x)),
+                };
+                match brent.feed(value) {
+                    Ok(()) => Phase::Polish {
+                        brent,
+                        a,
+                        b,
+                        fallback,
+                    },
+                    Err(_) => Self::unpolished(a, b, undefined_at, fallback),
+                }
+            }
+            Phase::Done(_) => panic!("a finished neutral-angle search was fed a step"),
+        };
+    }
+
+    /// Brent's method on the bracket `lo < hi` with `f(lo) < 0 < f(hi)`.
+    fn polish((a, fa): (f64, f64), (b, fb): (f64, f64), fallback: Option<(f64, f64)>) -> Phase {
+        match Brent::new((a, fa), (b, fb), ANGLE_TOLERANCE, 200) {
+            Ok(brent) => Phase::Polish {
+                brent,
+                a,
+                b,
+                fallback,
+            },
+            Err(_) => Self::unpolished(a, b, None, fallback),
+        }
+    }
+
+    /// After Brent's method failed on `[a, b]`: the scan of the seeded search, or the answer.
+    fn unpolished(
+        a: f64,
+        b: f64,
+        undefined_at: Option<f64>,
+        fallback: Option<(f64, f64)>,
+    ) -> Phase {
+        match fallback {
+            Some(range) => Self::scan_of(range),
+            None => Phase::Done(Some(Ok(Neutral::None(format!(
+                "θ_lo + θ_td changes sign in [{a}, {b}] rad but the stance does not lift off at \
+                 {} rad inside it",
+                undefined_at.unwrap_or(a)
+            ))))),
+        }
+    }
+
+    /// Runs the search to its answer with the steps of `map`, one at a time.
+    fn run<M: StanceMap + ?Sized>(mut self, map: &M) -> Result<Neutral, SlipError> {
+        loop {
+            match self.next_angle() {
+                NeutralRequest::Step(angle) => {
+                    let step = apex_return_map(map, &self.params, &self.apex, angle);
+                    self.feed(step);
+                }
+                NeutralRequest::Done(answer) => return answer,
+            }
+        }
+    }
+}
+
+/// Runs `searches` to their answers (in order) with the steps of `map`, the steps the
+/// pending searches ask for computed together ([`apex_return_maps`]; the exact map integrates
+/// them in lockstep). The same answers as running each alone.
+pub fn neutral_angles<M: StanceMap + ?Sized>(
+    map: &M,
+    mut searches: Vec<NeutralSearch>,
+) -> Vec<Result<Neutral, SlipError>> {
+    let mut answers: Vec<Option<Result<Neutral, SlipError>>> =
+        searches.iter().map(|_| None).collect();
+    let mut pending: Vec<usize> = (0..searches.len()).collect();
+    let mut steps = Vec::with_capacity(searches.len());
+    while !pending.is_empty() {
+        steps.clear();
+        pending.retain(|&i| match searches[i].next_angle() {
+            NeutralRequest::Step(angle) => {
+                steps.push((searches[i].params, searches[i].apex, angle));
+                true
+            }
+            NeutralRequest::Done(answer) => {
+                answers[i] = Some(answer);
+                false
+            }
+        });
+        for (&i, step) in pending.iter().zip(apex_return_maps(map, &steps)) {
+            searches[i].feed(step);
+        }
+    }
+    answers
+        .into_iter()
+        .map(|a| a.expect("every search answered"))
+        .collect()
 }
 
 /// The neutral touchdown angle of `map`, searched from the neutral angle of `seed`, a cheaper
@@ -121,61 +435,7 @@ where
     M: StanceMap + ?Sized,
     S: StanceMap + ?Sized,
 {
-    if apex.speed() == 0.0 {
-        return Ok(Neutral::Angle(0.0));
-    }
-    let Some((first, last)) = search_range(params, apex)? else {
-        return neutral_angle(map, params, apex);
-    };
-    let inside = |x: f64| (first..=last).contains(&x);
-    let start = match neutral_angle(seed, params, apex) {
-        Ok(Neutral::Angle(s)) if inside(s) => s,
-        _ => return neutral_angle(map, params, apex),
-    };
-    let Some(f0) = symmetry_defect(map, params, apex, start)? else {
-        return neutral_angle(map, params, apex);
-    };
-    if f0 == 0.0 {
-        return Ok(Neutral::Angle(start));
-    }
-    // f rises through the root: it lies above the seed where f < 0.
-    let (mut x0, mut f0) = (start, f0);
-    let mut x1 = start + SEED_STEP.copysign(-f0);
-    for _ in 0..SEED_TRIES {
-        if !inside(x1) {
-            break;
-        }
-        let Some(f1) = symmetry_defect(map, params, apex, x1)? else {
-            break;
-        };
-        if f1 == 0.0 {
-            return Ok(Neutral::Angle(x1));
-        }
-        if f1.signum() != f0.signum() {
-            let (lo, hi) = if x0 < x1 {
-                ((x0, f0), (x1, f1))
-            } else {
-                ((x1, f1), (x0, f0))
-            };
-            if lo.1 < 0.0 {
-                if let found @ Neutral::Angle(_) = polish(map, params, apex, lo, hi) {
-                    return Ok(found);
-                }
-            }
-            break; // a root where f falls (not the neutral angle), or no liftoff near it
-        }
-        // Past the secant's root by half a step again, to bracket it; never farther than a
-        // scan step, and always onward.
-        let secant = -f1 * (x1 - x0) / (f1 - f0);
-        let step = if secant.is_finite() && secant.signum() == (x1 - x0).signum() {
-            1.5 * secant
-        } else {
-            2.0 * (x1 - x0)
-        };
-        (x0, f0) = (x1, f1);
-        x1 += step.clamp(-SCAN_STEP, SCAN_STEP);
-    }
-    neutral_angle(map, params, apex)
+    NeutralSearch::seeded(seed, params, apex).run(map)
 }
 
 /// The smallest angle in `[0, last]` at which the body touches down from `apex`
@@ -210,47 +470,5 @@ pub fn neutral_angle<M: StanceMap + ?Sized>(
     params: &SlipParams,
     apex: &ApexState,
 ) -> Result<Neutral, SlipError> {
-    if apex.speed() == 0.0 {
-        return Ok(Neutral::Angle(0.0));
-    }
-    let Some((first, last)) = search_range(params, apex)? else {
-        return Ok(Neutral::None(format!(
-            "the apex height {} m is too low to touch down with the leg less than {} rad \
-             from the vertical",
-            apex.height(),
-            std::f64::consts::FRAC_PI_2 - SCAN_MARGIN
-        )));
-    };
-    let mut previous: Option<(f64, f64)> = None;
-    let mut lifted_off = false;
-    let mut k = 0;
-    loop {
-        let angle = first + SCAN_STEP * k as f64;
-        if angle > last {
-            break;
-        }
-        k += 1;
-        let Some(f) = symmetry_defect(map, params, apex, angle)? else {
-            previous = None;
-            continue;
-        };
-        lifted_off = true;
-        if f == 0.0 {
-            return Ok(Neutral::Angle(angle));
-        }
-        if let Some((a, fa)) = previous {
-            if fa < 0.0 && f > 0.0 {
-                return Ok(polish(map, params, apex, (a, fa), (angle, f)));
-            }
-        }
-        previous = Some((angle, f));
-    }
-    Ok(Neutral::None(if lifted_off {
-        format!(
-            "θ_lo + θ_td never changes sign from negative to positive for θ_td in [{first}, \
-             {last}] rad"
-        )
-    } else {
-        format!("the stance never lifts off for θ_td in [{first}, {last}] rad")
-    }))
+    NeutralSearch::scan(params, apex).run(map)
 }

@@ -15,12 +15,16 @@ use crate::apex_map::{
 use crate::error::SlipError;
 use crate::flight::Touchdown;
 use crate::model::{ApexState, Losses, Outcome, SlipParams};
-use crate::neutral::neutral_angle_seeded;
+use crate::neutral::{neutral_angles, NeutralSearch};
 use crate::stance::{Damped, GravityAveraged, StanceMap};
 
 /// Conditions whose true steps are computed together (a few lockstep batches; small enough
 /// to spread over the cores).
 const TRUTH_BLOCK: usize = 64;
+
+/// Conditions whose neutral-angle searches advance together (enough pending searches to fill
+/// the lockstep lanes as some finish early; small enough to spread over the cores).
+const NEUTRAL_BLOCK: usize = 16;
 
 /// A stance map under a name of the study's choosing (the method's key in every output).
 pub struct NamedMap {
@@ -293,24 +297,44 @@ impl Study {
         // truth's: a seed that saves most of the truth's evaluations. It models no losses; the
         // damped map seeds the damped conditions.
         let (seed, damped_seed) = (GravityAveraged::default(), Damped::default());
-        let neutral: Vec<Option<f64>> = triples
+        // In blocks, whose searches advance together: their exact steps in lockstep.
+        let blocks: Vec<Range<usize>> = triples
+            .clone()
+            .step_by(NEUTRAL_BLOCK)
+            .map(|start| start..(start + NEUTRAL_BLOCK).min(triples.end))
+            .collect();
+        let neutral: Vec<Vec<Option<f64>>> = blocks
             .into_par_iter()
-            .map(|t| {
-                let n = match self.point(t * self.grid.relative_angle.count) {
-                    Some((apex, params)) => {
+            .map(|block| {
+                let len = block.len() as u64;
+                let points: Vec<_> = block
+                    .map(|t| self.point(t * self.grid.relative_angle.count))
+                    .collect();
+                let searches = points
+                    .iter()
+                    .flatten()
+                    .map(|(apex, params)| {
                         let seed: &dyn StanceMap = if params.is_lossless() {
                             &seed
                         } else {
                             &damped_seed
                         };
-                        neutral_angle_seeded(&*self.truth, seed, &params, &apex)?.angle()
-                    }
-                    None => None,
-                };
-                progress(1);
-                Ok(n)
+                        NeutralSearch::seeded(seed, params, apex)
+                    })
+                    .collect();
+                let mut answers = neutral_angles(&*self.truth, searches).into_iter();
+                let angles = points
+                    .iter()
+                    .map(|point| match point {
+                        Some(_) => Ok(answers.next().expect("one answer per search")?.angle()),
+                        None => Ok(None),
+                    })
+                    .collect();
+                progress(len);
+                angles
             })
             .collect::<Result<_, SlipError>>()?;
+        let neutral: Vec<Option<f64>> = neutral.into_iter().flatten().collect();
         timing.neutral = clock.elapsed().as_secs_f64();
 
         let clock = Instant::now();

@@ -13,65 +13,140 @@ use super::MathError;
 /// returned when they run out (bisection alone needs about 60 to resolve a double).
 pub fn brent<F: FnMut(f64) -> f64>(
     mut f: F,
-    (mut a, mut fa): (f64, f64),
-    (mut b, mut fb): (f64, f64),
+    a: (f64, f64),
+    b: (f64, f64),
     tolerance: f64,
     max_iterations: usize,
 ) -> Result<f64, MathError> {
-    if !(fa.is_finite() && fb.is_finite() && a.is_finite() && b.is_finite()) {
-        return Err(bracket_error(
-            "bracket",
-            if fa.is_finite() { fb } else { fa },
-            "root bracket values must be finite",
-        ));
+    let mut search = Brent::new(a, b, tolerance, max_iterations)?;
+    loop {
+        match search.next_point() {
+            BrentStep::Evaluate(x) => search.feed(f(x))?,
+            BrentStep::Root(x) => return Ok(x),
+        }
     }
-    if fa == 0.0 {
-        return Ok(a);
-    }
-    if fb == 0.0 {
-        return Ok(b);
-    }
-    if fa.signum() == fb.signum() {
-        return Err(bracket_error(
-            "bracket",
+}
+
+/// What [`Brent`] needs next.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BrentStep {
+    /// The function's value at this point, given to [`Brent::feed`].
+    Evaluate(f64),
+    /// The root found.
+    Root(f64),
+}
+
+/// [`brent`] as a resumable search, for callers that evaluate the functions of several
+/// searches together: ask [`Brent::next_point`] where to evaluate, give the value to
+/// [`Brent::feed`], until it gives the root. The same points and root as [`brent`].
+#[derive(Debug, Clone)]
+pub struct Brent {
+    a: f64,
+    fa: f64,
+    b: f64,
+    fb: f64,
+    c: f64,
+    fc: f64,
+    d: f64,
+    e: f64,
+    tolerance: f64,
+    evaluations_left: usize,
+    root: Option<f64>,
+}
+
+impl Brent {
+    /// The search on `[a, b]` (see [`brent`]); errors as [`brent`] does on a bad bracket.
+    pub fn new(
+        (a, fa): (f64, f64),
+        (b, fb): (f64, f64),
+        tolerance: f64,
+        max_iterations: usize,
+    ) -> Result<Self, MathError> {
+        if !(fa.is_finite() && fb.is_finite() && a.is_finite() && b.is_finite()) {
+            return Err(bracket_error(
+                "bracket",
+                if fa.is_finite() { fb } else { fa },
+                "root bracket values must be finite",
+            ));
+        }
+        let root = if fa == 0.0 {
+            Some(a)
+        } else if fb == 0.0 {
+            Some(b)
+        } else if fa.signum() == fb.signum() {
+            return Err(bracket_error(
+                "bracket",
+                fb,
+                format!("f(a) = {fa} and f(b) = {fb} must have opposite signs"),
+            ));
+        } else {
+            None
+        };
+        Ok(Self {
+            a,
+            fa,
+            b,
             fb,
-            format!("f(a) = {fa} and f(b) = {fb} must have opposite signs"),
-        ));
+            c: a,
+            fc: fa,
+            d: b - a,
+            e: b - a,
+            tolerance,
+            evaluations_left: max_iterations,
+            root,
+        })
     }
-    let (mut c, mut fc) = (a, fa);
-    let mut d = b - a;
-    let mut e = d;
-    for _ in 0..max_iterations {
+
+    /// The next point to evaluate, or the root.
+    pub fn next_point(&mut self) -> BrentStep {
+        if let Some(root) = self.root {
+            return BrentStep::Root(root);
+        }
+        if self.evaluations_left == 0 {
+            return BrentStep::Root(self.b);
+        }
+        let Self {
+            a,
+            fa,
+            b,
+            fb,
+            c,
+            fc,
+            d,
+            e,
+            ..
+        } = self;
         if fb.signum() == fc.signum() {
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
+            *c = *a;
+            *fc = *fa;
+            *d = *b - *a;
+            *e = *d;
         }
         if fc.abs() < fb.abs() {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
+            *a = *b;
+            *b = *c;
+            *c = *a;
+            *fa = *fb;
+            *fb = *fc;
+            *fc = *fa;
         }
-        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tolerance;
-        let xm = 0.5 * (c - b);
-        if xm.abs() <= tol1 || fb == 0.0 {
-            return Ok(b);
+        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * self.tolerance;
+        let xm = 0.5 * (*c - *b);
+        if xm.abs() <= tol1 || *fb == 0.0 {
+            self.root = Some(*b);
+            return BrentStep::Root(*b);
         }
         if e.abs() >= tol1 && fa.abs() > fb.abs() {
-            let s = fb / fa;
+            let s = *fb / *fa;
             let (mut p, mut q) = if a == c {
                 // Secant step.
                 (2.0 * xm * s, 1.0 - s)
             } else {
                 // Inverse quadratic interpolation.
-                let q = fa / fc;
-                let r = fb / fc;
+                let q = *fa / *fc;
+                let r = *fb / *fc;
                 (
-                    s * (2.0 * xm * q * (q - r) - (b - a) * (r - 1.0)),
+                    s * (2.0 * xm * q * (q - r) - (*b - *a) * (r - 1.0)),
                     (q - 1.0) * (r - 1.0) * (s - 1.0),
                 )
             };
@@ -80,30 +155,41 @@ pub fn brent<F: FnMut(f64) -> f64>(
             } else {
                 p = -p;
             }
-            if 2.0 * p < 3.0 * xm * q - (tol1 * q).abs() && p < (0.5 * e * q).abs() {
-                e = d;
-                d = p / q;
+            if 2.0 * p < 3.0 * xm * q - (tol1 * q).abs() && p < (0.5 * *e * q).abs() {
+                *e = *d;
+                *d = p / q;
             } else {
-                d = xm;
-                e = d;
+                *d = xm;
+                *e = *d;
             }
         } else {
-            d = xm;
-            e = d;
+            *d = xm;
+            *e = *d;
         }
-        a = b;
-        fa = fb;
-        b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
-        fb = f(b);
-        if !fb.is_finite() {
+        *a = *b;
+        *fa = *fb;
+        *b += if d.abs() > tol1 {
+            *d
+        } else {
+            tol1.copysign(xm)
+        };
+        BrentStep::Evaluate(*b)
+    }
+
+    /// The function's value at the point [`Brent::next_point`] asked for; errors when it is not
+    /// finite.
+    pub fn feed(&mut self, value: f64) -> Result<(), MathError> {
+        self.fb = value;
+        self.evaluations_left -= 1;
+        if !value.is_finite() {
             return Err(bracket_error(
                 "root_function",
-                fb,
-                format!("must be finite inside the bracket (at x = {b})"),
+                value,
+                format!("must be finite inside the bracket (at x = {})", self.b),
             ));
         }
+        Ok(())
     }
-    Ok(b)
 }
 
 fn bracket_error(name: &'static str, value: f64, rule: impl Into<String>) -> MathError {
