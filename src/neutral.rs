@@ -13,6 +13,10 @@
 //! with [`crate::stance::GravityAveraged`]): secant steps from the seed until the sign changes,
 //! then Brent's method on that small bracket. Where the seed gives no bracket it falls back to
 //! the scan.
+//!
+//! Both are driven by [`NeutralSearch`], which asks for one step at a time; [`neutral_angles`]
+//! advances many searches together, computing their steps at once (in lockstep for the exact
+//! map), with the same answers to the bit.
 
 use crate::apex_map::{apex_return_map, apex_return_maps, Step};
 use crate::error::SlipError;
@@ -241,7 +245,7 @@ impl NeutralSearch {
             Phase::SeedStart { range, start } => match defect {
                 Err(e) => Phase::Done(Some(Err(e))),
                 Ok(None) => Self::scan_of(range),
-                Ok(Some(f0)) if f0 == 0.0 => Phase::Done(Some(Ok(Neutral::Angle(start)))),
+                Ok(Some(0.0)) => Phase::Done(Some(Ok(Neutral::Angle(start)))),
                 // f rises through the root: it lies above the seed where f < 0.
                 Ok(Some(f0)) => Phase::Secant {
                     range,
@@ -260,7 +264,7 @@ impl NeutralSearch {
             } => match defect {
                 Err(e) => Phase::Done(Some(Err(e))),
                 Ok(None) => Self::scan_of(range),
-                Ok(Some(f1)) if f1 == 0.0 => Phase::Done(Some(Ok(Neutral::Angle(x1)))),
+                Ok(Some(0.0)) => Phase::Done(Some(Ok(Neutral::Angle(x1)))),
                 Ok(Some(f1)) if f1.signum() != f0.signum() => {
                     let (lo, hi) = if x0 < x1 {
                         ((x0, f0), (x1, f1))
@@ -305,7 +309,7 @@ impl NeutralSearch {
                     previous: None,
                     lifted_off,
                 },
-                Ok(Some(f)) if f == 0.0 => Phase::Done(Some(Ok(Neutral::Angle(x)))),
+                Ok(Some(0.0)) => Phase::Done(Some(Ok(Neutral::Angle(x)))),
                 Ok(Some(f)) => match previous {
                     Some((a, fa)) if fa < 0.0 && f > 0.0 => Self::polish((a, fa), (x, f), None),
                     _ => Phase::Scan {

@@ -1,7 +1,9 @@
 //! The neutral touchdown angle of the exact map: a symmetric stance, so apexes repeat.
 
 use slipmap::apex_map::apex_return_map;
-use slipmap::neutral::{neutral_angle, neutral_angle_seeded, Neutral};
+use slipmap::neutral::{
+    neutral_angle, neutral_angle_seeded, neutral_angles, Neutral, NeutralSearch,
+};
 use slipmap::simulate::{simulate, Controls};
 use slipmap::stance::{ExactStance, GravityAveraged, StanceMap, StanceResult};
 use slipmap::{ApexState, Outcome, PolarState, SlipError, SlipParams};
@@ -178,4 +180,70 @@ fn the_seeded_search_finds_the_scans_neutral_angles_on_the_paper_grid() {
         "{seeded} exact stances seeded against {scanned} scanning"
     );
     eprintln!("{found} angles, worst {worst:e} rad, {seeded} vs {scanned} exact stances");
+}
+
+/// The bits of a search's answer: its angle's, or its reason.
+fn bits(n: &Neutral) -> Result<u64, String> {
+    match n {
+        Neutral::Angle(a) => Ok(a.to_bits()),
+        Neutral::None(why) => Err(why.clone()),
+    }
+}
+
+#[test]
+fn searches_advanced_together_give_the_same_bits_as_one_at_a_time() {
+    let grid = slipmap::experiments::grid::Grid::PAPER;
+    let exact = ExactStance::default();
+    let seed = GravityAveraged::default();
+    // Seeded searches over the paper grid, scans of the conditions above, and apexes too low
+    // or too slow for some of the scan: every phase of the search, lanes finishing apart.
+    let mut points = Vec::new();
+    for h in 0..grid.apex_height.count {
+        for v in 0..grid.apex_speed.count {
+            for k in (0..grid.stiffness.count).step_by(3) {
+                let params = SlipParams::paper(grid.stiffness.value(k)).unwrap();
+                let apex =
+                    ApexState::new(grid.apex_height.value(h), grid.apex_speed.value(v)).unwrap();
+                points.push((true, params, apex));
+            }
+        }
+    }
+    for (h, v, k) in CONDITIONS {
+        points.push((
+            false,
+            SlipParams::paper(k).unwrap(),
+            ApexState::new(h, v).unwrap(),
+        ));
+    }
+    for (h, v) in [(0.5, 1.0), (1.0, 0.0), (1.05, 12.0)] {
+        points.push((
+            false,
+            SlipParams::paper(500.0).unwrap(),
+            ApexState::new(h, v).unwrap(),
+        ));
+    }
+    let searches = points
+        .iter()
+        .map(|(seeded, params, apex)| {
+            if *seeded {
+                NeutralSearch::seeded(&seed, params, apex)
+            } else {
+                NeutralSearch::scan(params, apex)
+            }
+        })
+        .collect();
+    let together = neutral_angles(&exact, searches);
+    assert_eq!(together.len(), points.len());
+    let mut angles = 0;
+    for ((seeded, params, apex), together) in points.iter().zip(together) {
+        let alone = if *seeded {
+            neutral_angle_seeded(&exact, &seed, params, apex)
+        } else {
+            neutral_angle(&exact, params, apex)
+        };
+        let (alone, together) = (alone.unwrap(), together.unwrap());
+        assert_eq!(bits(&alone), bits(&together), "{params:?} {apex:?}");
+        angles += usize::from(alone.angle().is_some());
+    }
+    assert!(angles > 300, "{angles} neutral angles");
 }

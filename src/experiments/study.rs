@@ -24,7 +24,7 @@ const TRUTH_BLOCK: usize = 64;
 
 /// Conditions whose neutral-angle searches advance together (enough pending searches to fill
 /// the lockstep lanes as some finish early; small enough to spread over the cores).
-const NEUTRAL_BLOCK: usize = 16;
+const NEUTRAL_BLOCK: usize = 64;
 
 /// A stance map under a name of the study's choosing (the method's key in every output).
 pub struct NamedMap {
