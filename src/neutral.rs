@@ -237,7 +237,8 @@ impl NeutralSearch {
         }
     }
 
-    /// The step at the angle [`NeutralSearch::next_angle`] last asked for.
+    /// The step at the angle [`NeutralSearch::next_angle`] last asked for. Panics when the
+    /// search has given its answer (there is no step to take).
     pub fn feed(&mut self, step: Result<Step, SlipError>) {
         let x = self.asked;
         let defect = symmetry_defect(step, x);
