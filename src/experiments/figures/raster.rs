@@ -452,3 +452,51 @@ impl DrawingBackend for Raster<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use plotters::prelude::*;
+
+    use super::*;
+
+    /// Thick axis-parallel lines and rectangles (which the sweep fills whole) from one pixel
+    /// across to several, opaque and translucent, also over the image's edges, on a background
+    /// painted over: the same pixels as plotters' bitmap backend.
+    #[test]
+    fn axis_parallel_rectangles_have_the_pixels_of_plotters_bitmap_backend() {
+        const SIZE: (u32, u32) = (60, 40);
+        fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>) {
+            root.fill(&WHITE).unwrap();
+            root.fill(&RGBColor(200, 220, 240)).unwrap();
+            for width in 1..=5 {
+                let w = width as i32;
+                for color in [RED.to_rgba(), BLUE.mix(0.5)] {
+                    let style = ShapeStyle::from(color).stroke_width(width);
+                    let lines = [
+                        vec![(3, 4 * w), (50, 4 * w)],
+                        vec![(8 * w, 2), (8 * w, 30)],
+                        vec![(-5, 38), (70, 38)],
+                        vec![(58, -3), (58, 45)],
+                    ];
+                    for points in lines {
+                        root.draw(&PathElement::new(points, style)).unwrap();
+                    }
+                    let (x, y) = (6 * w, 20);
+                    for corners in [
+                        vec![(x, y), (x + w, y), (x + w, y + 9), (x, y + 9)],
+                        vec![(x, y + 12), (x + 9, y + 12), (x + 9, y + 12 + w), (x, y + 12 + w)],
+                    ] {
+                        root.draw(&Polygon::new(corners, color.filled())).unwrap();
+                    }
+                }
+            }
+        }
+        let mut plotters = vec![0u8; SIZE.0 as usize * SIZE.1 as usize * PIXEL];
+        draw(&BitMapBackend::with_buffer(&mut plotters, SIZE).into_drawing_area());
+        let mut ours = vec![0u8; plotters.len()];
+        draw(&Raster::with_background(&mut ours, SIZE, WHITE.rgb()).into_drawing_area());
+        assert!(plotters.contains(&200), "the background fill is missing");
+        let differ = plotters.iter().zip(&ours).filter(|(a, b)| a != b).count();
+        assert_eq!(differ, 0, "bytes that differ");
+    }
+}
