@@ -484,7 +484,12 @@ mod tests {
                     let (x, y) = (6 * w, 20);
                     for corners in [
                         vec![(x, y), (x + w, y), (x + w, y + 9), (x, y + 9)],
-                        vec![(x, y + 12), (x + 9, y + 12), (x + 9, y + 12 + w), (x, y + 12 + w)],
+                        vec![
+                            (x, y + 12),
+                            (x + 9, y + 12),
+                            (x + 9, y + 12 + w),
+                            (x, y + 12 + w),
+                        ],
                     ] {
                         root.draw(&Polygon::new(corners, color.filled())).unwrap();
                     }
