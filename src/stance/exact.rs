@@ -330,7 +330,7 @@ impl ExactStance {
     /// The longest stance simulated before it is called a fall (s): 20 free-fall time units
     /// `sqrt(l0/g)` plus 20 spring periods. A real stance lasts about half a spring period.
     pub fn max_stance_time(params: &SlipParams) -> f64 {
-        let unit = (params.leg_length() / params.gravity()).sqrt();
+        let (_, unit, _) = units(params);
         let kappa = params.dimensionless_stiffness();
         unit * (20.0 + 20.0 * std::f64::consts::TAU / kappa.sqrt())
     }
@@ -484,6 +484,17 @@ impl Observer<4> for (usize, Stance) {
     }
 }
 
+/// The exact map's units for `params`: the leg length `l0`, the time unit `√(l0/g)` and the
+/// speed unit `√(g l0)`.
+fn units(params: &SlipParams) -> (f64, f64, f64) {
+    let l0 = params.leg_length();
+    (
+        l0,
+        (l0 / params.gravity()).sqrt(),
+        (params.gravity() * l0).sqrt(),
+    )
+}
+
 /// The dimensionless state `z` in physical units about the toe.
 fn physical(l0: f64, speed_unit: f64) -> impl Fn(&[f64; 4]) -> CartesianState {
     move |z| CartesianState {
@@ -505,9 +516,7 @@ impl Stance {
         sample_dt: Option<f64>,
         tolerance: f64,
     ) -> Result<Start, SlipError> {
-        let l0 = params.leg_length();
-        let time_unit = (l0 / params.gravity()).sqrt();
-        let speed_unit = (params.gravity() * l0).sqrt();
+        let (l0, time_unit, speed_unit) = units(params);
         let c = touchdown.to_cartesian();
         let z0 = [c.x / l0, c.y / l0, c.vx / speed_unit, c.vy / speed_unit];
         // Finite inputs can still overflow here (a huge θ̇ times l0, or a tiny √(g l0)).
@@ -666,7 +675,7 @@ impl Stance {
             OdeError::StepLimit { t, .. } | OdeError::StepSizeUnderflow { t, .. } if stiff => t,
             _ => return error.into(),
         };
-        let time_unit = (self.params.leg_length() / self.params.gravity()).sqrt();
+        let (_, time_unit, _) = units(&self.params);
         SlipError::StiffDamper {
             damping: self.params.damping(),
             damping_ratio: self.params.damping_ratio(),
@@ -678,9 +687,8 @@ impl Stance {
 
     /// The run from the integration's `solution` and what the recorder saw.
     fn finish(&mut self, solution: Solution<4>) -> ExactRun {
-        let l0 = self.params.leg_length();
-        let time_unit = (l0 / self.params.gravity()).sqrt();
-        let to_physical = physical(l0, (self.params.gravity() * l0).sqrt());
+        let (l0, time_unit, speed_unit) = units(&self.params);
+        let to_physical = physical(l0, speed_unit);
         let recorder = &mut self.recorder;
         let mut samples: Vec<(f64, CartesianState)> = recorder
             .samples
@@ -705,9 +713,8 @@ impl Stance {
     /// The stance map's result of the integration's `solution`: [`Stance::finish`]'s, without
     /// the rest of the run (for the bottom only its leg length, not its whole polar state).
     fn result(&self, solution: &Solution<4>) -> StanceResult {
-        let l0 = self.params.leg_length();
-        let time_unit = (l0 / self.params.gravity()).sqrt();
-        let to_physical = physical(l0, (self.params.gravity() * l0).sqrt());
+        let (l0, time_unit, speed_unit) = units(&self.params);
+        let to_physical = physical(l0, speed_unit);
         match solution.terminal_event.map(|e| e.index) {
             Some(LIFTOFF) => {
                 let mut liftoff = PolarState::from_cartesian(&to_physical(&solution.y));
