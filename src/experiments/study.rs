@@ -298,12 +298,7 @@ impl Study {
         // damped map seeds the damped conditions.
         let (seed, damped_seed) = (GravityAveraged::default(), Damped::default());
         // In blocks, whose searches advance together: their exact steps in lockstep.
-        let blocks: Vec<Range<usize>> = triples
-            .clone()
-            .step_by(NEUTRAL_BLOCK)
-            .map(|start| start..(start + NEUTRAL_BLOCK).min(triples.end))
-            .collect();
-        let neutral: Vec<Vec<Option<f64>>> = blocks
+        let neutral: Vec<Vec<Option<f64>>> = in_blocks(triples.clone(), NEUTRAL_BLOCK)
             .into_par_iter()
             .map(|block| {
                 let len = block.len() as u64;
@@ -339,11 +334,7 @@ impl Study {
 
         let clock = Instant::now();
         // In blocks, whose true steps are integrated together (in lockstep for the exact map).
-        let blocks: Vec<Range<usize>> = (range.start..range.end)
-            .step_by(TRUTH_BLOCK)
-            .map(|start| start..(start + TRUTH_BLOCK).min(range.end))
-            .collect();
-        let blocks: Vec<Vec<(Condition, Option<Start>)>> = blocks
+        let blocks: Vec<Vec<(Condition, Option<Start>)>> = in_blocks(range.clone(), TRUTH_BLOCK)
             .into_par_iter()
             .map(|block| {
                 let len = block.len() as u64;
@@ -498,6 +489,15 @@ impl Study {
             pe_lov,
         }))
     }
+}
+
+/// `range` cut into consecutive blocks of `size` (the last one shorter).
+fn in_blocks(range: Range<usize>, size: usize) -> Vec<Range<usize>> {
+    let end = range.end;
+    range
+        .step_by(size)
+        .map(|start| start..(start + size).min(end))
+        .collect()
 }
 
 #[cfg(test)]

@@ -321,14 +321,11 @@ impl Layout {
         }
         let mut out = [0.0; 7];
         for (i, (&index, name)) in self.required.iter().zip(REQUIRED_COLUMNS).enumerate() {
-            out[i] = match plain(index) {
-                Some(v) => v,
-                None => cell(index, name)?.ok_or_else(|| SlipError::MalformedInput {
-                    line,
-                    column: name.to_string(),
-                    message: "empty cell in a required column".into(),
-                })?,
-            };
+            out[i] = cell(index, name)?.ok_or_else(|| SlipError::MalformedInput {
+                line,
+                column: name.to_string(),
+                message: "empty cell in a required column".into(),
+            })?;
         }
         for (i, (index, (name, default))) in self.optional.iter().zip(OPTIONAL_COLUMNS).enumerate()
         {
