@@ -176,13 +176,11 @@ struct Edge {
 }
 
 impl Edge {
-    /// The edge from `from` to `to` swept along x; `None` when it is parallel to the sweep.
-    fn sweep(mut from: BackendCoord, mut to: BackendCoord) -> Option<Edge> {
+    /// The edge from `from` to `to` (`from.0 <= to.0`, as `fill_polygon` orders them) swept
+    /// along x; `None` when it is parallel to the sweep.
+    fn sweep(from: BackendCoord, to: BackendCoord) -> Option<Edge> {
         if from.0 == to.0 {
             return None;
-        }
-        if from.0 > to.0 {
-            std::mem::swap(&mut from, &mut to);
         }
         Some(Edge {
             epoch: 0,
