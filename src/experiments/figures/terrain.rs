@@ -6,7 +6,9 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::axes::{chart, decades, linear_labels, log_axis, mesh, note, Y_LABEL_AREA};
+use super::axes::{
+    chart, decades, linear_chart, linear_labels, log_axis, mesh, note, Y_LABEL_AREA,
+};
 use super::style::{legend, marker, stroke, upx, Look, Palette, Swatch, EMPTY, LINE, THIN, TRUTH};
 use super::{register_dejavu, write_figure, Drawn, Fig, Root};
 use crate::error::SlipError;
@@ -245,13 +247,8 @@ fn draw_example<DB: DrawingBackend>(
         (a.min(y), b.max(y))
     });
     let (y0, y1) = (y0 - 0.1, y1 + 0.1);
-    let mut upper = chart(&top, x0..x1, y0..y1, upx(Y_LABEL_AREA))?;
-    mesh(&mut upper)
-        .x_desc(format!("x (m), first {DRAWN_STRIDES} strides"))
-        .y_desc("y (m)")
-        .x_label_formatter(&linear_labels(&(x0..x1)))
-        .y_label_formatter(&linear_labels(&(y0..y1)))
-        .draw()?;
+    let x_desc = format!("x (m), first {DRAWN_STRIDES} strides");
+    let mut upper = linear_chart(&top, (x0..x1, y0..y1), (&x_desc, "y (m)"))?;
     let ground: Vec<(f64, f64)> = e.ground.clone();
     let mut fill = ground.clone();
     fill.push((x1, y0));
