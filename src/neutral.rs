@@ -150,22 +150,18 @@ impl NeutralSearch {
     /// The search of [`neutral_angle_seeded`]: the neutral angle of `seed` is found here, at
     /// once; the map searched is the one whose steps are fed.
     pub fn seeded<S: StanceMap + ?Sized>(seed: &S, params: &SlipParams, apex: &ApexState) -> Self {
-        if apex.speed() == 0.0 {
-            return Self::scan(params, apex);
-        }
-        let range = match search_range(params, apex) {
-            Ok(Some(range)) => range,
-            Ok(None) => return Self::scan(params, apex),
-            Err(e) => return Self::with(params, apex, Phase::Done(Some(Err(e)))),
-        };
-        let (first, last) = range;
-        let phase = match neutral_angle(seed, params, apex) {
-            Ok(Neutral::Angle(start)) if (first..=last).contains(&start) => {
-                Phase::SeedStart { range, start }
+        let mut search = Self::scan(params, apex);
+        if let Phase::Scan { range, .. } = search.phase {
+            // The seed's own scan, over the same range.
+            let (first, last) = range;
+            match Self::with(params, apex, Self::scan_of(range)).run(seed) {
+                Ok(Neutral::Angle(start)) if (first..=last).contains(&start) => {
+                    search.phase = Phase::SeedStart { range, start };
+                }
+                _ => {}
             }
-            _ => Self::scan_of(range),
-        };
-        Self::with(params, apex, phase)
+        }
+        search
     }
 
     fn with(params: &SlipParams, apex: &ApexState, phase: Phase) -> Self {
