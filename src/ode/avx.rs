@@ -101,6 +101,28 @@ impl LaneVector<4> for Avx4 {
         };
         finite as u32
     }
+    #[inline(always)]
+    fn select(self, other: Self, lanes: u32) -> Self {
+        // The blend's mask, all ones in the selected lanes, from a table of the sixteen.
+        const MASKS: [[u64; 4]; 16] = {
+            let mut masks = [[0; 4]; 16];
+            let mut bits = 0;
+            while bits < 16 {
+                let mut lane = 0;
+                while lane < 4 {
+                    if bits & (1 << lane) != 0 {
+                        masks[bits][lane] = u64::MAX;
+                    }
+                    lane += 1;
+                }
+                bits += 1;
+            }
+            masks
+        };
+        let mask = Avx4::from_lanes(MASKS[(lanes & 15) as usize].map(f64::from_bits));
+        // SAFETY: as in `splat`.
+        Avx4(unsafe { _mm256_blendv_pd(self.0, other.0, mask.0) })
+    }
 }
 
 impl Avx4 {
@@ -188,9 +210,18 @@ mod tests {
                     "max({x:e}, {y:e}) = {max:e}"
                 );
                 assert_eq!(finite & (1 << i) != 0, x.is_finite(), "{x:e}");
+                let next = (i + 1) % 4;
                 let mut c = a;
                 c.set_lane(i, y);
-                assert!(same(c.lane(i), y) && same(c.lane((i + 1) % 4), a.lane((i + 1) % 4)));
+                assert!(same(c.lane(i), y) && same(c.lane(next), a.lane(next)));
+                let selected = a.select(b, 1 << i | 1 << next);
+                for lane in 0..4 {
+                    let from = if lane == i || lane == next { b } else { a };
+                    assert!(
+                        same(selected.lane(lane), from.lane(lane)),
+                        "select, lane {lane}"
+                    );
+                }
             }
         }
     }

@@ -56,6 +56,9 @@ pub trait LaneVector<const L: usize>: Arithmetic {
     /// The lanes whose number is finite, as the bits of a mask (bit `i` for lane `i`; `L` is
     /// at most 32).
     fn finite_lanes(self) -> u32;
+    /// `other`'s number in the lanes whose bit is set in `lanes` (a mask as
+    /// [`LaneVector::finite_lanes`] makes), this one's in the others.
+    fn select(self, other: Self, lanes: u32) -> Self;
 }
 
 /// `L` numbers operated on lane by lane, written as arrays (portable).
@@ -120,7 +123,18 @@ impl<const L: usize> LaneVector<L> for Lanes<L> {
     }
     #[inline(always)]
     fn finite_lanes(self) -> u32 {
+        // The one check of the lane count (the AVX registers' four lanes fit in any case).
         const { assert!(L <= 32, "at most 32 lanes in a 32-bit mask") };
         (0..L).fold(0, |mask, i| mask | (u32::from(self.0[i].is_finite()) << i))
+    }
+    #[inline(always)]
+    fn select(self, other: Self, lanes: u32) -> Self {
+        Lanes(std::array::from_fn(|i| {
+            if lanes & (1 << i) != 0 {
+                other.0[i]
+            } else {
+                self.0[i]
+            }
+        }))
     }
 }

@@ -111,8 +111,6 @@ pub fn integrate_lanes<S, E, O, V, const N: usize, const M: usize, const L: usiz
     O: Observer<N>,
     V: LaneVector<L>,
 {
-    // The lanes' finiteness is a 32-bit mask (`LaneVector::finite_lanes`).
-    const { assert!(L <= 32, "at most 32 lanes") };
     let mut queue = problems.into_iter();
     let mut slots: [Option<Lane<S, E, O, N, M>>; L] = std::array::from_fn(|_| None);
     let mut system: Option<S::Lanes<V>> = None;
@@ -180,6 +178,7 @@ pub fn integrate_lanes<S, E, O, V, const N: usize, const M: usize, const L: usiz
         }
         let f_new = system.derivative(tv + hv, &y_new);
         k[STAGES] = f_new;
+        let mut moved = 0;
         for (lane, slot) in slots.iter_mut().enumerate() {
             let (Some(s), Some(h_new)) = (slot.as_mut(), accepted[lane]) else {
                 continue;
@@ -194,21 +193,21 @@ pub fn integrate_lanes<S, E, O, V, const N: usize, const M: usize, const L: usiz
             };
             s.h = h_new;
             s.steps += 1;
+            moved |= 1 << lane;
         }
-        if accepted.iter().all(Option::is_some) {
-            // Every lane moves on, the common case: whole vectors at once.
+        if moved == u32::MAX >> (32 - L) {
+            // Every lane moves on, the common case.
             (y_old, y, f) = (y, y_new, f_new);
         } else {
-            for lane in (0..L).filter(|&lane| accepted[lane].is_some()) {
-                for i in 0..N {
-                    y_old[i].set_lane(lane, y[i].lane(lane));
-                    y[i].set_lane(lane, y_new[i].lane(lane));
-                    f[i].set_lane(lane, f_new[i].lane(lane));
-                }
+            // The accepted lanes move on, blended into whole vectors. A loop: the compiler may
+            // leave an iterator's closure out of line, compiled without the caller's target
+            // features.
+            for i in 0..N {
+                y_old[i] = y_old[i].select(y[i], moved);
+                y[i] = y[i].select(y_new[i], moved);
+                f[i] = f[i].select(f_new[i], moved);
             }
         }
-        // A loop: the compiler may leave an iterator's closure out of line, compiled without
-        // the caller's target features.
         let mut finite = u32::MAX;
         for i in 0..N {
             finite &= y[i].finite_lanes() & f[i].finite_lanes();
@@ -272,6 +271,41 @@ pub fn integrate_lanes<S, E, O, V, const N: usize, const M: usize, const L: usiz
     }
 }
 
+/// The numbers [`integrate_in_lanes`] holds its lanes in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum LaneNumbers {
+    /// Four lanes in [`Lanes`] arrays, on any processor.
+    Portable,
+    /// Four lanes in one AVX register per state component (x86-64 with AVX).
+    Avx,
+}
+
+impl LaneNumbers {
+    /// Every kind.
+    #[cfg(test)]
+    pub(crate) const ALL: [LaneNumbers; 2] = [LaneNumbers::Portable, LaneNumbers::Avx];
+
+    /// The fastest this processor has.
+    pub(crate) fn fastest() -> Self {
+        if LaneNumbers::Avx.available() {
+            LaneNumbers::Avx
+        } else {
+            LaneNumbers::Portable
+        }
+    }
+
+    /// Whether this processor has them.
+    pub(crate) fn available(self) -> bool {
+        match self {
+            LaneNumbers::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            LaneNumbers::Avx => std::is_x86_feature_detected!("avx"),
+            #[cfg(not(target_arch = "x86_64"))]
+            LaneNumbers::Avx => false,
+        }
+    }
+}
+
 /// [`integrate_lanes`] with four lanes, in the numbers that suit the processor: on x86-64 with
 /// AVX one 256-bit register per state component, the whole integrator compiled for AVX;
 /// otherwise [`Lanes`] arrays. The results are the same either way, those of
@@ -285,12 +319,31 @@ pub fn integrate_four_lanes<S, E, O, const N: usize, const M: usize>(
     E: EventFunctions<N, M>,
     O: Observer<N>,
 {
-    #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx") {
+    integrate_in(LaneNumbers::fastest(), problems, options, done);
+}
+
+/// [`integrate_four_lanes`] in the lanes of `numbers`, which the processor must have
+/// ([`LaneNumbers::available`]).
+pub(crate) fn integrate_in<S, E, O, const N: usize, const M: usize>(
+    numbers: LaneNumbers,
+    problems: impl IntoIterator<Item = LaneProblem<S, E, O, N>>,
+    options: Options,
+    done: impl FnMut(LaneProblem<S, E, O, N>, Result<Solution<N>, OdeError>),
+) where
+    S: LaneSystem<N, 4>,
+    E: EventFunctions<N, M>,
+    O: Observer<N>,
+{
+    assert!(
+        numbers.available(),
+        "the processor has no {numbers:?} lanes"
+    );
+    match numbers {
         // SAFETY: the processor has AVX.
-        return unsafe { super::avx::integrate(problems, options, done) };
+        #[cfg(target_arch = "x86_64")]
+        LaneNumbers::Avx => unsafe { super::avx::integrate(problems, options, done) },
+        _ => integrate_lanes::<S, E, O, Lanes<4>, N, M, 4>(problems, options, done),
     }
-    integrate_lanes::<S, E, O, Lanes<4>, N, M, 4>(problems, options, done)
 }
 
 /// The dense output of lane `lane`'s accepted step from `t_old` to `t_new`, built through the

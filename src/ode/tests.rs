@@ -499,16 +499,21 @@ fn in_portable_lanes<S: LaneSystem<2, L> + Clone, const L: usize>(
     })
 }
 
-/// [`in_lockstep`] through [`integrate_four_lanes`]: the processor's own vectors (AVX registers
-/// where it has AVX).
-fn in_four_lanes<S: LaneSystem<2, 4> + Clone>(
+/// [`in_lockstep`] through [`integrate_in`] with the lanes of `numbers`.
+fn in_lanes_of<S: LaneSystem<2, 4> + Clone>(
+    numbers: LaneNumbers,
     problems: &[Problem<S>],
     guards: &Crossings<2>,
     options: Options,
 ) -> Vec<Outcome> {
     in_lockstep(problems, guards, |queue, done| {
-        integrate_four_lanes(queue, options, done)
+        integrate_in(numbers, queue, options, done)
     })
+}
+
+/// The lanes this processor has ([`integrate_four_lanes`] runs the widest).
+fn available_lanes() -> impl Iterator<Item = LaneNumbers> {
+    LaneNumbers::ALL.into_iter().filter(|n| n.available())
 }
 
 impl<const N: usize> Observer<N> for (usize, Recorder) {
@@ -565,14 +570,18 @@ fn problems_in_lockstep_end_with_the_bits_they_end_with_alone() {
         bits(&in_portable_lanes::<_, 4>(&problems[..2], &guards, options)),
         bits(&alone[..2])
     );
-    assert_eq!(
-        bits(&in_four_lanes(&problems, &guards, options)),
-        bits(&alone)
-    );
-    assert_eq!(
-        bits(&in_four_lanes(&problems[..2], &guards, options)),
-        bits(&alone[..2])
-    );
+    for numbers in available_lanes() {
+        assert_eq!(
+            bits(&in_lanes_of(numbers, &problems, &guards, options)),
+            bits(&alone),
+            "{numbers:?}"
+        );
+        assert_eq!(
+            bits(&in_lanes_of(numbers, &problems[..2], &guards, options)),
+            bits(&alone[..2]),
+            "{numbers:?}"
+        );
+    }
 }
 
 #[test]
@@ -612,10 +621,13 @@ fn a_lane_that_blows_up_ends_as_it_does_alone_beside_finite_lanes() {
             "{alone:?}"
         );
         assert!(ended(Result::is_ok) >= 3, "{alone:?}");
-        assert_eq!(
-            bits(&in_four_lanes(&problems, &guards, options)),
-            bits(&alone)
-        );
+        for numbers in available_lanes() {
+            assert_eq!(
+                bits(&in_lanes_of(numbers, &problems, &guards, options)),
+                bits(&alone),
+                "{numbers:?}"
+            );
+        }
         assert_eq!(
             bits(&in_portable_lanes::<_, 3>(&problems, &guards, options)),
             bits(&alone)

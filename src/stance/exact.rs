@@ -103,8 +103,8 @@
 use crate::error::SlipError;
 use crate::model::{CartesianState, LiftoffRule, PolarState, SlipParams};
 use crate::ode::{
-    integrate, integrate_four_lanes, Arithmetic, DenseOutput, Direction, Event, EventFunctions,
-    EventHit, LaneProblem, LaneSystem, LaneVector, Observer, OdeError, OdeSystem, Options,
+    integrate, integrate_in, Arithmetic, DenseOutput, Direction, Event, EventFunctions, EventHit,
+    LaneNumbers, LaneProblem, LaneSystem, LaneVector, Observer, OdeError, OdeSystem, Options,
     Solution,
 };
 use crate::stance::{LiftoffResult, NoLiftoff, PathResult, StanceMap, StanceResult};
@@ -370,8 +370,18 @@ impl ExactStance {
     /// The liftoff of every stance of `stances`, in order: the results of
     /// [`StanceMap::liftoff`] on each, to the last bit. Lossless stances
     /// ([`SlipParams::is_lossless`]) are integrated [`LANES`] at a time in lockstep
-    /// ([`integrate_four_lanes`]); the others one at a time.
+    /// ([`crate::ode::integrate_four_lanes`]); the others one at a time.
     pub fn liftoffs(&self, stances: &[(SlipParams, PolarState)]) -> Vec<LiftoffResult> {
+        self.liftoffs_in(LaneNumbers::fastest(), stances)
+    }
+
+    /// [`ExactStance::liftoffs`] with the lossless stances in the lanes of `numbers` (which
+    /// the processor must have).
+    fn liftoffs_in(
+        &self,
+        numbers: LaneNumbers,
+        stances: &[(SlipParams, PolarState)],
+    ) -> Vec<LiftoffResult> {
         let mut out: Vec<Option<LiftoffResult>> = std::iter::repeat_with(|| None)
             .take(stances.len())
             .collect();
@@ -397,14 +407,19 @@ impl ExactStance {
             guards: stance.guards,
             observer: (index, stance),
         });
-        integrate_four_lanes(problems, self.options, |problem: LaneStance, solution| {
-            let (index, stance) = problem.observer;
-            out[index] = Some(
-                solution
-                    .map(|solution| stance.result(&solution))
-                    .map_err(SlipError::from),
-            );
-        });
+        integrate_in(
+            numbers,
+            problems,
+            self.options,
+            |problem: LaneStance, solution| {
+                let (index, stance) = problem.observer;
+                out[index] = Some(
+                    solution
+                        .map(|solution| stance.result(&solution))
+                        .map_err(SlipError::from),
+                );
+            },
+        );
         out.into_iter()
             .map(|r| r.expect("every stance has its result"))
             .collect()
@@ -1191,6 +1206,57 @@ mod tests {
             matches!(e, SlipError::Ode(OdeError::StepLimit { .. })),
             "{e:?}"
         );
+    }
+
+    #[test]
+    fn stances_in_every_kind_of_lanes_end_with_the_bits_they_end_with_alone() {
+        // A grid over the paper's body, speeds, apex heights and touchdown angles (some of
+        // which fall), through each kind of lanes this processor has (the portable arrays on
+        // every one) against the scalar integrator, stance by stance.
+        let mut touchdowns = Vec::new();
+        for stiffness in [20.0, 300.0, 500.0, 700.0, 900.0] {
+            let params = SlipParams::paper(stiffness).unwrap();
+            for speed in [2.0, 3.5, 5.0, 6.5, 8.0] {
+                for height in [1.05, 1.2, 1.4] {
+                    for angle in [0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 0.9] {
+                        let apex = ApexState::new(height, speed).unwrap();
+                        if let Ok(td) = crate::flight::apex_to_touchdown(&params, &apex, angle) {
+                            touchdowns.push((params, td.state));
+                        }
+                    }
+                }
+            }
+        }
+        assert!(touchdowns.len() > 250, "{} touchdowns", touchdowns.len());
+        let exact = ExactStance::default();
+        let alone: Vec<LiftoffResult> = touchdowns
+            .iter()
+            .map(|(params, td)| exact.liftoff(params, td))
+            .collect();
+        let outcomes = |results: &[LiftoffResult]| {
+            let mut lifted = 0;
+            for r in results {
+                lifted += usize::from(r.as_ref().is_ok_and(|r| r.liftoff().is_some()));
+            }
+            (lifted, results.len() - lifted)
+        };
+        let (lifted, other) = outcomes(&alone);
+        assert!(
+            lifted > 100 && other > 0,
+            "{lifted} lift off, {other} do not"
+        );
+        for numbers in LaneNumbers::ALL.into_iter().filter(|n| n.available()) {
+            let together = exact.liftoffs_in(numbers, &touchdowns);
+            // `{:?}` of an `f64` is the shortest text that reads back to it: the same bits.
+            for (i, (a, b)) in alone.iter().zip(&together).enumerate() {
+                assert_eq!(
+                    format!("{a:?}"),
+                    format!("{b:?}"),
+                    "{numbers:?}: {:?}",
+                    touchdowns[i]
+                );
+            }
+        }
     }
 
     #[test]
