@@ -17,7 +17,7 @@ use super::{EventFunctions, Observer, OdeError, Options, Solution};
 use std::arch::x86_64::{
     __m256d, _mm256_add_pd, _mm256_andnot_pd, _mm256_blendv_pd, _mm256_cmp_pd, _mm256_div_pd,
     _mm256_loadu_pd, _mm256_max_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_set1_pd,
-    _mm256_sqrt_pd, _mm256_sub_pd, _CMP_LT_OQ, _CMP_UNORD_Q,
+    _mm256_sqrt_pd, _mm256_sub_pd, _CMP_LE_OQ, _CMP_LT_OQ, _CMP_UNORD_Q,
 };
 use std::ops::{Add, Div, Mul, Sub};
 
@@ -72,6 +72,14 @@ impl Arithmetic for Avx4 {
             let max = _mm256_max_pd(other.0, self.0);
             let self_nan = _mm256_cmp_pd::<_CMP_UNORD_Q>(self.0, self.0);
             Avx4(_mm256_blendv_pd(max, other.0, self_nan))
+        }
+    }
+    #[inline(always)]
+    fn value_where_at_most(self, bound: Self, value: Self) -> Self {
+        // An ordered comparison: false where either is NaN, as `<=` is. SAFETY: as in `splat`.
+        unsafe {
+            let at_most = _mm256_cmp_pd::<_CMP_LE_OQ>(self.0, bound.0);
+            Avx4(_mm256_blendv_pd(self.0, value.0, at_most))
         }
     }
 }
@@ -196,6 +204,11 @@ mod tests {
                     ("sqrt", a.sqrt().lane(i), x.sqrt()),
                     ("abs", a.abs().lane(i), x.abs()),
                     ("splat", Avx4::splat(x).lane(i), x),
+                    (
+                        "value_where_at_most",
+                        a.value_where_at_most(b, Avx4::splat(7.0)).lane(i),
+                        x.value_where_at_most(y, 7.0),
+                    ),
                 ];
                 for (op, lanes, scalar) in cases {
                     assert!(

@@ -204,13 +204,11 @@ pub(super) fn error_sums<T: Arithmetic, const N: usize>(
 
 /// The error norm of the 8(5,3) pair in `dop853.f` from [`error_sums`], scaled so that `≤ 1`
 /// is acceptable.
-#[inline]
-pub(super) fn error_norm(n: usize, h: f64, err5: f64, err3: f64) -> f64 {
-    let mut deno = err5 + 0.01 * err3;
-    if deno <= 0.0 {
-        deno = 1.0;
-    }
-    h.abs() * err5 * (1.0 / (n as f64 * deno)).sqrt()
+#[inline(always)]
+pub(super) fn error_norm<T: Arithmetic>(n: usize, h: T, err5: T, err3: T) -> T {
+    let one = T::splat(1.0);
+    let deno = (err5 + T::splat(0.01) * err3).value_where_at_most(T::splat(0.0), one);
+    h.abs() * err5 * (one / (T::splat(n as f64) * deno)).sqrt()
 }
 
 /// The coefficients of the dense output of the step of size `h` from `y_old` to `y` (Hairer's

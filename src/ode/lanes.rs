@@ -23,6 +23,9 @@ pub trait Arithmetic:
     fn abs(self) -> Self;
     /// The larger of the two ([`f64::max`] lane by lane).
     fn max(self, other: Self) -> Self;
+    /// `value` where this number is at most `bound`, this number elsewhere (NaN included),
+    /// lane by lane.
+    fn value_where_at_most(self, bound: Self, value: Self) -> Self;
 }
 
 impl Arithmetic for f64 {
@@ -41,6 +44,14 @@ impl Arithmetic for f64 {
     #[inline(always)]
     fn max(self, other: Self) -> Self {
         f64::max(self, other)
+    }
+    #[inline(always)]
+    fn value_where_at_most(self, bound: Self, value: Self) -> Self {
+        if self <= bound {
+            value
+        } else {
+            self
+        }
     }
 }
 
@@ -105,6 +116,12 @@ impl<const L: usize> Arithmetic for Lanes<L> {
     #[inline(always)]
     fn max(self, other: Self) -> Self {
         self.map2(other, f64::max)
+    }
+    #[inline(always)]
+    fn value_where_at_most(self, bound: Self, value: Self) -> Self {
+        Lanes(std::array::from_fn(|i| {
+            self.0[i].value_where_at_most(bound.0[i], value.0[i])
+        }))
     }
 }
 

@@ -10,7 +10,8 @@
 //! busy until the queue runs dry.
 //!
 //! The expensive part of a step, the stage sums and the right-hand side, runs on all lanes at
-//! once; the scalar bookkeeping (step control, events) runs per lane. Each lane performs the
+//! once, and so do the error norms and the moves of the accepted lanes' states; the rest of the
+//! bookkeeping (the controller's verdict, events) runs per lane. Each lane performs the
 //! scalar integrator's operations in the same order ([`super::Arithmetic`]), so every problem
 //! ends with the same bits as [`super::integrate`] gives it alone; the tests check this.
 //! [`integrate_four_lanes`] chooses the lanes' numbers for the processor: AVX registers where
@@ -159,13 +160,13 @@ pub fn integrate_lanes<S, E, O, V, const N: usize, const M: usize, const L: usiz
         k[0] = f;
         let end = step_stages(system, tv, &y, hv, &mut k);
         let (err5, err3) = error_sums(&options, &y, &end, &k);
+        let err = error_norm(N, hv, err5, err3);
         let y_new = end.y;
         let mut accepted = [None; L];
         for (lane, slot) in slots.iter_mut().enumerate() {
             let Some(s) = slot else { continue };
             s.evaluations += STAGES - 1;
-            let err = error_norm(N, h[lane], err5.lane(lane), err3.lane(lane));
-            match verdict(err, h[lane], s.rejected) {
+            match verdict(err.lane(lane), h[lane], s.rejected) {
                 Verdict::Accept { h_new, .. } => accepted[lane] = Some(h_new),
                 Verdict::Reject { h_new } => {
                     s.rejected = true;
