@@ -275,12 +275,17 @@ struct Recorder {
     samples: Vec<(f64, [f64; 4])>,
 }
 
+/// The deepest bottom so far, `(t, z)`: `bottom`, or `hit` where it is a deeper one.
+fn record_bottom(bottom: &mut Option<(f64, [f64; 4])>, hit: &EventHit<4>) {
+    let r2 = |z: &[f64; 4]| z[0] * z[0] + z[1] * z[1];
+    if hit.index == BOTTOM && bottom.is_none_or(|(_, z)| r2(&hit.y) < r2(&z)) {
+        *bottom = Some((hit.t, hit.y));
+    }
+}
+
 impl Observer<4> for Recorder {
     fn event(&mut self, hit: &EventHit<4>) {
-        let r2 = |z: &[f64; 4]| z[0] * z[0] + z[1] * z[1];
-        if hit.index == BOTTOM && self.bottom.is_none_or(|(_, z)| r2(&hit.y) < r2(&z)) {
-            self.bottom = Some((hit.t, hit.y));
-        }
+        record_bottom(&mut self.bottom, hit);
     }
 
     fn wants_steps(&self) -> bool {
@@ -385,7 +390,7 @@ impl ExactStance {
         let mut out: Vec<Option<LiftoffResult>> = std::iter::repeat_with(|| None)
             .take(stances.len())
             .collect();
-        let mut queue = Vec::with_capacity(stances.len());
+        let mut integrated = Vec::with_capacity(stances.len());
         for (index, (params, touchdown)) in stances.iter().enumerate() {
             if !params.is_lossless() {
                 out[index] = Some(self.run(params, touchdown, None).map(|run| run.result));
@@ -393,29 +398,38 @@ impl ExactStance {
             }
             match Stance::start(params, touchdown, None, self.shallow_tolerance()) {
                 Ok(Start::Done(run)) => out[index] = Some(Ok(run.result)),
-                Ok(Start::Integrate(stance)) => queue.push((index, stance)),
+                Ok(Start::Integrate(stance)) => integrated.push((index, stance)),
                 Err(e) => out[index] = Some(Err(e)),
             }
         }
-        let problems = queue.into_iter().map(|(index, stance)| LaneProblem {
-            t0: 0.0,
-            y0: stance.z0,
-            t_end: stance.t_max,
-            system: Spring {
-                kappa: stance.dynamics.kappa,
-            },
-            guards: stance.guards,
-            observer: (index, stance),
-        });
+        // A lane's problem carries only the stance's number and its bottom: the lanes move
+        // their problems in and out, and the stance itself stays here.
+        let problems = integrated
+            .iter()
+            .enumerate()
+            .map(|(number, (_, stance))| LaneProblem {
+                t0: 0.0,
+                y0: stance.z0,
+                t_end: stance.t_max,
+                system: Spring {
+                    kappa: stance.dynamics.kappa,
+                },
+                guards: stance.guards,
+                observer: LaneRecorder {
+                    stance: number,
+                    bottom: None,
+                },
+            });
         integrate_in(
             numbers,
             problems,
             self.options,
             |problem: LaneStance, solution| {
-                let (index, stance) = problem.observer;
-                out[index] = Some(
+                let LaneRecorder { stance, bottom } = problem.observer;
+                let (index, stance) = &integrated[stance];
+                out[*index] = Some(
                     solution
-                        .map(|solution| stance.result(&solution))
+                        .map(|solution| stance.result(&solution, bottom))
                         .map_err(SlipError::from),
                 );
             },
@@ -426,8 +440,15 @@ impl ExactStance {
     }
 }
 
-/// A stance as a problem for the lockstep integrator, with its position in the batch.
-type LaneStance = LaneProblem<Spring<f64>, Guards, (usize, Stance), 4>;
+/// A stance as a problem for the lockstep integrator.
+type LaneStance = LaneProblem<Spring<f64>, Guards, LaneRecorder, 4>;
+
+/// What a lane records of its stance: the deepest bottom (a lane's stance is not sampled).
+struct LaneRecorder {
+    /// The stance's place among those integrated.
+    stance: usize,
+    bottom: Option<(f64, [f64; 4])>,
+}
 
 /// Declares `fn` as written and, on x86-64, the same body compiled for AVX, chosen at run time
 /// when the processor has it. Only the register width changes: the operations are the same
@@ -484,18 +505,9 @@ enum Start {
     Integrate(Stance),
 }
 
-/// The recorder of one lane: the stance's own, whose events the lane reports.
-impl Observer<4> for (usize, Stance) {
+impl Observer<4> for LaneRecorder {
     fn event(&mut self, hit: &EventHit<4>) {
-        self.1.recorder.event(hit);
-    }
-
-    fn wants_steps(&self) -> bool {
-        self.1.recorder.wants_steps()
-    }
-
-    fn step(&mut self, dense: &DenseOutput<4>, until: f64) {
-        self.1.recorder.step(dense, until);
+        record_bottom(&mut self.bottom, hit);
     }
 }
 
@@ -717,7 +729,7 @@ impl Stance {
             .bottom
             .map(|(t, z)| (t * time_unit, PolarState::from_cartesian(&to_physical(&z))));
         ExactRun {
-            result: self.result(&solution),
+            result: self.result(&solution, self.recorder.bottom),
             bottom,
             samples,
             steps: solution.steps,
@@ -725,9 +737,10 @@ impl Stance {
         }
     }
 
-    /// The stance map's result of the integration's `solution`: [`Stance::finish`]'s, without
-    /// the rest of the run (for the bottom only its leg length, not its whole polar state).
-    fn result(&self, solution: &Solution<4>) -> StanceResult {
+    /// The stance map's result of the integration's `solution` with the deepest `bottom`
+    /// `(t, z)` it passed: [`Stance::finish`]'s, without the rest of the run (for the bottom
+    /// only its leg length, not its whole polar state).
+    fn result(&self, solution: &Solution<4>, bottom: Option<(f64, [f64; 4])>) -> StanceResult {
         let (l0, time_unit, speed_unit) = units(&self.params);
         let to_physical = physical(l0, speed_unit);
         match solution.terminal_event.map(|e| e.index) {
@@ -738,7 +751,7 @@ impl Stance {
                     liftoff.length = l0;
                 }
                 // The bottom's leg length, as `PolarState::from_cartesian` has it.
-                let bottom_length = self.recorder.bottom.map(|(_, z)| {
+                let bottom_length = bottom.map(|(_, z)| {
                     let c = to_physical(&z);
                     c.x.hypot(c.y)
                 });
