@@ -188,24 +188,62 @@ pub(crate) fn push_opt(out: &mut Vec<u8>, v: Option<f64>) {
 
 /// `text` as `text.parse::<f64>()` reads it, bit for bit and with the same errors.
 ///
-/// A plain decimal (an optional `-`, at most 19 digits with at most one `.`) is the integer `w` of its digits divided by `10^n`, `n`
-/// the digits after the point: one exact 128-bit integer division by `5^n` gives the 64
-/// leading bits of the quotient and whether any bit below them is set, which is all that
-/// correct rounding needs. Anything else (exponents, more digits, `inf`, a `+`, errors) goes
-/// to `str::parse`.
+/// A plain decimal (an optional `-`, at most 19 digits with at most one `.`) is the integer `w`
+/// of its digits divided by `10^n`, `n` the digits after the point. Up to 2^53, `w` and
+/// `10^n` are exact `f64`s and one division rounds correctly (Clinger's fast path); above,
+/// a multiplication by a 64-bit reciprocal of `5^n` and one correction step give the 64
+/// leading bits of `w / 5^n` and whether any bit below them is set, which is all that correct
+/// rounding needs. Anything else (exponents, more digits, `inf`, a `+`, errors) goes to
+/// `str::parse`.
 pub(crate) fn parse_f64(text: &str) -> Result<f64, std::num::ParseFloatError> {
     parse_plain(text.as_bytes()).map_or_else(|| text.parse(), Ok)
 }
 
-/// `5^n` for the digits after the point that [`parse_plain`] takes.
-const POWERS_OF_FIVE: [u64; 20] = {
-    let mut p = [1u64; 20];
+/// Most digits [`parse_plain`] takes: `u64` holds any 19.
+const MAX_DIGITS: usize = 19;
+
+/// `10^n` for `n` up to [`MAX_DIGITS`], exact in `f64` (up to `10^22` are).
+const POWERS_OF_TEN: [f64; MAX_DIGITS + 1] = {
+    let mut p = [1.0; MAX_DIGITS + 1];
     let mut i = 1;
     while i < p.len() {
-        p[i] = 5 * p[i - 1];
+        p[i] = 10.0 * p[i - 1];
         i += 1;
     }
     p
+};
+
+/// `5^n` shifted left to its top bit (`F`, in `[2^63, 2^64)`), the shift, and the reciprocal
+/// `⌊(2^127 − 1) / F⌋`, for `n` up to [`MAX_DIGITS`].
+struct ScaledFive {
+    five: u64,
+    shift: u32,
+    reciprocal: u64,
+}
+
+/// [`ScaledFive`] of each `n`.
+const SCALED_FIVES: [ScaledFive; MAX_DIGITS + 1] = {
+    let mut table = [const {
+        ScaledFive {
+            five: 0,
+            shift: 0,
+            reciprocal: 0,
+        }
+    }; MAX_DIGITS + 1];
+    let mut five = 1u64;
+    let mut n = 0;
+    while n < table.len() {
+        let shift = five.leading_zeros();
+        let scaled = five << shift;
+        table[n] = ScaledFive {
+            five: scaled,
+            shift,
+            reciprocal: ((u128::MAX >> 1) / scaled as u128) as u64,
+        };
+        five *= 5;
+        n += 1;
+    }
+    table
 };
 
 /// The digits of `bytes` from `i` on appended to `w` (wrapping: the caller checks their
@@ -265,28 +303,42 @@ pub(crate) fn parse_plain(bytes: &[u8]) -> Option<f64> {
     };
     // A number needs a digit; `u64` holds 19.
     let count = int_end - start + n;
-    if count == 0 || count >= POWERS_OF_FIVE.len() {
+    if count == 0 || count > MAX_DIGITS {
         return None;
     }
-    if w == 0 {
-        return Some(if negative { -0.0 } else { 0.0 });
+    if w <= 1 << 53 {
+        let v = w as f64 / POWERS_OF_TEN[n];
+        return Some(if negative { -v } else { v });
     }
-    // w / 10^n = w / 5^n · 2^-n. Shifted so that the quotient has 63 or 64 bits: w ≥ 2^lw and
-    // 5^n < 2^(l5 + 1) give a quotient ≥ 2^62, w < 2^(lw + 1) and 5^n ≥ 2^l5 one < 2^64, and
-    // the dividend has at most 64 + l5 ≤ 127 bits.
-    let five = POWERS_OF_FIVE[n];
-    let (lw, l5) = (63 - w.leading_zeros(), 63 - five.leading_zeros());
-    let shift = 63 + l5 - lw;
-    let dividend = u128::from(w) << shift;
-    let quotient = (dividend / u128::from(five)) as u64;
-    let inexact = dividend != u128::from(quotient) * u128::from(five);
+    // w / 10^n = w / 5^n · 2^-n, and with both scaled to their top bit (`W`, `F`), the
+    // quotient `Q = ⌊W·2^63 / F⌋` has 63 or 64 bits (W/F lies in (1/2, 2)). `R = ⌊(2^127 − 1)
+    // / F⌋` falls short of `2^127 / F` by at most 1, so `W·R / 2^64` falls short of
+    // `W·2^63 / F` by less than `W / 2^64 < 1`: its integer part is `Q` or `Q − 1`, and the
+    // remainder tells which.
+    let ScaledFive {
+        five,
+        shift: five_shift,
+        reciprocal,
+    } = SCALED_FIVES[n];
+    let w_shift = w.leading_zeros();
+    let scaled = w << w_shift;
+    let dividend = u128::from(scaled) << 63;
+    let mut quotient = ((u128::from(scaled) * u128::from(reciprocal)) >> 64) as u64;
+    let mut remainder = dividend - u128::from(quotient) * u128::from(five);
+    if remainder >= u128::from(five) {
+        quotient += 1;
+        remainder -= u128::from(five);
+    }
+    let inexact = remainder != 0;
     let lz = quotient.leading_zeros();
     let q = quotient << lz;
     // 53 bits of mantissa, a rounding bit and the rest; ties to even.
     let mut mantissa = q >> 11;
     let half = (q >> 10) & 1 == 1;
     let below_half = q & 0x3ff != 0 || inexact;
-    let mut exponent = 11 - (shift + lz) as i32 - n as i32;
+    // The value is `Q·2^(five_shift − w_shift − 63 − n)` (`w_shift`, `five_shift` the shifts
+    // that scaled w and 5^n), and `mantissa` is `Q·2^(lz − 11)`.
+    let mut exponent = five_shift as i32 - w_shift as i32 - 63 - n as i32 + 11 - lz as i32;
     if half && (below_half || mantissa & 1 == 1) {
         mantissa += 1;
         if mantissa == 1 << 53 {
@@ -294,7 +346,7 @@ pub(crate) fn parse_plain(bytes: &[u8]) -> Option<f64> {
             exponent += 1;
         }
     }
-    // The value is mantissa · 2^exponent, between 10^-19 and 2^64: always a normal f64.
+    // The value is mantissa · 2^exponent, between 2^53 · 10^-19 and 2^64: always a normal f64.
     let biased = (exponent + 52 + 1023) as u64;
     let bits = u64::from(negative) << 63 | biased << 52 | (mantissa & ((1 << 52) - 1));
     Some(f64::from_bits(bits))
@@ -425,6 +477,27 @@ mod tests {
         assert!(lengths.iter().any(|&n| n >= 16), "{lengths:?}");
     }
 
+    /// The digits of `odd · 2^e` exactly, and how many of them are after the point.
+    fn exact_decimal(odd: u64, e: i32) -> (String, usize) {
+        if e >= 0 {
+            return ((u128::from(odd) << e).to_string(), 0);
+        }
+        // odd · 2^e = odd · 5^-e / 10^-e: multiply the digits (least significant first) by 5.
+        let mut digits: Vec<u8> = odd.to_string().bytes().rev().map(|b| b - b'0').collect();
+        for _ in 0..-e {
+            let mut carry = 0;
+            for d in &mut digits {
+                let x = *d * 5 + carry;
+                (*d, carry) = (x % 10, x / 10);
+            }
+            if carry > 0 {
+                digits.push(carry);
+            }
+        }
+        let text = digits.iter().rev().map(|d| char::from(b'0' + d)).collect();
+        (text, (-e) as usize)
+    }
+
     fn check_parse(text: &str) {
         let ours = parse_f64(text);
         let std = text.parse::<f64>();
@@ -496,6 +569,18 @@ mod tests {
             "1.99999999999999989",
             "1.999999999999999889",
             "1.9999999999999998889776975374843459",
+            // Each side of 2^53, where one division of exact operands stops being enough.
+            "9007199254740992",
+            "9007199254740993",
+            "900719925474099.2",
+            "900719925474099.3",
+            "0.9007199254740992",
+            "0.9007199254740993",
+            "-0.09007199254740993",
+            // The largest 19-digit integer part and fraction.
+            "9999999999999999999",
+            "0.9999999999999999999",
+            "-.9999999999999999999",
         ] {
             check_parse(text);
         }
@@ -579,6 +664,34 @@ mod tests {
             };
             for end in 1..=text.len() {
                 check_parse(&text[..end]);
+            }
+        }
+
+        /// Decimals of 16 to 19 significant digits next to halfway points between neighbouring
+        /// f64 (the halfway point cut to that many digits, and one unit of its last digit less
+        /// and more), in the ranges of study data and beyond: the bits below the quotient's 64
+        /// decide their rounding.
+        #[test]
+        fn parses_as_str_parse_next_to_halfway_points(
+            m in (1u64 << 52)..(1u64 << 53), e in -70i32..12, digits in 16usize..20,
+        ) {
+            let (exact, point) = exact_decimal(2 * m + 1, e - 1);
+            let cut = digits.min(exact.len());
+            let prefix: u64 = exact[..cut].parse().unwrap();
+            for candidate in [prefix - 1, prefix, prefix + 1] {
+                let text = candidate.to_string();
+                // The candidate's digits in place of the exact value's first `cut`, the point
+                // as many digits from the end as in the exact value less those cut off.
+                let after = point as i64 - (exact.len() - cut) as i64;
+                let text = if after <= 0 {
+                    format!("{text}{}", "0".repeat((-after) as usize))
+                } else {
+                    let padded = format!("{text:0>width$}", width = after as usize + 1);
+                    let (int, frac) = padded.split_at(padded.len() - after as usize);
+                    format!("{int}.{frac}")
+                };
+                check_parse(&text);
+                check_parse(&format!("-{text}"));
             }
         }
 
