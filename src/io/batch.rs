@@ -749,11 +749,8 @@ fn push_field(out: &mut Vec<u8>, field: &[u8]) {
 /// and the line break.
 fn push_result(out: &mut Vec<u8>, result: &RowResult) {
     out.extend_from_slice(result.outcome.as_bytes());
-    for &v in &result.values {
-        out.push(b',');
-        // Shortest representation that round-trips exactly.
-        super::number::push_opt(out, v);
-    }
+    // Shortest representations that round-trip exactly.
+    super::number::push_cells(out, &result.values);
     out.push(b',');
     push_field(out, result.message.as_bytes());
     out.push(b'\n');

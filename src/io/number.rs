@@ -186,6 +186,26 @@ pub(crate) fn push_opt(out: &mut Vec<u8>, v: Option<f64>) {
     }
 }
 
+/// Appends a comma and the text of each of `values` (nothing for `None`). A value with the
+/// bits of the one before it (a step's next apex speed is its liftoff's horizontal velocity,
+/// which flight conserves) is copied from there instead of formatted again.
+pub(crate) fn push_cells(out: &mut Vec<u8>, values: &[Option<f64>]) {
+    let mut previous: Option<(u64, std::ops::Range<usize>)> = None;
+    for &v in values {
+        out.push(b',');
+        let Some(v) = v else {
+            previous = None;
+            continue;
+        };
+        let start = out.len();
+        match &previous {
+            Some((bits, text)) if *bits == v.to_bits() => out.extend_from_within(text.clone()),
+            _ => push_f64(out, v),
+        }
+        previous = Some((v.to_bits(), start..out.len()));
+    }
+}
+
 /// `text` as `text.parse::<f64>()` reads it, bit for bit and with the same errors.
 ///
 /// A plain decimal (an optional `-`, at most 19 digits with at most one `.`) is the integer `w`
@@ -496,6 +516,42 @@ mod tests {
         }
         let text = digits.iter().rev().map(|d| char::from(b'0' + d)).collect();
         (text, (-e) as usize)
+    }
+
+    /// Cells as [`push_f64`] writes them one by one, repeated values among them (also 0 and
+    /// -0, which are equal but not the same bits, and NaN, which is not equal to itself).
+    #[test]
+    fn cells_are_written_as_one_by_one() {
+        let values = [
+            Some(7.007043862624983),
+            Some(7.007043862624983),
+            Some(7.007043862624983),
+            None,
+            Some(7.007043862624983),
+            Some(0.0),
+            Some(-0.0),
+            Some(-0.0),
+            Some(f64::NAN),
+            Some(f64::NAN),
+            Some(1.5),
+            None,
+            None,
+            Some(1.5),
+            Some(2.5),
+        ];
+        for len in 0..=values.len() {
+            for start in 0..len {
+                let values = &values[start..len];
+                let mut ours = b"ok".to_vec();
+                push_cells(&mut ours, values);
+                let mut expected = b"ok".to_vec();
+                for &v in values {
+                    expected.push(b',');
+                    push_opt(&mut expected, v);
+                }
+                assert_eq!(ours, expected, "{values:?}");
+            }
+        }
     }
 
     fn check_parse(text: &str) {
