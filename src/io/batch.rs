@@ -210,6 +210,29 @@ fn trim(cell: &str) -> &str {
     }
 }
 
+/// Cell `index` of `row` when it is not a plain decimal: empty (`None`), a number in another
+/// form, or malformed. Out of line, so that the plain decimals of data files take no call.
+#[cold]
+#[inline(never)]
+fn other_cell(
+    rows: &Chunk,
+    row: usize,
+    index: usize,
+    name: &str,
+) -> Result<Option<f64>, SlipError> {
+    let text = trim(rows.field(row, index));
+    if text.is_empty() {
+        return Ok(None);
+    }
+    super::number::parse_f64(text)
+        .map(Some)
+        .map_err(|_| SlipError::MalformedInput {
+            line: rows.rows[row].line,
+            column: name.to_string(),
+            message: format!("{text:?} is not a number"),
+        })
+}
+
 /// Where each input column is.
 struct Layout {
     required: [usize; 4],
@@ -282,21 +305,9 @@ impl Layout {
         let text = |index: Option<usize>| index.map_or("", |i| trim(rows.field(row, i)));
         // A plain decimal needs no trimming, and its bytes no check of char boundaries.
         let plain = |index: usize| super::number::parse_plain(rows.field_bytes(row, index));
-        let cell = |index: usize, name: &str| -> Result<Option<f64>, SlipError> {
-            if let Some(v) = plain(index) {
-                return Ok(Some(v));
-            }
-            let text = text(Some(index));
-            if text.is_empty() {
-                return Ok(None);
-            }
-            super::number::parse_f64(text)
-                .map(Some)
-                .map_err(|_| SlipError::MalformedInput {
-                    line,
-                    column: name.to_string(),
-                    message: format!("{text:?} is not a number"),
-                })
+        let cell = |index: usize, name: &str| match plain(index) {
+            Some(v) => Ok(Some(v)),
+            None => other_cell(rows, row, index, name),
         };
         let loss = |i: usize| self.losses[i].map_or(Ok(None), |index| cell(index, LOSS_COLUMNS[i]));
         let mut losses = *defaults;
@@ -321,7 +332,12 @@ impl Layout {
         }
         let mut out = [0.0; 7];
         for (i, (&index, name)) in self.required.iter().zip(REQUIRED_COLUMNS).enumerate() {
-            out[i] = cell(index, name)?.ok_or_else(|| SlipError::MalformedInput {
+            // The cell's plain decimal here, not in a call of `cell`: four of every row's cells.
+            let value = match plain(index) {
+                Some(v) => Some(v),
+                None => other_cell(rows, row, index, name)?,
+            };
+            out[i] = value.ok_or_else(|| SlipError::MalformedInput {
                 line,
                 column: name.to_string(),
                 message: "empty cell in a required column".into(),
