@@ -392,8 +392,9 @@ struct ChunkRow {
     start: usize,
     /// A field holds a comma, quote or line break, so the fields must be quoted on output.
     quoted: bool,
-    /// What is wrong with the row read leniently.
-    flaw: Option<SlipError>,
+    /// What is wrong with the row read leniently; boxed, as it is rare and the row is moved
+    /// and read for every row.
+    flaw: Option<Box<SlipError>>,
 }
 
 impl Chunk {
@@ -462,7 +463,7 @@ impl Chunk {
             // The `csv` crate checks the width before the encoding; the lenient reading looks
             // at the encoding first.
             if lenient {
-                flaw = not_utf8.or(ragged);
+                flaw = not_utf8.or(ragged).map(Box::new);
             } else if let Some(e) = ragged.or(not_utf8) {
                 return Err(e);
             }
