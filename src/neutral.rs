@@ -238,91 +238,20 @@ impl NeutralSearch {
     pub fn feed(&mut self, step: Result<Step, SlipError>) {
         let x = self.asked;
         let defect = symmetry_defect(step, x);
-        self.phase = match std::mem::replace(&mut self.phase, Phase::Done(None)) {
-            Phase::SeedStart { range, start } => match defect {
-                Err(e) => Phase::Done(Some(Err(e))),
-                Ok(None) => Self::scan_of(range),
-                Ok(Some(0.0)) => Phase::Done(Some(Ok(Neutral::Angle(start)))),
-                // f rises through the root: it lies above the seed where f < 0.
-                Ok(Some(f0)) => Phase::Secant {
-                    range,
-                    x0: start,
-                    f0,
-                    x1: start + SEED_STEP.copysign(-f0),
-                    tries: 0,
+        self.phase = match (
+            std::mem::replace(&mut self.phase, Phase::Done(None)),
+            defect,
+        ) {
+            (Phase::Done(_), _) => panic!("a finished neutral-angle search was fed a step"),
+            (
+                Phase::Polish {
+                    mut brent,
+                    a,
+                    b,
+                    fallback,
                 },
-            },
-            Phase::Secant {
-                range,
-                x0,
-                f0,
-                x1,
-                tries,
-            } => match defect {
-                Err(e) => Phase::Done(Some(Err(e))),
-                Ok(None) => Self::scan_of(range),
-                Ok(Some(0.0)) => Phase::Done(Some(Ok(Neutral::Angle(x1)))),
-                Ok(Some(f1)) if f1.signum() != f0.signum() => {
-                    let (lo, hi) = if x0 < x1 {
-                        ((x0, f0), (x1, f1))
-                    } else {
-                        ((x1, f1), (x0, f0))
-                    };
-                    if lo.1 < 0.0 {
-                        Self::polish(lo, hi, Some(range))
-                    } else {
-                        // A root where f falls: not the neutral angle.
-                        Self::scan_of(range)
-                    }
-                }
-                Ok(Some(f1)) => {
-                    // Past the secant's root by half a step again, to bracket it; never
-                    // farther than a scan step, and always onward.
-                    let secant = -f1 * (x1 - x0) / (f1 - f0);
-                    let step = if secant.is_finite() && secant.signum() == (x1 - x0).signum() {
-                        1.5 * secant
-                    } else {
-                        2.0 * (x1 - x0)
-                    };
-                    Phase::Secant {
-                        range,
-                        x0: x1,
-                        f0: f1,
-                        x1: x1 + step.clamp(-SCAN_STEP, SCAN_STEP),
-                        tries: tries + 1,
-                    }
-                }
-            },
-            Phase::Scan {
-                range,
-                k,
-                previous,
-                lifted_off,
-            } => match defect {
-                Err(e) => Phase::Done(Some(Err(e))),
-                Ok(None) => Phase::Scan {
-                    range,
-                    k: k + 1,
-                    previous: None,
-                    lifted_off,
-                },
-                Ok(Some(0.0)) => Phase::Done(Some(Ok(Neutral::Angle(x)))),
-                Ok(Some(f)) => match previous {
-                    Some((a, fa)) if fa < 0.0 && f > 0.0 => Self::polish((a, fa), (x, f), None),
-                    _ => Phase::Scan {
-                        range,
-                        k: k + 1,
-                        previous: Some((x, f)),
-                        lifted_off: true,
-                    },
-                },
-            },
-            Phase::Polish {
-                mut brent,
-                a,
-                b,
-                fallback,
-            } => {
+                defect,
+            ) => {
                 // Where the stance does not lift off (or fails), f is undefined: Brent stops.
                 let (value, undefined_at) = match defect {
                     Ok(Some(v)) => (v, None),
@@ -338,7 +267,92 @@ impl NeutralSearch {
                     Err(_) => Self::unpolished(a, b, undefined_at, fallback),
                 }
             }
-            Phase::Done(_) => panic!("a finished neutral-angle search was fed a step"),
+            // Before Brent's method, a failed step is the answer, and so is an exact root.
+            (_, Err(e)) => Phase::Done(Some(Err(e))),
+            (_, Ok(Some(0.0))) => Phase::Done(Some(Ok(Neutral::Angle(x)))),
+            (Phase::SeedStart { range, .. } | Phase::Secant { range, .. }, Ok(None)) => {
+                Self::scan_of(range)
+            }
+            // f rises through the root: it lies above the seed where f < 0.
+            (Phase::SeedStart { range, start }, Ok(Some(f0))) => Phase::Secant {
+                range,
+                x0: start,
+                f0,
+                x1: start + SEED_STEP.copysign(-f0),
+                tries: 0,
+            },
+            (
+                Phase::Secant {
+                    range, x0, f0, x1, ..
+                },
+                Ok(Some(f1)),
+            ) if f1.signum() != f0.signum() => {
+                let (lo, hi) = if x0 < x1 {
+                    ((x0, f0), (x1, f1))
+                } else {
+                    ((x1, f1), (x0, f0))
+                };
+                if lo.1 < 0.0 {
+                    Self::polish(lo, hi, Some(range))
+                } else {
+                    // A root where f falls: not the neutral angle.
+                    Self::scan_of(range)
+                }
+            }
+            (
+                Phase::Secant {
+                    range,
+                    x0,
+                    f0,
+                    x1,
+                    tries,
+                },
+                Ok(Some(f1)),
+            ) => {
+                // Past the secant's root by half a step again, to bracket it; never
+                // farther than a scan step, and always onward.
+                let secant = -f1 * (x1 - x0) / (f1 - f0);
+                let step = if secant.is_finite() && secant.signum() == (x1 - x0).signum() {
+                    1.5 * secant
+                } else {
+                    2.0 * (x1 - x0)
+                };
+                Phase::Secant {
+                    range,
+                    x0: x1,
+                    f0: f1,
+                    x1: x1 + step.clamp(-SCAN_STEP, SCAN_STEP),
+                    tries: tries + 1,
+                }
+            }
+            (
+                Phase::Scan {
+                    range,
+                    k,
+                    lifted_off,
+                    ..
+                },
+                Ok(None),
+            ) => Phase::Scan {
+                range,
+                k: k + 1,
+                previous: None,
+                lifted_off,
+            },
+            (
+                Phase::Scan {
+                    range, k, previous, ..
+                },
+                Ok(Some(f)),
+            ) => match previous {
+                Some((a, fa)) if fa < 0.0 && f > 0.0 => Self::polish((a, fa), (x, f), None),
+                _ => Phase::Scan {
+                    range,
+                    k: k + 1,
+                    previous: Some((x, f)),
+                    lifted_off: true,
+                },
+            },
         };
     }
 
