@@ -105,48 +105,51 @@ impl Brent {
         if self.evaluations_left == 0 {
             return BrentStep::Root(self.b);
         }
+        // The textbook's variables, written back with the next point.
         let Self {
-            a,
-            fa,
-            b,
-            fb,
-            c,
-            fc,
-            d,
-            e,
+            mut a,
+            mut fa,
+            mut b,
+            mut fb,
+            mut c,
+            mut fc,
+            mut d,
+            mut e,
+            tolerance,
             ..
-        } = self;
+        } = *self;
         if fb.signum() == fc.signum() {
-            *c = *a;
-            *fc = *fa;
-            *d = *b - *a;
-            *e = *d;
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
         }
         if fc.abs() < fb.abs() {
-            *a = *b;
-            *b = *c;
-            *c = *a;
-            *fa = *fb;
-            *fb = *fc;
-            *fc = *fa;
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
         }
-        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * self.tolerance;
-        let xm = 0.5 * (*c - *b);
-        if xm.abs() <= tol1 || *fb == 0.0 {
-            self.root = Some(*b);
-            return BrentStep::Root(*b);
+        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tolerance;
+        let xm = 0.5 * (c - b);
+        if xm.abs() <= tol1 || fb == 0.0 {
+            // The search is over: the bracket is not needed again.
+            self.root = Some(b);
+            return BrentStep::Root(b);
         }
         if e.abs() >= tol1 && fa.abs() > fb.abs() {
-            let s = *fb / *fa;
+            let s = fb / fa;
             let (mut p, mut q) = if a == c {
                 // Secant step.
                 (2.0 * xm * s, 1.0 - s)
             } else {
                 // Inverse quadratic interpolation.
-                let q = *fa / *fc;
-                let r = *fb / *fc;
+                let q = fa / fc;
+                let r = fb / fc;
                 (
-                    s * (2.0 * xm * q * (q - r) - (*b - *a) * (r - 1.0)),
+                    s * (2.0 * xm * q * (q - r) - (b - a) * (r - 1.0)),
                     (q - 1.0) * (r - 1.0) * (s - 1.0),
                 )
             };
@@ -155,25 +158,23 @@ impl Brent {
             } else {
                 p = -p;
             }
-            if 2.0 * p < 3.0 * xm * q - (tol1 * q).abs() && p < (0.5 * *e * q).abs() {
-                *e = *d;
-                *d = p / q;
+            if 2.0 * p < 3.0 * xm * q - (tol1 * q).abs() && p < (0.5 * e * q).abs() {
+                e = d;
+                d = p / q;
             } else {
-                *d = xm;
-                *e = *d;
+                d = xm;
+                e = d;
             }
         } else {
-            *d = xm;
-            *e = *d;
+            d = xm;
+            e = d;
         }
-        *a = *b;
-        *fa = *fb;
-        *b += if d.abs() > tol1 {
-            *d
-        } else {
-            tol1.copysign(xm)
-        };
-        BrentStep::Evaluate(*b)
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
+        (self.a, self.fa, self.b, self.fb) = (a, fa, b, fb);
+        (self.c, self.fc, self.d, self.e) = (c, fc, d, e);
+        BrentStep::Evaluate(b)
     }
 
     /// The function's value at the point [`Brent::next_point`] asked for; errors when it is not
