@@ -119,19 +119,21 @@ fn each_text_pixel(
     mut draw: impl FnMut(i32, i32, f32),
 ) {
     let scaled = font.as_scaled(size as f32);
+    let scale = scaled.scale();
     GLYPHS.with(|cache| {
         let mut cache = cache.borrow_mut();
         let mut x_shift = 0f32;
         let mut prev = None;
         for c in text.chars() {
-            if let Some(pc) = prev {
-                x_shift += scaled.kern(scaled.glyph_id(pc), scaled.glyph_id(c));
+            let id = scaled.glyph_id(c);
+            if let Some(prev) = prev {
+                x_shift += scaled.kern(prev, id);
             }
-            prev = Some(c);
+            prev = Some(id);
             let glyph = cache
                 .entry((c, (size as f32).to_bits()))
                 .or_insert_with(|| {
-                    scaled.outline_glyph(scaled.scaled_glyph(c)).map(|q| {
+                    scaled.outline_glyph(id.with_scale(scale)).map(|q| {
                         let mut pixels = Vec::new();
                         q.draw(|x, y, coverage| {
                             // An uncovered pixel blends with alpha 0: nothing to draw.
@@ -151,7 +153,7 @@ fn each_text_pixel(
                     draw(gx + x, gy + glyph.y_shift, coverage);
                 }
             }
-            x_shift += scaled.h_advance(scaled.glyph_id(c));
+            x_shift += scaled.h_advance(id);
         }
     })
 }
