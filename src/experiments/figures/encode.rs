@@ -78,7 +78,9 @@ fn paeth(a: u8, b: u8, c: u8) -> u8 {
     }
 }
 
-/// The Paeth residuals of `row` below `above` (rows of equal length) into `out`.
+/// The Paeth residuals of `row` below `above` (rows of equal length, at least one pixel:
+/// [`encode_rgb`]'s are, the png crate refusing a zero width before any row is filtered) into
+/// `out`.
 fn paeth_filter(above: &[u8], row: &[u8], out: &mut [u8]) {
     let len = row.len();
     let residual = |i: usize| {
@@ -89,12 +91,6 @@ fn paeth_filter(above: &[u8], row: &[u8], out: &mut [u8]) {
         };
         row[i].wrapping_sub(paeth(a, above[i], c))
     };
-    if len <= PIXEL {
-        for i in 0..len {
-            out[i] = residual(i);
-        }
-        return;
-    }
     for i in 0..PIXEL {
         out[i] = residual(i);
     }
@@ -166,7 +162,7 @@ mod tests {
 
     #[test]
     fn the_file_is_the_png_crates_paeth_fast_file() {
-        for (width, height) in [(1, 3), (2, 2), (12, 9), (40, 30), (1000, 20)] {
+        for (width, height) in [(1, 1), (1, 3), (2, 2), (12, 9), (40, 30), (1000, 20)] {
             let size = (width as u32, height as u32);
             let pixels = image(width, height);
             let mut ours = Vec::new();
@@ -180,6 +176,34 @@ mod tests {
                 "{width}×{height} decodes to other pixels"
             );
         }
+    }
+
+    #[test]
+    fn a_shorter_row_filters_to_the_first_residuals_of_the_longer() {
+        // Each residual depends only on the bytes at and before it, so every length from one
+        // pixel on, ending inside a block or between blocks, gives a prefix of the full row's
+        // residuals (which the file test checks against the png crate).
+        let pixels = image(40, 8);
+        let row_len = 40 * PIXEL;
+        for (above, row) in pixels
+            .chunks_exact(row_len)
+            .zip(pixels.chunks_exact(row_len).skip(1))
+        {
+            let mut full = vec![0; row_len];
+            paeth_filter(above, row, &mut full);
+            for len in PIXEL..row_len {
+                let mut out = vec![0; len];
+                paeth_filter(&above[..len], &row[..len], &mut out);
+                assert_eq!(out, full[..len], "a row of {len} bytes");
+            }
+        }
+    }
+
+    #[test]
+    fn an_image_without_width_is_the_png_crates_error_before_any_row_is_filtered() {
+        // Rows of zero bytes, shorter than the pixel the filter starts with.
+        let err = encode_rgb(&[], (0, 2), Vec::new()).unwrap_err();
+        assert!(err.to_string().contains("Zero width"), "{err}");
     }
 
     #[test]
