@@ -272,7 +272,7 @@ pub fn integrate_lanes<S, E, O, V, const N: usize, const M: usize, const L: usiz
     }
 }
 
-/// The numbers [`integrate_in_lanes`] holds its lanes in.
+/// The numbers [`integrate_four_lanes`] holds its lanes in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum LaneNumbers {
     /// Four lanes in [`Lanes`] arrays, on any processor.

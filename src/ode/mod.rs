@@ -45,9 +45,8 @@ use crate::math::brent::brent;
 pub use dop853::{DenseOutput, Dop853};
 pub use error::OdeError;
 pub use lanes::{Arithmetic, LaneVector, Lanes};
-pub(crate) use lockstep::integrate_in;
-pub(crate) use lockstep::LaneNumbers;
 pub use lockstep::{integrate_four_lanes, integrate_lanes, LaneProblem, LaneSystem};
+pub(crate) use lockstep::{integrate_in, LaneNumbers};
 
 /// A first-order system `y' = f(t, y)` with `N` components, over numbers `T`: `f64` for one
 /// problem, [`LaneVector`]s for several integrated in lockstep ([`integrate_lanes`]).
