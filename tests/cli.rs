@@ -150,6 +150,77 @@ fn map_output_does_not_depend_on_threads_or_chunking() {
     assert_eq!(reference.iter().filter(|&&b| b == b'\n').count(), 701);
 }
 
+/// An output that is a link keeps the link and gets its file replaced; one that is a named pipe
+/// (like a device such as `/dev/null`) is written into and stays what it was; `--resume` into
+/// a pipe is refused.
+#[test]
+fn map_writes_through_links_and_into_pipes_without_replacing_them() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("in.csv");
+    std::fs::write(
+        &input,
+        "apex_height,apex_speed,touchdown_angle,stiffness\n1.2,3,0.25,500\n",
+    )
+    .unwrap();
+    let input = input.to_str().unwrap();
+    let expected = map_stdin(&["--quiet"], &std::fs::read(input).unwrap()).stdout;
+    let results = dir.path().join("results.csv");
+    std::fs::write(&results, "old").unwrap();
+    let link = dir.path().join("latest.csv");
+    std::os::unix::fs::symlink("results.csv", &link).unwrap();
+    let out = slipmap(
+        &["map", "--input", input, "--output", link.to_str().unwrap()],
+        None,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(std::fs::read(&results).unwrap(), expected);
+
+    let pipe = dir.path().join("pipe");
+    assert!(Command::new("mkfifo")
+        .arg(&pipe)
+        .status()
+        .unwrap()
+        .success());
+    let reader = {
+        let pipe = pipe.clone();
+        std::thread::spawn(move || std::fs::read(pipe).unwrap())
+    };
+    let out = slipmap(
+        &["map", "--input", input, "--output", pipe.to_str().unwrap()],
+        None,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let kind = std::fs::symlink_metadata(&pipe).unwrap().file_type();
+    assert!(kind.is_fifo(), "the pipe is still a pipe");
+    assert_eq!(reader.join().unwrap(), expected);
+    let out = slipmap(
+        &[
+            "map",
+            "--input",
+            input,
+            "--output",
+            pipe.to_str().unwrap(),
+            "--resume",
+        ],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stderr(&out).contains("--resume needs regular files"),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(
+        files_in(dir.path()),
+        ["in.csv", "latest.csv", "pipe", "results.csv"]
+    );
+}
+
 /// Each malformed input exits with status 1, names line and column, and leaves no output.
 #[test]
 fn malformed_files_fail_cleanly() {

@@ -69,7 +69,10 @@ pub fn run(args: MapArgs) -> Result<()> {
         spec.name()
     );
     let progress = super::progress::counter(args.quiet, "rows");
-    if args.input.as_os_str() != "-" && !to_stdout {
+    // A device or a pipe as the output (`/dev/null`) is written as it comes: it has no chunks
+    // to keep and must not be replaced by a file.
+    let in_place = to_stdout || AtomicFile::writes_in_place(&args.output);
+    if args.input.as_os_str() != "-" && !in_place {
         let summary = resumable::map_file(
             &*map,
             &spec,
@@ -86,7 +89,7 @@ pub fn run(args: MapArgs) -> Result<()> {
     }
     anyhow::ensure!(
         !args.resume,
-        "--resume needs files for both --input and --output (not '-')"
+        "--resume needs regular files for both --input and --output (not '-', a device or a pipe)"
     );
     let input: Box<dyn Read> = if args.input.as_os_str() == "-" {
         Box::new(std::io::stdin().lock())

@@ -1,4 +1,4 @@
-use std::fs::File;
+use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
@@ -8,10 +8,15 @@ use crate::error::SlipError;
 /// place by [`AtomicFile::commit`]: readers never see a half-written file, and an interrupted
 /// or failed run leaves no file at the destination.
 ///
+/// A destination that is a symbolic link keeps the link: the file it points to is replaced.
+/// A destination that exists and is not a regular file (a device such as `/dev/null`, a named
+/// pipe) is written in place, since there is no file to replace and a rename would remove it.
+///
 /// Dropping it without committing removes the temporary file.
 pub struct AtomicFile {
     destination: PathBuf,
-    temporary: PathBuf,
+    /// The temporary file and the path it is renamed to; `None` when writing in place.
+    replace: Option<(PathBuf, PathBuf)>,
     writer: Option<BufWriter<File>>,
 }
 
@@ -58,27 +63,46 @@ pub(crate) fn io_error(path: &Path, err: impl IoSource) -> SlipError {
 impl AtomicFile {
     /// Opens a temporary file for `destination` in the same directory.
     pub fn create(destination: impl AsRef<Path>) -> Result<Self, SlipError> {
-        let destination = destination.as_ref();
-        let directory = destination.parent().unwrap_or(Path::new(""));
-        Self::create_in(destination, directory)
+        Self::open(destination.as_ref(), None)
     }
 
     /// Opens a temporary file for `destination` in `directory`, which must be on the same file
     /// system: a directory that a killed run's leftovers are cleared from (a chunk directory),
     /// so that they do not stay beside the outputs.
     pub fn create_in(destination: impl AsRef<Path>, directory: &Path) -> Result<Self, SlipError> {
-        let destination = destination.as_ref().to_path_buf();
-        let name = destination
-            .file_name()
-            .ok_or_else(|| io_error(&destination, "not a file name"))?
-            .to_string_lossy();
-        let temporary = directory.join(format!(".{name}.partial-{}", std::process::id()));
-        let file = File::create(&temporary).map_err(|e| io_error(&temporary, e))?;
+        Self::open(destination.as_ref(), Some(directory))
+    }
+
+    /// The temporary file in `directory`, or beside the file the destination names.
+    fn open(destination: &Path, directory: Option<&Path>) -> Result<Self, SlipError> {
+        let (file, replace) = if Self::writes_in_place(destination) {
+            let file = OpenOptions::new()
+                .write(true)
+                .open(destination)
+                .map_err(|e| io_error(destination, e))?;
+            (file, None)
+        } else {
+            let path = follow_links(destination)?;
+            let name = path
+                .file_name()
+                .ok_or_else(|| io_error(destination, "not a file name"))?
+                .to_string_lossy();
+            let directory = directory.unwrap_or(path.parent().unwrap_or(Path::new("")));
+            let temporary = directory.join(format!(".{name}.partial-{}", std::process::id()));
+            let file = File::create(&temporary).map_err(|e| io_error(&temporary, e))?;
+            (file, Some((temporary, path)))
+        };
         Ok(AtomicFile {
-            destination,
-            temporary,
+            destination: destination.to_path_buf(),
+            replace,
             writer: Some(BufWriter::new(file)),
         })
+    }
+
+    /// Whether `destination` exists and is not a regular file (a device such as `/dev/null`, a
+    /// named pipe), which is written in place instead of replaced.
+    pub fn writes_in_place(destination: &Path) -> bool {
+        std::fs::metadata(destination).is_ok_and(|m| !m.is_file())
     }
 
     /// The final path.
@@ -101,15 +125,35 @@ impl AtomicFile {
 
     fn finish(mut self, sync: bool) -> Result<(), SlipError> {
         let writer = self.writer.take().expect("present until commit");
+        let written = self.replace.as_ref().map_or(&self.destination, |(t, _)| t);
         let file = writer
             .into_inner()
-            .map_err(|e| io_error(&self.temporary, e.into_error()))?;
+            .map_err(|e| io_error(written, e.into_error()))?;
+        let Some((temporary, path)) = &self.replace else {
+            return Ok(());
+        };
         if sync {
-            file.sync_all().map_err(|e| io_error(&self.temporary, e))?;
+            file.sync_all().map_err(|e| io_error(temporary, e))?;
         }
-        std::fs::rename(&self.temporary, &self.destination)
-            .map_err(|e| io_error(&self.destination, e))
+        std::fs::rename(temporary, path).map_err(|e| io_error(&self.destination, e))
     }
+}
+
+/// `path` with the symbolic links it ends in followed, so that the rename replaces the file a
+/// link points to and not the link.
+pub(super) fn follow_links(path: &Path) -> Result<PathBuf, SlipError> {
+    let mut path = path.to_path_buf();
+    // Linux follows at most 40 links in one lookup.
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&path) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let target = std::fs::read_link(&path).map_err(|e| io_error(&path, e))?;
+                path = path.parent().unwrap_or(Path::new("")).join(target);
+            }
+            _ => return Ok(path),
+        }
+    }
+    Err(io_error(&path, "too many levels of symbolic links"))
 }
 
 impl Write for AtomicFile {
@@ -127,9 +171,9 @@ impl Write for AtomicFile {
 
 impl Drop for AtomicFile {
     fn drop(&mut self) {
-        if self.writer.take().is_some() {
+        if let (Some(_), Some((temporary, _))) = (self.writer.take(), &self.replace) {
             // Best effort: the temporary file is ours and incomplete.
-            let _ = std::fs::remove_file(&self.temporary);
+            let _ = std::fs::remove_file(temporary);
         }
     }
 }
@@ -152,5 +196,78 @@ mod tests {
         drop(g);
         let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
         assert_eq!(names.len(), 1, "only out.csv remains");
+    }
+
+    #[test]
+    fn a_link_is_kept_and_its_file_replaced() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("results.csv");
+        std::fs::write(&file, "old").unwrap();
+        let link = dir.path().join("latest.csv");
+        std::os::unix::fs::symlink("results.csv", &link).unwrap();
+        let mut f = AtomicFile::create(&link).unwrap();
+        f.write_all(b"new").unwrap();
+        f.commit().unwrap();
+        assert!(std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "new");
+        // A link to a file not there yet makes the file.
+        let dangling = dir.path().join("next.csv");
+        std::os::unix::fs::symlink(dir.path().join("made.csv"), &dangling).unwrap();
+        let mut g = AtomicFile::create(&dangling).unwrap();
+        g.write_all(b"made").unwrap();
+        g.commit().unwrap();
+        assert_eq!(
+            std::fs::read_to_string(dir.path().join("made.csv")).unwrap(),
+            "made"
+        );
+        assert!(std::fs::symlink_metadata(&dangling)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+    }
+
+    #[test]
+    fn a_named_pipe_is_written_in_place() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = tempfile::tempdir().unwrap();
+        let pipe = dir.path().join("pipe");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&pipe)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        // Opened for reading and writing, the pipe opens without waiting for a writer, and the
+        // output's writes do not wait for a reader.
+        let mut ends = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(&pipe)
+            .unwrap();
+        let mut f = AtomicFile::create(&pipe).unwrap();
+        f.write_all(b"a,b\n").unwrap();
+        f.commit().unwrap();
+        let kind = std::fs::symlink_metadata(&pipe).unwrap().file_type();
+        assert!(kind.is_fifo(), "the pipe is still a pipe");
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(names.len(), 1, "no temporary file was made");
+        let mut read = [0; 4];
+        std::io::Read::read_exact(&mut ends, &mut read).unwrap();
+        assert_eq!(&read, b"a,b\n");
+    }
+
+    #[test]
+    fn a_directory_is_refused_with_its_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let Err(e) = AtomicFile::create(dir.path()) else {
+            panic!("a directory opened as an output file");
+        };
+        assert!(
+            e.to_string().contains(&dir.path().display().to_string()),
+            "{e}"
+        );
+        assert!(dir.path().is_dir());
     }
 }

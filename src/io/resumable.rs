@@ -10,9 +10,11 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::atomic::follow_links;
 use super::batch::{map_chunks, BatchOptions, BatchSink, BatchSummary, OnMalformed};
 use super::checkpoint::{open_chunk_dir, read_json, write_chunk};
 use super::io_error;
+use super::AtomicFile;
 use crate::error::SlipError;
 use crate::model::Losses;
 use crate::stance::StanceMap;
@@ -97,7 +99,9 @@ impl BatchSink for Rows<'_> {
 ///
 /// With `resume`, the chunks an interrupted run with the same input, method and chunk size
 /// finished are kept and not recomputed; the final file is identical to an uninterrupted
-/// run's. A malformed input leaves nothing behind.
+/// run's. A malformed input leaves nothing behind. `output` must be a regular file or not
+/// exist yet (a symbolic link to one is followed); write a device or a pipe with
+/// [`super::batch::map_csv`].
 pub fn map_file<M: StanceMap + ?Sized>(
     map: &M,
     method: &impl Serialize,
@@ -107,6 +111,12 @@ pub fn map_file<M: StanceMap + ?Sized>(
     resume: bool,
     on_chunk: &mut dyn FnMut(u64),
 ) -> Result<BatchSummary, SlipError> {
+    if AtomicFile::writes_in_place(output) {
+        return Err(io_error(
+            output,
+            "not a regular file: the finished rows are renamed over the output",
+        ));
+    }
     let meta = std::fs::metadata(input).map_err(|e| io_error(input, e))?;
     let BatchOptions {
         chunk_rows,
@@ -128,6 +138,8 @@ pub fn map_file<M: StanceMap + ?Sized>(
         on_malformed,
         losses,
     };
+    // The chunks go beside the file a link points to, which the finished rows replace.
+    let output = &follow_links(output)?;
     let dir = chunk_dir(output);
     let resumed = open_chunk_dir(
         &dir,
