@@ -89,7 +89,7 @@ pub fn run(args: MapArgs) -> Result<()> {
     }
     anyhow::ensure!(
         !args.resume,
-        "--resume needs regular files for both --input and --output (not '-', a device or a pipe)"
+        "--resume needs regular files for both --input and --output (not '-', a device, a pipe or a directory)"
     );
     let input: Box<dyn Read> = if args.input.as_os_str() == "-" {
         Box::new(std::io::stdin().lock())

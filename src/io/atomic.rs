@@ -87,7 +87,10 @@ impl AtomicFile {
                 .file_name()
                 .ok_or_else(|| io_error(destination, "not a file name"))?
                 .to_string_lossy();
-            let directory = directory.unwrap_or(path.parent().unwrap_or(Path::new("")));
+            // Through a link the file may be on another file system than `directory`: the
+            // temporary file goes beside it, so that the rename stays on one.
+            let beside = path.parent().unwrap_or(Path::new(""));
+            let directory = directory.filter(|_| path == destination).unwrap_or(beside);
             let temporary = directory.join(format!(".{name}.partial-{}", std::process::id()));
             let file = File::create(&temporary).map_err(|e| io_error(&temporary, e))?;
             (file, Some((temporary, path)))
@@ -141,10 +144,10 @@ impl AtomicFile {
 
 /// `path` with the symbolic links it ends in followed, so that the rename replaces the file a
 /// link points to and not the link.
-pub(super) fn follow_links(path: &Path) -> Result<PathBuf, SlipError> {
-    let mut path = path.to_path_buf();
+pub(super) fn follow_links(given: &Path) -> Result<PathBuf, SlipError> {
+    let mut path = given.to_path_buf();
     // Linux follows at most 40 links in one lookup.
-    for _ in 0..40 {
+    for _ in 0..=40 {
         match std::fs::symlink_metadata(&path) {
             Ok(m) if m.file_type().is_symlink() => {
                 let target = std::fs::read_link(&path).map_err(|e| io_error(&path, e))?;
@@ -153,7 +156,7 @@ pub(super) fn follow_links(path: &Path) -> Result<PathBuf, SlipError> {
             _ => return Ok(path),
         }
     }
-    Err(io_error(&path, "too many levels of symbolic links"))
+    Err(io_error(given, "too many levels of symbolic links"))
 }
 
 impl Write for AtomicFile {
@@ -227,6 +230,13 @@ mod tests {
             .unwrap()
             .file_type()
             .is_symlink());
+        // Through a link, the temporary file goes beside the linked file (perhaps on another
+        // file system), not into the directory asked for.
+        let chunks = dir.path().join("chunks");
+        std::fs::create_dir(&chunks).unwrap();
+        let h = AtomicFile::create_in(&link, &chunks).unwrap();
+        assert!(std::fs::read_dir(&chunks).unwrap().next().is_none());
+        drop(h);
     }
 
     #[test]

@@ -332,7 +332,8 @@ impl Layout {
         }
         let mut out = [0.0; 7];
         for (i, (&index, name)) in self.required.iter().zip(REQUIRED_COLUMNS).enumerate() {
-            // The cell's plain decimal here, not in a call of `cell`: four of every row's cells.
+            // `cell` without its `Result` for the plain decimal: four of every row's cells, where
+            // going through `cell` costs about 130 instructions a row (callgrind).
             let value = match plain(index) {
                 Some(v) => Some(v),
                 None => other_cell(rows, row, index, name)?,

@@ -333,7 +333,7 @@ pub(crate) fn parse_plain(bytes: &[u8]) -> Option<f64> {
     // w / 10^n = w / 5^n · 2^-n, and with both scaled to their top bit (`W`, `F`), the
     // quotient `Q = ⌊W·2^63 / F⌋` has 63 or 64 bits (W/F lies in (1/2, 2)). `R = ⌊(2^127 − 1)
     // / F⌋` falls short of `2^127 / F` by at most 1, so `W·R / 2^64` falls short of
-    // `W·2^63 / F` by less than `W / 2^64 < 1`: its integer part is `Q` or `Q − 1`, and the
+    // `W·2^63 / F` by at most `W / 2^64 < 1`: its integer part is `Q` or `Q − 1`, and the
     // remainder tells which.
     let ScaledFive {
         five,

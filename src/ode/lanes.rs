@@ -140,7 +140,7 @@ impl<const L: usize> LaneVector<L> for Lanes<L> {
     }
     #[inline(always)]
     fn finite_lanes(self) -> u32 {
-        // The one check of the lane count (the AVX registers' four lanes fit in any case).
+        // The mask's bits, for the lanes' own use too (integrate_lanes checks any lane type).
         const { assert!(L <= 32, "at most 32 lanes in a 32-bit mask") };
         (0..L).fold(0, |mask, i| mask | (u32::from(self.0[i].is_finite()) << i))
     }

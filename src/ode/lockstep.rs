@@ -112,6 +112,8 @@ pub fn integrate_lanes<S, E, O, V, const N: usize, const M: usize, const L: usiz
     O: Observer<N>,
     V: LaneVector<L>,
 {
+    // The lanes that move on and the finite ones are bits of 32-bit masks, whatever `V` is.
+    const { assert!(L <= 32, "at most 32 lanes in a 32-bit mask") };
     let mut queue = problems.into_iter();
     let mut slots: [Option<Lane<S, E, O, N, M>>; L] = std::array::from_fn(|_| None);
     let mut system: Option<S::Lanes<V>> = None;

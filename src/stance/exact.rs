@@ -402,12 +402,12 @@ impl ExactStance {
                 Err(e) => out[index] = Some(Err(e)),
             }
         }
-        // A lane's problem carries only the stance's number and its bottom: the lanes move
+        // A lane's problem carries only the stance's place and its bottom: the lanes move
         // their problems in and out, and the stance itself stays here.
         let problems = integrated
             .iter()
             .enumerate()
-            .map(|(number, (_, stance))| LaneProblem {
+            .map(|(place, (_, stance))| LaneProblem {
                 t0: 0.0,
                 y0: stance.z0,
                 t_end: stance.t_max,
@@ -416,7 +416,7 @@ impl ExactStance {
                 },
                 guards: stance.guards,
                 observer: LaneRecorder {
-                    stance: number,
+                    place,
                     bottom: None,
                 },
             });
@@ -425,8 +425,8 @@ impl ExactStance {
             problems,
             self.options,
             |problem: LaneStance, solution| {
-                let LaneRecorder { stance, bottom } = problem.observer;
-                let (index, stance) = &integrated[stance];
+                let LaneRecorder { place, bottom } = problem.observer;
+                let (index, stance) = &integrated[place];
                 out[*index] = Some(
                     solution
                         .map(|solution| stance.result(&solution, bottom))
@@ -446,7 +446,7 @@ type LaneStance = LaneProblem<Spring<f64>, Guards, LaneRecorder, 4>;
 /// What a lane records of its stance: the deepest bottom (a lane's stance is not sampled).
 struct LaneRecorder {
     /// The stance's place among those integrated.
-    stance: usize,
+    place: usize,
     bottom: Option<(f64, [f64; 4])>,
 }
 
