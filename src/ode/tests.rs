@@ -516,6 +516,29 @@ fn available_lanes() -> impl Iterator<Item = LaneNumbers> {
     LaneNumbers::ALL.into_iter().filter(|n| n.available())
 }
 
+/// `problems` in three portable lanes and in every kind of four lanes the processor has end
+/// with the bits of `alone`, their outcomes one at a time.
+fn assert_lockstep_ends_as_alone<S>(
+    problems: &[Problem<S>],
+    guards: &Crossings<2>,
+    options: Options,
+    alone: &[Outcome],
+) where
+    S: LaneSystem<2, 3> + LaneSystem<2, 4> + Clone,
+{
+    assert_eq!(
+        bits(&in_portable_lanes::<_, 3>(problems, guards, options)),
+        bits(alone)
+    );
+    for numbers in available_lanes() {
+        assert_eq!(
+            bits(&in_lanes_of(numbers, problems, guards, options)),
+            bits(alone),
+            "{numbers:?}"
+        );
+    }
+}
+
 impl<const N: usize> Observer<N> for (usize, Recorder) {
     fn event(&mut self, hit: &EventHit<N>) {
         self.1.event(hit);
@@ -558,30 +581,8 @@ fn problems_in_lockstep_end_with_the_bits_they_end_with_alone() {
     assert!(alone
         .iter()
         .any(|(s, _)| s.as_ref().is_ok_and(|s| s.terminal_event.is_some())));
-    assert_eq!(
-        bits(&in_portable_lanes::<_, 4>(&problems, &guards, options)),
-        bits(&alone)
-    );
-    assert_eq!(
-        bits(&in_portable_lanes::<_, 3>(&problems, &guards, options)),
-        bits(&alone)
-    );
-    assert_eq!(
-        bits(&in_portable_lanes::<_, 4>(&problems[..2], &guards, options)),
-        bits(&alone[..2])
-    );
-    for numbers in available_lanes() {
-        assert_eq!(
-            bits(&in_lanes_of(numbers, &problems, &guards, options)),
-            bits(&alone),
-            "{numbers:?}"
-        );
-        assert_eq!(
-            bits(&in_lanes_of(numbers, &problems[..2], &guards, options)),
-            bits(&alone[..2]),
-            "{numbers:?}"
-        );
-    }
+    assert_lockstep_ends_as_alone(&problems, &guards, options, &alone);
+    assert_lockstep_ends_as_alone(&problems[..2], &guards, options, &alone[..2]);
 }
 
 #[test]
@@ -621,16 +622,6 @@ fn a_lane_that_blows_up_ends_as_it_does_alone_beside_finite_lanes() {
             "{alone:?}"
         );
         assert!(ended(Result::is_ok) >= 3, "{alone:?}");
-        for numbers in available_lanes() {
-            assert_eq!(
-                bits(&in_lanes_of(numbers, &problems, &guards, options)),
-                bits(&alone),
-                "{numbers:?}"
-            );
-        }
-        assert_eq!(
-            bits(&in_portable_lanes::<_, 3>(&problems, &guards, options)),
-            bits(&alone)
-        );
+        assert_lockstep_ends_as_alone(&problems, &guards, options, &alone);
     }
 }
