@@ -5,9 +5,9 @@ use plotters::prelude::*;
 
 use super::axes::{
     axis_range, cell_edges, chart, decades, linear_chart, linear_labels, log_axis, mesh, note,
-    positive_bounds, Y_LABEL_AREA,
+    positive_bounds,
 };
-use super::style::{legend, marker, px, stroke, upx, Look, Palette, Swatch, LINE, THIN};
+use super::style::{legend, marker, px, stroke, Look, Palette, Swatch, LINE, THIN};
 use super::{Chart, Drawn, Metric, Root, SummaryFigure};
 use crate::experiments::stats::Summary;
 
@@ -79,7 +79,7 @@ pub(super) fn draw_angle<DB: DrawingBackend>(
         }))
         .unwrap_or((0.1, 1.0));
         let y = log_axis((lo, hi));
-        let mut chart = chart(&area, x0..x1, y.range, upx(Y_LABEL_AREA))?;
+        let mut chart = chart(&area, x0..x1, y.range)?;
         mesh(&mut chart)
             .x_desc("θ_rel (rad)")
             .y_desc(metric.label())

@@ -19,8 +19,17 @@ pub(super) const Y_LABEL_AREA: u32 = 100;
 /// Tick labels asked of plotters on a linear axis.
 const LINEAR_LABELS: usize = 10;
 
-/// A chart with the shared margins and label areas on `area`.
+/// A chart with the shared margins and label areas on `area`, in backend pixels ([`upx`]).
 pub(super) fn chart<'a, DB: DrawingBackend, X: AsRangedCoord, Y: AsRangedCoord>(
+    area: &'a Root<DB>,
+    x: X,
+    y: Y,
+) -> Drawn<DB, Chart<'a, DB, X::CoordDescType, Y::CoordDescType>> {
+    chart_with_y_labels(area, x, y, upx(Y_LABEL_AREA))
+}
+
+/// [`chart`] with a y label area of its own, `y_label_area` backend pixels wide.
+pub(super) fn chart_with_y_labels<'a, DB: DrawingBackend, X: AsRangedCoord, Y: AsRangedCoord>(
     area: &'a Root<DB>,
     x: X,
     y: Y,
@@ -61,7 +70,7 @@ pub(super) fn linear_chart<'a, DB: DrawingBackend>(
     (x, y): (Range<f64>, Range<f64>),
     (x_desc, y_desc): (&str, &str),
 ) -> Drawn<DB, Chart<'a, DB, RangedCoordf64, RangedCoordf64>> {
-    let mut chart = chart(area, x.clone(), y.clone(), upx(Y_LABEL_AREA))?;
+    let mut chart = chart(area, x.clone(), y.clone())?;
     mesh(&mut chart)
         .x_desc(x_desc)
         .y_desc(y_desc)

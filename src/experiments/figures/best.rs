@@ -2,8 +2,8 @@
 
 use plotters::prelude::*;
 
-use super::axes::{axis_range, cell_edges, chart, linear_labels, mesh, Y_LABEL_AREA};
-use super::style::{legend, stroke, upx, Swatch, EMPTY};
+use super::axes::{axis_range, cell_edges, chart, linear_labels, mesh};
+use super::style::{legend, stroke, Swatch, EMPTY};
 use super::{Drawn, Metric, Root, SummaryFigure};
 
 pub(super) fn draw_best<DB: DrawingBackend>(
@@ -21,7 +21,7 @@ pub(super) fn draw_best<DB: DrawingBackend>(
     let (angles, stiffness) = (&s.grid.relative_angle, &s.grid.stiffness);
     let (x0, x1) = axis_range(angles);
     let (y0, y1) = axis_range(stiffness);
-    let mut chart = chart(&area, x0..x1, y0..y1, upx(Y_LABEL_AREA))?;
+    let mut chart = chart(&area, x0..x1, y0..y1)?;
     mesh(&mut chart)
         .x_desc("θ_rel (rad)")
         .y_desc("k (N/m)")

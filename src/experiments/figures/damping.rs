@@ -65,7 +65,7 @@ pub(super) fn draw_damping<DB: DrawingBackend>(
     let maxima: Vec<Vec<(f64, f64)>> = keys.iter().map(|k| points(s, k, |m| m.pe_ap.max)).collect();
     let range = decades(means.iter().chain(&maxima).flatten().map(|p| p.1));
     let y = log_axis(range.unwrap_or((0.1, 1.0)));
-    let mut errors = chart(&left, x0..x1, y.range, upx(Y_LABEL_AREA))?;
+    let mut errors = chart(&left, x0..x1, y.range)?;
     mesh(&mut errors)
         .x_desc("damping ratio ζ")
         .y_desc("PE_ap (%)")

@@ -7,8 +7,8 @@ use std::path::Path;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::axes::{cell_edges, chart, mesh, Y_LABEL_AREA};
-use super::style::{legend, stroke, titled, upx, Palette, Swatch, LINE};
+use super::axes::{cell_edges, chart, mesh};
+use super::style::{legend, stroke, titled, Palette, Swatch, LINE};
 use super::{register_dejavu, write_figure, Draw, Drawn, Root};
 use crate::error::SlipError;
 use crate::experiments::gaits::{GaitRecord, GaitsConfig};
@@ -158,7 +158,6 @@ fn gaits_chart<'a, DB: DrawingBackend>(
         area,
         range(&kilo(&config.grid.stiffness)),
         range(&config.grid.angle_of_attack_deg),
-        upx(Y_LABEL_AREA),
     )?;
     mesh(&mut chart)
         .x_desc("leg stiffness k (kN/m)")
@@ -289,12 +288,7 @@ fn draw_viability<DB: DrawingBackend>(
     ];
     let area = legend(root, &entries)?;
     let axes = &result.config.grid;
-    let mut chart = chart(
-        &area,
-        range(&axes.touchdown_angle_deg),
-        range(&axes.state),
-        upx(Y_LABEL_AREA),
-    )?;
+    let mut chart = chart(&area, range(&axes.touchdown_angle_deg), range(&axes.state))?;
     mesh(&mut chart)
         .x_desc("touchdown angle θ_td (° from the vertical)")
         .y_desc("normalised apex height s = m g y / E")

@@ -6,7 +6,7 @@ use std::path::Path;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-use super::axes::{chart, linear_labels, mesh, Y_LABEL_AREA};
+use super::axes::{chart, linear_labels, mesh};
 use super::style::{legend, marker, stroke, upx, Look, Swatch, COLORS, LINE, THIN, TRUTH};
 use super::{register_dejavu, write_figure, Drawn, Fig, Root};
 use crate::control::closed_loop::Trial;
@@ -126,7 +126,7 @@ fn panel<DB: DrawingBackend>(
     let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
     let pad = ((hi - lo) * 0.08).max(1e-3 * hi.abs().max(1.0));
     let y = lo - pad..hi + pad;
-    let mut c = chart(area, x.clone(), y.clone(), upx(Y_LABEL_AREA))?;
+    let mut c = chart(area, x.clone(), y.clone())?;
     let y_labels = linear_labels(&y);
     let x_labels = |v: &f64| format!("{v:.0}");
     let mut m = mesh(&mut c);

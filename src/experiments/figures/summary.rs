@@ -3,7 +3,7 @@
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
-use super::axes::{chart, decades, log_axis, mesh, note, MARGIN};
+use super::axes::{chart_with_y_labels, decades, log_axis, mesh, note, MARGIN};
 use super::style::{anchored, fpx, legend, marker, px, upx, Swatch, STATISTIC, TICK_TEXT};
 use super::{Drawn, Metric, Root, SummaryFigure};
 use crate::experiments::stats::Moments;
@@ -63,7 +63,7 @@ pub(super) fn draw_summary<DB: DrawingBackend>(
         );
         let (lo, hi) = range.unwrap_or((0.1, 100.0));
         let x = log_axis((lo, hi));
-        let mut chart = chart(&panel, x.range, -0.6..rows - 0.4, label_area)?;
+        let mut chart = chart_with_y_labels(&panel, x.range, -0.6..rows - 0.4, label_area)?;
         mesh(&mut chart)
             .x_desc(metric.label())
             .x_labels(x.labels)

@@ -6,9 +6,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::axes::{
-    chart, decades, linear_chart, linear_labels, log_axis, mesh, note, Y_LABEL_AREA,
-};
+use super::axes::{chart, decades, linear_chart, linear_labels, log_axis, mesh, note};
 use super::style::{legend, marker, stroke, upx, Look, Palette, Swatch, EMPTY, LINE, THIN, TRUTH};
 use super::{register_dejavu, write_figure, Drawn, Fig, Root};
 use crate::error::SlipError;
@@ -184,7 +182,7 @@ fn draw_over_roughness<DB: DrawingBackend>(
     let x = roughness_range(s);
     match quantity {
         Quantity::Success => {
-            let mut chart = chart(&area, x.clone(), -2.0..102.0, upx(Y_LABEL_AREA))?;
+            let mut chart = chart(&area, x.clone(), -2.0..102.0)?;
             mesh(&mut chart)
                 .x_desc("roughness (% of l0)")
                 .y_desc("trials completed (%)")
@@ -198,7 +196,7 @@ fn draw_over_roughness<DB: DrawingBackend>(
             let mm = |p: &PointSummary| p.rms_apex_error.map(|e| 1e3 * e);
             let (lo, hi) = decades(s.iter().filter_map(mm)).unwrap_or((0.1, 1.0));
             let y = log_axis((lo, hi));
-            let mut chart = chart(&area, x.clone(), y.range, upx(Y_LABEL_AREA))?;
+            let mut chart = chart(&area, x.clone(), y.range)?;
             mesh(&mut chart)
                 .x_desc("roughness (% of l0)")
                 .y_desc("RMS apex-height error (mm)")
@@ -281,7 +279,7 @@ fn draw_example<DB: DrawingBackend>(
     });
     let pad = ((h1 - h0) * 0.1).max(1e-3);
     let (h0, h1) = (h0 - pad, h1 + pad);
-    let mut lower = chart(&bottom, -0.5..n - 0.5, h0..h1, upx(Y_LABEL_AREA))?;
+    let mut lower = chart(&bottom, -0.5..n - 0.5, h0..h1)?;
     mesh(&mut lower)
         .x_desc("apex")
         .y_desc("apex height (m)")
