@@ -72,7 +72,7 @@ pub fn conditions_header(methods: &[String], damped: bool) -> Vec<String> {
 /// number, a name or empty, so none needs CSV quoting; numbers are the shortest decimals that
 /// parse back to the same bits. `damped` adds the damping ratio column.
 pub fn push_condition_row(out: &mut Vec<u8>, c: &Condition, damped: bool) {
-    use crate::io::number::push_opt;
+    use crate::io::number::{push_cells, push_opt};
     let t = c.truth;
     let next = t.and_then(|t| t.next_apex);
     let v = t.and_then(|t| t.liftoff_velocity);
@@ -98,14 +98,9 @@ pub fn push_condition_row(out: &mut Vec<u8>, c: &Condition, damped: bool) {
         out.push(b',');
         out.extend_from_slice(name.as_bytes());
     }
+    let [x, height, speed, vx, vy] = crate::io::next_apex_cells(next, v);
     let compression = t.and_then(|t| t.max_compression);
-    for x in crate::io::next_apex_cells(next, v)
-        .into_iter()
-        .chain([compression])
-    {
-        out.push(b',');
-        push_opt(out, x);
-    }
+    push_cells(out, &[x, height, speed, vx, vy, compression]);
     for r in &c.methods {
         out.push(b',');
         out.extend_from_slice(r.map_or("", |r| r.outcome.as_str()).as_bytes());
