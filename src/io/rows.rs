@@ -233,53 +233,56 @@ fn split_line(bytes: &[u8], fields: &mut Vec<Range<usize>>) -> (Option<usize>, b
     let mut i = 0;
     // Every byte read so far OR-ed together (the last block may reach past the line).
     let mut seen = 0u64;
-    #[cfg(target_arch = "x86_64")]
-    while let Some(block) = bytes.get(i..i + 16) {
-        use std::arch::x86_64::{
-            _mm_cmpeq_epi8, _mm_loadu_si128, _mm_movemask_epi8, _mm_or_si128, _mm_set1_epi8,
-        };
-        // SAFETY: x86-64 has SSE2; the load reads the 16 bytes of `block`.
-        let (hits, high) = unsafe {
-            let x = _mm_loadu_si128(block.as_ptr().cast());
-            let breaks = _mm_or_si128(
-                _mm_cmpeq_epi8(x, _mm_set1_epi8(b',' as i8)),
-                _mm_cmpeq_epi8(x, _mm_set1_epi8(b'\n' as i8)),
-            );
-            (_mm_movemask_epi8(breaks), _mm_movemask_epi8(x))
-        };
-        seen |= u64::from(high != 0) << 7;
-        // Bit k of `hits` is byte i + k.
-        if let Some(j) = split_at(bytes, i, hits as u64, 0, &mut start, fields) {
-            return (Some(j), seen & !LOW == 0);
-        }
-        i += 16;
-    }
-    while let Some(word) = bytes.get(i..i + 8) {
-        let x = u64::from_le_bytes(word.try_into().expect("eight bytes"));
-        seen |= x;
-        let hits = zeros(x ^ (ONES * u64::from(b','))) | zeros(x ^ (ONES * u64::from(b'\n')));
-        // Bit 8k + 7 of `hits` is byte i + k.
-        if let Some(j) = split_at(bytes, i, hits, 3, &mut start, fields) {
-            return (Some(j), seen & !LOW == 0);
-        }
-        i += 8;
-    }
-    for (j, &b) in bytes.iter().enumerate().skip(i) {
-        seen |= u64::from(b);
-        match b {
-            b',' => {
-                fields.push(start..j);
-                start = j + 1;
+    let end = 'line: {
+        #[cfg(target_arch = "x86_64")]
+        while let Some(block) = bytes.get(i..i + 16) {
+            use std::arch::x86_64::{
+                _mm_cmpeq_epi8, _mm_loadu_si128, _mm_movemask_epi8, _mm_or_si128, _mm_set1_epi8,
+            };
+            // SAFETY: x86-64 has SSE2; the load reads the 16 bytes of `block`.
+            let (hits, high) = unsafe {
+                let x = _mm_loadu_si128(block.as_ptr().cast());
+                let breaks = _mm_or_si128(
+                    _mm_cmpeq_epi8(x, _mm_set1_epi8(b',' as i8)),
+                    _mm_cmpeq_epi8(x, _mm_set1_epi8(b'\n' as i8)),
+                );
+                (_mm_movemask_epi8(breaks), _mm_movemask_epi8(x))
+            };
+            seen |= u64::from(high != 0) << 7;
+            // Bit k of `hits` is byte i + k.
+            if let Some(j) = split_at(bytes, i, hits as u64, 0, &mut start, fields) {
+                break 'line Some(j);
             }
-            b'\n' => {
-                fields.push(start..j);
-                return (Some(j), seen & !LOW == 0);
-            }
-            _ => {}
+            i += 16;
         }
-    }
-    fields.push(start..bytes.len());
-    (None, seen & !LOW == 0)
+        while let Some(word) = bytes.get(i..i + 8) {
+            let x = u64::from_le_bytes(word.try_into().expect("eight bytes"));
+            seen |= x;
+            let hits = zeros(x ^ (ONES * u64::from(b','))) | zeros(x ^ (ONES * u64::from(b'\n')));
+            // Bit 8k + 7 of `hits` is byte i + k.
+            if let Some(j) = split_at(bytes, i, hits, 3, &mut start, fields) {
+                break 'line Some(j);
+            }
+            i += 8;
+        }
+        for (j, &b) in bytes.iter().enumerate().skip(i) {
+            seen |= u64::from(b);
+            match b {
+                b',' => {
+                    fields.push(start..j);
+                    start = j + 1;
+                }
+                b'\n' => {
+                    fields.push(start..j);
+                    break 'line Some(j);
+                }
+                _ => {}
+            }
+        }
+        fields.push(start..bytes.len());
+        None
+    };
+    (end, seen & !LOW == 0)
 }
 
 /// Ends a field at each comma among `hits`, the commas and line breaks of a block at `base`
