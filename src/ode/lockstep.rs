@@ -284,9 +284,13 @@ pub(crate) enum LaneNumbers {
 }
 
 impl LaneNumbers {
-    /// Every kind.
+    /// Every kind this processor has (the tests run each).
     #[cfg(test)]
-    pub(crate) const ALL: [LaneNumbers; 2] = [LaneNumbers::Portable, LaneNumbers::Avx];
+    pub(crate) fn every_available() -> impl Iterator<Item = LaneNumbers> {
+        [LaneNumbers::Portable, LaneNumbers::Avx]
+            .into_iter()
+            .filter(|n| n.available())
+    }
 
     /// The fastest this processor has.
     pub(crate) fn fastest() -> Self {

@@ -511,11 +511,6 @@ fn in_lanes_of<S: LaneSystem<2, 4> + Clone>(
     })
 }
 
-/// The lanes this processor has ([`integrate_four_lanes`] runs the widest).
-fn available_lanes() -> impl Iterator<Item = LaneNumbers> {
-    LaneNumbers::ALL.into_iter().filter(|n| n.available())
-}
-
 /// `problems` in three portable lanes and in every kind of four lanes the processor has end
 /// with the bits of `alone`, their outcomes one at a time.
 fn assert_lockstep_ends_as_alone<S>(
@@ -530,7 +525,7 @@ fn assert_lockstep_ends_as_alone<S>(
         bits(&in_portable_lanes::<_, 3>(problems, guards, options)),
         bits(alone)
     );
-    for numbers in available_lanes() {
+    for numbers in LaneNumbers::every_available() {
         assert_eq!(
             bits(&in_lanes_of(numbers, problems, guards, options)),
             bits(alone),

@@ -1258,7 +1258,7 @@ mod tests {
             lifted > 100 && other > 0,
             "{lifted} lift off, {other} do not"
         );
-        for numbers in LaneNumbers::ALL.into_iter().filter(|n| n.available()) {
+        for numbers in LaneNumbers::every_available() {
             let together = exact.liftoffs_in(numbers, &touchdowns);
             // `{:?}` of an `f64` is the shortest text that reads back to it: the same bits.
             for (i, (a, b)) in alone.iter().zip(&together).enumerate() {
